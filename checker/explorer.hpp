@@ -1,0 +1,190 @@
+#pragma once
+/// Explicit-state exploration of any `TransitionSystem`: breadth-first (the default; its
+/// first counterexample is a shortest one) or depth-first. Both visit the same states.
+///
+/// Every `Always` property is evaluated on every stored state when it is first found;
+/// every `AtTerminal` property on every state with no successor other than itself that is
+/// not a valid end. The search stops at the first violation or at the first bound hit.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <span>
+#include <vector>
+
+#include "checker/options.hpp"
+#include "checker/process_memory.hpp"
+#include "checker/property.hpp"
+#include "checker/state_store.hpp"
+#include "checker/transition_system.hpp"
+
+namespace sortcheck::checker {
+
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+
+/// Prints "states, states/s, depth, frontier" about once a second, as SPIN and TLC do.
+class Progress {
+ public:
+  Progress(std::FILE* out, Clock::time_point start) : out_(out), start_(start), last_(start) {}
+
+  void maybe_print(Clock::time_point now, std::uint64_t states, std::uint32_t depth,
+                   std::size_t frontier) {
+    if (out_ == nullptr || now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    const double secs = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(out_, "progress: %llu states, %.0f states/s, depth %u, frontier %zu, %.0fs\n",
+                 static_cast<unsigned long long>(states), static_cast<double>(states) / secs, depth, frontier, secs);
+    std::fflush(out_);
+  }
+
+ private:
+  std::FILE* out_;
+  Clock::time_point start_, last_;
+};
+
+/// The frontier: a FIFO of ids (BFS stores ids in discovery order, so it is a cursor) or a
+/// LIFO stack (DFS).
+class Frontier {
+ public:
+  explicit Frontier(SearchOrder order) : order_(order) {}
+  void push(StateId id, std::uint32_t depth) {
+    if (order_ == SearchOrder::Dfs) stack_.push_back({id, depth});
+    else fifo_.push_back({id, depth});
+  }
+  [[nodiscard]] bool empty() const {
+    return order_ == SearchOrder::Dfs ? stack_.empty() : head_ == fifo_.size();
+  }
+  [[nodiscard]] std::size_t size() const {
+    return order_ == SearchOrder::Dfs ? stack_.size() : fifo_.size() - head_;
+  }
+  std::pair<StateId, std::uint32_t> pop() {
+    if (order_ == SearchOrder::Dfs) {
+      auto top = stack_.back();
+      stack_.pop_back();
+      return top;
+    }
+    return fifo_[head_++];
+  }
+
+ private:
+  SearchOrder order_;
+  std::vector<std::pair<StateId, std::uint32_t>> stack_, fifo_;
+  std::size_t head_ = 0;
+};
+
+/// Follows parents from `id` back to an initial state.
+[[nodiscard]] inline std::vector<std::uint32_t> path_to(const StateStore& store, StateId id) {
+  std::vector<std::uint32_t> path;
+  for (;;) {
+    const Parent p = store.parent(id);
+    path.push_back(p.action);
+    if (p.parent == no_state) break;
+    id = p.parent;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace detail
+
+/// Explores the reachable states of `model`, checking `properties`.
+template <StorableSystem M>
+[[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
+                                                         std::span<const Property<M>> properties,
+                                                         const CheckOptions& options = {}) {
+  using State = typename M::State;
+  const auto start = detail::Clock::now();
+  detail::Progress progress(options.progress, start);
+  CheckResult result;
+  StateStore store;
+  detail::Frontier frontier(options.order);
+  std::vector<std::uint8_t> bytes, current_bytes;
+  Successors<M> successors;
+
+  auto finish = [&](Verdict verdict) {
+    result.verdict = verdict;
+    result.stats.states = store.size();
+    result.stats.seconds = std::chrono::duration<double>(detail::Clock::now() - start).count();
+    result.stats.store_bytes = store.memory_bytes();
+    result.stats.payload_bytes = store.payload_bytes();
+    result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+    return result;
+  };
+  auto violated = [&](const Property<M>& p, StateId id) {
+    result.property = p.name;
+    result.path = detail::path_to(store, id);
+    return finish(Verdict::Violated);
+  };
+  auto first_failing = [&](const State& s, Expectation kind) -> const Property<M>* {
+    for (const auto& p : properties)
+      if (p.expectation == kind && !p.holds(model, s)) return &p;
+    return nullptr;
+  };
+  // Returns true when a bound stops the search.
+  auto over_max_states = [&] {
+    if (options.max_states == 0 || store.size() <= options.max_states) return false;
+    result.incomplete_reason = "max-states";
+    return true;
+  };
+  auto out_of_bounds = [&](std::uint64_t expanded, std::uint32_t depth) {
+    if (expanded % 256 != 0) return false;
+    const auto now = detail::Clock::now();
+    progress.maybe_print(now, store.size(), depth, frontier.size());
+    if (options.time_limit_seconds > 0 &&
+        std::chrono::duration<double>(now - start).count() >= options.time_limit_seconds) {
+      result.incomplete_reason = "time-limit";
+      return true;
+    }
+    if (options.memory_limit_mb != 0 && expanded % 4096 == 0 &&
+        current_rss_bytes() >= options.memory_limit_mb * 1024 * 1024) {
+      result.incomplete_reason = "memory-limit";
+      return true;
+    }
+    return false;
+  };
+
+  std::vector<State> initial;
+  model.init_states(initial);
+  for (std::uint32_t i = 0; i < initial.size(); ++i) {
+    encode_state(model, initial[i], bytes);
+    const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
+    if (!fresh) continue;
+    if (over_max_states()) return finish(Verdict::Incomplete);
+    if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
+    frontier.push(id, 0);
+  }
+
+  std::uint64_t expanded = 0;
+  while (!frontier.empty()) {
+    const auto [id, depth] = frontier.pop();
+    result.stats.depth = std::max(result.stats.depth, depth);
+    if (out_of_bounds(++expanded, depth)) return finish(Verdict::Incomplete);
+    const auto stored = store.bytes(id);
+    current_bytes.assign(stored.begin(), stored.end());
+    const State s = decode_state(model, current_bytes);
+    successors.clear();
+    successors_of(model, s, successors);
+    bool terminal = true;
+    for (std::uint32_t i = 0; i < successors.size(); ++i) {
+      ++result.stats.transitions;
+      encode_state(model, successors[i].second, bytes);
+      if (bytes == current_bytes) continue;  // Time passing changes nothing: a self-loop.
+      terminal = false;
+      const auto [next, fresh] = store.insert(bytes, Parent{id, i});
+      if (!fresh) continue;
+      if (over_max_states()) return finish(Verdict::Incomplete);
+      if (const auto* p = first_failing(successors[i].second, Expectation::Always)) {
+        result.stats.depth = std::max(result.stats.depth, depth + 1);
+        return violated(*p, next);
+      }
+      frontier.push(next, depth + 1);
+    }
+    if (terminal && !model.is_valid_end(s))
+      if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
+  }
+  return finish(Verdict::Holds);
+}
+
+}  // namespace sortcheck::checker

@@ -1,0 +1,55 @@
+#pragma once
+/// Options and results of one exploration.
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace sortcheck::checker {
+
+enum class SearchOrder { Bfs, Dfs };
+
+/// Bounds of zero mean "no bound". Hitting any bound yields `Verdict::Incomplete`.
+struct CheckOptions {
+  SearchOrder order = SearchOrder::Bfs;
+  std::uint64_t max_states = 0;
+  double time_limit_seconds = 0;
+  std::uint64_t memory_limit_mb = 0;
+  /// Where the progress line goes, about once a second; null for none.
+  std::FILE* progress = nullptr;
+};
+
+enum class Verdict { Holds, Violated, Incomplete };
+
+[[nodiscard]] constexpr const char* verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::Holds: return "holds";
+    case Verdict::Violated: return "violated";
+    case Verdict::Incomplete: return "incomplete";
+  }
+  return "?";
+}
+
+struct Stats {
+  std::uint64_t states = 0;       ///< Distinct states stored.
+  std::uint64_t transitions = 0;  ///< (state, action) pairs evaluated, self-loops included.
+  std::uint32_t depth = 0;        ///< Deepest state reached (initial states have depth 0).
+  double seconds = 0;
+  std::uint64_t store_bytes = 0;    ///< Memory held by the visited store.
+  std::uint64_t payload_bytes = 0;  ///< Encoded state bytes alone.
+  double peak_memory_mb = 0;        ///< Peak resident set of the process.
+  [[nodiscard]] double states_per_second() const { return seconds > 0 ? static_cast<double>(states) / seconds : 0; }
+};
+
+/// The outcome of one exploration. On a violation, `path` holds the index of the initial
+/// state and then one action index per step to the violating state.
+struct CheckResult {
+  Verdict verdict = Verdict::Holds;
+  std::string property;           ///< The violated property's name, if any.
+  std::string incomplete_reason;  ///< Which bound stopped the search.
+  std::vector<std::uint32_t> path;
+  Stats stats;
+};
+
+}  // namespace sortcheck::checker

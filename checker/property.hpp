@@ -1,0 +1,25 @@
+#pragma once
+/// Properties are data: a name, a citation, a kind and a predicate over a state.
+
+#include <string_view>
+
+#include "checker/transition_system.hpp"
+
+namespace sortcheck::checker {
+
+/// When a property's predicate is evaluated.
+enum class Expectation {
+  Always,      ///< In every reachable state (a safety invariant).
+  AtTerminal,  ///< In every reachable terminal state that is not a valid end.
+};
+
+/// A named, cited, captureless predicate. `holds` returning false is a violation.
+template <TransitionSystem M>
+struct Property {
+  std::string_view name;  ///< Stable id used by the CLI, tests and reports.
+  std::string_view cite;  ///< Where the claim comes from, e.g. "Lin & Hsu §4".
+  Expectation expectation = Expectation::Always;
+  bool (*holds)(const M&, const typename M::State&) = nullptr;
+};
+
+}  // namespace sortcheck::checker

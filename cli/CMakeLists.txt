@@ -1,0 +1,15 @@
+# The composition root: scenario files, traces, commands; and the sortcheck binary.
+add_library(sortcheck_cli STATIC
+  scenario_file.cpp
+  trace.cpp
+  commands.cpp
+  replay.cpp
+)
+target_include_directories(sortcheck_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sortcheck_cli PUBLIC
+  sortcheck_properties sortcheck_model sortcheck_checker
+  fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+
+add_executable(sortcheck main.cpp)
+target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)
+set_target_properties(sortcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

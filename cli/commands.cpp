@@ -1,0 +1,171 @@
+#include "cli/commands.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "checker/explorer.hpp"
+#include "checker/path.hpp"
+#include "cli/scenario_file.hpp"
+#include "cli/trace.hpp"
+#include "model/strategies/registry.hpp"
+#include "properties/catalogue.hpp"
+
+namespace sortcheck::cli {
+
+namespace {
+
+using model::ObjectSortingModel;
+
+/// Bad usage: reported with exit 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+[[nodiscard]] std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(path + ": cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw UsageError(path + ": cannot write");
+}
+
+[[nodiscard]] model::StrategyTable strategy_named(const std::string& name) {
+  const auto s = model::find_strategy(name);
+  if (!s) throw UsageError(fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
+  return *s;
+}
+
+[[nodiscard]] model::Semantics semantics_named(const std::string& name) {
+  if (name == "sync") return model::Semantics::Sync;
+  if (name == "async") return model::Semantics::Async;
+  throw UsageError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
+}
+
+[[nodiscard]] std::string_view cite_of(std::string_view name) {
+  for (const auto& e : properties::catalogue())
+    if (e.property.name == name) return e.property.cite;
+  return "";
+}
+
+/// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
+void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
+                   const properties::Selection& sel, bool json) {
+  const auto& st = r.stats;
+  nlohmann::json j = {
+      {"result", checker::verdict_name(r.verdict)},
+      {"property", r.property.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::string(properties::group_of(r.property)))},
+      {"strategy", req.strategy},
+      {"semantics", req.semantics},
+      {"states", st.states},
+      {"transitions", st.transitions},
+      {"depth", st.depth},
+      {"seconds", st.seconds},
+      {"states_per_second", st.states_per_second()},
+      {"peak_memory_mb", st.peak_memory_mb},
+      {"checked", sel.groups},
+  };
+  if (!r.property.empty()) j["rule"] = r.property;
+  if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
+  if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
+  if (json) {
+    out << j.dump() << "\n";
+    return;
+  }
+  out << fmt::format("result: {}\n", checker::verdict_name(r.verdict));
+  out << fmt::format("property: {}\n", r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
+  if (!r.property.empty()) out << fmt::format("rule: {}\n", r.property);
+  if (r.verdict == checker::Verdict::Incomplete)
+    out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
+  out << fmt::format("checked: {}\n", fmt::join(sel.groups, ","));
+  if (!sel.not_checked.empty()) out << fmt::format("not checked (not implemented): {}\n", fmt::join(sel.not_checked, ","));
+  out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
+  out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions, st.depth);
+  out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n", st.seconds,
+                     st.states_per_second(), st.peak_memory_mb);
+}
+
+[[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
+  const auto semantics = semantics_named(req.semantics);
+  if (req.latency < 1 || req.latency > 255) throw UsageError("--latency must be between 1 and 255");
+  if (semantics == model::Semantics::Async && req.latency != 1)
+    throw UsageError("--latency applies to --semantics sync only");
+  if (req.search != "bfs" && req.search != "dfs")
+    throw UsageError(fmt::format("unknown search '{}' (expected bfs|dfs)", req.search));
+  const auto strategy = strategy_named(req.strategy);
+  const auto selection = properties::select(req.properties);
+  const std::string text = read_file(req.scenario);
+  model::Scenario scenario = parse_scenario(text, req.scenario);
+  if (req.inbox_capacity > 0) scenario.inbox_capacity = req.inbox_capacity;
+  const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
+                             {.semantics = semantics, .latency = req.latency});
+  if (!selection.not_checked.empty())
+    err << fmt::format("note: not implemented in this version, not checked: {}\n",
+                       fmt::join(selection.not_checked, ", "));
+  if (req.threads > 1)
+    err << "note: this version explores on one thread; --threads is accepted for compatibility\n";
+
+  const checker::CheckOptions options{
+      .order = req.search == "dfs" ? checker::SearchOrder::Dfs : checker::SearchOrder::Bfs,
+      .max_states = req.max_states,
+      .time_limit_seconds = req.time_limit,
+      .memory_limit_mb = req.memory_limit_mb,
+      .progress = req.progress ? stderr : nullptr,
+  };
+  const auto result = checker::explore(m, std::span<const properties::Property>(selection.properties), options);
+
+  if (result.verdict == checker::Verdict::Violated) {
+    std::string why;
+    const auto path = checker::replay_indices(m, result.path, &why);
+    if (!path) throw std::logic_error("counterexample does not replay: " + why);
+    const TraceHeader header{.scenario_file = req.scenario, .scenario_text = text,
+                             .property = result.property, .property_cite = std::string(cite_of(result.property)),
+                             .search = req.search};
+    // Validate before printing: the final state must violate the property.
+    for (const auto& p : selection.properties)
+      if (p.name == result.property && p.expectation == checker::Expectation::Always &&
+          p.holds(m, path->states.back()))
+        throw std::logic_error("replayed counterexample does not violate " + result.property);
+    const std::string trace = readable_trace(m, *path, header) +
+                              fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/"));
+    if (req.trace_file.empty()) out << trace;
+    else write_file(req.trace_file, trace);
+    if (!req.trace_json_file.empty())
+      write_file(req.trace_json_file, json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
+  }
+  print_summary(out, result, req, selection, req.json);
+  switch (result.verdict) {
+    case checker::Verdict::Holds: return exit_holds;
+    case checker::Verdict::Violated: return exit_violated;
+    case checker::Verdict::Incomplete: return exit_incomplete;
+  }
+  return exit_incomplete;
+}
+
+}  // namespace
+
+int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err) {
+  try {
+    return check(request, out, err);
+  } catch (const ScenarioError& e) {
+    err << "sortcheck: " << e.what() << "\n";
+  } catch (const UsageError& e) {
+    err << "sortcheck: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    err << "sortcheck: " << request.scenario << ": " << e.what() << "\n";
+  }
+  return exit_usage;
+}
+
+}  // namespace sortcheck::cli

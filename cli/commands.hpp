@@ -1,0 +1,34 @@
+#pragma once
+/// The `check` and `replay` commands (cli.md). Each returns the process exit status.
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+namespace sortcheck::cli {
+
+/// Exit statuses of cli.md. Anything else is a bug.
+enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_incomplete = 3 };
+
+struct CheckRequest {
+  std::string scenario;
+  std::string strategy = "base";
+  std::string semantics = "sync";
+  int latency = 1;
+  std::string properties = "safety,deadlock,stuck";
+  std::string search = "bfs";
+  unsigned threads = 0;  ///< 0 = all cores.
+  std::uint64_t max_states = 0;
+  double time_limit = 0;
+  std::uint64_t memory_limit_mb = 0;
+  int inbox_capacity = 0;  ///< 0 = the scenario's, or the default.
+  std::string trace_file;  ///< "" = stdout.
+  std::string trace_json_file;
+  bool json = false;
+  bool progress = true;
+};
+
+[[nodiscard]] int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err);
+[[nodiscard]] int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err);
+
+}  // namespace sortcheck::cli

@@ -1,0 +1,159 @@
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "checker/path.hpp"
+#include "cli/commands.hpp"
+#include "cli/scenario_file.hpp"
+#include "cli/trace.hpp"
+#include "model/format.hpp"
+#include "model/strategies/registry.hpp"
+#include "properties/catalogue.hpp"
+
+namespace sortcheck::cli {
+
+namespace {
+
+using nlohmann::json;
+
+/// The trace file is not a usable trace (exit 2).
+struct Malformed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+/// The trace is well-formed but a step is not a legal transition (exit 1).
+struct Illegal : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+[[nodiscard]] const json& field(const json& j, const char* key, json::value_t type, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw Malformed(fmt::format("{}: missing '{}'", where, key));
+  const json& v = j.at(key);
+  const bool ok = v.type() == type || (type == json::value_t::number_integer && v.is_number_unsigned());
+  if (!ok) throw Malformed(fmt::format("{}: '{}' has the wrong type", where, key));
+  return v;
+}
+
+[[nodiscard]] std::uint16_t small(const json& j, const char* key, const std::string& where) {
+  const auto v = field(j, key, json::value_t::number_integer, where).get<long long>();
+  if (v < 0 || v > 0xFFFF) throw Malformed(fmt::format("{}: '{}' out of range", where, key));
+  return static_cast<std::uint16_t>(v);
+}
+
+[[nodiscard]] model::Action parse_action(const json& j, const std::string& where) {
+  model::Action a;
+  const auto kind = field(j, "kind", json::value_t::string, where).get<std::string>();
+  bool known = false;
+  for (const auto k : {model::ActionKind::Tick, model::ActionKind::Deliver, model::ActionKind::Step,
+                       model::ActionKind::Carry})
+    if (model::kind_name(k) == kind) {
+      a.kind = k;
+      known = true;
+    }
+  if (!known) throw Malformed(fmt::format("{}: unknown action kind '{}'", where, kind));
+  a.agent = small(j, "agent", where);
+  a.peer = small(j, "peer", where);
+  for (const json& c : field(j, "choices", json::value_t::array, where)) {
+    if (!c.is_number_unsigned() || c.get<unsigned long long>() > 0xFFFF)
+      throw Malformed(where + ": choices must be small non-negative integers");
+    a.choices.push_back(c.get<std::uint16_t>());
+  }
+  return a;
+}
+
+[[nodiscard]] std::string hex_of(const Model& m, const model::WorldState& s) {
+  std::vector<std::uint8_t> bytes;
+  m.encode(s, bytes);
+  std::string out;
+  for (const std::uint8_t b : bytes) out += fmt::format("{:02x}", b);
+  return out;
+}
+
+[[nodiscard]] int replay(const std::string& file, std::ostream& out) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Malformed("cannot open the trace file");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Malformed(fmt::format("not JSON: {}", e.what()));
+  }
+  if (field(root, "format", json::value_t::string, "trace").get<std::string>() != "sortcheck-trace" ||
+      field(root, "version", json::value_t::number_integer, "trace").get<long long>() != 1)
+    throw Malformed("not a sortcheck trace of version 1");
+  const json& scenario = field(root, "scenario", json::value_t::object, "trace");
+  const auto scenario_file = field(scenario, "file", json::value_t::string, "scenario").get<std::string>();
+  const auto text = field(scenario, "toml", json::value_t::string, "scenario").get<std::string>();
+  model::Scenario sc = parse_scenario(text, fmt::format("{} (scenario {})", file, scenario_file));
+  const auto capacity = field(root, "inbox_capacity", json::value_t::number_integer, "trace").get<long long>();
+  if (capacity < 1 || capacity > 1'000'000) throw Malformed("trace: inbox_capacity out of range");
+  sc.inbox_capacity = static_cast<int>(capacity);
+  const auto strategy_name = field(root, "strategy", json::value_t::string, "trace").get<std::string>();
+  const auto strategy = model::find_strategy(strategy_name);
+  if (!strategy) throw Malformed(fmt::format("trace: unknown strategy '{}'", strategy_name));
+  const auto semantics = field(root, "semantics", json::value_t::string, "trace").get<std::string>();
+  if (semantics != "sync" && semantics != "async") throw Malformed("trace: unknown semantics " + semantics);
+  const auto latency = field(root, "latency", json::value_t::number_integer, "trace").get<long long>();
+  if (latency < 1 || latency > 255) throw Malformed("trace: latency out of range");
+  const Model m(model::World(std::move(sc)), *strategy,
+                {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
+                 .latency = static_cast<int>(latency)});
+
+  const json& initial = field(root, "initial", json::value_t::object, "trace");
+  std::vector<model::WorldState> starts;
+  m.init_states(starts);
+  const auto index = small(initial, "index", "initial");
+  if (index >= starts.size()) throw Illegal(fmt::format("initial: there is no initial state {}", index));
+  Path path;
+  path.states.push_back(starts[index]);
+  if (field(initial, "state", json::value_t::string, "initial").get<std::string>() != hex_of(m, starts[index]))
+    throw Illegal("initial: the recorded state is not the model's initial state");
+  const json& steps = field(root, "steps", json::value_t::array, "trace");
+  std::vector<model::Action> legal;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::string where = fmt::format("step {}", i + 1);
+    const model::Action a = parse_action(field(steps[i], "action", json::value_t::object, where), where);
+    legal.clear();
+    m.actions(path.states.back(), legal);
+    if (std::find(legal.begin(), legal.end(), a) == legal.end())
+      throw Illegal(fmt::format("{}: '{}' is not a legal transition here", where,
+                                model::action_text(m, path.states.back(), a)));
+    path.states.push_back(m.next_state(path.states.back(), a));
+    path.actions.push_back(a);
+    if (field(steps[i], "state", json::value_t::string, where).get<std::string>() != hex_of(m, path.states.back()))
+      throw Illegal(where + ": the recorded state differs from the model's successor");
+  }
+  const std::string property = root.contains("property") && root["property"].is_string()
+                                   ? root["property"].get<std::string>()
+                                   : std::string();
+  std::string cite;
+  for (const auto& e : properties::catalogue())
+    if (e.property.name == property) cite = e.property.cite;
+  out << readable_trace(m, path, {.scenario_file = scenario_file, .scenario_text = text,
+                                  .property = property, .property_cite = cite, .search = ""});
+  out << fmt::format("replay: ok, {} steps, every one a legal transition\n", path.actions.size());
+  return exit_holds;
+}
+
+}  // namespace
+
+int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err) {
+  try {
+    return replay(trace_json, out);
+  } catch (const Illegal& e) {
+    err << fmt::format("sortcheck: {}: replay failed: {}\n", trace_json, e.what());
+    return exit_violated;
+  } catch (const Malformed& e) {
+    err << fmt::format("sortcheck: {}: malformed trace: {}\n", trace_json, e.what());
+  } catch (const ScenarioError& e) {
+    err << fmt::format("sortcheck: {}\n", e.what());
+  } catch (const std::invalid_argument& e) {
+    err << fmt::format("sortcheck: {}: {}\n", trace_json, e.what());
+  } catch (const nlohmann::json::exception& e) {
+    err << fmt::format("sortcheck: {}: malformed trace: {}\n", trace_json, e.what());
+  }
+  return exit_usage;
+}
+
+}  // namespace sortcheck::cli

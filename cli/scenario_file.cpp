@@ -1,0 +1,232 @@
+#include "cli/scenario_file.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "model/names.hpp"
+
+namespace sortcheck::cli {
+
+namespace {
+
+using model::Cell;
+using model::Rect;
+
+/// Area bounds that keep every derived table small (the paper's scale is 100 x 100).
+constexpr long max_cells = 1'000'000;
+constexpr long max_agents = 1000;
+constexpr long max_objects = 10'000;
+
+class Loader {
+ public:
+  explicit Loader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const toml::node& at, const std::string& message) const {
+    throw ScenarioError(origin_, static_cast<long>(at.source().begin.line), message);
+  }
+  [[noreturn]] void fail(long line, const std::string& message) const {
+    throw ScenarioError(origin_, line, message);
+  }
+
+  void only_keys(const toml::table& t, std::initializer_list<std::string_view> allowed,
+                 std::string_view where) const {
+    for (const auto& [key, node] : t) {
+      bool ok = false;
+      for (const auto a : allowed) ok = ok || key.str() == a;
+      if (!ok)
+        throw ScenarioError(origin_, static_cast<long>(key.source().begin.line),
+                            fmt::format("unknown key '{}' in {} (allowed: {})", key.str(), where,
+                                        fmt::join(allowed, ", ")));
+    }
+  }
+
+  [[nodiscard]] const toml::node& required(const toml::table& t, std::string_view key,
+                                           std::string_view where) const {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) fail(t, fmt::format("{} needs '{}'", where, key));
+    return *n;
+  }
+
+  [[nodiscard]] long integer(const toml::node& n, std::string_view what, long lo, long hi) const {
+    const auto v = n.value_exact<int64_t>();
+    if (!v) fail(n, fmt::format("{} must be an integer", what));
+    if (*v < lo || *v > hi) fail(n, fmt::format("{} must be between {} and {}, not {}", what, lo, hi, *v));
+    return static_cast<long>(*v);
+  }
+
+  [[nodiscard]] std::vector<long> integers(const toml::node& n, std::string_view what,
+                                           std::size_t count) const {
+    const toml::array* a = n.as_array();
+    if (a == nullptr || a->size() != count)
+      fail(n, fmt::format("{} must be an array of {} integers", what, count));
+    std::vector<long> out;
+    for (const auto& item : *a) out.push_back(integer(item, what, -1'000'000'000, 1'000'000'000));
+    return out;
+  }
+
+  [[nodiscard]] model::Scenario load(const toml::table& root);
+
+ private:
+  void load_area(const toml::table& root, model::Scenario& s);
+  void load_agents(const toml::table& root, model::Scenario& s, std::vector<long>& lines);
+  void load_objects(const toml::table& root, model::Scenario& s);
+  void check_cover(const toml::table& root, const model::Scenario& s, const std::vector<long>& lines) const;
+
+  std::string origin_;
+};
+
+const toml::table& table_at(const Loader& l, const toml::node& n, std::string_view what) {
+  const toml::table* t = n.as_table();
+  if (t == nullptr) l.fail(n, fmt::format("{} must be a table", what));
+  return *t;
+}
+
+const toml::array& tables_at(const Loader& l, const toml::node& n, std::string_view what) {
+  const toml::array* a = n.as_array();
+  if (a == nullptr || !a->is_array_of_tables())
+    l.fail(n, fmt::format("{} must be an array of tables ([[{}]])", what, what));
+  return *a;
+}
+
+void Loader::load_area(const toml::table& root, model::Scenario& s) {
+  const toml::table& area = table_at(*this, required(root, "area", "the scenario"), "area");
+  only_keys(area, {"width", "height"}, "[area]");
+  s.width = static_cast<int>(integer(required(area, "width", "[area]"), "area.width", 1, max_cells));
+  s.height = static_cast<int>(integer(required(area, "height", "[area]"), "area.height", 1, max_cells));
+  if (static_cast<long>(s.width) * s.height > max_cells)
+    fail(area, fmt::format("the area has {} cells; at most {} are supported",
+                           static_cast<long>(s.width) * s.height, max_cells));
+}
+
+void Loader::load_agents(const toml::table& root, model::Scenario& s, std::vector<long>& lines) {
+  const toml::array& agents = tables_at(*this, required(root, "agent", "the scenario"), "agent");
+  if (agents.empty() || static_cast<long>(agents.size()) > max_agents)
+    fail(root, fmt::format("a scenario needs 1 to {} agents", max_agents));
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const toml::table& t = *agents[i].as_table();
+    const std::string where = fmt::format("agent r{}", i + 1);
+    only_keys(t, {"subarea"}, where);
+    const toml::node& node = required(t, "subarea", where);
+    const auto v = integers(node, where + " subarea", 4);
+    const Rect r{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3])};
+    if (r.x0 > r.x1 || r.y0 > r.y1) fail(node, where + ": subarea [x0, y0, x1, y1] needs x0 <= x1 and y0 <= y1");
+    if (r.x0 < 0 || r.y0 < 0 || r.x1 >= s.width || r.y1 >= s.height)
+      fail(node, fmt::format("{}: subarea [{}, {}, {}, {}] has cells outside the {}x{} area", where, r.x0,
+                             r.y0, r.x1, r.y1, s.width, s.height));
+    for (std::size_t j = 0; j < s.subareas.size(); ++j) {
+      const Rect& o = s.subareas[j];
+      if (r.x0 <= o.x1 && o.x0 <= r.x1 && r.y0 <= o.y1 && o.y0 <= r.y1)
+        fail(node, fmt::format("{}: subarea overlaps r{}'s (line {}) at {}", where, j + 1, lines[j],
+                               model::cell_name({std::max(r.x0, o.x0), std::max(r.y0, o.y0)})));
+    }
+    s.subareas.push_back(r);
+    lines.push_back(static_cast<long>(node.source().begin.line));
+  }
+}
+
+void Loader::check_cover(const toml::table& root, const model::Scenario& s,
+                         const std::vector<long>&) const {
+  long covered = 0;
+  for (const Rect& r : s.subareas) covered += r.cells();
+  if (covered == static_cast<long>(s.width) * s.height) return;
+  std::vector<bool> owned(static_cast<std::size_t>(s.width) * s.height, false);
+  for (const Rect& r : s.subareas)
+    for (int y = r.y0; y <= r.y1; ++y)
+      for (int x = r.x0; x <= r.x1; ++x) owned[static_cast<std::size_t>(y) * s.width + x] = true;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x)
+      if (!owned[static_cast<std::size_t>(y) * s.width + x])
+        fail(*root.get("area"), fmt::format("subareas do not cover the area: cell {} belongs to no agent",
+                                            model::cell_name({x, y})));
+}
+
+void Loader::load_objects(const toml::table& root, model::Scenario& s) {
+  const toml::node* node = root.get("object");
+  if (node == nullptr) return;
+  const toml::array& objects = tables_at(*this, *node, "object");
+  if (static_cast<long>(objects.size()) > max_objects)
+    fail(*node, fmt::format("at most {} objects are supported", max_objects));
+  std::vector<std::optional<std::size_t>> at_cell(static_cast<std::size_t>(s.width) * s.height);
+  const long n = static_cast<long>(s.subareas.size());
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const toml::table& t = *objects[i].as_table();
+    const std::string where = fmt::format("object o{}", i + 1);
+    only_keys(t, {"at", "to", "agents"}, where);
+    auto cell = [&](std::string_view key) {
+      const toml::node& c = required(t, key, where);
+      const auto v = integers(c, fmt::format("{} {}", where, key), 2);
+      if (v[0] < 0 || v[1] < 0 || v[0] >= s.width || v[1] >= s.height)
+        fail(c, fmt::format("{}: {} = [{}, {}] is outside the {}x{} area", where, key, v[0], v[1], s.width,
+                            s.height));
+      return Cell{static_cast<int>(v[0]), static_cast<int>(v[1])};
+    };
+    const Cell at = cell("at");
+    const Cell to = cell("to");
+    const toml::node& agents_node = required(t, "agents", where);
+    const auto agents = agents_node.value_exact<int64_t>();
+    if (!agents) fail(agents_node, where + ": agents must be an integer");
+    if (*agents < 1) fail(agents_node, fmt::format("{}: agents must be at least 1, not {}", where, *agents));
+    if (*agents > n)
+      fail(agents_node, fmt::format("{}: needs {} agents but the scenario has N = {} (N < n_max)", where,
+                                    *agents, n));
+    auto& other = at_cell[static_cast<std::size_t>(at.y) * s.width + at.x];
+    if (other) fail(*t.get("at"), fmt::format("{}: cell {} already holds o{}", where, model::cell_name(at), *other + 1));
+    other = i;
+    s.objects.push_back({at, to, static_cast<int>(*agents)});
+  }
+}
+
+model::Scenario Loader::load(const toml::table& root) {
+  only_keys(root, {"name", "description", "area", "agent", "object", "limits"}, "the scenario");
+  model::Scenario s;
+  if (const toml::node* name = root.get("name")) {
+    const auto v = name->value_exact<std::string>();
+    if (!v) fail(*name, "name must be a string");
+    s.name = *v;
+  }
+  if (const toml::node* d = root.get("description"); d != nullptr && !d->is_string())
+    fail(*d, "description must be a string");
+  load_area(root, s);
+  std::vector<long> lines;
+  load_agents(root, s, lines);
+  check_cover(root, s, lines);
+  load_objects(root, s);
+  if (const toml::node* limits = root.get("limits")) {
+    const toml::table& t = table_at(*this, *limits, "limits");
+    only_keys(t, {"inbox"}, "[limits]");
+    if (const toml::node* inbox = t.get("inbox"))
+      s.inbox_capacity = static_cast<int>(integer(*inbox, "limits.inbox", 1, 1'000'000));
+  }
+  return s;
+}
+
+}  // namespace
+
+model::Scenario parse_scenario(std::string_view text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(origin, static_cast<long>(e.source().begin.line), std::string(e.description()));
+  }
+  model::Scenario s = Loader(origin).load(root);
+  if (s.name.empty()) s.name = origin;
+  return s;
+}
+
+model::Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, 0, "cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path);
+}
+
+}  // namespace sortcheck::cli

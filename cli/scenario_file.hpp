@@ -1,0 +1,25 @@
+#pragma once
+/// Loading scenario files (cli.md "Scenario files"). Every rejection names the file, the
+/// line and what is wrong.
+
+#include <stdexcept>
+#include <string>
+
+#include "model/scenario.hpp"
+
+namespace sortcheck::cli {
+
+/// A scenario file that cannot be used. `what()` is "FILE:LINE: message".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, long line, const std::string& message)
+      : std::runtime_error(file + ":" + std::to_string(line) + ": " + message) {}
+};
+
+/// Parses and validates the TOML scenario at `path`. Throws ScenarioError.
+[[nodiscard]] model::Scenario load_scenario(const std::string& path);
+
+/// Parses and validates TOML text; `origin` names it in messages. Throws ScenarioError.
+[[nodiscard]] model::Scenario parse_scenario(std::string_view text, const std::string& origin);
+
+}  // namespace sortcheck::cli

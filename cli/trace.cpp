@@ -1,0 +1,171 @@
+#include "cli/trace.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <map>
+
+#include "model/format.hpp"
+#include "model/state_codec.hpp"
+
+namespace sortcheck::cli {
+
+namespace {
+
+using model::AgentId;
+using model::ObjectId;
+
+[[nodiscard]] std::string hex(const std::vector<std::uint8_t>& bytes) {
+  std::string out;
+  for (const std::uint8_t b : bytes) out += fmt::format("{:02x}", b);
+  return out;
+}
+
+void full_state(std::string& out, const Model& m, const model::WorldState& s) {
+  for (std::size_t a = 0; a < s.agents.size(); ++a)
+    out += fmt::format("  {}\n", model::agent_text(m, s, static_cast<AgentId>(a)));
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    out += fmt::format("  {}\n", model::object_text(m, s, static_cast<ObjectId>(o)));
+  if (s.in_flight.empty()) {
+    out += "  in flight: none\n";
+  } else {
+    std::vector<std::string> msgs;
+    for (const auto& e : s.in_flight)
+      msgs.push_back(fmt::format("{} {}->{}", model::message_text(e), model::agent_name(e.from),
+                                 model::agent_name(e.to)));
+    out += fmt::format("  in flight: {}\n", fmt::join(msgs, "; "));
+  }
+}
+
+/// "help(o1) to r2, r3, r4; busy to r1".
+[[nodiscard]] std::string sent_text(const std::vector<model::Envelope>& sent) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  for (const auto& e : sent) {
+    const std::string what = model::message_text(e);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == what; });
+    if (it == groups.end()) {
+      groups.push_back({what, {}});
+      it = groups.end() - 1;
+    }
+    it->second.push_back(model::agent_name(e.to));
+  }
+  std::vector<std::string> parts;
+  for (const auto& [what, to] : groups) parts.push_back(fmt::format("{} to {}", what, fmt::join(to, ", ")));
+  return fmt::format("{}", fmt::join(parts, "; "));
+}
+
+void step_block(std::string& out, const model::WorldState& before,
+                const model::WorldState& after, const model::StepLog& log) {
+  for (std::size_t a = 0; a < after.agents.size(); ++a) {
+    const auto& was = before.agents[a];
+    const auto& now = after.agents[a];
+    const auto& l = log.agents[a];
+    if (was == now && l.received.empty() && l.sent.empty() && l.notes.empty()) continue;
+    const std::string change = was.phase == now.phase
+                                   ? std::string(model::paper_name(now.phase))
+                                   : fmt::format("{} -> {}", model::paper_name(was.phase),
+                                                 model::paper_name(now.phase));
+    const std::string where = was.pos == now.pos ? fmt::format("at {}", model::cell_name(now.pos))
+                                                 : fmt::format("{} -> {}", model::cell_name(was.pos),
+                                                               model::cell_name(now.pos));
+    const std::string module = !l.module.empty() ? l.module : std::string(model::module_of(was.phase));
+    out += fmt::format("  {} [{}] {} {}\n", model::agent_name(static_cast<AgentId>(a)), module, change, where);
+    if (!l.received.empty()) {
+      std::vector<std::string> got;
+      for (const auto& e : l.received)
+        got.push_back(fmt::format("{} from {}", model::message_text(e), model::agent_name(e.from)));
+      out += fmt::format("      received: {}\n", fmt::join(got, "; "));
+    }
+    for (const auto& n : l.notes) out += fmt::format("      {}\n", n);
+    if (!l.sent.empty()) out += fmt::format("      sent: {}\n", sent_text(l.sent));
+  }
+  for (const auto& e : log.events) out += fmt::format("  {}\n", e);
+}
+
+}  // namespace
+
+std::string wait_for_summary(const Model& m, const model::WorldState& s) {
+  std::string out;
+  for (std::size_t a = 0; a < s.agents.size(); ++a) {
+    const auto& g = s.agents[a];
+    if (!is_waiting(g.phase)) continue;
+    const auto& spec = m.world().object(g.object);
+    int there = 0;
+    for (const auto& other : s.agents)
+      if (is_waiting(other.phase) && other.object == g.object) ++there;
+    std::vector<std::string> queued;
+    for (const auto& h : s.held)
+      if (h.agent == a)
+        queued.push_back(fmt::format("help({}) from {}", model::object_name(h.object),
+                                     model::agent_name(m.world().finder(h.object))));
+    out += fmt::format("  {} waits at {} {}: has {} of {} agents; queued, not accepted in {}: {}\n",
+                       model::agent_name(static_cast<AgentId>(a)), model::object_name(g.object),
+                       model::cell_name(spec.at), there, spec.agents, model::paper_name(g.phase),
+                       queued.empty() ? std::string("none") : fmt::format("{}", fmt::join(queued, ", ")));
+  }
+  return out;
+}
+
+std::string readable_trace(const Model& m, const Path& path, const TraceHeader& header) {
+  const bool sync = m.options().semantics == model::Semantics::Sync;
+  std::string out = fmt::format("counterexample to {}", header.property);
+  if (!header.property_cite.empty()) out += fmt::format(" ({})", header.property_cite);
+  out += fmt::format("\nscenario {} ({}), strategy {}, semantics {}", m.world().scenario().name,
+                     header.scenario_file, m.strategies().name, model::semantics_name(m.options().semantics));
+  if (sync && m.options().latency > 1) out += fmt::format(", latency {}", m.options().latency);
+  out += fmt::format(", {} steps{}\n\n", path.actions.size(),
+                     header.search == "bfs" ? " (bfs: shortest)" : "");
+  out += fmt::format("initial state{}\n", sync ? " (t=0)" : "");
+  full_state(out, m, path.states.front());
+  std::vector<int> local_time(static_cast<std::size_t>(m.world().agent_count()), 0);
+  model::StepLog log;
+  for (std::size_t i = 0; i < path.actions.size(); ++i) {
+    const auto& a = path.actions[i];
+    const auto& before = path.states[i];
+    const auto after = m.next_state_logged(before, a, log);
+    std::string when;
+    if (sync) {
+      when = fmt::format("t={}->{}", i, i + 1);
+    } else if (a.kind == model::ActionKind::Step) {
+      when = fmt::format("{} local time {}", model::agent_name(a.agent), ++local_time[a.agent]);
+    }
+    out += fmt::format("\nstep {}{}{}: {}\n", i + 1, when.empty() ? "" : "  ", when,
+                       model::action_text(m, before, a));
+    step_block(out, before, after, log);
+  }
+  out += fmt::format("\nfinal state{}: {} violated\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
+                     header.property);
+  full_state(out, m, path.states.back());
+  const std::string waits = wait_for_summary(m, path.states.back());
+  if (!waits.empty()) out += "wait-for:\n" + waits;
+  return out;
+}
+
+nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
+                          std::uint32_t initial_index) {
+  nlohmann::json steps = nlohmann::json::array();
+  std::vector<std::uint8_t> bytes;
+  for (std::size_t i = 0; i < path.actions.size(); ++i) {
+    const auto& a = path.actions[i];
+    bytes.clear();
+    m.encode(path.states[i + 1], bytes);
+    steps.push_back({{"action",
+                      {{"kind", model::kind_name(a.kind)}, {"agent", a.agent}, {"peer", a.peer}, {"choices", a.choices}}},
+                     {"text", model::action_text(m, path.states[i], a)},
+                     {"state", hex(bytes)}});
+  }
+  bytes.clear();
+  m.encode(path.states.front(), bytes);
+  return {{"format", "sortcheck-trace"},
+          {"version", 1},
+          {"scenario", {{"file", header.scenario_file}, {"toml", header.scenario_text}}},
+          {"strategy", m.strategies().name},
+          {"semantics", model::semantics_name(m.options().semantics)},
+          {"latency", m.options().latency},
+          {"inbox_capacity", m.world().inbox_capacity()},
+          {"property", header.property},
+          {"initial", {{"index", initial_index}, {"state", hex(bytes)}}},
+          {"steps", steps}};
+}
+
+}  // namespace sortcheck::cli

@@ -1,0 +1,41 @@
+#pragma once
+/// Counterexample traces: the readable log of cli.md and the JSON that `replay` reads.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "checker/path.hpp"
+#include "model/object_sorting_model.hpp"
+
+namespace sortcheck::cli {
+
+using Model = model::ObjectSortingModel;
+using Path = checker::Path<Model>;
+
+/// What a trace is a trace of.
+struct TraceHeader {
+  std::string scenario_file;
+  std::string scenario_text;  ///< The TOML itself, so a JSON trace replays on its own.
+  std::string property;       ///< The violated property's name ("" if none).
+  std::string property_cite;
+  std::string search;         ///< "bfs" or "dfs".
+};
+
+/// The readable trace: the initial state in full, one block per step in the paper's
+/// vocabulary, then the final state, the failing property and, for a deadlock, the
+/// wait-for summary.
+[[nodiscard]] std::string readable_trace(const Model& m, const Path& path, const TraceHeader& header);
+
+/// The JSON trace: header, scenario text, and per step the action and the resulting
+/// state's encoding (hex), which `replay` checks.
+[[nodiscard]] nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
+                                        std::uint32_t initial_index);
+
+/// The wait-for summary of a state: each waiting agent, its object, the group it has and
+/// needs, and the queued messages it cannot act on.
+[[nodiscard]] std::string wait_for_summary(const Model& m, const model::WorldState& s);
+
+}  // namespace sortcheck::cli

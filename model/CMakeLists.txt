@@ -1,0 +1,12 @@
+# The protocol: agents, messages, channels, the world, strategy sets. Knows nothing of
+# search; links the checker for its concept header only.
+add_library(sortcheck_model STATIC
+  scenario.cpp
+  engine.cpp
+  object_sorting_model.cpp
+  state_codec.cpp
+  format.cpp
+  strategies/strategy_set.cpp
+)
+target_include_directories(sortcheck_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sortcheck_model PUBLIC sortcheck_checker fmt::fmt)

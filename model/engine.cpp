@@ -1,0 +1,327 @@
+#include "model/engine.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+#include <fmt/format.h>
+
+#include "model/names.hpp"
+
+namespace sortcheck::model {
+
+namespace {
+
+[[nodiscard]] bool pair_less(const Envelope& a, const Envelope& b) {
+  return a.to != b.to ? a.to < b.to : a.from < b.from;
+}
+
+
+}  // namespace
+
+void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
+  in_flight.insert(std::upper_bound(in_flight.begin(), in_flight.end(), e, pair_less), e);
+}
+
+int in_flight_to(const std::vector<Envelope>& in_flight, AgentId a) {
+  return static_cast<int>(std::count_if(in_flight.begin(), in_flight.end(),
+                                        [a](const Envelope& e) { return e.to == a; }));
+}
+
+// ---- messages --------------------------------------------------------------------------
+
+void Engine::send(Envelope e) {
+  const int queued = in_flight_to(s_.in_flight, e.to) + in_flight_to(outbox_, e.to);
+  if (queued >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
+  if (log_ != nullptr) log_->agents[e.from].sent.push_back(e);
+  if (buffer_) outbox_.push_back(e);
+  else enqueue(s_.in_flight, e);
+}
+
+void Engine::broadcast(AgentId from, MessageKind kind, ObjectId object) {
+  for (int to = 0; to < world_.agent_count(); ++to)
+    if (to != from) send({.to = static_cast<AgentId>(to), .from = from, .kind = kind, .object = object});
+}
+
+void Engine::flush_outbox() {
+  for (const Envelope& e : outbox_) enqueue(s_.in_flight, e);
+  outbox_.clear();
+}
+
+void Engine::note(AgentId a, std::string_view module, std::string text) {
+  if (log_ == nullptr) return;
+  log_->agents[a].module = module;
+  log_->agents[a].notes.push_back(fmt::format("{}: {}", module, text));
+}
+
+bool Engine::knows_all_sub_fin(AgentId a) const {
+  const int words = world_.sub_fin_words();
+  for (int w = 0; w < words; ++w) {
+    const int bits = std::min(64, world_.agent_count() - 64 * w);
+    const std::uint64_t full = bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
+    if (s_.sub_fin[a * words + w] != full) return false;
+  }
+  return true;
+}
+
+void Engine::set_sub_fin(AgentId a, AgentId finished) {
+  s_.sub_fin[a * world_.sub_fin_words() + finished / 64] |= std::uint64_t{1} << (finished % 64);
+}
+
+LocalView Engine::view_of(AgentId a) const {
+  const AgentState& me = s_.agents[a];
+  return {.self = a, .phase = me.phase, .pos = me.pos, .object = me.object};
+}
+
+// ---- communication module --------------------------------------------------------------
+
+void Engine::hold_help(AgentId a, ObjectId o) {
+  // A newer help from the same finder supersedes the older one: a finder waits on one
+  // object at a time, so its earlier object is already moved (docs/model.md "Help queue").
+  const AgentId requester = world_.finder(o);
+  std::erase_if(s_.held, [&](const HeldHelp& h) {
+    return h.agent == a && world_.finder(h.object) == requester;
+  });
+  const HeldHelp h{a, o};
+  s_.held.insert(std::lower_bound(s_.held.begin(), s_.held.end(), h), h);
+}
+
+void Engine::receive(const Envelope& e) {
+  assert(e.kind != MessageKind::WillHelp);
+  AgentState& me = s_.agents[e.to];
+  if (log_ != nullptr) {
+    log_->agents[e.to].received.push_back(e);
+    log_->agents[e.to].module = "communication";
+  }
+  switch (e.kind) {
+    case MessageKind::Help:
+      // Lin & Hsu §3, when-help: queued until the agent is in a state that accepts help.
+      if (me.phase != Phase::Finish) hold_help(e.to, e.object);
+      break;
+    case MessageKind::Accept:
+      assert(is_reply(me.phase) && me.object == e.object);
+      me.phase = me.phase == Phase::IReply ? Phase::IHelping : Phase::Helping;
+      break;
+    case MessageKind::Reject:
+      assert(is_reply(me.phase) && me.object == e.object);
+      me.phase = me.phase == Phase::SReply   ? Phase::Searching
+                 : me.phase == Phase::RReply ? Phase::Returning
+                                             : Phase::Idle;
+      me.object = no_object;
+      break;
+    case MessageKind::SubFin:
+      set_sub_fin(e.to, e.from);
+      if (!subtask_done(me.phase))
+        send({.to = e.from, .from = e.to, .kind = MessageKind::Busy});
+      break;
+    case MessageKind::Busy:
+      if (me.phase == Phase::SubFinish) me.phase = Phase::Idle;
+      break;
+    case MessageKind::WillHelp: break;
+  }
+}
+
+void Engine::accept_partner(AgentId finder, const Envelope& offer) {
+  ++s_.agents[finder].partners;
+  send({.to = offer.from, .from = finder, .kind = MessageKind::Accept, .object = offer.object});
+}
+
+void Engine::reject(AgentId finder, const Envelope& offer) {
+  send({.to = offer.from, .from = finder, .kind = MessageKind::Reject, .object = offer.object});
+}
+
+void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
+  AgentState& me = s_.agents[finder];
+  if (log_ != nullptr) {
+    auto& log = log_->agents[finder];
+    log.received.insert(log.received.end(), offers.begin(), offers.end());
+    log.module = "communication";
+  }
+  const bool waiting_finder = me.phase == Phase::Waiting && me.object != no_object &&
+                              world_.finder(me.object) == finder;
+  std::vector<Envelope> valid;
+  for (const Envelope& e : offers) {
+    if (waiting_finder && e.object == me.object) valid.push_back(e);
+    else reject(finder, e);  // Stale: that object no longer needs this agent.
+  }
+  if (valid.empty()) return;
+  const Cell at = world_.object(me.object).at;
+  std::vector<Offer> list;
+  for (const Envelope& e : valid) list.push_back({e.from, e.pos, distance(e.pos, at)});
+  const int slots = world_.object(me.object).agents - 1 - me.partners;
+  const PartnerChoice choice = strategies_.select_partners(view_of(finder), list, slots);
+  assert(!choice.allowed.empty());
+  const auto& chosen =
+      choice.allowed[choice.allowed.size() > 1 ? chooser_.choose(choice.allowed.size()) : 0];
+  std::vector<bool> take(valid.size(), false);
+  for (const std::uint16_t i : chosen) take[i] = true;
+  std::string accepted, rejected;
+  for (std::size_t i = 0; i < valid.size(); ++i) {
+    auto& names = take[i] ? accepted : rejected;
+    names += fmt::format("{}{} (d={})", names.empty() ? "" : ", ", agent_name(list[i].helper),
+                         list[i].distance);
+    if (take[i]) accept_partner(finder, valid[i]);
+    else reject(finder, valid[i]);
+  }
+  note(finder, "communication",
+       fmt::format("select-partner: accept {}{}, {}", accepted.empty() ? "none" : accepted,
+                   rejected.empty() ? "" : "; reject " + rejected,
+                   choice.allowed.size() > 1 ? "tie explored every way" : choice.rule));
+}
+
+bool Engine::offer_help(AgentId a) {
+  AgentState& me = s_.agents[a];
+  const auto first = std::lower_bound(s_.held.begin(), s_.held.end(), HeldHelp{a, 0});
+  auto last = first;
+  while (last != s_.held.end() && last->agent == a) ++last;
+  if (first == last || !strategies_.when_help(view_of(a))) return false;
+  std::vector<HelpRequest> requests;
+  for (auto it = first; it != last; ++it) {
+    const ObjectSpec& o = world_.object(it->object);
+    requests.push_back({world_.finder(it->object), it->object, o.at, o.agents, distance(me.pos, o.at)});
+  }
+  const HelpChoice choice = strategies_.select_help(view_of(a), requests);
+  assert(!choice.allowed.empty());
+  const std::size_t pick =
+      choice.allowed[choice.allowed.size() > 1 ? chooser_.choose(choice.allowed.size()) : 0];
+  const HelpRequest chosen = requests[pick];
+  s_.held.erase(first + static_cast<std::ptrdiff_t>(pick));
+  if (log_ != nullptr) {
+    std::string others;
+    for (std::size_t i = 0; i < requests.size(); ++i)
+      if (i != pick)
+        others += fmt::format("{}{} (d={})", others.empty() ? " over " : ", ",
+                              agent_name(requests[i].requester), requests[i].distance);
+    note(a, "communication",
+         fmt::format("select-help: {}, {} (d={}){}{}", agent_name(chosen.requester), choice.rule,
+                     chosen.distance, others,
+                     choice.allowed.size() > 1 ? ", tie explored every way" : ""));
+  }
+  me.phase = me.phase == Phase::Searching   ? Phase::SReply
+             : me.phase == Phase::Returning ? Phase::RReply
+                                            : Phase::IReply;
+  me.object = chosen.object;
+  send({.to = chosen.requester, .from = a, .kind = MessageKind::WillHelp,
+        .object = chosen.object, .pos = me.pos});
+  return true;
+}
+
+// ---- search module ---------------------------------------------------------------------
+
+void Engine::find(AgentId a, ObjectId o) {
+  AgentState& me = s_.agents[a];
+  ObjectState& obj = s_.objects[o];
+  const int n = world_.object(o).agents;
+  me.object = o;
+  me.partners = 0;
+  if (n == 1) {
+    me.phase = Phase::Moving;
+    obj.status = ObjectStatus::Carried;
+    note(a, "search", fmt::format("found small {} at {}", object_name(o), cell_name(me.pos)));
+  } else {
+    me.phase = Phase::Waiting;
+    obj.status = ObjectStatus::Waiting;
+    note(a, "search", fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
+                                  cell_name(me.pos)));
+    broadcast(a, MessageKind::Help, o);
+  }
+}
+
+bool Engine::search(AgentId a) {
+  AgentState& me = s_.agents[a];
+  const auto& sweep = world_.sweep(a);
+  const ObjectId o = world_.object_at(me.pos);
+  if (o != no_object && s_.objects[o].status == ObjectStatus::Unfound) {
+    find(a, o);
+  } else if (me.sweep + 1 < sweep.size()) {
+    me.pos = sweep[++me.sweep];
+  } else {
+    me.phase = Phase::SubFinish;
+    set_sub_fin(a, a);
+    note(a, "search", "subarea swept, broadcasts sub-fin");
+    broadcast(a, MessageKind::SubFin, no_object);
+  }
+  return true;
+}
+
+// ---- motion module ---------------------------------------------------------------------
+
+bool Engine::travel_to_help(AgentId a) {
+  AgentState& me = s_.agents[a];
+  const bool done = subtask_done(me.phase);
+  const ObjectSpec& spec = world_.object(me.object);
+  if (s_.objects[me.object].status != ObjectStatus::Waiting) {
+    // Only reachable when a strategy accepts more partners than needed: the group left.
+    note(a, "motion", fmt::format("{} is gone, goes back", object_name(me.object)));
+    me.phase = with_subtask(Phase::Returning, done);
+    me.object = no_object;
+    return true;
+  }
+  me.pos = step_toward(me.pos, spec.at);
+  if (me.pos != spec.at) return true;
+  int group = 1;
+  for (const AgentState& other : s_.agents)
+    if (is_waiting(other.phase) && other.object == me.object) ++group;
+  if (group < spec.agents) {
+    me.phase = with_subtask(Phase::Waiting, done);
+    note(a, "motion", fmt::format("at {}, group {} of {}", object_name(me.object), group, spec.agents));
+    return true;
+  }
+  // Group complete at the object: all of it starts moving (Lin & Hsu §3, Fig. 1).
+  const ObjectId o = me.object;
+  me.phase = with_subtask(Phase::Moving, done);
+  for (AgentState& other : s_.agents)
+    if (is_waiting(other.phase) && other.object == o)
+      other.phase = with_subtask(Phase::Moving, subtask_done(other.phase));
+  s_.objects[o].status = ObjectStatus::Carried;
+  note(a, "motion", fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents));
+  return true;
+}
+
+bool Engine::travel_back(AgentId a) {
+  AgentState& me = s_.agents[a];
+  const Cell home = world_.sweep(a)[me.sweep];
+  me.pos = step_toward(me.pos, home);
+  if (me.pos == home) me.phase = Phase::Searching;
+  return true;
+}
+
+bool Engine::carry(ObjectId o) {
+  ObjectState& obj = s_.objects[o];
+  if (obj.status != ObjectStatus::Carried) return false;
+  const Cell to = world_.object(o).to;
+  obj.pos = step_toward(obj.pos, to);
+  const bool delivered = obj.pos == to;
+  if (delivered) obj.status = ObjectStatus::Delivered;
+  for (std::size_t a = 0; a < s_.agents.size(); ++a) {
+    AgentState& member = s_.agents[a];
+    if (!is_moving(member.phase) || member.object != o) continue;
+    member.pos = obj.pos;
+    if (!delivered) continue;
+    member.phase = with_subtask(Phase::Returning, subtask_done(member.phase));
+    member.object = no_object;
+    note(static_cast<AgentId>(a), "motion", fmt::format("delivered {} at {}", object_name(o), cell_name(to)));
+  }
+  return true;
+}
+
+// ---- one agent's time unit -------------------------------------------------------------
+
+bool Engine::step(AgentId a) {
+  AgentState& me = s_.agents[a];
+  if ((me.phase == Phase::SubFinish || me.phase == Phase::Idle) && knows_all_sub_fin(a)) {
+    me.phase = Phase::Finish;
+    note(a, "communication", "sub-fin known from all agents: task finished");
+    return true;
+  }
+  if (offer_help(a)) return true;
+  switch (me.phase) {
+    case Phase::Searching: return search(a);
+    case Phase::Helping:
+    case Phase::IHelping: return travel_to_help(a);
+    case Phase::Returning: return travel_back(a);
+    case Phase::IReturning: me.phase = Phase::Idle; return true;  // Stays put.
+    default: return false;
+  }
+}
+
+}  // namespace sortcheck::model

@@ -1,0 +1,67 @@
+#pragma once
+/// The agents' search, motion and communication modules (the reconstructed Figure 1),
+/// acting on a mutable world state. Both semantics are schedules over these operations.
+
+#include <span>
+
+#include "model/scenario.hpp"
+#include "model/step_log.hpp"
+#include "model/strategies/strategy_set.hpp"
+#include "model/world_state.hpp"
+
+namespace sortcheck::model {
+
+class Engine {
+ public:
+  /// `log` may be null. Messages sent go to `outbox` when given, else straight into flight.
+  Engine(const World& world, const StrategyTable& strategies, WorldState& state,
+         Chooser& chooser, StepLog* log)
+      : world_(world), strategies_(strategies), s_(state), chooser_(chooser), log_(log) {}
+
+  /// Communication module: `e.to` handles one delivered message other than will-help.
+  void receive(const Envelope& e);
+  /// Communication module: `finder` handles the will-help messages delivered together.
+  void receive_offers(AgentId finder, std::span<const Envelope> offers);
+  /// One time unit of agent `a`'s own activity. Returns false when it has nothing to do.
+  bool step(AgentId a);
+  /// Motion module: the complete group carrying object `o` moves it one cell.
+  bool carry(ObjectId o);
+
+  /// Messages sent so far are queued here until `flush_outbox`, if `buffer` is set.
+  void buffer_sends(bool buffer) { buffer_ = buffer; }
+  /// Moves buffered messages into flight, keeping the canonical (to, from) order.
+  void flush_outbox();
+
+ private:
+  void send(Envelope e);
+  void broadcast(AgentId from, MessageKind kind, ObjectId object);
+  void note(AgentId a, std::string_view module, std::string text);
+  [[nodiscard]] bool knows_all_sub_fin(AgentId a) const;
+  void set_sub_fin(AgentId a, AgentId finished);
+  [[nodiscard]] LocalView view_of(AgentId a) const;
+
+  bool offer_help(AgentId a);
+  bool search(AgentId a);
+  bool travel_to_help(AgentId a);
+  bool travel_back(AgentId a);
+  void find(AgentId a, ObjectId o);
+  void accept_partner(AgentId finder, const Envelope& offer);
+  void reject(AgentId finder, const Envelope& offer);
+  void hold_help(AgentId a, ObjectId o);
+
+  const World& world_;
+  const StrategyTable& strategies_;
+  WorldState& s_;
+  Chooser& chooser_;
+  StepLog* log_;
+  bool buffer_ = false;
+  std::vector<Envelope> outbox_;
+};
+
+/// Inserts `e` into `in_flight` after every message with the same or a smaller (to, from).
+void enqueue(std::vector<Envelope>& in_flight, const Envelope& e);
+
+/// Number of messages in flight to `a`.
+[[nodiscard]] int in_flight_to(const std::vector<Envelope>& in_flight, AgentId a);
+
+}  // namespace sortcheck::model

@@ -1,0 +1,42 @@
+#pragma once
+/// The protocol's messages (Lin & Hsu §3) and the envelopes that carry them.
+
+#include <cstdint>
+#include <string_view>
+
+#include "model/geometry.hpp"
+
+namespace sortcheck::model {
+
+using AgentId = std::uint16_t;
+using ObjectId = std::uint16_t;
+inline constexpr ObjectId no_object = 0xFFFF;
+
+enum class MessageKind : std::uint8_t {
+  Help,      ///< Broadcast by a finder of a large object: "I need help with `object`".
+  WillHelp,  ///< To the requester: "I can help with `object`; I am at `pos`".
+  Accept,    ///< From the requester: "you are my partner for `object`".
+  Reject,    ///< From the requester: "I do not need you for `object`".
+  SubFin,    ///< Broadcast: "my subtask is finished".
+  Busy,      ///< Reply to sub-fin: "my subtask is not finished".
+};
+inline constexpr int message_kind_count = 6;
+
+[[nodiscard]] constexpr std::string_view paper_name(MessageKind k) {
+  constexpr std::string_view names[] = {"help", "will-help", "accept", "reject", "sub-fin", "busy"};
+  return names[static_cast<int>(k)];
+}
+
+/// A message in flight from `from` to `to`. `age` counts the time units it has already
+/// spent in flight (sync semantics with latency > 1 only; otherwise 0).
+struct Envelope {
+  AgentId to = 0;
+  AgentId from = 0;
+  MessageKind kind = MessageKind::Help;
+  std::uint8_t age = 0;
+  ObjectId object = no_object;
+  Cell pos{};  ///< will-help: the sender's position when it offered.
+  friend constexpr bool operator==(const Envelope&, const Envelope&) = default;
+};
+
+}  // namespace sortcheck::model

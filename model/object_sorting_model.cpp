@@ -1,0 +1,218 @@
+#include "model/object_sorting_model.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <stdexcept>
+
+#include "model/engine.hpp"
+#include "model/state_codec.hpp"
+
+namespace sortcheck::model {
+
+namespace {
+
+/// Enumerates every resolution of the choices inside one action, depth first: run, read
+/// the choices taken, advance the last one that has an untried option, run again.
+class OdometerChooser final : public Chooser {
+ public:
+  std::size_t choose(std::size_t n) override {
+    const std::uint16_t v = pos_ < prefix_.size() ? prefix_[pos_] : std::uint16_t{0};
+    taken_.push_back({v, n});
+    ++pos_;
+    return v;
+  }
+  [[nodiscard]] std::vector<std::uint16_t> choices() const {
+    std::vector<std::uint16_t> out;
+    for (const auto& [v, n] : taken_) out.push_back(v);
+    return out;
+  }
+  bool advance() {
+    for (std::size_t i = taken_.size(); i-- > 0;) {
+      if (taken_[i].first + 1u < taken_[i].second) {
+        prefix_ = choices();
+        prefix_.resize(i + 1);
+        ++prefix_[i];
+        taken_.clear();
+        pos_ = 0;
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::vector<std::uint16_t> prefix_;
+  std::vector<std::pair<std::uint16_t, std::size_t>> taken_;
+  std::size_t pos_ = 0;
+};
+
+/// Resolves choices from a recorded action.
+class ReplayChooser final : public Chooser {
+ public:
+  explicit ReplayChooser(const std::vector<std::uint16_t>& choices) : choices_(choices) {}
+  std::size_t choose(std::size_t n) override {
+    if (pos_ >= choices_.size() || choices_[pos_] >= n)
+      throw std::invalid_argument("action's choices do not fit this state");
+    return choices_[pos_++];
+  }
+
+ private:
+  const std::vector<std::uint16_t>& choices_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, ModelOptions options)
+    : world_(std::move(world)), strategies_(strategies), options_(options) {
+  if (options_.latency < 1 || options_.latency > 255)
+    throw std::invalid_argument("latency must be between 1 and 255");
+}
+
+void ObjectSortingModel::init_states(std::vector<State>& out) const {
+  State s;
+  for (int a = 0; a < world_.agent_count(); ++a)
+    s.agents.push_back({.phase = Phase::Searching, .pos = world_.sweep(static_cast<AgentId>(a))[0]});
+  for (int o = 0; o < world_.object_count(); ++o)
+    s.objects.push_back({.status = ObjectStatus::Unfound, .pos = world_.object(static_cast<ObjectId>(o)).at});
+  s.sub_fin.assign(static_cast<std::size_t>(world_.agent_count() * world_.sub_fin_words()), 0);
+  out.push_back(std::move(s));
+}
+
+bool ObjectSortingModel::is_valid_end(const State& s) const {
+  return std::all_of(s.agents.begin(), s.agents.end(),
+                     [](const AgentState& a) { return a.phase == Phase::Finish; });
+}
+
+void ObjectSortingModel::candidates(const State& s, std::vector<Action>& out) const {
+  if (s.overflow) return;  // A channel overflowed: the run ends in a reported violation.
+  if (options_.semantics == Semantics::Sync) {
+    out.push_back({.kind = ActionKind::Tick});
+    return;
+  }
+  for (std::size_t i = 0; i < s.in_flight.size(); ++i) {
+    const Envelope& e = s.in_flight[i];
+    if (i == 0 || s.in_flight[i - 1].to != e.to || s.in_flight[i - 1].from != e.from)
+      out.push_back({.kind = ActionKind::Deliver, .agent = e.to, .peer = e.from});
+  }
+  for (int a = 0; a < world_.agent_count(); ++a)
+    out.push_back({.kind = ActionKind::Step, .agent = static_cast<std::uint16_t>(a)});
+  for (int o = 0; o < world_.object_count(); ++o)
+    if (s.objects[o].status == ObjectStatus::Carried)
+      out.push_back({.kind = ActionKind::Carry, .agent = static_cast<std::uint16_t>(o)});
+}
+
+void ObjectSortingModel::successors(const State& s, std::vector<std::pair<Action, State>>& out) const {
+  std::vector<Action> base;
+  candidates(s, base);
+  for (const Action& a : base) {
+    OdometerChooser chooser;
+    do {
+      State next = s;
+      if (!apply(next, a, chooser, nullptr)) break;  // A no-op step is no action.
+      Action resolved = a;
+      resolved.choices = chooser.choices();
+      out.emplace_back(std::move(resolved), std::move(next));
+    } while (chooser.advance());
+  }
+}
+
+void ObjectSortingModel::actions(const State& s, std::vector<Action>& out) const {
+  std::vector<std::pair<Action, State>> succ;
+  successors(s, succ);
+  for (auto& [a, next] : succ) out.push_back(std::move(a));
+}
+
+ObjectSortingModel::State ObjectSortingModel::next_state(const State& s, const Action& a) const {
+  State next = s;
+  ReplayChooser chooser(a.choices);
+  apply(next, a, chooser, nullptr);
+  return next;
+}
+
+ObjectSortingModel::State ObjectSortingModel::next_state_logged(const State& s, const Action& a,
+                                                                StepLog& log) const {
+  log.agents.assign(static_cast<std::size_t>(world_.agent_count()), {});
+  log.events.clear();
+  State next = s;
+  ReplayChooser chooser(a.choices);
+  apply(next, a, chooser, &log);
+  return next;
+}
+
+bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
+  Engine engine(world_, strategies_, s, chooser, log);
+  switch (a.kind) {
+    case ActionKind::Tick: tick(s, chooser, log); return true;
+    case ActionKind::Deliver: deliver(s, a, chooser, log); return true;
+    case ActionKind::Step: return engine.step(a.agent);
+    case ActionKind::Carry: return engine.carry(a.agent);
+  }
+  return false;
+}
+
+void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
+  const auto it = std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
+    return e.to == a.agent && e.from == a.peer;
+  });
+  assert(it != s.in_flight.end());
+  const Envelope e = *it;
+  s.in_flight.erase(it);
+  Engine engine(world_, strategies_, s, chooser, log);
+  if (e.kind == MessageKind::WillHelp) engine.receive_offers(e.to, {&e, 1});
+  else engine.receive(e);
+}
+
+void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
+  // 1. Deliveries: a message may arrive once it has been in flight for one unit and must
+  // by `latency` units; one held back holds back the later ones of its pair (FIFO).
+  std::vector<Envelope> due, later;
+  for (std::size_t i = 0; i < s.in_flight.size(); ++i) {
+    Envelope e = s.in_flight[i];
+    const bool same_pair = i > 0 && s.in_flight[i - 1].to == e.to && s.in_flight[i - 1].from == e.from;
+    const bool blocked = same_pair && !later.empty() && later.back().to == e.to && later.back().from == e.from;
+    const bool forced = e.age + 1 >= options_.latency;
+    if (!blocked && (forced || chooser.choose(2) == 0)) {
+      due.push_back(e);
+    } else {
+      ++e.age;
+      later.push_back(e);
+    }
+  }
+  s.in_flight = std::move(later);
+  Engine engine(world_, strategies_, s, chooser, log);
+  engine.buffer_sends(true);
+  for (std::size_t i = 0; i < due.size();) {
+    std::size_t j = i;
+    std::vector<Envelope> offers;
+    for (; j < due.size() && due[j].to == due[i].to; ++j) {
+      if (due[j].kind == MessageKind::WillHelp) offers.push_back(due[j]);
+      else engine.receive(due[j]);
+    }
+    if (!offers.empty()) engine.receive_offers(due[i].to, offers);
+    i = j;
+  }
+  // 2. Groups that are complete carry their objects one cell.
+  std::vector<bool> acted(s.agents.size(), false);
+  for (int o = 0; o < world_.object_count(); ++o) {
+    if (s.objects[o].status != ObjectStatus::Carried) continue;
+    for (std::size_t a = 0; a < s.agents.size(); ++a)
+      if (is_moving(s.agents[a].phase) && s.agents[a].object == o) acted[a] = true;
+    engine.carry(static_cast<ObjectId>(o));
+  }
+  // 3. Every other agent takes its time unit, in id order; their effects do not depend on
+  // the order (docs/model.md "Sync semantics").
+  for (std::size_t a = 0; a < s.agents.size(); ++a)
+    if (!acted[a]) engine.step(static_cast<AgentId>(a));
+  engine.flush_outbox();
+}
+
+void ObjectSortingModel::encode(const State& s, std::vector<std::uint8_t>& out) const {
+  encode_world_state(world_, s, out);
+}
+
+ObjectSortingModel::State ObjectSortingModel::decode(std::span<const std::uint8_t> bytes) const {
+  return decode_world_state(world_, bytes);
+}
+
+}  // namespace sortcheck::model

@@ -1,0 +1,88 @@
+#include "properties/catalogue.hpp"
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+
+#include "properties/deadlock.hpp"
+#include "properties/invariants.hpp"
+
+namespace sortcheck::properties {
+
+namespace {
+
+using checker::Expectation;
+
+[[nodiscard]] bool never(const model::ObjectSortingModel&, const model::WorldState&) { return false; }
+
+const std::array entries{
+    CatalogueEntry{"safety", {"safety_group_complete_to_move", "Lin & Hsu §2: an object moves only with n_i agents",
+                              Expectation::Always, &group_complete_to_move}},
+    CatalogueEntry{"safety", {"safety_groups_within_need", "Lin & Hsu §3, strategies 3-4: n_i - 1 partners, one group per agent",
+                              Expectation::Always, &groups_within_need}},
+    CatalogueEntry{"safety", {"safety_group_members_at_object", "Lin & Hsu §3, Fig. 1: (I-)WAITING and (I-)MOVING agents are at their object",
+                              Expectation::Always, &group_members_at_object}},
+    CatalogueEntry{"safety", {"safety_no_lost_message", "protocol.md §4: no message is lost",
+                              Expectation::Always, &reply_exchange_open}},
+    CatalogueEntry{"safety", {"safety_channel_bound", "protocol.md §4: channels stay within their bound",
+                              Expectation::Always, &channels_within_bound}},
+    CatalogueEntry{"deadlock", {"deadlock", "Lin & Hsu §4: all agents in WAITING or I-WAITING, nothing in flight, task unfinished",
+                                Expectation::Always, &no_paper_deadlock}},
+    CatalogueEntry{"stuck", {"stuck", "protocol.md §4: an unfinished state whose only successor is itself, or none",
+                             Expectation::AtTerminal, &never}},
+};
+
+constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck", "termination",
+                                                   "fact1", "lemma1", "theorem1", "theorem2"};
+
+[[nodiscard]] bool implemented(std::string_view group) {
+  return std::any_of(entries.begin(), entries.end(), [&](const CatalogueEntry& e) { return e.group == group; });
+}
+
+}  // namespace
+
+std::span<const CatalogueEntry> catalogue() { return entries; }
+std::span<const std::string_view> contract_groups() { return contract; }
+
+std::string_view group_of(std::string_view name) {
+  for (const auto& e : entries)
+    if (e.property.name == name) return e.group;
+  return name;
+}
+
+Selection select(std::string_view list) {
+  std::vector<std::string_view> wanted;
+  for (std::size_t start = 0; start <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string_view item = list.substr(start, comma - start);
+    if (item.empty()) throw std::invalid_argument("empty name in property list");
+    wanted.push_back(item);
+    start = comma + 1;
+  }
+  const bool all = std::find(wanted.begin(), wanted.end(), "all") != wanted.end();
+  Selection sel;
+  for (const std::string_view w : wanted) {
+    if (w == "all") continue;
+    if (std::find(contract.begin(), contract.end(), w) == contract.end())
+      throw std::invalid_argument("unknown property '" + std::string(w) +
+                                  "' (expected a comma list of safety, deadlock, stuck, termination, "
+                                  "fact1, lemma1, theorem1, theorem2, or all)");
+    if (!implemented(w))
+      throw std::invalid_argument("property '" + std::string(w) +
+                                  "' is not implemented in this version; nothing was checked");
+  }
+  for (const std::string_view g : contract) {
+    const bool chosen = all || std::find(wanted.begin(), wanted.end(), g) != wanted.end();
+    if (!chosen) continue;
+    if (!implemented(g)) {
+      sel.not_checked.emplace_back(g);
+      continue;
+    }
+    sel.groups.emplace_back(g);
+    for (const auto& e : entries)
+      if (e.group == g) sel.properties.push_back(e.property);
+  }
+  return sel;
+}
+
+}  // namespace sortcheck::properties

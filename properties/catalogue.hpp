@@ -1,0 +1,43 @@
+#pragma once
+/// Every property sortcheck can check, by name, as the CLI's `--property` spells them.
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "checker/property.hpp"
+#include "model/object_sorting_model.hpp"
+
+namespace sortcheck::properties {
+
+using Property = checker::Property<model::ObjectSortingModel>;
+
+/// A property and the `--property` group that selects it ("safety" has several).
+struct CatalogueEntry {
+  std::string_view group;
+  Property property;
+};
+
+/// All implemented properties, in checking order.
+[[nodiscard]] std::span<const CatalogueEntry> catalogue();
+
+/// The groups the CLI contract names (cli.md), implemented or not, in its order.
+[[nodiscard]] std::span<const std::string_view> contract_groups();
+
+/// The group of the property called `name` ("safety_channel_bound" -> "safety").
+[[nodiscard]] std::string_view group_of(std::string_view name);
+
+/// The selection parsed from "safety,deadlock" or "all".
+struct Selection {
+  std::vector<Property> properties;
+  std::vector<std::string> groups;       ///< Checked, in contract order.
+  std::vector<std::string> not_checked;  ///< Named by the contract but not implemented.
+};
+
+/// Parses a `--property` list. Throws std::invalid_argument naming an unknown group, or a
+/// group that this build does not implement yet (so nothing unchecked is reported held).
+/// `all` selects every implemented group and lists the rest in `not_checked`.
+[[nodiscard]] Selection select(std::string_view list);
+
+}  // namespace sortcheck::properties

@@ -1,0 +1,60 @@
+#include "properties/invariants.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace sortcheck::properties {
+
+using model::AgentState;
+using model::Envelope;
+using model::MessageKind;
+using model::no_object;
+using model::ObjectStatus;
+
+bool group_complete_to_move(const ObjectSortingModel& m, const WorldState& s) {
+  for (std::size_t o = 0; o < s.objects.size(); ++o) {
+    if (s.objects[o].status != ObjectStatus::Carried) continue;
+    const auto carriers = std::count_if(s.agents.begin(), s.agents.end(), [&](const AgentState& a) {
+      return is_moving(a.phase) && a.object == o && a.pos == s.objects[o].pos;
+    });
+    if (carriers != m.world().object(static_cast<model::ObjectId>(o)).agents) return false;
+  }
+  return true;
+}
+
+bool groups_within_need(const ObjectSortingModel& m, const WorldState& s) {
+  std::vector<int> committed(s.objects.size(), 0);
+  for (const AgentState& a : s.agents) {
+    if (a.object == no_object) continue;
+    if (is_waiting(a.phase) || is_moving(a.phase) || is_helping(a.phase)) ++committed[a.object];
+    if (a.phase == model::Phase::Waiting && a.partners >= m.world().object(a.object).agents)
+      return false;
+  }
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    if (committed[o] > m.world().object(static_cast<model::ObjectId>(o)).agents) return false;
+  return true;
+}
+
+bool group_members_at_object(const ObjectSortingModel&, const WorldState& s) {
+  return std::all_of(s.agents.begin(), s.agents.end(), [&](const AgentState& a) {
+    return !(is_waiting(a.phase) || is_moving(a.phase)) || s.objects[a.object].pos == a.pos;
+  });
+}
+
+bool reply_exchange_open(const ObjectSortingModel&, const WorldState& s) {
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const AgentState& a = s.agents[i];
+    if (!is_reply(a.phase)) continue;
+    const auto open = std::count_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
+      const bool offer = e.from == i && e.kind == MessageKind::WillHelp;
+      const bool answer = e.to == i && (e.kind == MessageKind::Accept || e.kind == MessageKind::Reject);
+      return (offer || answer) && e.object == a.object;
+    });
+    if (open != 1) return false;
+  }
+  return true;
+}
+
+bool channels_within_bound(const ObjectSortingModel&, const WorldState& s) { return !s.overflow; }
+
+}  // namespace sortcheck::properties
