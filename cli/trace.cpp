@@ -61,10 +61,8 @@ void step_block(std::string& out, const model::WorldState& before,
     const auto& now = after.agents[a];
     const auto& l = log.agents[a];
     if (was == now && l.received.empty() && l.sent.empty() && l.notes.empty()) continue;
-    const std::string change = was.phase == now.phase
-                                   ? std::string(model::paper_name(now.phase))
-                                   : fmt::format("{} -> {}", model::paper_name(was.phase),
-                                                 model::paper_name(now.phase));
+    std::string change(model::paper_name(was.phase));
+    for (const model::Phase p : l.phases) change += fmt::format(" -> {}", model::paper_name(p));
     const std::string where = was.pos == now.pos ? fmt::format("at {}", model::cell_name(now.pos))
                                                  : fmt::format("{} -> {}", model::cell_name(was.pos),
                                                                model::cell_name(now.pos));

@@ -47,6 +47,11 @@ void Engine::flush_outbox() {
   outbox_.clear();
 }
 
+void Engine::enter(AgentId a, Phase p) {
+  s_.agents[a].phase = p;
+  if (log_ != nullptr) log_->agents[a].phases.push_back(p);
+}
+
 void Engine::note(AgentId a, std::string_view module, std::string text) {
   if (log_ == nullptr) return;
   log_->agents[a].module = module;
@@ -99,13 +104,13 @@ void Engine::receive(const Envelope& e) {
       break;
     case MessageKind::Accept:
       assert(is_reply(me.phase) && me.object == e.object);
-      me.phase = me.phase == Phase::IReply ? Phase::IHelping : Phase::Helping;
+      enter(e.to, me.phase == Phase::IReply ? Phase::IHelping : Phase::Helping);
       break;
     case MessageKind::Reject:
       assert(is_reply(me.phase) && me.object == e.object);
-      me.phase = me.phase == Phase::SReply   ? Phase::Searching
-                 : me.phase == Phase::RReply ? Phase::Returning
-                                             : Phase::Idle;
+      enter(e.to, me.phase == Phase::SReply   ? Phase::Searching
+                  : me.phase == Phase::RReply ? Phase::Returning
+                                              : Phase::Idle);
       me.object = no_object;
       break;
     case MessageKind::SubFin:
@@ -114,7 +119,7 @@ void Engine::receive(const Envelope& e) {
         send({.to = e.from, .from = e.to, .kind = MessageKind::Busy});
       break;
     case MessageKind::Busy:
-      if (me.phase == Phase::SubFinish) me.phase = Phase::Idle;
+      if (me.phase == Phase::SubFinish) enter(e.to, Phase::Idle);
       break;
     case MessageKind::WillHelp: break;
   }
@@ -196,9 +201,9 @@ bool Engine::offer_help(AgentId a) {
                      chosen.distance, others,
                      choice.allowed.size() > 1 ? ", tie explored every way" : ""));
   }
-  me.phase = me.phase == Phase::Searching   ? Phase::SReply
-             : me.phase == Phase::Returning ? Phase::RReply
-                                            : Phase::IReply;
+  enter(a, me.phase == Phase::Searching   ? Phase::SReply
+           : me.phase == Phase::Returning ? Phase::RReply
+                                          : Phase::IReply);
   me.object = chosen.object;
   send({.to = chosen.requester, .from = a, .kind = MessageKind::WillHelp,
         .object = chosen.object, .pos = me.pos});
@@ -214,11 +219,11 @@ void Engine::find(AgentId a, ObjectId o) {
   me.object = o;
   me.partners = 0;
   if (n == 1) {
-    me.phase = Phase::Moving;
+    enter(a, Phase::Moving);
     obj.status = ObjectStatus::Carried;
     note(a, "search", fmt::format("found small {} at {}", object_name(o), cell_name(me.pos)));
   } else {
-    me.phase = Phase::Waiting;
+    enter(a, Phase::Waiting);
     obj.status = ObjectStatus::Waiting;
     note(a, "search", fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
                                   cell_name(me.pos)));
@@ -235,7 +240,7 @@ bool Engine::search(AgentId a) {
   } else if (me.sweep + 1 < sweep.size()) {
     me.pos = sweep[++me.sweep];
   } else {
-    me.phase = Phase::SubFinish;
+    enter(a, Phase::SubFinish);
     set_sub_fin(a, a);
     note(a, "search", "subarea swept, broadcasts sub-fin");
     broadcast(a, MessageKind::SubFin, no_object);
@@ -252,7 +257,7 @@ bool Engine::travel_to_help(AgentId a) {
   if (s_.objects[me.object].status != ObjectStatus::Waiting) {
     // Only reachable when a strategy accepts more partners than needed: the group left.
     note(a, "motion", fmt::format("{} is gone, goes back", object_name(me.object)));
-    me.phase = with_subtask(Phase::Returning, done);
+    enter(a, with_subtask(Phase::Returning, done));
     me.object = no_object;
     return true;
   }
@@ -262,16 +267,16 @@ bool Engine::travel_to_help(AgentId a) {
   for (const AgentState& other : s_.agents)
     if (is_waiting(other.phase) && other.object == me.object) ++group;
   if (group < spec.agents) {
-    me.phase = with_subtask(Phase::Waiting, done);
+    enter(a, with_subtask(Phase::Waiting, done));
     note(a, "motion", fmt::format("at {}, group {} of {}", object_name(me.object), group, spec.agents));
     return true;
   }
   // Group complete at the object: all of it starts moving (Lin & Hsu §3, Fig. 1).
   const ObjectId o = me.object;
-  me.phase = with_subtask(Phase::Moving, done);
-  for (AgentState& other : s_.agents)
-    if (is_waiting(other.phase) && other.object == o)
-      other.phase = with_subtask(Phase::Moving, subtask_done(other.phase));
+  enter(a, with_subtask(Phase::Moving, done));
+  for (std::size_t b = 0; b < s_.agents.size(); ++b)
+    if (is_waiting(s_.agents[b].phase) && s_.agents[b].object == o)
+      enter(static_cast<AgentId>(b), with_subtask(Phase::Moving, subtask_done(s_.agents[b].phase)));
   s_.objects[o].status = ObjectStatus::Carried;
   note(a, "motion", fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents));
   return true;
@@ -281,7 +286,7 @@ bool Engine::travel_back(AgentId a) {
   AgentState& me = s_.agents[a];
   const Cell home = world_.sweep(a)[me.sweep];
   me.pos = step_toward(me.pos, home);
-  if (me.pos == home) me.phase = Phase::Searching;
+  if (me.pos == home) enter(a, Phase::Searching);
   return true;
 }
 
@@ -297,7 +302,7 @@ bool Engine::carry(ObjectId o) {
     if (!is_moving(member.phase) || member.object != o) continue;
     member.pos = obj.pos;
     if (!delivered) continue;
-    member.phase = with_subtask(Phase::Returning, subtask_done(member.phase));
+    enter(static_cast<AgentId>(a), with_subtask(Phase::Returning, subtask_done(member.phase)));
     member.object = no_object;
     note(static_cast<AgentId>(a), "motion", fmt::format("delivered {} at {}", object_name(o), cell_name(to)));
   }
@@ -309,7 +314,7 @@ bool Engine::carry(ObjectId o) {
 bool Engine::step(AgentId a) {
   AgentState& me = s_.agents[a];
   if ((me.phase == Phase::SubFinish || me.phase == Phase::Idle) && knows_all_sub_fin(a)) {
-    me.phase = Phase::Finish;
+    enter(a, Phase::Finish);
     note(a, "communication", "sub-fin known from all agents: task finished");
     return true;
   }
@@ -319,7 +324,7 @@ bool Engine::step(AgentId a) {
     case Phase::Helping:
     case Phase::IHelping: return travel_to_help(a);
     case Phase::Returning: return travel_back(a);
-    case Phase::IReturning: me.phase = Phase::Idle; return true;  // Stays put.
+    case Phase::IReturning: enter(a, Phase::Idle); return true;  // Stays put.
     default: return false;
   }
 }

@@ -35,6 +35,8 @@ class Engine {
  private:
   void send(Envelope e);
   void broadcast(AgentId from, MessageKind kind, ObjectId object);
+  /// Moves agent `a` to phase `p` (Figure 1's transition), logged for traces.
+  void enter(AgentId a, Phase p);
   void note(AgentId a, std::string_view module, std::string text);
   [[nodiscard]] bool knows_all_sub_fin(AgentId a) const;
   void set_sub_fin(AgentId a, AgentId finished);

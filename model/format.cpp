@@ -11,7 +11,7 @@ std::string message_text(const Envelope& e) {
     case MessageKind::Accept:
     case MessageKind::Reject: return fmt::format("{}({})", paper_name(e.kind), object_name(e.object));
     case MessageKind::WillHelp:
-      return fmt::format("will-help({}) from {}", object_name(e.object), cell_name(e.pos));
+      return fmt::format("will-help({}, at {})", object_name(e.object), cell_name(e.pos));
     case MessageKind::SubFin:
     case MessageKind::Busy: return std::string(paper_name(e.kind));
   }

@@ -6,12 +6,14 @@
 #include <vector>
 
 #include "model/message.hpp"
+#include "model/phase.hpp"
 
 namespace sortcheck::model {
 
 struct AgentLog {
   std::vector<Envelope> received;
   std::vector<Envelope> sent;
+  std::vector<Phase> phases;       ///< Every state entered, in order.
   std::vector<std::string> notes;  ///< "search: found o1 (n=3)", "select-help: ..."
   std::string module;              ///< The module that acted last: search/motion/communication.
 };

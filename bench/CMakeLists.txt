@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark) that print states/s and bytes per stored state.

@@ -1,0 +1,11 @@
+# One GoogleTest executable per folder under test, registered with CTest.
+include(GoogleTest)
+
+# Where the examples live, for tests that load them.
+set(SORTCHECK_EXAMPLES_DIR ${PROJECT_SOURCE_DIR}/examples)
+
+add_subdirectory(checker)
+add_subdirectory(model)
+add_subdirectory(properties)
+add_subdirectory(cli)
+add_subdirectory(sanity)
