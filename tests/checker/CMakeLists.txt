@@ -1,6 +1,8 @@
+# The explorers on toy systems only: they must not need the protocol model.
 add_executable(checker_tests
-  placeholder_test.cpp
+  explorer_test.cpp
+  state_store_test.cpp
 )
-target_link_libraries(checker_tests PRIVATE sortcheck_cli GTest::gtest_main)
-target_compile_definitions(checker_tests PRIVATE SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}")
+target_include_directories(checker_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(checker_tests PRIVATE sortcheck_checker GTest::gtest_main)
 gtest_discover_tests(checker_tests PROPERTIES LABELS checker)

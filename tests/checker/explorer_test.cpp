@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include "checker/explorer.hpp"
+#include "checker/path.hpp"
+#include "tests/checker/toy_systems.hpp"
+
+namespace sortcheck::checker {
+namespace {
+
+using testing::Counter;
+using testing::GridWalk;
+
+static_assert(TransitionSystem<GridWalk> && StorableSystem<GridWalk>);
+static_assert(TransitionSystem<Counter> && StorableSystem<Counter>);
+
+constexpr std::array<SearchOrder, 2> orders{SearchOrder::Bfs, SearchOrder::Dfs};
+
+bool not_at_corner(const GridWalk& m, const GridWalk::State& s) { return !m.is_valid_end(s); }
+bool never(const Counter&, const Counter::State&) { return false; }
+
+TEST(Explorer, GridWalkCountsAreKnownUnderBothOrders) {
+  const GridWalk walk{.width = 4, .height = 3};
+  for (const auto order : orders) {
+    const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.order = order});
+    EXPECT_EQ(r.verdict, Verdict::Holds);
+    EXPECT_EQ(r.stats.states, 12u);
+    EXPECT_EQ(r.stats.transitions, 3u * 3 + 4u * 2);
+  }
+  const auto bfs = explore(walk, std::span<const Property<GridWalk>>{}, {.order = SearchOrder::Bfs});
+  EXPECT_EQ(bfs.stats.depth, 5u);  // (3 + 2) steps to the far corner.
+}
+
+TEST(Explorer, BfsFindsAShortestCounterexample) {
+  const GridWalk walk{.width = 5, .height = 4};
+  const std::array props{Property<GridWalk>{"not_at_corner", "test", Expectation::Always, &not_at_corner}};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>(props));
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "not_at_corner");
+  ASSERT_EQ(r.path.size(), 1u + 4 + 3);  // Initial index, then 7 steps.
+  const auto path = replay_indices(walk, r.path);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_TRUE(walk.is_valid_end(path->states.back()));
+}
+
+TEST(Explorer, DfsFindsACounterexampleThatReplays) {
+  const GridWalk walk{.width = 5, .height = 4};
+  const std::array props{Property<GridWalk>{"not_at_corner", "test", Expectation::Always, &not_at_corner}};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>(props), {.order = SearchOrder::Dfs});
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  const auto path = replay_indices(walk, r.path);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_TRUE(walk.is_valid_end(path->states.back()));
+}
+
+TEST(Explorer, SelfLoopOnlyStateIsTerminalAndStuck) {
+  const Counter counter{.n = 10, .stop = 7};
+  const std::array props{Property<Counter>{"stuck", "test", Expectation::AtTerminal, &never}};
+  for (const auto order : orders) {
+    const auto r = explore(counter, std::span<const Property<Counter>>(props), {.order = order});
+    ASSERT_EQ(r.verdict, Verdict::Violated);
+    const auto path = replay_indices(counter, r.path);
+    ASSERT_TRUE(path.has_value());
+    EXPECT_EQ(path->states.back().value, 7u);
+  }
+}
+
+TEST(Explorer, ValidEndIsNotStuck) {
+  const Counter counter{.n = 10, .stop = 7, .stop_is_fine = true};
+  const std::array props{Property<Counter>{"stuck", "test", Expectation::AtTerminal, &never}};
+  for (const auto order : orders) {
+    const auto r = explore(counter, std::span<const Property<Counter>>(props), {.order = order});
+    EXPECT_EQ(r.verdict, Verdict::Holds);
+    EXPECT_EQ(r.stats.states, 10u);
+    EXPECT_EQ(r.stats.transitions, 9u * 2 + 1);  // The self-loop at 7 counts.
+  }
+}
+
+TEST(Explorer, MaxStatesGivesIncompleteNeverHolds) {
+  const GridWalk walk{.width = 10, .height = 10};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.max_states = 20});
+  EXPECT_EQ(r.verdict, Verdict::Incomplete);
+  EXPECT_EQ(r.incomplete_reason, "max-states");
+  // A bound exactly at the state count is not hit.
+  const auto exact = explore(walk, std::span<const Property<GridWalk>>{}, {.max_states = 100});
+  EXPECT_EQ(exact.verdict, Verdict::Holds);
+}
+
+TEST(Explorer, TimeLimitGivesIncomplete) {
+  const GridWalk walk{.width = 3000, .height = 3000};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.time_limit_seconds = 0.05});
+  EXPECT_EQ(r.verdict, Verdict::Incomplete);
+  EXPECT_EQ(r.incomplete_reason, "time-limit");
+}
+
+TEST(Explorer, MemoryLimitGivesIncomplete) {
+  const GridWalk walk{.width = 3000, .height = 3000};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.memory_limit_mb = 1});
+  EXPECT_EQ(r.verdict, Verdict::Incomplete);
+  EXPECT_EQ(r.incomplete_reason, "memory-limit");
+}
+
+TEST(ReplayIndices, RejectsAnIndexThatNamesNoAction) {
+  const GridWalk walk{.width = 2, .height = 2};
+  std::string why;
+  const std::vector<std::uint32_t> bad{0, 0, 0, 5};
+  EXPECT_FALSE(replay_indices(walk, bad, &why).has_value());
+  EXPECT_NE(why.find("no action"), std::string::npos);
+  const std::vector<std::uint32_t> no_init{3};
+  EXPECT_FALSE(replay_indices(walk, no_init, &why).has_value());
+}
+
+}  // namespace
+}  // namespace sortcheck::checker
