@@ -1,6 +1,8 @@
 add_executable(model_tests
-  placeholder_test.cpp
+  figure1_test.cpp
+  model_test.cpp
 )
+target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(model_tests PRIVATE sortcheck_cli GTest::gtest_main)
 target_compile_definitions(model_tests PRIVATE SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}")
 gtest_discover_tests(model_tests PROPERTIES LABELS model)
