@@ -101,7 +101,7 @@ template <StorableSystem M>
   StateStore store;
   detail::Frontier frontier(options.order);
   std::vector<std::uint8_t> bytes, current_bytes;
-  Successors<M> successors;
+  State s;
 
   auto finish = [&](Verdict verdict) {
     result.verdict = verdict;
@@ -117,9 +117,9 @@ template <StorableSystem M>
     result.path = detail::path_to(store, id);
     return finish(Verdict::Violated);
   };
-  auto first_failing = [&](const State& s, Expectation kind) -> const Property<M>* {
+  auto first_failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
     for (const auto& p : properties)
-      if (p.expectation == kind && !p.holds(model, s)) return &p;
+      if (p.expectation == kind && !p.holds(model, candidate)) return &p;
     return nullptr;
   };
   // Returns true when a bound stops the search.
@@ -163,24 +163,32 @@ template <StorableSystem M>
     if (out_of_bounds(++expanded, depth)) return finish(Verdict::Incomplete);
     const auto stored = store.bytes(id);
     current_bytes.assign(stored.begin(), stored.end());
-    const State s = decode_state(model, current_bytes);
-    successors.clear();
-    successors_of(model, s, successors);
+    decode_state(model, current_bytes, s);
     bool terminal = true;
-    for (std::uint32_t i = 0; i < successors.size(); ++i) {
+    const Property<M>* failed = nullptr;
+    StateId failed_id = no_state;
+    std::uint32_t index = 0;
+    for_each_successor(model, s, [&](const auto&, const State& next) {
+      const std::uint32_t i = index++;
+      if (failed != nullptr || !result.incomplete_reason.empty()) return;
       ++result.stats.transitions;
-      encode_state(model, successors[i].second, bytes);
-      if (bytes == current_bytes) continue;  // Time passing changes nothing: a self-loop.
+      encode_state(model, next, bytes);
+      if (bytes == current_bytes) return;  // Time passing changes nothing: a self-loop.
       terminal = false;
-      const auto [next, fresh] = store.insert(bytes, Parent{id, i});
-      if (!fresh) continue;
-      if (over_max_states()) return finish(Verdict::Incomplete);
-      if (const auto* p = first_failing(successors[i].second, Expectation::Always)) {
-        result.stats.depth = std::max(result.stats.depth, depth + 1);
-        return violated(*p, next);
+      const auto [next_id, fresh] = store.insert(bytes, Parent{id, i});
+      if (!fresh) return;
+      if (over_max_states()) return;
+      if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
+        failed_id = next_id;
+        return;
       }
-      frontier.push(next, depth + 1);
+      frontier.push(next_id, depth + 1);
+    });
+    if (failed != nullptr) {
+      result.stats.depth = std::max(result.stats.depth, depth + 1);
+      return violated(*failed, failed_id);
     }
+    if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
     if (terminal && !model.is_valid_end(s))
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }

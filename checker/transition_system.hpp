@@ -30,14 +30,14 @@ concept TransitionSystem =
       { m.is_valid_end(s) } -> std::convertible_to<bool>;
     };
 
-/// Optional: `successors(s, out)` appends (action, successor) pairs in the order of
-/// `actions(s)`. A model whose actions are costly to enumerate separately offers it.
+/// Optional: `for_each_successor(s, visit)` calls `visit(action, successor)` for every
+/// action of `s`, in the order of `actions(s)`. A model that can build successors without
+/// allocating (reusing one scratch state) offers it; the explorer prefers it.
 template <class M>
-concept HasSuccessors =
-    TransitionSystem<M> &&
-    requires(const M& m, const typename M::State& s,
-             std::vector<std::pair<typename M::Action, typename M::State>>& out) {
-      m.successors(s, out);
+concept HasSuccessorVisitor =
+    TransitionSystem<M> && requires(const M& m, const typename M::State& s,
+                                    void (*visit)(const typename M::Action&, const typename M::State&)) {
+      m.for_each_successor(s, visit);
     };
 
 /// Optional: a compact byte encoding for the state store. `decode(encode(s)) == s`.
@@ -54,21 +54,15 @@ template <class M>
 concept StorableSystem =
     TransitionSystem<M> && (HasCodec<M> || std::is_trivially_copyable_v<typename M::State>);
 
-template <TransitionSystem M>
-using Successors = std::vector<std::pair<typename M::Action, typename M::State>>;
-
-/// Appends all (action, successor) pairs of `s`, through `successors` when the model has it.
-template <TransitionSystem M>
-void successors_of(const M& model, const typename M::State& s, Successors<M>& out) {
-  if constexpr (HasSuccessors<M>) {
-    model.successors(s, out);
+/// Calls `visit(action, successor)` for every action of `s`, in order.
+template <TransitionSystem M, class Visit>
+void for_each_successor(const M& model, const typename M::State& s, Visit&& visit) {
+  if constexpr (HasSuccessorVisitor<M>) {
+    model.for_each_successor(s, visit);
   } else {
     std::vector<typename M::Action> actions;
     model.actions(s, actions);
-    for (auto& a : actions) {
-      auto next = model.next_state(s, a);
-      out.emplace_back(std::move(a), std::move(next));
-    }
+    for (const auto& a : actions) visit(a, model.next_state(s, a));
   }
 }
 
@@ -84,15 +78,15 @@ void encode_state(const M& model, const typename M::State& s, std::vector<std::u
   }
 }
 
-/// Inverse of `encode_state`.
+/// Inverse of `encode_state`, into `s` (reusing its storage where the model can).
 template <StorableSystem M>
-[[nodiscard]] typename M::State decode_state(const M& model, std::span<const std::uint8_t> bytes) {
-  if constexpr (HasCodec<M>) {
-    return model.decode(bytes);
+void decode_state(const M& model, std::span<const std::uint8_t> bytes, typename M::State& s) {
+  if constexpr (requires { model.decode_into(bytes, s); }) {
+    model.decode_into(bytes, s);
+  } else if constexpr (HasCodec<M>) {
+    s = model.decode(bytes);
   } else {
-    typename M::State s;
     std::memcpy(&s, bytes.data(), sizeof s);
-    return s;
   }
 }
 

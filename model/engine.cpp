@@ -311,6 +311,23 @@ bool Engine::carry(ObjectId o) {
 
 // ---- one agent's time unit -------------------------------------------------------------
 
+bool Engine::may_step(const World&, const StrategyTable&, const WorldState& s, AgentId a) {
+  switch (s.agents[a].phase) {
+    case Phase::Searching:
+    case Phase::Helping:
+    case Phase::IHelping:
+    case Phase::Returning:
+    case Phase::IReturning:
+    case Phase::SubFinish:
+    case Phase::Idle: return true;
+    case Phase::Finish: return false;
+    default: break;
+  }
+  // Waiting, moving or awaiting a reply: only when-help could make it act.
+  const auto it = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{a, 0});
+  return it != s.held.end() && it->agent == a;
+}
+
 bool Engine::step(AgentId a) {
   AgentState& me = s_.agents[a];
   if ((me.phase == Phase::SubFinish || me.phase == Phase::Idle) && knows_all_sub_fin(a)) {

@@ -24,6 +24,9 @@ class Engine {
   void receive_offers(AgentId finder, std::span<const Envelope> offers);
   /// One time unit of agent `a`'s own activity. Returns false when it has nothing to do.
   bool step(AgentId a);
+  /// False only if `step(a)` would surely do nothing: a cheap filter before copying a state.
+  [[nodiscard]] static bool may_step(const World& world, const StrategyTable& strategies,
+                                     const WorldState& s, AgentId a);
   /// Motion module: the complete group carrying object `o` moves it one cell.
   bool carry(ObjectId o);
 

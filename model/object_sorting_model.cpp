@@ -102,25 +102,33 @@ void ObjectSortingModel::candidates(const State& s, std::vector<Action>& out) co
       out.push_back({.kind = ActionKind::Carry, .agent = static_cast<std::uint16_t>(o)});
 }
 
-void ObjectSortingModel::successors(const State& s, std::vector<std::pair<Action, State>>& out) const {
+void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor visit) const {
   std::vector<Action> base;
   candidates(s, base);
+  State next;
   for (const Action& a : base) {
+    if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) continue;
     OdometerChooser chooser;
     do {
-      State next = s;
+      next = s;  // Copy-assignment reuses the scratch state's storage.
       if (!apply(next, a, chooser, nullptr)) break;  // A no-op step is no action.
-      Action resolved = a;
-      resolved.choices = chooser.choices();
-      out.emplace_back(std::move(resolved), std::move(next));
+      if (chooser.choices().empty()) {
+        visit(a, next);
+      } else {
+        Action resolved = a;
+        resolved.choices = chooser.choices();
+        visit(resolved, next);
+      }
     } while (chooser.advance());
   }
 }
 
+void ObjectSortingModel::successors(const State& s, std::vector<std::pair<Action, State>>& out) const {
+  for_each_successor(s, [&](const Action& a, const State& next) { out.emplace_back(a, next); });
+}
+
 void ObjectSortingModel::actions(const State& s, std::vector<Action>& out) const {
-  std::vector<std::pair<Action, State>> succ;
-  successors(s, succ);
-  for (auto& [a, next] : succ) out.push_back(std::move(a));
+  for_each_successor(s, [&](const Action& a, const State&) { out.push_back(a); });
 }
 
 ObjectSortingModel::State ObjectSortingModel::next_state(const State& s, const Action& a) const {
@@ -212,7 +220,13 @@ void ObjectSortingModel::encode(const State& s, std::vector<std::uint8_t>& out) 
 }
 
 ObjectSortingModel::State ObjectSortingModel::decode(std::span<const std::uint8_t> bytes) const {
-  return decode_world_state(world_, bytes);
+  State s;
+  decode_world_state(world_, bytes, s);
+  return s;
+}
+
+void ObjectSortingModel::decode_into(std::span<const std::uint8_t> bytes, State& s) const {
+  decode_world_state(world_, bytes, s);
 }
 
 }  // namespace sortcheck::model

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "checker/function_ref.hpp"
 #include "checker/transition_system.hpp"
 #include "model/action.hpp"
 #include "model/scenario.hpp"
@@ -42,12 +43,17 @@ class ObjectSortingModel {
   void init_states(std::vector<State>& out) const;
   void actions(const State& s, std::vector<Action>& out) const;
   [[nodiscard]] State next_state(const State& s, const Action& a) const;
+  using SuccessorVisitor = checker::FunctionRef<void(const Action&, const State&)>;
+  /// Calls `visit` for each (action, successor) in the order of `actions(s)`, reusing one
+  /// scratch state.
+  void for_each_successor(const State& s, SuccessorVisitor visit) const;
   void successors(const State& s, std::vector<std::pair<Action, State>>& out) const;
   /// The task is finished: every agent is in FINISH.
   [[nodiscard]] bool is_valid_end(const State& s) const;
 
   void encode(const State& s, std::vector<std::uint8_t>& out) const;
   [[nodiscard]] State decode(std::span<const std::uint8_t> bytes) const;
+  void decode_into(std::span<const std::uint8_t> bytes, State& s) const;
 
   /// `next_state`, recording per agent what happened, for traces.
   [[nodiscard]] State next_state_logged(const State& s, const Action& a, StepLog& log) const;
@@ -70,7 +76,7 @@ class ObjectSortingModel {
 };
 
 static_assert(checker::TransitionSystem<ObjectSortingModel>);
-static_assert(checker::HasSuccessors<ObjectSortingModel>);
+static_assert(checker::HasSuccessorVisitor<ObjectSortingModel>);
 static_assert(checker::HasCodec<ObjectSortingModel>);
 
 }  // namespace sortcheck::model

@@ -6,13 +6,29 @@ namespace sortcheck::model {
 
 namespace {
 
-void put(std::vector<std::uint8_t>& out, std::uint64_t v) {
-  while (v >= 0x80) {
-    out.push_back(static_cast<std::uint8_t>(v | 0x80));
-    v >>= 7;
+/// Appends LEB128 varints to a buffer sized in advance, without per-byte checks.
+class Writer {
+ public:
+  Writer(std::vector<std::uint8_t>& out, std::size_t max_bytes) : out_(out), start_(out.size()) {
+    out_.resize(start_ + max_bytes);
+    p_ = out_.data() + start_;
   }
-  out.push_back(static_cast<std::uint8_t>(v));
-}
+  ~Writer() { out_.resize(static_cast<std::size_t>(p_ - out_.data())); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  void put(std::uint64_t v) {
+    while (v >= 0x80) {
+      *p_++ = static_cast<std::uint8_t>(v | 0x80);
+      v >>= 7;
+    }
+    *p_++ = static_cast<std::uint8_t>(v);
+  }
+
+ private:
+  std::vector<std::uint8_t>& out_;
+  std::size_t start_;
+  std::uint8_t* p_;
+};
 
 class Reader {
  public:
@@ -40,49 +56,51 @@ class Reader {
 }  // namespace
 
 void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out) {
+  constexpr std::size_t varint = 10;  // The longest LEB128 of 64 bits.
+  Writer w(out, varint * (s.agents.size() * 6 + s.objects.size() * 3 + s.held.size() * 2 +
+                          s.in_flight.size() * 6 + s.sub_fin.size() + 3));
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
     const bool implied = position_implied(g.phase) &&
                          g.pos == world.sweep(static_cast<AgentId>(a))[g.sweep];
-    put(out, static_cast<std::uint64_t>(g.phase) << 1 | (implied ? 1 : 0));
+    w.put(static_cast<std::uint64_t>(g.phase) << 1 | (implied ? 1 : 0));
     if (!implied) {
-      put(out, static_cast<std::uint64_t>(g.pos.x));
-      put(out, static_cast<std::uint64_t>(g.pos.y));
+      w.put(static_cast<std::uint64_t>(g.pos.x));
+      w.put(static_cast<std::uint64_t>(g.pos.y));
     }
-    put(out, g.sweep);
-    put(out, static_cast<std::uint16_t>(g.object + 1));
-    put(out, g.partners);
+    w.put(g.sweep);
+    w.put(static_cast<std::uint16_t>(g.object + 1));
+    w.put(g.partners);
   }
   for (const ObjectState& o : s.objects) {
-    put(out, static_cast<std::uint64_t>(o.status));
+    w.put(static_cast<std::uint64_t>(o.status));
     if (o.status == ObjectStatus::Carried) {
-      put(out, static_cast<std::uint64_t>(o.pos.x));
-      put(out, static_cast<std::uint64_t>(o.pos.y));
+      w.put(static_cast<std::uint64_t>(o.pos.x));
+      w.put(static_cast<std::uint64_t>(o.pos.y));
     }
   }
-  put(out, s.held.size());
+  w.put(s.held.size());
   for (const HeldHelp& h : s.held) {
-    put(out, h.agent);
-    put(out, h.object);
+    w.put(h.agent);
+    w.put(h.object);
   }
-  put(out, s.in_flight.size());
+  w.put(s.in_flight.size());
   for (const Envelope& e : s.in_flight) {
-    put(out, e.to);
-    put(out, e.from);
-    put(out, static_cast<std::uint64_t>(e.age) << 3 | static_cast<std::uint64_t>(e.kind));
-    put(out, static_cast<std::uint16_t>(e.object + 1));
+    w.put(e.to);
+    w.put(e.from);
+    w.put(static_cast<std::uint64_t>(e.age) << 3 | static_cast<std::uint64_t>(e.kind));
+    w.put(static_cast<std::uint16_t>(e.object + 1));
     if (e.kind == MessageKind::WillHelp) {
-      put(out, static_cast<std::uint64_t>(e.pos.x));
-      put(out, static_cast<std::uint64_t>(e.pos.y));
+      w.put(static_cast<std::uint64_t>(e.pos.x));
+      w.put(static_cast<std::uint64_t>(e.pos.y));
     }
   }
-  for (const std::uint64_t w : s.sub_fin) put(out, w);
-  out.push_back(s.overflow ? 1 : 0);
+  for (const std::uint64_t word : s.sub_fin) w.put(word);
+  w.put(s.overflow ? 1 : 0);
 }
 
-WorldState decode_world_state(const World& world, std::span<const std::uint8_t> bytes) {
+void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s) {
   Reader in(bytes);
-  WorldState s;
   s.agents.resize(static_cast<std::size_t>(world.agent_count()));
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     AgentState& g = s.agents[a];
@@ -132,7 +150,6 @@ WorldState decode_world_state(const World& world, std::span<const std::uint8_t> 
   for (std::uint64_t& w : s.sub_fin) w = in.get();
   s.overflow = in.get() != 0;
   assert(in.done());
-  return s;
 }
 
 }  // namespace sortcheck::model

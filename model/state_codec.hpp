@@ -13,6 +13,7 @@
 namespace sortcheck::model {
 
 void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out);
-[[nodiscard]] WorldState decode_world_state(const World& world, std::span<const std::uint8_t> bytes);
+/// Decodes into `s`, reusing its storage.
+void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s);
 
 }  // namespace sortcheck::model
