@@ -90,6 +90,12 @@ void Engine::hold_help(AgentId a, ObjectId o) {
   s_.held.insert(std::lower_bound(s_.held.begin(), s_.held.end(), h), h);
 }
 
+void Engine::unexpected(const Envelope& e) {
+  // Only a broken strategy gets here; the run ends in a reported violation.
+  s_.protocol_error = true;
+  note(e.to, "communication", fmt::format("unexpected {} in {}", paper_name(e.kind), paper_name(s_.agents[e.to].phase)));
+}
+
 void Engine::receive(const Envelope& e) {
   assert(e.kind != MessageKind::WillHelp);
   AgentState& me = s_.agents[e.to];
@@ -103,11 +109,11 @@ void Engine::receive(const Envelope& e) {
       if (me.phase != Phase::Finish) hold_help(e.to, e.object);
       break;
     case MessageKind::Accept:
-      assert(is_reply(me.phase) && me.object == e.object);
+      if (!is_reply(me.phase) || me.object != e.object) return unexpected(e);
       enter(e.to, me.phase == Phase::IReply ? Phase::IHelping : Phase::Helping);
       break;
     case MessageKind::Reject:
-      assert(is_reply(me.phase) && me.object == e.object);
+      if (!is_reply(me.phase) || me.object != e.object) return unexpected(e);
       enter(e.to, me.phase == Phase::SReply   ? Phase::Searching
                   : me.phase == Phase::RReply ? Phase::Returning
                                               : Phase::Idle);
@@ -304,6 +310,7 @@ bool Engine::carry(ObjectId o) {
     if (!delivered) continue;
     enter(static_cast<AgentId>(a), with_subtask(Phase::Returning, subtask_done(member.phase)));
     member.object = no_object;
+    member.partners = 0;
     note(static_cast<AgentId>(a), "motion", fmt::format("delivered {} at {}", object_name(o), cell_name(to)));
   }
   return true;

@@ -53,6 +53,8 @@ class Engine {
   void accept_partner(AgentId finder, const Envelope& offer);
   void reject(AgentId finder, const Envelope& offer);
   void hold_help(AgentId a, ObjectId o);
+  /// Records a message that the receiver's state has no transition for.
+  void unexpected(const Envelope& e);
 
   const World& world_;
   const StrategyTable& strategies_;

@@ -85,7 +85,9 @@ bool ObjectSortingModel::is_valid_end(const State& s) const {
 }
 
 void ObjectSortingModel::candidates(const State& s, std::vector<Action>& out) const {
-  if (s.overflow) return;  // A channel overflowed: the run ends in a reported violation.
+  // A channel overflowed or a message had no transition: the run ends in a violation that
+  // is always checked (properties/catalogue.cpp), so this end is never silent.
+  if (s.overflow || s.protocol_error) return;
   if (options_.semantics == Semantics::Sync) {
     out.push_back({.kind = ActionKind::Tick});
     return;
@@ -107,7 +109,14 @@ void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor vis
   candidates(s, base);
   State next;
   for (const Action& a : base) {
-    if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) continue;
+    if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) {
+#ifndef NDEBUG
+      OdometerChooser probe_chooser;
+      State probe = s;
+      assert(!apply(probe, a, probe_chooser, nullptr) && "may_step filtered a real step");
+#endif
+      continue;
+    }
     OdometerChooser chooser;
     do {
       next = s;  // Copy-assignment reuses the scratch state's storage.

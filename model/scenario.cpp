@@ -15,7 +15,7 @@ std::vector<Cell> boustrophedon(const Rect& r) {
 }
 
 int default_inbox_capacity(const Scenario& s) {
-  return static_cast<int>(s.objects.size() + 2 * s.subareas.size());
+  return static_cast<int>(s.objects.size() + 3 * s.subareas.size());
 }
 
 World::World(Scenario scenario) : scenario_(std::move(scenario)) {

@@ -60,8 +60,8 @@ class World {
   int capacity_ = 0;
 };
 
-/// The default inbox capacity: every object's help plus two messages per agent
-/// (docs/model.md "Channels").
+/// The default inbox capacity: a help per object plus three messages per other agent
+/// (busy, sub-fin, will-help) and one reply (docs/model.md "Channels").
 [[nodiscard]] int default_inbox_capacity(const Scenario& s);
 
 /// Boustrophedon order over `r`: row y0 left to right, the next row right to left, ...

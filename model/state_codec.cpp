@@ -88,7 +88,8 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
   for (const Envelope& e : s.in_flight) {
     w.put(e.to);
     w.put(e.from);
-    w.put(static_cast<std::uint64_t>(e.age) << 3 | static_cast<std::uint64_t>(e.kind));
+    static_assert(message_kind_count <= 16, "the kind takes the low 4 bits");
+    w.put(static_cast<std::uint64_t>(e.age) << 4 | static_cast<std::uint64_t>(e.kind));
     w.put(static_cast<std::uint16_t>(e.object + 1));
     if (e.kind == MessageKind::WillHelp) {
       w.put(static_cast<std::uint64_t>(e.pos.x));
@@ -96,7 +97,7 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
     }
   }
   for (const std::uint64_t word : s.sub_fin) w.put(word);
-  w.put(s.overflow ? 1 : 0);
+  w.put((s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0));
 }
 
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s) {
@@ -138,9 +139,10 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     e.to = in.get_as<AgentId>();
     e.from = in.get_as<AgentId>();
     const std::uint64_t kind_age = in.get();
-    e.kind = static_cast<MessageKind>(kind_age & 7);
-    e.age = static_cast<std::uint8_t>(kind_age >> 3);
+    e.kind = static_cast<MessageKind>(kind_age & 15);
+    e.age = static_cast<std::uint8_t>(kind_age >> 4);
     e.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
+    e.pos = {};
     if (e.kind == MessageKind::WillHelp) {
       e.pos.x = in.get_as<std::int32_t>();
       e.pos.y = in.get_as<std::int32_t>();
@@ -148,7 +150,9 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
   }
   s.sub_fin.resize(static_cast<std::size_t>(world.agent_count() * world.sub_fin_words()));
   for (std::uint64_t& w : s.sub_fin) w = in.get();
-  s.overflow = in.get() != 0;
+  const std::uint64_t flags = in.get();
+  s.overflow = (flags & 1) != 0;
+  s.protocol_error = (flags & 2) != 0;
   assert(in.done());
 }
 

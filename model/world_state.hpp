@@ -45,6 +45,7 @@ struct WorldState {
   std::vector<Envelope> in_flight;     ///< Sorted by (to, from); per pair in send order.
   std::vector<std::uint64_t> sub_fin;  ///< Bit set per agent: whose sub-fin it has seen.
   bool overflow = false;               ///< A channel exceeded its capacity (a violation).
+  bool protocol_error = false;         ///< A message arrived that Figure 1 has no answer for.
   friend bool operator==(const WorldState&, const WorldState&) = default;
 };
 

@@ -26,6 +26,8 @@ const std::array entries{
                               Expectation::Always, &reply_exchange_open}},
     CatalogueEntry{"safety", {"safety_channel_bound", "protocol.md §4: channels stay within their bound",
                               Expectation::Always, &channels_within_bound}},
+    CatalogueEntry{"safety", {"safety_protocol_consistent", "Lin & Hsu §3, Fig. 1: every message has a transition",
+                              Expectation::Always, &protocol_consistent}},
     CatalogueEntry{"deadlock", {"deadlock", "Lin & Hsu §4: all agents in WAITING or I-WAITING, nothing in flight, task unfinished",
                                 Expectation::Always, &no_paper_deadlock}},
     CatalogueEntry{"stuck", {"stuck", "protocol.md §4: an unfinished state whose only successor is itself, or none",
@@ -81,6 +83,14 @@ Selection select(std::string_view list) {
     sel.groups.emplace_back(g);
     for (const auto& e : entries)
       if (e.group == g) sel.properties.push_back(e.property);
+  }
+  // A state that overflowed a channel or met an unexpected message has no successors, so
+  // without these two it would end its run silently: they are always checked.
+  if (std::find(sel.groups.begin(), sel.groups.end(), "safety") == sel.groups.end()) {
+    sel.groups.emplace_back("integrity");
+    for (const auto& e : entries)
+      if (e.property.name == "safety_channel_bound" || e.property.name == "safety_protocol_consistent")
+        sel.properties.push_back(e.property);
   }
   return sel;
 }

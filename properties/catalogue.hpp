@@ -37,7 +37,8 @@ struct Selection {
 
 /// Parses a `--property` list. Throws std::invalid_argument naming an unknown group, or a
 /// group that this build does not implement yet (so nothing unchecked is reported held).
-/// `all` selects every implemented group and lists the rest in `not_checked`.
+/// `all` selects every implemented group and lists the rest in `not_checked`. The channel
+/// bound and protocol consistency are always selected ("integrity" when safety is not).
 [[nodiscard]] Selection select(std::string_view list);
 
 }  // namespace sortcheck::properties

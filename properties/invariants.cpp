@@ -25,10 +25,12 @@ bool group_complete_to_move(const ObjectSortingModel& m, const WorldState& s) {
 bool groups_within_need(const ObjectSortingModel& m, const WorldState& s) {
   std::vector<int> committed(s.objects.size(), 0);
   for (const AgentState& a : s.agents) {
-    if (a.object == no_object) continue;
+    if (a.object == no_object) {
+      if (a.partners != 0) return false;  // Partners belong to a finder's object.
+      continue;
+    }
     if (is_waiting(a.phase) || is_moving(a.phase) || is_helping(a.phase)) ++committed[a.object];
-    if (a.phase == model::Phase::Waiting && a.partners >= m.world().object(a.object).agents)
-      return false;
+    if (a.partners >= m.world().object(a.object).agents) return false;
   }
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     if (committed[o] > m.world().object(static_cast<model::ObjectId>(o)).agents) return false;
@@ -37,7 +39,8 @@ bool groups_within_need(const ObjectSortingModel& m, const WorldState& s) {
 
 bool group_members_at_object(const ObjectSortingModel&, const WorldState& s) {
   return std::all_of(s.agents.begin(), s.agents.end(), [&](const AgentState& a) {
-    return !(is_waiting(a.phase) || is_moving(a.phase)) || s.objects[a.object].pos == a.pos;
+    if (!is_waiting(a.phase) && !is_moving(a.phase)) return true;
+    return a.object < s.objects.size() && s.objects[a.object].pos == a.pos;
   });
 }
 
@@ -56,5 +59,7 @@ bool reply_exchange_open(const ObjectSortingModel&, const WorldState& s) {
 }
 
 bool channels_within_bound(const ObjectSortingModel&, const WorldState& s) { return !s.overflow; }
+
+bool protocol_consistent(const ObjectSortingModel&, const WorldState& s) { return !s.protocol_error; }
 
 }  // namespace sortcheck::properties

@@ -29,4 +29,8 @@ using model::WorldState;
 /// Channels stay within their bound: no send found its receiver's inbox full.
 [[nodiscard]] bool channels_within_bound(const ObjectSortingModel& m, const WorldState& s);
 
+/// Every delivered message had a transition in the receiver's state (an accept or reject
+/// reaches only an agent awaiting it).
+[[nodiscard]] bool protocol_consistent(const ObjectSortingModel& m, const WorldState& s);
+
 }  // namespace sortcheck::properties

@@ -1,6 +1,9 @@
 add_executable(properties_tests
-  placeholder_test.cpp
+  pinned_counts_test.cpp
+  properties_test.cpp
+  golden_trace_test.cpp
 )
+target_include_directories(properties_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(properties_tests PRIVATE sortcheck_cli GTest::gtest_main)
 target_compile_definitions(properties_tests PRIVATE SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}")
 gtest_discover_tests(properties_tests PROPERTIES LABELS properties)

@@ -1,0 +1,35 @@
+#pragma once
+/// Loads the examples/ scenarios and checks them as the CLI does.
+
+#include <string>
+
+#include "checker/explorer.hpp"
+#include "cli/scenario_file.hpp"
+#include "model/object_sorting_model.hpp"
+#include "model/strategies/registry.hpp"
+#include "properties/catalogue.hpp"
+
+namespace sortcheck::testing {
+
+using model::ObjectSortingModel;
+using model::Semantics;
+
+[[nodiscard]] inline std::string example_path(const std::string& name) {
+  return std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name + ".toml";
+}
+
+[[nodiscard]] inline ObjectSortingModel example_model(const std::string& name, Semantics semantics,
+                                                      const model::StrategyTable& strategy,
+                                                      int inbox_capacity = 0) {
+  auto scenario = cli::load_scenario(example_path(name));
+  if (inbox_capacity > 0) scenario.inbox_capacity = inbox_capacity;
+  return ObjectSortingModel(model::World(std::move(scenario)), strategy, {.semantics = semantics});
+}
+
+[[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m, const std::string& properties,
+                                                checker::CheckOptions options = {}) {
+  const auto selection = properties::select(properties);
+  return checker::explore(m, std::span<const properties::Property>(selection.properties), options);
+}
+
+}  // namespace sortcheck::testing

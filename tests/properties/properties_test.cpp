@@ -1,0 +1,120 @@
+/// Every property can fail: a broken strategy, scenario or state makes the checker find
+/// the counterexample.
+
+#include <gtest/gtest.h>
+
+#include "checker/path.hpp"
+#include "properties/deadlock.hpp"
+#include "properties/invariants.hpp"
+#include "tests/properties/example_fixture.hpp"
+
+namespace sortcheck::testing {
+namespace {
+
+using namespace sortcheck::model;
+using checker::Verdict;
+
+/// A deliberately broken strategy set, defined here alone: base, except that a finder
+/// accepts every will-help, even beyond the n_i - 1 partners it needs.
+struct AcceptEveryone : Base {
+  static constexpr std::string_view name = "test-accept-everyone";
+  static constexpr std::string_view summary = "broken: accepts every will-help";
+  static PartnerChoice select_partners(const LocalView&, std::span<const Offer> offers, int) {
+    return {nearest_sets(offers, static_cast<int>(offers.size())), "everyone"};
+  }
+};
+static_assert(StrategySet<AcceptEveryone>);
+
+/// Adding a set is one definition plus one entry in a registry list.
+using TestStrategySets = StrategyList<Base, AcceptEveryone>;
+
+[[nodiscard]] StrategyTable test_strategy(std::string_view name) {
+  for (const auto& t : TestStrategySets::tables)
+    if (t.name == name) return t;
+  throw std::logic_error("no such test strategy");
+}
+
+TEST(Registry, EveryRegisteredSetIsFoundByName) {
+  for (const auto& t : AllStrategySets::tables) {
+    const auto found = find_strategy(t.name);
+    ASSERT_TRUE(found.has_value());
+    EXPECT_EQ(found->name, t.name);
+  }
+  EXPECT_FALSE(find_strategy("no-such-set").has_value());
+}
+
+TEST(Deadlock, PaperSection4DeadlocksUnderBaseInBothSemantics) {
+  for (const auto semantics : {Semantics::Sync, Semantics::Async}) {
+    const auto m = example_model("paper-section4", semantics, *find_strategy("base"));
+    const auto r = check(m, "deadlock");
+    ASSERT_EQ(r.verdict, Verdict::Violated);
+    const auto path = checker::replay_indices(m, r.path);
+    ASSERT_TRUE(path.has_value());
+    EXPECT_TRUE(properties::is_paper_deadlock(path->states.back()));
+  }
+}
+
+TEST(Deadlock, SmallObjectsAndASingleLargeObjectNeverDeadlock) {
+  for (const auto* example : {"small-objects", "single-large"})
+    for (const auto semantics : {Semantics::Sync, Semantics::Async})
+      EXPECT_EQ(check(example_model(example, semantics, *find_strategy("base")), "safety,deadlock,stuck").verdict,
+                Verdict::Holds)
+          << example;
+}
+
+TEST(Stuck, PaperDeadlockIsAlsoStuck) {
+  const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy("base"));
+  const auto r = check(m, "stuck");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "stuck");
+  const auto path = checker::replay_indices(m, r.path);
+  EXPECT_FALSE(m.is_valid_end(path->states.back()));
+}
+
+TEST(Safety, ChannelOverflowIsReportedNotDropped) {
+  const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy("base"), /*inbox=*/1);
+  const auto r = check(m, "safety");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "safety_channel_bound");
+}
+
+TEST(Safety, AcceptingTooManyPartnersIsCaught) {
+  // In feasible-3-2 under sync, r3 and r4 both offer to r2, whose o2 needs one partner.
+  const auto m = example_model("feasible-3-2", Semantics::Async, test_strategy("test-accept-everyone"));
+  const auto r = check(m, "safety");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "safety_groups_within_need");
+}
+
+/// A reachable state of paper-section4 (sync) at time `t`.
+WorldState reachable(const ObjectSortingModel& m, int t) {
+  std::vector<WorldState> init;
+  m.init_states(init);
+  WorldState s = init.front();
+  for (int i = 0; i < t; ++i) s = m.next_state(s, {.kind = ActionKind::Tick});
+  return s;
+}
+
+TEST(Safety, InvariantPredicatesHoldOnReachableStatesAndFailOnBrokenOnes) {
+  const auto m = example_model("small-objects", Semantics::Sync, *find_strategy("base"));
+  WorldState carried = reachable(m, 1);  // r2 found small o2 at t=0 and carries it.
+  ASSERT_EQ(carried.objects[1].status, ObjectStatus::Carried);
+  EXPECT_TRUE(properties::group_complete_to_move(m, carried));
+  EXPECT_TRUE(properties::group_members_at_object(m, carried));
+  WorldState broken = carried;
+  broken.agents[1].phase = Phase::Returning;  // The object moves with nobody.
+  EXPECT_FALSE(properties::group_complete_to_move(m, broken));
+  broken = carried;
+  broken.agents[1].pos = {2, 1};  // A carrier away from its object.
+  EXPECT_FALSE(properties::group_members_at_object(m, broken));
+
+  const auto p4 = example_model("paper-section4", Semantics::Sync, *find_strategy("base"));
+  WorldState offered = reachable(p4, 4);  // r3 and r4 in I-REPLY, will-help in flight.
+  ASSERT_EQ(offered.agents[2].phase, Phase::IReply);
+  EXPECT_TRUE(properties::reply_exchange_open(p4, offered));
+  offered.in_flight.clear();  // A lost will-help leaves r3 waiting forever.
+  EXPECT_FALSE(properties::reply_exchange_open(p4, offered));
+}
+
+}  // namespace
+}  // namespace sortcheck::testing
