@@ -34,6 +34,18 @@ const Pin pins[] = {
 };
 // clang-format on
 
+void PrintTo(const Pin& p, std::ostream* os) {
+  *os << fmt::format("{} {} {} {}", p.example, p.strategy, model::semantics_name(p.semantics), p.properties);
+}
+
+/// The pins whose exploration is complete: there BFS and DFS must agree.
+std::vector<Pin> complete_pins() {
+  std::vector<Pin> out;
+  for (const Pin& p : pins)
+    if (p.verdict == Verdict::Holds) out.push_back(p);
+  return out;
+}
+
 std::string name_of(const ::testing::TestParamInfo<Pin>& info) {
   std::string n = fmt::format("{}_{}_{}_{}", info.param.example, info.param.strategy,
                               model::semantics_name(info.param.semantics), info.param.properties);
@@ -55,10 +67,11 @@ TEST_P(PinnedCounts, VerdictAndCountsAreAsPinned) {
   EXPECT_EQ(r.stats.depth, p.depth);
 }
 
+class CompleteSpaces : public ::testing::TestWithParam<Pin> {};
+
 /// Depth-first search visits exactly the states breadth-first search does.
-TEST_P(PinnedCounts, DfsAgreesWithBfsOnCompleteSpaces) {
+TEST_P(CompleteSpaces, DfsAgreesWithBfs) {
   const Pin& p = GetParam();
-  if (p.verdict != Verdict::Holds) GTEST_SKIP() << "only complete explorations are comparable";
   const auto m = example_model(p.example, p.semantics, *model::find_strategy(p.strategy));
   const auto r = check(m, p.properties, {.order = checker::SearchOrder::Dfs});
   EXPECT_EQ(r.verdict, Verdict::Holds);
@@ -67,6 +80,7 @@ TEST_P(PinnedCounts, DfsAgreesWithBfsOnCompleteSpaces) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, PinnedCounts, ::testing::ValuesIn(pins), name_of);
+INSTANTIATE_TEST_SUITE_P(Examples, CompleteSpaces, ::testing::ValuesIn(complete_pins()), name_of);
 
 }  // namespace
 }  // namespace sortcheck::testing
