@@ -129,15 +129,14 @@ template <StorableSystem M>
     return true;
   };
   auto out_of_bounds = [&](std::uint64_t expanded, std::uint32_t depth) {
-    if (expanded % 256 != 0) return false;
-    const auto now = detail::Clock::now();
+    const auto now = detail::Clock::now();  // Every expansion: one can be slow at scale.
     progress.maybe_print(now, store.size(), depth, frontier.size());
     if (options.time_limit_seconds > 0 &&
         std::chrono::duration<double>(now - start).count() >= options.time_limit_seconds) {
       result.incomplete_reason = "time-limit";
       return true;
     }
-    if (options.memory_limit_mb != 0 && expanded % 4096 == 0 &&
+    if (options.memory_limit_mb != 0 && expanded % 1024 == 0 &&
         current_rss_bytes() >= options.memory_limit_mb * 1024 * 1024) {
       result.incomplete_reason = "memory-limit";
       return true;

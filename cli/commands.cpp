@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -28,6 +29,8 @@ struct UsageError : std::runtime_error {
 };
 
 [[nodiscard]] std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw UsageError(path + ": not a readable file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError(path + ": cannot open");
   std::ostringstream text;

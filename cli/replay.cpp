@@ -96,6 +96,7 @@ struct Illegal : std::runtime_error {
   if (semantics != "sync" && semantics != "async") throw Malformed("trace: unknown semantics " + semantics);
   const auto latency = field(root, "latency", json::value_t::number_integer, "trace").get<long long>();
   if (latency < 1 || latency > 255) throw Malformed("trace: latency out of range");
+  if (semantics == "async" && latency != 1) throw Malformed("trace: latency applies to sync only");
   const Model m(model::World(std::move(sc)), *strategy,
                 {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
                  .latency = static_cast<int>(latency)});
@@ -128,11 +129,16 @@ struct Illegal : std::runtime_error {
                                    ? root["property"].get<std::string>()
                                    : std::string();
   std::string cite;
+  bool still_violated = true;
   for (const auto& e : properties::catalogue())
-    if (e.property.name == property) cite = e.property.cite;
+    if (e.property.name == property) {
+      cite = e.property.cite;
+      if (e.property.expectation == checker::Expectation::Always) still_violated = !e.property.holds(m, path.states.back());
+    }
   out << readable_trace(m, path, {.scenario_file = scenario_file, .scenario_text = text,
                                   .property = property, .property_cite = cite, .search = ""});
   out << fmt::format("replay: ok, {} steps, every one a legal transition\n", path.actions.size());
+  if (!still_violated) out << fmt::format("note: the final state does not violate {}\n", property);
   return exit_holds;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -90,7 +91,7 @@ const toml::table& table_at(const Loader& l, const toml::node& n, std::string_vi
 
 const toml::array& tables_at(const Loader& l, const toml::node& n, std::string_view what) {
   const toml::array* a = n.as_array();
-  if (a == nullptr || !a->is_array_of_tables())
+  if (a == nullptr || (!a->empty() && !a->is_array_of_tables()))
     l.fail(n, fmt::format("{} must be an array of tables ([[{}]])", what, what));
   return *a;
 }
@@ -222,6 +223,8 @@ model::Scenario parse_scenario(std::string_view text, const std::string& origin)
 }
 
 model::Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw ScenarioError(path, 0, "not a readable file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, 0, "cannot open the scenario file");
   std::ostringstream text;

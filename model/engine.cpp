@@ -22,16 +22,15 @@ void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
   in_flight.insert(std::upper_bound(in_flight.begin(), in_flight.end(), e, pair_less), e);
 }
 
-int in_flight_to(const std::vector<Envelope>& in_flight, AgentId a) {
-  return static_cast<int>(std::count_if(in_flight.begin(), in_flight.end(),
-                                        [a](const Envelope& e) { return e.to == a; }));
-}
 
 // ---- messages --------------------------------------------------------------------------
 
 void Engine::send(Envelope e) {
-  const int queued = in_flight_to(s_.in_flight, e.to) + in_flight_to(outbox_, e.to);
-  if (queued >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
+  if (queued_.empty()) {  // Counted once per engine: sends are O(1) after that.
+    queued_.assign(s_.agents.size(), 0);
+    for (const Envelope& m : s_.in_flight) ++queued_[m.to];
+  }
+  if (queued_[e.to]++ >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
   if (log_ != nullptr) log_->agents[e.from].sent.push_back(e);
   if (buffer_) outbox_.push_back(e);
   else enqueue(s_.in_flight, e);
@@ -43,7 +42,8 @@ void Engine::broadcast(AgentId from, MessageKind kind, ObjectId object) {
 }
 
 void Engine::flush_outbox() {
-  for (const Envelope& e : outbox_) enqueue(s_.in_flight, e);
+  s_.in_flight.insert(s_.in_flight.end(), outbox_.begin(), outbox_.end());
+  std::stable_sort(s_.in_flight.begin(), s_.in_flight.end(), pair_less);  // Keeps send order per pair.
   outbox_.clear();
 }
 

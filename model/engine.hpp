@@ -30,7 +30,7 @@ class Engine {
   /// Motion module: the complete group carrying object `o` moves it one cell.
   bool carry(ObjectId o);
 
-  /// Messages sent so far are queued here until `flush_outbox`, if `buffer` is set.
+  /// Messages sent from now on wait in an outbox until `flush_outbox`, if `buffer` is set.
   void buffer_sends(bool buffer) { buffer_ = buffer; }
   /// Moves buffered messages into flight, keeping the canonical (to, from) order.
   void flush_outbox();
@@ -63,12 +63,10 @@ class Engine {
   StepLog* log_;
   bool buffer_ = false;
   std::vector<Envelope> outbox_;
+  std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.
 };
 
 /// Inserts `e` into `in_flight` after every message with the same or a smaller (to, from).
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e);
-
-/// Number of messages in flight to `a`.
-[[nodiscard]] int in_flight_to(const std::vector<Envelope>& in_flight, AgentId a);
 
 }  // namespace sortcheck::model

@@ -1,0 +1,33 @@
+#pragma once
+/// Helpers for the CLI tests: running the sortcheck binary, files in a fresh temporary
+/// directory, and the paths of the examples and the bad inputs in tests/cli/data/.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sortcheck::cli::testing {
+
+/// What one run of the binary did.
+struct Run {
+  int exit = -1;  ///< The exit status, or -1 if the process did not exit normally.
+  std::string out, err;
+};
+
+/// Runs SORTCHECK_BINARY with `args` (no shell interpretation) and captures both streams.
+[[nodiscard]] Run run(const std::vector<std::string>& args);
+
+/// A directory under the system temporary directory, fresh for this process and removed
+/// when it ends.
+[[nodiscard]] const std::filesystem::path& temp_dir();
+
+[[nodiscard]] std::string read_text(const std::filesystem::path& file);
+void write_text(const std::filesystem::path& file, const std::string& text);
+
+/// The scenario files examples/*.toml, sorted.
+[[nodiscard]] std::vector<std::filesystem::path> example_files();
+
+[[nodiscard]] std::string example(const std::string& name);    ///< examples/NAME
+[[nodiscard]] std::string data_file(const std::string& name);  ///< tests/cli/data/NAME
+
+}  // namespace sortcheck::cli::testing

@@ -1,0 +1,153 @@
+/// `sortcheck check` through the binary: invalid scenarios and bad usage exit 2, verdicts
+/// exit 0, 1 and 3 (cli.md "Exit status"), and the summary's JSON form.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "binary.hpp"
+
+namespace {
+
+using sortcheck::cli::testing::data_file;
+using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::temp_dir;
+
+[[nodiscard]] bool contains(const std::string& text, std::string_view part) {
+  return text.find(part) != std::string::npos;
+}
+
+/// "a-b.toml" -> "a_b": a GoogleTest parameter name.
+[[nodiscard]] std::string test_name(std::string s) {
+  s = s.substr(0, s.find('.'));
+  for (char& c : s)
+    if (c == '-') c = '_';
+  return s;
+}
+
+struct BadFile {
+  std::string file;
+  int line;
+};
+
+void PrintTo(const BadFile& b, std::ostream* os) { *os << b.file; }
+
+class CheckBadScenario : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(CheckBadScenario, ExitsTwoNamingFileAndLine) {
+  const std::string path = data_file(GetParam().file);
+  const auto r = run({"check", path, "--quiet"});
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, fmt::format("{}:{}: ", path, GetParam().line))) << r.err;
+  EXPECT_FALSE(contains(r.out, "result:")) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(DataFiles, CheckBadScenario,
+                         ::testing::Values(BadFile{"unknown-agent-key.toml", 9},
+                                           BadFile{"overlapping-subareas.toml", 9},
+                                           BadFile{"object-outside.toml", 11},
+                                           BadFile{"syntax-error.toml", 5},
+                                           BadFile{"too-few-agents.toml", 12},
+                                           BadFile{"two-objects-one-cell.toml", 14}),
+                         [](const auto& p) { return test_name(p.param.file); });
+
+TEST(CheckCommand, NonexistentScenarioExitsTwo) {
+  const std::string path = (temp_dir() / "no-such-file.toml").string();
+  const auto r = run({"check", path, "--quiet"});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_TRUE(contains(r.err, path)) << r.err;
+}
+
+TEST(CheckCommand, DirectoryAsScenarioExitsTwo) {
+  const auto r = run({"check", temp_dir().string(), "--quiet"});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_TRUE(contains(r.err, temp_dir().string())) << r.err;
+}
+
+struct Usage {
+  std::string name;
+  std::vector<std::string> options;
+};
+
+void PrintTo(const Usage& u, std::ostream* os) { *os << u.name; }
+
+class CheckUsageError : public ::testing::TestWithParam<Usage> {};
+
+TEST_P(CheckUsageError, ExitsTwoWithoutAVerdict) {
+  std::vector<std::string> args{"check", example("single-large.toml"), "--quiet"};
+  args.insert(args.end(), GetParam().options.begin(), GetParam().options.end());
+  const auto r = run(args);
+  EXPECT_EQ(r.exit, 2) << r.out << r.err;
+  EXPECT_FALSE(contains(r.out, "result:")) << r.out;
+  EXPECT_TRUE(contains(r.err, "sortcheck: ")) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, CheckUsageError,
+    ::testing::Values(Usage{"UnknownStrategy", {"--strategy", "nope"}},
+                      Usage{"UnknownSemantics", {"--semantics", "parallel"}},
+                      Usage{"UnknownProperty", {"--property", "liveness"}},
+                      Usage{"TerminationNotImplemented", {"--property", "termination"}},
+                      Usage{"EmptyPropertyName", {"--property", "safety,,deadlock"}},
+                      Usage{"ZeroLatency", {"--latency", "0"}},
+                      Usage{"LatencyUnderAsync", {"--semantics", "async", "--latency", "2"}},
+                      Usage{"UnknownSearch", {"--search", "xyz"}},
+                      Usage{"UnknownOption", {"--frobnicate"}},
+                      Usage{"NonNumericMaxStates", {"--max-states", "many"}}),
+    [](const auto& p) { return p.param.name; });
+
+TEST(CheckCommand, SingleLargeHoldsWithExitZero) {
+  const auto r = run({"check", example("single-large.toml"), "--quiet"});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "result: holds\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "property: -\n")) << r.out;
+}
+
+TEST(CheckCommand, PaperSection4DeadlocksWithExitOne) {
+  const auto r = run({"check", example("paper-section4.toml"), "--quiet"});
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_TRUE(contains(r.out, "result: violated\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "property: deadlock\n")) << r.out;
+}
+
+TEST(CheckCommand, MaxStatesBoundGivesIncompleteWithExitThree) {
+  const auto r = run({"check", example("single-large.toml"), "--semantics", "async", "--max-states", "100", "--quiet"});
+  EXPECT_EQ(r.exit, 3) << r.err;
+  EXPECT_TRUE(contains(r.out, "result: incomplete\n")) << r.out;
+}
+
+/// The last line of `out`, parsed as JSON.
+[[nodiscard]] nlohmann::json last_line_json(const std::string& out) {
+  const std::string body = out.substr(0, out.find_last_not_of('\n') + 1);
+  return nlohmann::json::parse(body.substr(body.rfind('\n') + 1));
+}
+
+TEST(CheckCommand, JsonSummaryIsOneObjectOnTheLastLine) {
+  const auto r = run({"check", example("paper-section4.toml"), "--json", "--quiet"});
+  EXPECT_EQ(r.exit, 1) << r.err;
+  const auto summary = last_line_json(r.out);
+  ASSERT_TRUE(summary.is_object()) << r.out;
+  for (const char* key : {"result", "property", "strategy", "semantics", "states", "transitions", "depth",
+                          "seconds", "states_per_second", "peak_memory_mb"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["result"], "violated");
+  EXPECT_EQ(summary["property"], "deadlock");
+  EXPECT_EQ(summary["strategy"], "base");
+  EXPECT_EQ(summary["semantics"], "sync");
+  EXPECT_GT(summary["states"].get<long>(), 0);
+}
+
+TEST(CheckCommand, JsonSummaryOfAHoldingCheckHasANullProperty) {
+  const auto r = run({"check", example("single-large.toml"), "--json", "--quiet"});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  const auto summary = last_line_json(r.out);
+  EXPECT_EQ(summary["result"], "holds");
+  EXPECT_TRUE(summary["property"].is_null());
+}
+
+}  // namespace

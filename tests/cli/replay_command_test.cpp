@@ -1,0 +1,122 @@
+/// `sortcheck replay`: a trace written by `check --trace-json` replays (exit 0); a trace
+/// with an illegal step exits 1; a malformed one exits 2 (cli.md).
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "binary.hpp"
+
+namespace {
+
+using nlohmann::json;
+using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::read_text;
+using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::Run;
+using sortcheck::cli::testing::temp_dir;
+using sortcheck::cli::testing::write_text;
+
+/// The JSON trace of the §4 deadlock under `semantics`, written once per process.
+[[nodiscard]] const json& trace(const std::string& semantics) {
+  static std::map<std::string, json> traces;
+  if (const auto it = traces.find(semantics); it != traces.end()) return it->second;
+  const auto file = temp_dir() / ("trace-" + semantics + ".json");
+  const auto r = run({"check", example("paper-section4.toml"), "--semantics", semantics, "--quiet", "--trace",
+                      (temp_dir() / "trace.txt").string(), "--trace-json", file.string()});
+  EXPECT_EQ(r.exit, 1) << r.err;
+  return traces[semantics] = json::parse(read_text(file));
+}
+
+[[nodiscard]] Run replay(const std::string& text) {
+  const auto file = temp_dir() / "edited.json";
+  write_text(file, text);
+  return run({"replay", file.string()});
+}
+
+class ReplayRoundTrip : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReplayRoundTrip, TraceOfTheSection4DeadlockReplays) {
+  const auto r = replay(trace(GetParam()).dump(1));
+  EXPECT_EQ(r.exit, 0) << r.err;
+  EXPECT_NE(r.out.find("counterexample to deadlock"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("replay: ok"), std::string::npos) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Semantics, ReplayRoundTrip, ::testing::Values("sync", "async"),
+                         [](const auto& p) { return p.param; });
+
+/// One corruption of the trace under `semantics`: an edit, then the first `keep`
+/// characters of the result are written; and the exit status it must give.
+struct Corruption {
+  std::string name;
+  std::string semantics;
+  void (*edit)(json& t);
+  int exit;
+  std::size_t keep = std::string::npos;
+};
+
+[[nodiscard]] json& middle_step(json& t) { return t["steps"][t["steps"].size() / 2]; }
+
+[[nodiscard]] json& first_choice(json& t) {
+  for (auto& step : t["steps"])
+    if (!step["action"]["choices"].empty()) return step["action"]["choices"][0];
+  throw std::logic_error("the trace has no step with choices");
+}
+
+void unchanged(json&) {}
+
+const Corruption corruptions[] = {
+    {"ChangedAgent", "sync", [](json& t) { middle_step(t)["action"]["agent"] = 1; }, 1},
+    {"ChangedKind", "sync", [](json& t) { middle_step(t)["action"]["kind"] = "step"; }, 1},
+    {"AddedChoice", "sync", [](json& t) { middle_step(t)["action"]["choices"].push_back(0); }, 1},
+    {"ChangedChoice", "async", [](json& t) { first_choice(t) = first_choice(t) == 0 ? 1 : 0; }, 1},
+    {"ChangedStepState", "sync",
+     [](json& t) {
+       auto& hex = middle_step(t)["state"].get_ref<std::string&>();
+       hex.back() = hex.back() == '0' ? '1' : '0';
+     },
+     1},
+    {"ChangedInitialState", "sync", [](json& t) { t["initial"]["state"] = "00"; }, 1},
+    {"NoSuchInitialState", "sync", [](json& t) { t["initial"]["index"] = 999; }, 1},
+    {"Truncated", "sync", unchanged, 2, 1000},
+    {"Empty", "sync", unchanged, 2, 0},
+    {"NotAnObject", "sync", [](json& t) { t = json::array({1, 2}); }, 2},
+    {"MissingSteps", "sync", [](json& t) { t.erase("steps"); }, 2},
+    {"MissingStepState", "sync", [](json& t) { middle_step(t).erase("state"); }, 2},
+    {"MissingActionKind", "sync", [](json& t) { middle_step(t)["action"].erase("kind"); }, 2},
+    {"UnknownActionKind", "sync", [](json& t) { middle_step(t)["action"]["kind"] = "jump"; }, 2},
+    {"NegativeAgent", "sync", [](json& t) { middle_step(t)["action"]["agent"] = -1; }, 2},
+    {"StringChoice", "sync", [](json& t) { middle_step(t)["action"]["choices"].push_back("x"); }, 2},
+    {"WrongFormat", "sync", [](json& t) { t["format"] = "other-trace"; }, 2},
+    {"WrongVersion", "sync", [](json& t) { t["version"] = 2; }, 2},
+    {"UnknownStrategy", "sync", [](json& t) { t["strategy"] = "nope"; }, 2},
+    {"ZeroLatency", "sync", [](json& t) { t["latency"] = 0; }, 2},
+    {"InvalidScenario", "sync", [](json& t) { t["scenario"]["toml"] = "colour = 1\n"; }, 2},
+};
+
+void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
+
+class ReplayCorrupted : public ::testing::TestWithParam<Corruption> {};
+
+TEST_P(ReplayCorrupted, ExitsWithTheContractStatus) {
+  json t = trace(GetParam().semantics);
+  GetParam().edit(t);
+  const auto r = replay(t.dump(1).substr(0, GetParam().keep));
+  EXPECT_EQ(r.exit, GetParam().exit) << r.err;
+  EXPECT_NE(r.err.find("edited.json"), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Traces, ReplayCorrupted, ::testing::ValuesIn(corruptions),
+                         [](const auto& p) { return p.param.name; });
+
+TEST(ReplayCommand, NonexistentTraceExitsTwo) {
+  const auto r = run({"replay", (temp_dir() / "no-such-trace.json").string()});
+  EXPECT_EQ(r.exit, 2);
+}
+
+}  // namespace
