@@ -7,6 +7,7 @@
 /// not a valid end. The search stops at the first violation or at the first bound hit.
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cstdio>
 #include <span>
@@ -44,20 +45,24 @@ class Progress {
   Clock::time_point start_, last_;
 };
 
-/// The frontier: a FIFO of ids (BFS stores ids in discovery order, so it is a cursor) or a
-/// LIFO stack (DFS).
+/// The frontier. DFS keeps a stack of (id, depth). BFS needs no storage: the store hands
+/// out ids in discovery order, so the FIFO is the id range [head, pushed), and depths are
+/// kept as the first id of each level.
 class Frontier {
  public:
   explicit Frontier(SearchOrder order) : order_(order) {}
   void push(StateId id, std::uint32_t depth) {
-    if (order_ == SearchOrder::Dfs) stack_.push_back({id, depth});
-    else fifo_.push_back({id, depth});
+    if (order_ == SearchOrder::Dfs) {
+      stack_.push_back({id, depth});
+      return;
+    }
+    assert(id == pushed_ && "BFS pushes every new id, in order");
+    if (levels_.empty() || levels_.back().second != depth) levels_.push_back({id, depth});
+    ++pushed_;
   }
-  [[nodiscard]] bool empty() const {
-    return order_ == SearchOrder::Dfs ? stack_.empty() : head_ == fifo_.size();
-  }
+  [[nodiscard]] bool empty() const { return size() == 0; }
   [[nodiscard]] std::size_t size() const {
-    return order_ == SearchOrder::Dfs ? stack_.size() : fifo_.size() - head_;
+    return order_ == SearchOrder::Dfs ? stack_.size() : pushed_ - head_;
   }
   std::pair<StateId, std::uint32_t> pop() {
     if (order_ == SearchOrder::Dfs) {
@@ -65,13 +70,16 @@ class Frontier {
       stack_.pop_back();
       return top;
     }
-    return fifo_[head_++];
+    const StateId id = head_++;
+    while (level_ + 1 < levels_.size() && levels_[level_ + 1].first <= id) ++level_;
+    return {id, levels_[level_].second};
   }
 
  private:
   SearchOrder order_;
-  std::vector<std::pair<StateId, std::uint32_t>> stack_, fifo_;
-  std::size_t head_ = 0;
+  std::vector<std::pair<StateId, std::uint32_t>> stack_, levels_;
+  StateId head_ = 0, pushed_ = 0;
+  std::size_t level_ = 0;
 };
 
 /// Follows parents from `id` back to an initial state.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstring>
+#include <stdexcept>
 
 #include "checker/hash.hpp"
 
@@ -14,12 +15,41 @@ constexpr std::size_t initial_slots = 1024;
 }  // namespace
 
 StateStore::StateStore()
-    : offsets_{0}, table_(initial_slots, no_state), tags_(initial_slots, 0),
-      mask_(initial_slots - 1) {}
+    : table_(initial_slots, no_state), tags_(initial_slots, 0), mask_(initial_slots - 1) {}
 
 std::span<const std::uint8_t> StateStore::bytes(StateId id) const {
   assert(id < size());
-  return {arena_.data() + offsets_[id], static_cast<std::size_t>(offsets_[id + 1] - offsets_[id])};
+  const std::uint64_t where = records_[id].where;
+  const std::uint8_t* p = arena_[where >> block_bits].get() + (where & (block_bytes - 1));
+  std::size_t length = 0;
+  for (int shift = 0;; shift += 7) {  // LEB128 length prefix.
+    const std::uint8_t b = *p++;
+    length |= static_cast<std::size_t>(b & 0x7F) << shift;
+    if ((b & 0x80) == 0) break;
+  }
+  return {p, length};
+}
+
+std::uint64_t StateStore::append(std::span<const std::uint8_t> bytes) {
+  std::uint8_t prefix[10];
+  std::size_t n = 0;
+  for (std::size_t v = bytes.size(); ; v >>= 7) {
+    prefix[n++] = static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0));
+    if (v < 0x80) break;
+  }
+  const std::size_t need = n + bytes.size();
+  if (need > block_bytes) throw std::length_error("a state's encoding exceeds 1 MiB");
+  if (arena_used_ + need > block_bytes) {
+    arena_.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(block_bytes));
+    arena_used_ = 0;
+  }
+  std::uint8_t* p = arena_.back().get() + arena_used_;
+  std::memcpy(p, prefix, n);
+  if (!bytes.empty()) std::memcpy(p + n, bytes.data(), bytes.size());
+  const std::uint64_t where = (static_cast<std::uint64_t>(arena_.size() - 1) << block_bits) | arena_used_;
+  arena_used_ += need;
+  payload_ += bytes.size();
+  return where;
 }
 
 bool StateStore::equal(StateId id, std::span<const std::uint8_t> bytes) const {
@@ -40,9 +70,7 @@ std::pair<StateId, bool> StateStore::insert(std::span<const std::uint8_t> bytes,
       assert(new_id != no_state && "state store full");
       table_[slot] = new_id;
       tags_[slot] = tag;
-      arena_.insert(arena_.end(), bytes.begin(), bytes.end());
-      offsets_.push_back(arena_.size());
-      parents_.push_back(parent);
+      records_.push_back({append(bytes), parent});
       return {new_id, true};
     }
     if (tags_[slot] == tag && equal(id, bytes)) return {id, false};
@@ -67,9 +95,8 @@ void StateStore::grow() {
 }
 
 std::size_t StateStore::memory_bytes() const {
-  return arena_.capacity() + offsets_.capacity() * sizeof(std::uint64_t) +
-         parents_.capacity() * sizeof(Parent) + table_.capacity() * sizeof(StateId) +
-         tags_.capacity() * sizeof(std::uint32_t);
+  return arena_.size() * block_bytes + arena_.capacity() * sizeof(void*) + records_.memory_bytes() +
+         table_.capacity() * sizeof(StateId) + tags_.capacity() * sizeof(std::uint32_t);
 }
 
 }  // namespace sortcheck::checker

@@ -6,9 +6,12 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
+
+#include "checker/chunked_array.hpp"
 
 namespace sortcheck::checker {
 
@@ -22,8 +25,9 @@ struct Parent {
   std::uint32_t action = 0;
 };
 
-/// An insert-only set of byte strings with dense ids. Open addressing with linear probing
-/// over ids; keys are compared byte for byte in the arena.
+/// An insert-only set of byte strings with dense ids. Strings live in an arena of 1 MiB
+/// blocks, each prefixed by its length; open addressing with linear probing maps hashes to
+/// ids, with 32 hash bits per slot so that most probes need no byte comparison.
 class StateStore {
  public:
   StateStore();
@@ -32,21 +36,31 @@ class StateStore {
   std::pair<StateId, bool> insert(std::span<const std::uint8_t> bytes, Parent parent);
 
   [[nodiscard]] std::span<const std::uint8_t> bytes(StateId id) const;
-  [[nodiscard]] Parent parent(StateId id) const { return parents_[id]; }
-  [[nodiscard]] std::size_t size() const { return parents_.size(); }
+  [[nodiscard]] Parent parent(StateId id) const { return records_[id].parent; }
+  [[nodiscard]] std::size_t size() const { return records_.size(); }
 
   /// Bytes held by the store's own containers (arena, offsets, parents, table).
   [[nodiscard]] std::size_t memory_bytes() const;
-  /// Bytes of encoded state data alone (the arena's used part).
-  [[nodiscard]] std::size_t payload_bytes() const { return arena_.size(); }
+  /// Bytes of encoded state data alone.
+  [[nodiscard]] std::size_t payload_bytes() const { return payload_; }
 
  private:
   void grow();
   [[nodiscard]] bool equal(StateId id, std::span<const std::uint8_t> bytes) const;
 
-  std::vector<std::uint8_t> arena_;
-  std::vector<std::uint64_t> offsets_;  // offsets_[id] .. offsets_[id + 1]
-  std::vector<Parent> parents_;
+  struct Record {
+    std::uint64_t where;  // Block << 20 | offset of the length prefix.
+    Parent parent;
+  };
+  static constexpr int block_bits = 20;
+  static constexpr std::size_t block_bytes = std::size_t{1} << block_bits;
+
+  [[nodiscard]] std::uint64_t append(std::span<const std::uint8_t> bytes);
+
+  std::vector<std::unique_ptr<std::uint8_t[]>> arena_;
+  std::size_t arena_used_ = block_bytes;  // Bytes used in the last block.
+  std::size_t payload_ = 0;
+  ChunkedArray<Record> records_;
   std::vector<StateId> table_;          // slot -> id, or no_state
   std::vector<std::uint32_t> tags_;     // slot -> high hash bits, to skip most compares
   std::size_t mask_ = 0;
