@@ -36,7 +36,8 @@ class Progress {
     last_ = now;
     const double secs = std::chrono::duration<double>(now - start_).count();
     std::fprintf(out_, "progress: %llu states, %.0f states/s, depth %u, frontier %zu, %.0fs\n",
-                 static_cast<unsigned long long>(states), static_cast<double>(states) / secs, depth, frontier, secs);
+                 static_cast<unsigned long long>(states), static_cast<double>(states) / secs, depth,
+                 frontier, secs);
     std::fflush(out_);
   }
 

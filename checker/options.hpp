@@ -39,7 +39,9 @@ struct Stats {
   std::uint64_t store_bytes = 0;    ///< Memory held by the visited store.
   std::uint64_t payload_bytes = 0;  ///< Encoded state bytes alone.
   double peak_memory_mb = 0;        ///< Peak resident set of the process.
-  [[nodiscard]] double states_per_second() const { return seconds > 0 ? static_cast<double>(states) / seconds : 0; }
+  [[nodiscard]] double states_per_second() const {
+    return seconds > 0 ? static_cast<double>(states) / seconds : 0;
+  }
 };
 
 /// The outcome of one exploration. On a violation, `path` holds the index of the initial

@@ -33,7 +33,7 @@ std::span<const std::uint8_t> StateStore::bytes(StateId id) const {
 std::uint64_t StateStore::append(std::span<const std::uint8_t> bytes) {
   std::uint8_t prefix[10];
   std::size_t n = 0;
-  for (std::size_t v = bytes.size(); ; v >>= 7) {
+  for (std::size_t v = bytes.size();; v >>= 7) {
     prefix[n++] = static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0));
     if (v < 0x80) break;
   }
@@ -46,7 +46,8 @@ std::uint64_t StateStore::append(std::span<const std::uint8_t> bytes) {
   std::uint8_t* p = arena_.back().get() + arena_used_;
   std::memcpy(p, prefix, n);
   if (!bytes.empty()) std::memcpy(p + n, bytes.data(), bytes.size());
-  const std::uint64_t where = (static_cast<std::uint64_t>(arena_.size() - 1) << block_bits) | arena_used_;
+  const std::uint64_t where =
+      (static_cast<std::uint64_t>(arena_.size() - 1) << block_bits) | arena_used_;
   arena_used_ += need;
   payload_ += bytes.size();
   return where;

@@ -61,8 +61,8 @@ class StateStore {
   std::size_t arena_used_ = block_bytes;  // Bytes used in the last block.
   std::size_t payload_ = 0;
   ChunkedArray<Record> records_;
-  std::vector<StateId> table_;          // slot -> id, or no_state
-  std::vector<std::uint32_t> tags_;     // slot -> high hash bits, to skip most compares
+  std::vector<StateId> table_;       // slot -> id, or no_state
+  std::vector<std::uint32_t> tags_;  // slot -> high hash bits, to skip most compares
   std::size_t mask_ = 0;
 };
 

@@ -20,39 +20,38 @@ namespace sortcheck::checker {
 /// action per nondeterministic choice; `next_state(s, a)` returns the successor;
 /// `is_valid_end(s)` tells a terminal state that is fine (the task is finished).
 template <class M>
-concept TransitionSystem =
-    std::regular<typename M::State> && std::copyable<typename M::Action> &&
+concept TransitionSystem = std::regular<typename M::State> && std::copyable<typename M::Action> &&
     requires(const M& m, const typename M::State& s, const typename M::Action& a,
              std::vector<typename M::State>& states, std::vector<typename M::Action>& actions) {
-      m.init_states(states);
-      m.actions(s, actions);
-      { m.next_state(s, a) } -> std::same_as<typename M::State>;
-      { m.is_valid_end(s) } -> std::convertible_to<bool>;
-    };
+  m.init_states(states);
+  m.actions(s, actions);
+  { m.next_state(s, a) } -> std::same_as<typename M::State>;
+  { m.is_valid_end(s) } -> std::convertible_to<bool>;
+};
 
 /// Optional: `for_each_successor(s, visit)` calls `visit(action, successor)` for every
 /// action of `s`, in the order of `actions(s)`. A model that can build successors without
 /// allocating (reusing one scratch state) offers it; the explorer prefers it.
 template <class M>
-concept HasSuccessorVisitor =
-    TransitionSystem<M> && requires(const M& m, const typename M::State& s,
-                                    void (*visit)(const typename M::Action&, const typename M::State&)) {
-      m.for_each_successor(s, visit);
-    };
+concept HasSuccessorVisitor = TransitionSystem<M> &&
+    requires(const M& m, const typename M::State& s,
+             void (*visit)(const typename M::Action&, const typename M::State&)) {
+  m.for_each_successor(s, visit);
+};
 
 /// Optional: a compact byte encoding for the state store. `decode(encode(s)) == s`.
 template <class M>
 concept HasCodec = TransitionSystem<M> &&
-                   requires(const M& m, const typename M::State& s, std::vector<std::uint8_t>& out,
-                            std::span<const std::uint8_t> bytes) {
-                     m.encode(s, out);
-                     { m.decode(bytes) } -> std::same_as<typename M::State>;
-                   };
+    requires(const M& m, const typename M::State& s, std::vector<std::uint8_t>& out,
+             std::span<const std::uint8_t> bytes) {
+  m.encode(s, out);
+  { m.decode(bytes) } -> std::same_as<typename M::State>;
+};
 
 /// A model the checker can store: it has a codec, or a trivially copyable state.
 template <class M>
-concept StorableSystem =
-    TransitionSystem<M> && (HasCodec<M> || std::is_trivially_copyable_v<typename M::State>);
+concept StorableSystem = TransitionSystem<M> &&
+    (HasCodec<M> || std::is_trivially_copyable_v<typename M::State>);
 
 /// Calls `visit(action, successor)` for every action of `s`, in order.
 template <TransitionSystem M, class Visit>

@@ -46,7 +46,9 @@ void write_file(const std::string& path, const std::string& text) {
 
 [[nodiscard]] model::StrategyTable strategy_named(const std::string& name) {
   const auto s = model::find_strategy(name);
-  if (!s) throw UsageError(fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
+  if (!s)
+    throw UsageError(
+        fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
   return *s;
 }
 
@@ -68,7 +70,9 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   const auto& st = r.stats;
   nlohmann::json j = {
       {"result", checker::verdict_name(r.verdict)},
-      {"property", r.property.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::string(properties::group_of(r.property)))},
+      {"property", r.property.empty()
+                       ? nlohmann::json(nullptr)
+                       : nlohmann::json(std::string(properties::group_of(r.property)))},
       {"strategy", req.strategy},
       {"semantics", req.semantics},
       {"states", st.states},
@@ -87,16 +91,19 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     return;
   }
   out << fmt::format("result: {}\n", checker::verdict_name(r.verdict));
-  out << fmt::format("property: {}\n", r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
+  out << fmt::format("property: {}\n",
+                     r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
   if (!r.property.empty()) out << fmt::format("rule: {}\n", r.property);
   if (r.verdict == checker::Verdict::Incomplete)
     out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
   out << fmt::format("checked: {}\n", fmt::join(sel.groups, ","));
-  if (!sel.not_checked.empty()) out << fmt::format("not checked (not implemented): {}\n", fmt::join(sel.not_checked, ","));
+  if (!sel.not_checked.empty())
+    out << fmt::format("not checked (not implemented): {}\n", fmt::join(sel.not_checked, ","));
   out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
-  out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions, st.depth);
-  out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n", st.seconds,
-                     st.states_per_second(), st.peak_memory_mb);
+  out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
+                     st.depth);
+  out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
+                     st.seconds, st.states_per_second(), st.peak_memory_mb);
 }
 
 [[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
@@ -126,26 +133,33 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       .memory_limit_mb = req.memory_limit_mb,
       .progress = req.progress ? stderr : nullptr,
   };
-  const auto result = checker::explore(m, std::span<const properties::Property>(selection.properties), options);
+  const auto result =
+      checker::explore(m, std::span<const properties::Property>(selection.properties), options);
 
   if (result.verdict == checker::Verdict::Violated) {
     std::string why;
     const auto path = checker::replay_indices(m, result.path, &why);
     if (!path) throw std::logic_error("counterexample does not replay: " + why);
-    const TraceHeader header{.scenario_file = req.scenario, .scenario_text = text,
-                             .property = result.property, .property_cite = std::string(cite_of(result.property)),
+    const TraceHeader header{.scenario_file = req.scenario,
+                             .scenario_text = text,
+                             .property = result.property,
+                             .property_cite = std::string(cite_of(result.property)),
                              .search = req.search};
     // Validate before printing: the final state must violate the property.
     for (const auto& p : selection.properties)
       if (p.name == result.property && p.expectation == checker::Expectation::Always &&
           p.holds(m, path->states.back()))
         throw std::logic_error("replayed counterexample does not violate " + result.property);
-    const std::string trace = readable_trace(m, *path, header) +
-                              fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/"));
-    if (req.trace_file.empty()) out << trace;
-    else write_file(req.trace_file, trace);
+    const std::string trace =
+        readable_trace(m, *path, header) +
+        fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/"));
+    if (req.trace_file.empty())
+      out << trace;
+    else
+      write_file(req.trace_file, trace);
     if (!req.trace_json_file.empty())
-      write_file(req.trace_json_file, json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
+      write_file(req.trace_json_file,
+                 json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
   }
   print_summary(out, result, req, selection, req.json);
   switch (result.verdict) {

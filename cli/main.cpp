@@ -1,7 +1,6 @@
 /// sortcheck: the composition root. Parses the command line (cli.md) and dispatches.
 
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -9,27 +8,39 @@
 
 int main(int argc, char** argv) {
   using namespace sortcheck;
-  CLI::App app{"sortcheck: an explicit-state model checker for Lin & Hsu's object-sorting protocol"};
+  CLI::App app{
+      "sortcheck: an explicit-state model checker for Lin & Hsu's object-sorting protocol"};
   app.require_subcommand(1);
 
   cli::CheckRequest req;
-  auto* check = app.add_subcommand("check", "explore a scenario's reachable states and check properties");
+  auto* check =
+      app.add_subcommand("check", "explore a scenario's reachable states and check properties");
   check->add_option("scenario", req.scenario, "scenario file (TOML)")->required();
-  check->add_option("--strategy", req.strategy, "strategy set: " + model::strategy_names())->capture_default_str();
+  check->add_option("--strategy", req.strategy, "strategy set: " + model::strategy_names())
+      ->capture_default_str();
   check->add_option("--semantics", req.semantics, "sync|async")->capture_default_str();
-  check->add_option("--latency", req.latency, "sync only: messages arrive 1..D time units after sending")
+  check
+      ->add_option("--latency", req.latency,
+                   "sync only: messages arrive 1..D time units after sending")
       ->capture_default_str();
-  check->add_option("--property", req.properties,
-                    "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
+  check
+      ->add_option(
+          "--property", req.properties,
+          "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
       ->capture_default_str();
-  check->add_option("--search", req.search, "bfs|dfs (bfs gives shortest counterexamples)")->capture_default_str();
+  check->add_option("--search", req.search, "bfs|dfs (bfs gives shortest counterexamples)")
+      ->capture_default_str();
   check->add_option("--threads", req.threads, "worker threads (0 = all cores)");
   check->add_option("--max-states", req.max_states, "stop after this many states: incomplete");
   check->add_option("--time-limit", req.time_limit, "stop after this many seconds: incomplete");
-  check->add_option("--memory-limit", req.memory_limit_mb, "stop at this resident memory (MB): incomplete");
-  check->add_option("--inbox-capacity", req.inbox_capacity, "messages in flight to one agent (default: scenario's)");
-  check->add_option("--trace", req.trace_file, "write the readable counterexample here (default stdout)");
-  check->add_option("--trace-json", req.trace_json_file, "write the counterexample as JSON for replay");
+  check->add_option("--memory-limit", req.memory_limit_mb,
+                    "stop at this resident memory (MB): incomplete");
+  check->add_option("--inbox-capacity", req.inbox_capacity,
+                    "messages in flight to one agent (default: scenario's)");
+  check->add_option("--trace", req.trace_file,
+                    "write the readable counterexample here (default stdout)");
+  check->add_option("--trace-json", req.trace_json_file,
+                    "write the counterexample as JSON for replay");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");
   bool quiet = false;
   check->add_flag("--quiet", quiet, "no progress line on stderr");
@@ -45,7 +56,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "sortcheck: " << e.what() << "\n" << "run 'sortcheck --help' for usage\n";
+    std::cerr << "sortcheck: " << e.what() << "\n"
+              << "run 'sortcheck --help' for usage\n";
     return cli::exit_usage;
   }
   req.progress = !quiet;

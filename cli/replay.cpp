@@ -27,10 +27,13 @@ struct Illegal : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-[[nodiscard]] const json& field(const json& j, const char* key, json::value_t type, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw Malformed(fmt::format("{}: missing '{}'", where, key));
+[[nodiscard]] const json& field(const json& j, const char* key, json::value_t type,
+                                const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw Malformed(fmt::format("{}: missing '{}'", where, key));
   const json& v = j.at(key);
-  const bool ok = v.type() == type || (type == json::value_t::number_integer && v.is_number_unsigned());
+  const bool ok =
+      v.type() == type || (type == json::value_t::number_integer && v.is_number_unsigned());
   if (!ok) throw Malformed(fmt::format("{}: '{}' has the wrong type", where, key));
   return v;
 }
@@ -79,42 +82,53 @@ struct Illegal : std::runtime_error {
   } catch (const json::parse_error& e) {
     throw Malformed(fmt::format("not JSON: {}", e.what()));
   }
-  if (field(root, "format", json::value_t::string, "trace").get<std::string>() != "sortcheck-trace" ||
+  if (field(root, "format", json::value_t::string, "trace").get<std::string>() !=
+          "sortcheck-trace" ||
       field(root, "version", json::value_t::number_integer, "trace").get<long long>() != 1)
     throw Malformed("not a sortcheck trace of version 1");
   const json& scenario = field(root, "scenario", json::value_t::object, "trace");
-  const auto scenario_file = field(scenario, "file", json::value_t::string, "scenario").get<std::string>();
+  const auto scenario_file =
+      field(scenario, "file", json::value_t::string, "scenario").get<std::string>();
   const auto text = field(scenario, "toml", json::value_t::string, "scenario").get<std::string>();
   model::Scenario sc = parse_scenario(text, fmt::format("{} (scenario {})", file, scenario_file));
-  const auto capacity = field(root, "inbox_capacity", json::value_t::number_integer, "trace").get<long long>();
+  const auto capacity =
+      field(root, "inbox_capacity", json::value_t::number_integer, "trace").get<long long>();
   if (capacity < 1 || capacity > 1'000'000) throw Malformed("trace: inbox_capacity out of range");
   sc.inbox_capacity = static_cast<int>(capacity);
-  const auto strategy_name = field(root, "strategy", json::value_t::string, "trace").get<std::string>();
+  const auto strategy_name =
+      field(root, "strategy", json::value_t::string, "trace").get<std::string>();
   const auto strategy = model::find_strategy(strategy_name);
   if (!strategy) throw Malformed(fmt::format("trace: unknown strategy '{}'", strategy_name));
-  const auto semantics = field(root, "semantics", json::value_t::string, "trace").get<std::string>();
-  if (semantics != "sync" && semantics != "async") throw Malformed("trace: unknown semantics " + semantics);
-  const auto latency = field(root, "latency", json::value_t::number_integer, "trace").get<long long>();
+  const auto semantics =
+      field(root, "semantics", json::value_t::string, "trace").get<std::string>();
+  if (semantics != "sync" && semantics != "async")
+    throw Malformed("trace: unknown semantics " + semantics);
+  const auto latency =
+      field(root, "latency", json::value_t::number_integer, "trace").get<long long>();
   if (latency < 1 || latency > 255) throw Malformed("trace: latency out of range");
   if (semantics == "async" && latency != 1) throw Malformed("trace: latency applies to sync only");
-  const Model m(model::World(std::move(sc)), *strategy,
-                {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
-                 .latency = static_cast<int>(latency)});
+  const Model m(
+      model::World(std::move(sc)), *strategy,
+      {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
+       .latency = static_cast<int>(latency)});
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;
   m.init_states(starts);
   const auto index = small(initial, "index", "initial");
-  if (index >= starts.size()) throw Illegal(fmt::format("initial: there is no initial state {}", index));
+  if (index >= starts.size())
+    throw Illegal(fmt::format("initial: there is no initial state {}", index));
   Path path;
   path.states.push_back(starts[index]);
-  if (field(initial, "state", json::value_t::string, "initial").get<std::string>() != hex_of(m, starts[index]))
+  if (field(initial, "state", json::value_t::string, "initial").get<std::string>() !=
+      hex_of(m, starts[index]))
     throw Illegal("initial: the recorded state is not the model's initial state");
   const json& steps = field(root, "steps", json::value_t::array, "trace");
   std::vector<model::Action> legal;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const std::string where = fmt::format("step {}", i + 1);
-    const model::Action a = parse_action(field(steps[i], "action", json::value_t::object, where), where);
+    const model::Action a =
+        parse_action(field(steps[i], "action", json::value_t::object, where), where);
     legal.clear();
     m.actions(path.states.back(), legal);
     if (std::find(legal.begin(), legal.end(), a) == legal.end())
@@ -122,7 +136,8 @@ struct Illegal : std::runtime_error {
                                 model::action_text(m, path.states.back(), a)));
     path.states.push_back(m.next_state(path.states.back(), a));
     path.actions.push_back(a);
-    if (field(steps[i], "state", json::value_t::string, where).get<std::string>() != hex_of(m, path.states.back()))
+    if (field(steps[i], "state", json::value_t::string, where).get<std::string>() !=
+        hex_of(m, path.states.back()))
       throw Illegal(where + ": the recorded state differs from the model's successor");
   }
   const std::string property = root.contains("property") && root["property"].is_string()
@@ -133,10 +148,15 @@ struct Illegal : std::runtime_error {
   for (const auto& e : properties::catalogue())
     if (e.property.name == property) {
       cite = e.property.cite;
-      if (e.property.expectation == checker::Expectation::Always) still_violated = !e.property.holds(m, path.states.back());
+      if (e.property.expectation == checker::Expectation::Always)
+        still_violated = !e.property.holds(m, path.states.back());
     }
-  out << readable_trace(m, path, {.scenario_file = scenario_file, .scenario_text = text,
-                                  .property = property, .property_cite = cite, .search = ""});
+  out << readable_trace(m, path,
+                        {.scenario_file = scenario_file,
+                         .scenario_text = text,
+                         .property = property,
+                         .property_cite = cite,
+                         .search = ""});
   out << fmt::format("replay: ok, {} steps, every one a legal transition\n", path.actions.size());
   if (!still_violated) out << fmt::format("note: the final state does not violate {}\n", property);
   return exit_holds;

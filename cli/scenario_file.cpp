@@ -1,6 +1,7 @@
 #include "cli/scenario_file.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -8,8 +9,6 @@
 #include <set>
 #include <sstream>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "model/names.hpp"
 
@@ -58,7 +57,8 @@ class Loader {
   [[nodiscard]] long integer(const toml::node& n, std::string_view what, long lo, long hi) const {
     const auto v = n.value_exact<int64_t>();
     if (!v) fail(n, fmt::format("{} must be an integer", what));
-    if (*v < lo || *v > hi) fail(n, fmt::format("{} must be between {} and {}, not {}", what, lo, hi, *v));
+    if (*v < lo || *v > hi)
+      fail(n, fmt::format("{} must be between {} and {}, not {}", what, lo, hi, *v));
     return static_cast<long>(*v);
   }
 
@@ -78,7 +78,8 @@ class Loader {
   void load_area(const toml::table& root, model::Scenario& s);
   void load_agents(const toml::table& root, model::Scenario& s, std::vector<long>& lines);
   void load_objects(const toml::table& root, model::Scenario& s);
-  void check_cover(const toml::table& root, const model::Scenario& s, const std::vector<long>& lines) const;
+  void check_cover(const toml::table& root, const model::Scenario& s,
+                   const std::vector<long>& lines) const;
 
   std::string origin_;
 };
@@ -99,8 +100,10 @@ const toml::array& tables_at(const Loader& l, const toml::node& n, std::string_v
 void Loader::load_area(const toml::table& root, model::Scenario& s) {
   const toml::table& area = table_at(*this, required(root, "area", "the scenario"), "area");
   only_keys(area, {"width", "height"}, "[area]");
-  s.width = static_cast<int>(integer(required(area, "width", "[area]"), "area.width", 1, max_cells));
-  s.height = static_cast<int>(integer(required(area, "height", "[area]"), "area.height", 1, max_cells));
+  s.width =
+      static_cast<int>(integer(required(area, "width", "[area]"), "area.width", 1, max_cells));
+  s.height =
+      static_cast<int>(integer(required(area, "height", "[area]"), "area.height", 1, max_cells));
   if (static_cast<long>(s.width) * s.height > max_cells)
     fail(area, fmt::format("the area has {} cells; at most {} are supported",
                            static_cast<long>(s.width) * s.height, max_cells));
@@ -116,11 +119,13 @@ void Loader::load_agents(const toml::table& root, model::Scenario& s, std::vecto
     only_keys(t, {"subarea"}, where);
     const toml::node& node = required(t, "subarea", where);
     const auto v = integers(node, where + " subarea", 4);
-    const Rect r{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3])};
-    if (r.x0 > r.x1 || r.y0 > r.y1) fail(node, where + ": subarea [x0, y0, x1, y1] needs x0 <= x1 and y0 <= y1");
+    const Rect r{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
+                 static_cast<int>(v[3])};
+    if (r.x0 > r.x1 || r.y0 > r.y1)
+      fail(node, where + ": subarea [x0, y0, x1, y1] needs x0 <= x1 and y0 <= y1");
     if (r.x0 < 0 || r.y0 < 0 || r.x1 >= s.width || r.y1 >= s.height)
-      fail(node, fmt::format("{}: subarea [{}, {}, {}, {}] has cells outside the {}x{} area", where, r.x0,
-                             r.y0, r.x1, r.y1, s.width, s.height));
+      fail(node, fmt::format("{}: subarea [{}, {}, {}, {}] has cells outside the {}x{} area", where,
+                             r.x0, r.y0, r.x1, r.y1, s.width, s.height));
     for (std::size_t j = 0; j < s.subareas.size(); ++j) {
       const Rect& o = s.subareas[j];
       if (r.x0 <= o.x1 && o.x0 <= r.x1 && r.y0 <= o.y1 && o.y0 <= r.y1)
@@ -144,8 +149,9 @@ void Loader::check_cover(const toml::table& root, const model::Scenario& s,
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x)
       if (!owned[static_cast<std::size_t>(y) * s.width + x])
-        fail(*root.get("area"), fmt::format("subareas do not cover the area: cell {} belongs to no agent",
-                                            model::cell_name({x, y})));
+        fail(*root.get("area"),
+             fmt::format("subareas do not cover the area: cell {} belongs to no agent",
+                         model::cell_name({x, y})));
 }
 
 void Loader::load_objects(const toml::table& root, model::Scenario& s) {
@@ -164,8 +170,8 @@ void Loader::load_objects(const toml::table& root, model::Scenario& s) {
       const toml::node& c = required(t, key, where);
       const auto v = integers(c, fmt::format("{} {}", where, key), 2);
       if (v[0] < 0 || v[1] < 0 || v[0] >= s.width || v[1] >= s.height)
-        fail(c, fmt::format("{}: {} = [{}, {}] is outside the {}x{} area", where, key, v[0], v[1], s.width,
-                            s.height));
+        fail(c, fmt::format("{}: {} = [{}, {}] is outside the {}x{} area", where, key, v[0], v[1],
+                            s.width, s.height));
       return Cell{static_cast<int>(v[0]), static_cast<int>(v[1])};
     };
     const Cell at = cell("at");
@@ -173,12 +179,15 @@ void Loader::load_objects(const toml::table& root, model::Scenario& s) {
     const toml::node& agents_node = required(t, "agents", where);
     const auto agents = agents_node.value_exact<int64_t>();
     if (!agents) fail(agents_node, where + ": agents must be an integer");
-    if (*agents < 1) fail(agents_node, fmt::format("{}: agents must be at least 1, not {}", where, *agents));
+    if (*agents < 1)
+      fail(agents_node, fmt::format("{}: agents must be at least 1, not {}", where, *agents));
     if (*agents > n)
-      fail(agents_node, fmt::format("{}: needs {} agents but the scenario has N = {} (N < n_max)", where,
-                                    *agents, n));
+      fail(agents_node, fmt::format("{}: needs {} agents but the scenario has N = {} (N < n_max)",
+                                    where, *agents, n));
     auto& other = at_cell[static_cast<std::size_t>(at.y) * s.width + at.x];
-    if (other) fail(*t.get("at"), fmt::format("{}: cell {} already holds o{}", where, model::cell_name(at), *other + 1));
+    if (other)
+      fail(*t.get("at"),
+           fmt::format("{}: cell {} already holds o{}", where, model::cell_name(at), *other + 1));
     other = i;
     s.objects.push_back({at, to, static_cast<int>(*agents)});
   }
@@ -215,7 +224,8 @@ model::Scenario parse_scenario(std::string_view text, const std::string& origin)
   try {
     root = toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
-    throw ScenarioError(origin, static_cast<long>(e.source().begin.line), std::string(e.description()));
+    throw ScenarioError(origin, static_cast<long>(e.source().begin.line),
+                        std::string(e.description()));
   }
   model::Scenario s = Loader(origin).load(root);
   if (s.name.empty()) s.name = origin;
@@ -224,7 +234,8 @@ model::Scenario parse_scenario(std::string_view text, const std::string& origin)
 
 model::Scenario load_scenario(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw ScenarioError(path, 0, "not a readable file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ScenarioError(path, 0, "not a readable file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, 0, "cannot open the scenario file");
   std::ostringstream text;

@@ -42,7 +42,8 @@ void full_state(std::string& out, const Model& m, const model::WorldState& s) {
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;
   for (const auto& e : sent) {
     const std::string what = model::message_text(e);
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == what; });
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == what; });
     if (it == groups.end()) {
       groups.push_back({what, {}});
       it = groups.end() - 1;
@@ -50,12 +51,13 @@ void full_state(std::string& out, const Model& m, const model::WorldState& s) {
     it->second.push_back(model::agent_name(e.to));
   }
   std::vector<std::string> parts;
-  for (const auto& [what, to] : groups) parts.push_back(fmt::format("{} to {}", what, fmt::join(to, ", ")));
+  for (const auto& [what, to] : groups)
+    parts.push_back(fmt::format("{} to {}", what, fmt::join(to, ", ")));
   return fmt::format("{}", fmt::join(parts, "; "));
 }
 
-void step_block(std::string& out, const model::WorldState& before,
-                const model::WorldState& after, const model::StepLog& log) {
+void step_block(std::string& out, const model::WorldState& before, const model::WorldState& after,
+                const model::StepLog& log) {
   for (std::size_t a = 0; a < after.agents.size(); ++a) {
     const auto& was = before.agents[a];
     const auto& now = after.agents[a];
@@ -63,11 +65,14 @@ void step_block(std::string& out, const model::WorldState& before,
     if (was == now && l.received.empty() && l.sent.empty() && l.notes.empty()) continue;
     std::string change(model::paper_name(was.phase));
     for (const model::Phase p : l.phases) change += fmt::format(" -> {}", model::paper_name(p));
-    const std::string where = was.pos == now.pos ? fmt::format("at {}", model::cell_name(now.pos))
-                                                 : fmt::format("{} -> {}", model::cell_name(was.pos),
-                                                               model::cell_name(now.pos));
-    const std::string module = !l.module.empty() ? l.module : std::string(model::module_of(was.phase));
-    out += fmt::format("  {} [{}] {} {}\n", model::agent_name(static_cast<AgentId>(a)), module, change, where);
+    const std::string where =
+        was.pos == now.pos
+            ? fmt::format("at {}", model::cell_name(now.pos))
+            : fmt::format("{} -> {}", model::cell_name(was.pos), model::cell_name(now.pos));
+    const std::string module =
+        !l.module.empty() ? l.module : std::string(model::module_of(was.phase));
+    out += fmt::format("  {} [{}] {} {}\n", model::agent_name(static_cast<AgentId>(a)), module,
+                       change, where);
     if (!l.received.empty()) {
       std::vector<std::string> got;
       for (const auto& e : l.received)
@@ -96,10 +101,11 @@ std::string wait_for_summary(const Model& m, const model::WorldState& s) {
       if (h.agent == a)
         queued.push_back(fmt::format("help({}) from {}", model::object_name(h.object),
                                      model::agent_name(m.world().finder(h.object))));
-    out += fmt::format("  {} waits at {} {}: has {} of {} agents; queued, not accepted in {}: {}\n",
-                       model::agent_name(static_cast<AgentId>(a)), model::object_name(g.object),
-                       model::cell_name(spec.at), there, spec.agents, model::paper_name(g.phase),
-                       queued.empty() ? std::string("none") : fmt::format("{}", fmt::join(queued, ", ")));
+    out += fmt::format(
+        "  {} waits at {} {}: has {} of {} agents; queued, not accepted in {}: {}\n",
+        model::agent_name(static_cast<AgentId>(a)), model::object_name(g.object),
+        model::cell_name(spec.at), there, spec.agents, model::paper_name(g.phase),
+        queued.empty() ? std::string("none") : fmt::format("{}", fmt::join(queued, ", ")));
   }
   return out;
 }
@@ -109,7 +115,8 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   std::string out = fmt::format("counterexample to {}", header.property);
   if (!header.property_cite.empty()) out += fmt::format(" ({})", header.property_cite);
   out += fmt::format("\nscenario {} ({}), strategy {}, semantics {}", m.world().scenario().name,
-                     header.scenario_file, m.strategies().name, model::semantics_name(m.options().semantics));
+                     header.scenario_file, m.strategies().name,
+                     model::semantics_name(m.options().semantics));
   if (sync && m.options().latency > 1) out += fmt::format(", latency {}", m.options().latency);
   out += fmt::format(", {} steps{}\n\n", path.actions.size(),
                      header.search == "bfs" ? " (bfs: shortest)" : "");
@@ -131,8 +138,8 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
                        model::action_text(m, before, a));
     step_block(out, before, after, log);
   }
-  out += fmt::format("\nfinal state{}: {} violated\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
-                     header.property);
+  out += fmt::format("\nfinal state{}: {} violated\n",
+                     sync ? fmt::format(" (t={})", path.actions.size()) : "", header.property);
   full_state(out, m, path.states.back());
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;
@@ -148,7 +155,10 @@ nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& h
     bytes.clear();
     m.encode(path.states[i + 1], bytes);
     steps.push_back({{"action",
-                      {{"kind", model::kind_name(a.kind)}, {"agent", a.agent}, {"peer", a.peer}, {"choices", a.choices}}},
+                      {{"kind", model::kind_name(a.kind)},
+                       {"agent", a.agent},
+                       {"peer", a.peer},
+                       {"choices", a.choices}}},
                      {"text", model::action_text(m, path.states[i], a)},
                      {"state", hex(bytes)}});
   }

@@ -2,10 +2,9 @@
 /// Counterexample traces: the readable log of cli.md and the JSON that `replay` reads.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "checker/path.hpp"
 #include "model/object_sorting_model.hpp"
@@ -21,13 +20,14 @@ struct TraceHeader {
   std::string scenario_text;  ///< The TOML itself, so a JSON trace replays on its own.
   std::string property;       ///< The violated property's name ("" if none).
   std::string property_cite;
-  std::string search;         ///< "bfs" or "dfs".
+  std::string search;  ///< "bfs" or "dfs".
 };
 
 /// The readable trace: the initial state in full, one block per step in the paper's
 /// vocabulary, then the final state, the failing property and, for a deadlock, the
 /// wait-for summary.
-[[nodiscard]] std::string readable_trace(const Model& m, const Path& path, const TraceHeader& header);
+[[nodiscard]] std::string readable_trace(const Model& m, const Path& path,
+                                         const TraceHeader& header);
 
 /// The JSON trace: header, scenario text, and per step the action and the resulting
 /// state's encoding (hex), which `replay` checks.

@@ -1,9 +1,9 @@
 #include "model/engine.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
-
-#include <fmt/format.h>
 
 #include "model/names.hpp"
 
@@ -15,13 +15,11 @@ namespace {
   return a.to != b.to ? a.to < b.to : a.from < b.from;
 }
 
-
 }  // namespace
 
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
   in_flight.insert(std::upper_bound(in_flight.begin(), in_flight.end(), e, pair_less), e);
 }
-
 
 // ---- messages --------------------------------------------------------------------------
 
@@ -32,18 +30,22 @@ void Engine::send(Envelope e) {
   }
   if (queued_[e.to]++ >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
   if (log_ != nullptr) log_->agents[e.from].sent.push_back(e);
-  if (buffer_) outbox_.push_back(e);
-  else enqueue(s_.in_flight, e);
+  if (buffer_)
+    outbox_.push_back(e);
+  else
+    enqueue(s_.in_flight, e);
 }
 
 void Engine::broadcast(AgentId from, MessageKind kind, ObjectId object) {
   for (int to = 0; to < world_.agent_count(); ++to)
-    if (to != from) send({.to = static_cast<AgentId>(to), .from = from, .kind = kind, .object = object});
+    if (to != from)
+      send({.to = static_cast<AgentId>(to), .from = from, .kind = kind, .object = object});
 }
 
 void Engine::flush_outbox() {
   s_.in_flight.insert(s_.in_flight.end(), outbox_.begin(), outbox_.end());
-  std::stable_sort(s_.in_flight.begin(), s_.in_flight.end(), pair_less);  // Keeps send order per pair.
+  std::stable_sort(s_.in_flight.begin(), s_.in_flight.end(),
+                   pair_less);  // Keeps send order per pair.
   outbox_.clear();
 }
 
@@ -52,8 +54,7 @@ void Engine::enter(AgentId a, Phase p) {
   if (log_ != nullptr) log_->agents[a].phases.push_back(p);
 }
 
-void Engine::note(AgentId a, std::string_view module, std::string text) {
-  if (log_ == nullptr) return;
+void Engine::note_text(AgentId a, std::string_view module, std::string text) {
   log_->agents[a].module = module;
   log_->agents[a].notes.push_back(fmt::format("{}: {}", module, text));
 }
@@ -93,7 +94,10 @@ void Engine::hold_help(AgentId a, ObjectId o) {
 void Engine::unexpected(const Envelope& e) {
   // Only a broken strategy gets here; the run ends in a reported violation.
   s_.protocol_error = true;
-  note(e.to, "communication", fmt::format("unexpected {} in {}", paper_name(e.kind), paper_name(s_.agents[e.to].phase)));
+  note(e.to, "communication", [&] {
+    return fmt::format("unexpected {} in {}", paper_name(e.kind),
+                       paper_name(s_.agents[e.to].phase));
+  });
 }
 
 void Engine::receive(const Envelope& e) {
@@ -121,8 +125,7 @@ void Engine::receive(const Envelope& e) {
       break;
     case MessageKind::SubFin:
       set_sub_fin(e.to, e.from);
-      if (!subtask_done(me.phase))
-        send({.to = e.from, .from = e.to, .kind = MessageKind::Busy});
+      if (!subtask_done(me.phase)) send({.to = e.from, .from = e.to, .kind = MessageKind::Busy});
       break;
     case MessageKind::Busy:
       if (me.phase == Phase::SubFinish) enter(e.to, Phase::Idle);
@@ -147,12 +150,14 @@ void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
     log.received.insert(log.received.end(), offers.begin(), offers.end());
     log.module = "communication";
   }
-  const bool waiting_finder = me.phase == Phase::Waiting && me.object != no_object &&
-                              world_.finder(me.object) == finder;
+  const bool waiting_finder =
+      me.phase == Phase::Waiting && me.object != no_object && world_.finder(me.object) == finder;
   std::vector<Envelope> valid;
   for (const Envelope& e : offers) {
-    if (waiting_finder && e.object == me.object) valid.push_back(e);
-    else reject(finder, e);  // Stale: that object no longer needs this agent.
+    if (waiting_finder && e.object == me.object)
+      valid.push_back(e);
+    else
+      reject(finder, e);  // Stale: that object no longer needs this agent.
   }
   if (valid.empty()) return;
   const Cell at = world_.object(me.object).at;
@@ -165,18 +170,23 @@ void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
       choice.allowed[choice.allowed.size() > 1 ? chooser_.choose(choice.allowed.size()) : 0];
   std::vector<bool> take(valid.size(), false);
   for (const std::uint16_t i : chosen) take[i] = true;
-  std::string accepted, rejected;
   for (std::size_t i = 0; i < valid.size(); ++i) {
-    auto& names = take[i] ? accepted : rejected;
-    names += fmt::format("{}{} (d={})", names.empty() ? "" : ", ", agent_name(list[i].helper),
-                         list[i].distance);
-    if (take[i]) accept_partner(finder, valid[i]);
-    else reject(finder, valid[i]);
+    if (take[i])
+      accept_partner(finder, valid[i]);
+    else
+      reject(finder, valid[i]);
   }
-  note(finder, "communication",
-       fmt::format("select-partner: accept {}{}, {}", accepted.empty() ? "none" : accepted,
-                   rejected.empty() ? "" : "; reject " + rejected,
-                   choice.allowed.size() > 1 ? "tie explored every way" : choice.rule));
+  note(finder, "communication", [&] {
+    std::string accepted, rejected;
+    for (std::size_t i = 0; i < valid.size(); ++i) {
+      auto& names = take[i] ? accepted : rejected;
+      names += fmt::format("{}{} (d={})", names.empty() ? "" : ", ", agent_name(list[i].helper),
+                           list[i].distance);
+    }
+    return fmt::format("select-partner: accept {}{}, {}", accepted.empty() ? "none" : accepted,
+                       rejected.empty() ? "" : "; reject " + rejected,
+                       choice.allowed.size() > 1 ? "tie explored every way" : choice.rule);
+  });
 }
 
 bool Engine::offer_help(AgentId a) {
@@ -188,7 +198,8 @@ bool Engine::offer_help(AgentId a) {
   std::vector<HelpRequest> requests;
   for (auto it = first; it != last; ++it) {
     const ObjectSpec& o = world_.object(it->object);
-    requests.push_back({world_.finder(it->object), it->object, o.at, o.agents, distance(me.pos, o.at)});
+    requests.push_back(
+        {world_.finder(it->object), it->object, o.at, o.agents, distance(me.pos, o.at)});
   }
   const HelpChoice choice = strategies_.select_help(view_of(a), requests);
   assert(!choice.allowed.empty());
@@ -202,17 +213,21 @@ bool Engine::offer_help(AgentId a) {
       if (i != pick)
         others += fmt::format("{}{} (d={})", others.empty() ? " over " : ", ",
                               agent_name(requests[i].requester), requests[i].distance);
-    note(a, "communication",
-         fmt::format("select-help: {}, {} (d={}){}{}", agent_name(chosen.requester), choice.rule,
-                     chosen.distance, others,
-                     choice.allowed.size() > 1 ? ", tie explored every way" : ""));
+    note(a, "communication", [&] {
+      return fmt::format("select-help: {}, {} (d={}){}{}", agent_name(chosen.requester),
+                         choice.rule, chosen.distance, others,
+                         choice.allowed.size() > 1 ? ", tie explored every way" : "");
+    });
   }
   enter(a, me.phase == Phase::Searching   ? Phase::SReply
            : me.phase == Phase::Returning ? Phase::RReply
                                           : Phase::IReply);
   me.object = chosen.object;
-  send({.to = chosen.requester, .from = a, .kind = MessageKind::WillHelp,
-        .object = chosen.object, .pos = me.pos});
+  send({.to = chosen.requester,
+        .from = a,
+        .kind = MessageKind::WillHelp,
+        .object = chosen.object,
+        .pos = me.pos});
   return true;
 }
 
@@ -227,12 +242,15 @@ void Engine::find(AgentId a, ObjectId o) {
   if (n == 1) {
     enter(a, Phase::Moving);
     obj.status = ObjectStatus::Carried;
-    note(a, "search", fmt::format("found small {} at {}", object_name(o), cell_name(me.pos)));
+    note(a, "search",
+         [&] { return fmt::format("found small {} at {}", object_name(o), cell_name(me.pos)); });
   } else {
     enter(a, Phase::Waiting);
     obj.status = ObjectStatus::Waiting;
-    note(a, "search", fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
-                                  cell_name(me.pos)));
+    note(a, "search", [&] {
+      return fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
+                         cell_name(me.pos));
+    });
     broadcast(a, MessageKind::Help, o);
   }
 }
@@ -262,7 +280,7 @@ bool Engine::travel_to_help(AgentId a) {
   const ObjectSpec& spec = world_.object(me.object);
   if (s_.objects[me.object].status != ObjectStatus::Waiting) {
     // Only reachable when a strategy accepts more partners than needed: the group left.
-    note(a, "motion", fmt::format("{} is gone, goes back", object_name(me.object)));
+    note(a, "motion", [&] { return fmt::format("{} is gone, goes back", object_name(me.object)); });
     enter(a, with_subtask(Phase::Returning, done));
     me.object = no_object;
     return true;
@@ -274,7 +292,9 @@ bool Engine::travel_to_help(AgentId a) {
     if (is_waiting(other.phase) && other.object == me.object) ++group;
   if (group < spec.agents) {
     enter(a, with_subtask(Phase::Waiting, done));
-    note(a, "motion", fmt::format("at {}, group {} of {}", object_name(me.object), group, spec.agents));
+    note(a, "motion", [&] {
+      return fmt::format("at {}, group {} of {}", object_name(me.object), group, spec.agents);
+    });
     return true;
   }
   // Group complete at the object: all of it starts moving (Lin & Hsu §3, Fig. 1).
@@ -284,7 +304,9 @@ bool Engine::travel_to_help(AgentId a) {
     if (is_waiting(s_.agents[b].phase) && s_.agents[b].object == o)
       enter(static_cast<AgentId>(b), with_subtask(Phase::Moving, subtask_done(s_.agents[b].phase)));
   s_.objects[o].status = ObjectStatus::Carried;
-  note(a, "motion", fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents));
+  note(a, "motion", [&] {
+    return fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents);
+  });
   return true;
 }
 
@@ -311,7 +333,8 @@ bool Engine::carry(ObjectId o) {
     enter(static_cast<AgentId>(a), with_subtask(Phase::Returning, subtask_done(member.phase)));
     member.object = no_object;
     member.partners = 0;
-    note(static_cast<AgentId>(a), "motion", fmt::format("delivered {} at {}", object_name(o), cell_name(to)));
+    note(static_cast<AgentId>(a), "motion",
+         [&] { return fmt::format("delivered {} at {}", object_name(o), cell_name(to)); });
   }
   return true;
 }

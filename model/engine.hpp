@@ -3,6 +3,8 @@
 /// acting on a mutable world state. Both semantics are schedules over these operations.
 
 #include <span>
+#include <string>
+#include <type_traits>
 
 #include "model/scenario.hpp"
 #include "model/step_log.hpp"
@@ -14,8 +16,8 @@ namespace sortcheck::model {
 class Engine {
  public:
   /// `log` may be null. Messages sent go to `outbox` when given, else straight into flight.
-  Engine(const World& world, const StrategyTable& strategies, WorldState& state,
-         Chooser& chooser, StepLog* log)
+  Engine(const World& world, const StrategyTable& strategies, WorldState& state, Chooser& chooser,
+         StepLog* log)
       : world_(world), strategies_(strategies), s_(state), chooser_(chooser), log_(log) {}
 
   /// Communication module: `e.to` handles one delivered message other than will-help.
@@ -40,7 +42,17 @@ class Engine {
   void broadcast(AgentId from, MessageKind kind, ObjectId object);
   /// Moves agent `a` to phase `p` (Figure 1's transition), logged for traces.
   void enter(AgentId a, Phase p);
-  void note(AgentId a, std::string_view module, std::string text);
+  /// Logs what agent `a`'s `module` did; `text` is a string or a callable making one, called
+  /// only when there is a log (exploration runs without one).
+  template <class Text>
+  void note(AgentId a, std::string_view module, Text&& text) {
+    if (log_ == nullptr) return;
+    if constexpr (std::is_invocable_v<Text>)
+      note_text(a, module, text());
+    else
+      note_text(a, module, std::string(text));
+  }
+  void note_text(AgentId a, std::string_view module, std::string text);
   [[nodiscard]] bool knows_all_sub_fin(AgentId a) const;
   void set_sub_fin(AgentId a, AgentId finished);
   [[nodiscard]] LocalView view_of(AgentId a) const;

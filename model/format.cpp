@@ -9,7 +9,8 @@ std::string message_text(const Envelope& e) {
   switch (e.kind) {
     case MessageKind::Help:
     case MessageKind::Accept:
-    case MessageKind::Reject: return fmt::format("{}({})", paper_name(e.kind), object_name(e.object));
+    case MessageKind::Reject:
+      return fmt::format("{}({})", paper_name(e.kind), object_name(e.object));
     case MessageKind::WillHelp:
       return fmt::format("will-help({}, at {})", object_name(e.object), cell_name(e.pos));
     case MessageKind::SubFin:
@@ -42,7 +43,8 @@ std::string action_text(const ObjectSortingModel& m, const WorldState& s, const 
 
 std::string agent_text(const ObjectSortingModel& m, const WorldState& s, AgentId a) {
   const AgentState& g = s.agents[a];
-  std::string text = fmt::format("{} {} at {}", agent_name(a), paper_name(g.phase), cell_name(g.pos));
+  std::string text =
+      fmt::format("{} {} at {}", agent_name(a), paper_name(g.phase), cell_name(g.pos));
   if (g.object != no_object) {
     const bool finder = m.world().finder(g.object) == a;
     text += fmt::format(" {} {}", is_reply(g.phase) ? "offered to help with" : "with",

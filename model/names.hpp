@@ -1,9 +1,9 @@
 #pragma once
 /// The paper's names for agents, objects and cells: r1, o1, (x,y).
 
-#include <string>
-
 #include <fmt/format.h>
+
+#include <string>
 
 #include "model/geometry.hpp"
 #include "model/message.hpp"

@@ -72,9 +72,11 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
 void ObjectSortingModel::init_states(std::vector<State>& out) const {
   State s;
   for (int a = 0; a < world_.agent_count(); ++a)
-    s.agents.push_back({.phase = Phase::Searching, .pos = world_.sweep(static_cast<AgentId>(a))[0]});
+    s.agents.push_back(
+        {.phase = Phase::Searching, .pos = world_.sweep(static_cast<AgentId>(a))[0]});
   for (int o = 0; o < world_.object_count(); ++o)
-    s.objects.push_back({.status = ObjectStatus::Unfound, .pos = world_.object(static_cast<ObjectId>(o)).at});
+    s.objects.push_back(
+        {.status = ObjectStatus::Unfound, .pos = world_.object(static_cast<ObjectId>(o)).at});
   s.sub_fin.assign(static_cast<std::size_t>(world_.agent_count() * world_.sub_fin_words()), 0);
   out.push_back(std::move(s));
 }
@@ -132,7 +134,8 @@ void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor vis
   }
 }
 
-void ObjectSortingModel::successors(const State& s, std::vector<std::pair<Action, State>>& out) const {
+void ObjectSortingModel::successors(const State& s,
+                                    std::vector<std::pair<Action, State>>& out) const {
   for_each_successor(s, [&](const Action& a, const State& next) { out.emplace_back(a, next); });
 }
 
@@ -176,8 +179,10 @@ void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, St
   const Envelope e = *it;
   s.in_flight.erase(it);
   Engine engine(world_, strategies_, s, chooser, log);
-  if (e.kind == MessageKind::WillHelp) engine.receive_offers(e.to, {&e, 1});
-  else engine.receive(e);
+  if (e.kind == MessageKind::WillHelp)
+    engine.receive_offers(e.to, {&e, 1});
+  else
+    engine.receive(e);
 }
 
 void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
@@ -186,8 +191,10 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
   std::vector<Envelope> due, later;
   for (std::size_t i = 0; i < s.in_flight.size(); ++i) {
     Envelope e = s.in_flight[i];
-    const bool same_pair = i > 0 && s.in_flight[i - 1].to == e.to && s.in_flight[i - 1].from == e.from;
-    const bool blocked = same_pair && !later.empty() && later.back().to == e.to && later.back().from == e.from;
+    const bool same_pair =
+        i > 0 && s.in_flight[i - 1].to == e.to && s.in_flight[i - 1].from == e.from;
+    const bool blocked =
+        same_pair && !later.empty() && later.back().to == e.to && later.back().from == e.from;
     const bool forced = e.age + 1 >= options_.latency;
     if (!blocked && (forced || chooser.choose(2) == 0)) {
       due.push_back(e);
@@ -203,8 +210,10 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
     std::size_t j = i;
     std::vector<Envelope> offers;
     for (; j < due.size() && due[j].to == due[i].to; ++j) {
-      if (due[j].kind == MessageKind::WillHelp) offers.push_back(due[j]);
-      else engine.receive(due[j]);
+      if (due[j].kind == MessageKind::WillHelp)
+        offers.push_back(due[j]);
+      else
+        engine.receive(due[j]);
     }
     if (!offers.empty()) engine.receive_offers(due[i].to, offers);
     i = j;

@@ -30,10 +30,10 @@ inline constexpr int phase_count = 15;
 
 /// The paper's spelling, e.g. "I-WAITING".
 [[nodiscard]] constexpr std::string_view paper_name(Phase p) {
-  constexpr std::string_view names[] = {
-      "SEARCHING", "MOVING",      "I-MOVING", "WAITING", "I-WAITING",  "HELPING",
-      "I-HELPING", "RETURNING",   "I-RETURNING", "S-REPLY", "R-REPLY", "I-REPLY",
-      "SUB-FINISH", "IDLE",       "FINISH"};
+  constexpr std::string_view names[] = {"SEARCHING",   "MOVING",  "I-MOVING",  "WAITING",
+                                        "I-WAITING",   "HELPING", "I-HELPING", "RETURNING",
+                                        "I-RETURNING", "S-REPLY", "R-REPLY",   "I-REPLY",
+                                        "SUB-FINISH",  "IDLE",    "FINISH"};
   return names[static_cast<int>(p)];
 }
 
@@ -51,9 +51,15 @@ inline constexpr int phase_count = 15;
   }
 }
 
-[[nodiscard]] constexpr bool is_waiting(Phase p) { return p == Phase::Waiting || p == Phase::IWaiting; }
-[[nodiscard]] constexpr bool is_moving(Phase p) { return p == Phase::Moving || p == Phase::IMoving; }
-[[nodiscard]] constexpr bool is_helping(Phase p) { return p == Phase::Helping || p == Phase::IHelping; }
+[[nodiscard]] constexpr bool is_waiting(Phase p) {
+  return p == Phase::Waiting || p == Phase::IWaiting;
+}
+[[nodiscard]] constexpr bool is_moving(Phase p) {
+  return p == Phase::Moving || p == Phase::IMoving;
+}
+[[nodiscard]] constexpr bool is_helping(Phase p) {
+  return p == Phase::Helping || p == Phase::IHelping;
+}
 [[nodiscard]] constexpr bool is_reply(Phase p) {
   return p == Phase::SReply || p == Phase::RReply || p == Phase::IReply;
 }

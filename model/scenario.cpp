@@ -41,7 +41,8 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
     const auto inside = [&](Cell c) {
       return c.x >= 0 && c.y >= 0 && c.x < scenario_.width && c.y < scenario_.height;
     };
-    if (!inside(spec.at) || !inside(spec.to)) throw std::invalid_argument("object outside the area");
+    if (!inside(spec.at) || !inside(spec.to))
+      throw std::invalid_argument("object outside the area");
     const int cell = spec.at.y * scenario_.width + spec.at.x;
     if (owner[cell] == -1) throw std::invalid_argument("subareas must cover the area");
     if (object_at_[cell] != no_object) throw std::invalid_argument("two objects on one cell");
@@ -52,8 +53,8 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
   }
   for (int c = 0; c < cells; ++c)
     if (owner[c] == -1) throw std::invalid_argument("subareas must cover the area");
-  capacity_ = scenario_.inbox_capacity > 0 ? scenario_.inbox_capacity
-                                           : default_inbox_capacity(scenario_);
+  capacity_ =
+      scenario_.inbox_capacity > 0 ? scenario_.inbox_capacity : default_inbox_capacity(scenario_);
 }
 
 }  // namespace sortcheck::model

@@ -25,7 +25,7 @@ struct Scenario {
   int height = 1;
   std::vector<Rect> subareas;  ///< subareas[i] belongs to agent r(i+1).
   std::vector<ObjectSpec> objects;
-  int inbox_capacity = 0;      ///< Messages in flight to one agent; 0 picks the default.
+  int inbox_capacity = 0;  ///< Messages in flight to one agent; 0 picks the default.
 };
 
 /// A scenario together with the facts derived from it. Immutable once built.

@@ -43,7 +43,9 @@ class Reader {
     }
   }
   template <class T>
-  T get_as() { return static_cast<T>(get()); }
+  T get_as() {
+    return static_cast<T>(get());
+  }
   [[nodiscard]] bool done() const { return pos_ == bytes_.size(); }
 
  private:
@@ -61,8 +63,8 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
                           s.in_flight.size() * 6 + s.sub_fin.size() + 3));
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
-    const bool implied = position_implied(g.phase) &&
-                         g.pos == world.sweep(static_cast<AgentId>(a))[g.sweep];
+    const bool implied =
+        position_implied(g.phase) && g.pos == world.sweep(static_cast<AgentId>(a))[g.sweep];
     w.put(static_cast<std::uint64_t>(g.phase) << 1 | (implied ? 1 : 0));
     if (!implied) {
       w.put(static_cast<std::uint64_t>(g.pos.x));

@@ -15,9 +15,9 @@ namespace sortcheck::model {
 struct AgentState {
   Phase phase = Phase::Searching;
   Cell pos{};
-  std::uint32_t sweep = 0;       ///< Index of the sweep cell it examines next (or returns to).
-  ObjectId object = no_object;   ///< The object it finds, offers to, helps with or carries.
-  std::uint16_t partners = 0;    ///< As a waiting finder: partners accepted so far.
+  std::uint32_t sweep = 0;      ///< Index of the sweep cell it examines next (or returns to).
+  ObjectId object = no_object;  ///< The object it finds, offers to, helps with or carries.
+  std::uint16_t partners = 0;   ///< As a waiting finder: partners accepted so far.
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
 };
 

@@ -13,32 +13,50 @@ namespace {
 
 using checker::Expectation;
 
-[[nodiscard]] bool never(const model::ObjectSortingModel&, const model::WorldState&) { return false; }
+[[nodiscard]] bool never(const model::ObjectSortingModel&, const model::WorldState&) {
+  return false;
+}
 
 const std::array entries{
-    CatalogueEntry{"safety", {"safety_group_complete_to_move", "Lin & Hsu §2: an object moves only with n_i agents",
-                              Expectation::Always, &group_complete_to_move}},
-    CatalogueEntry{"safety", {"safety_groups_within_need", "Lin & Hsu §3, strategies 3-4: n_i - 1 partners, one group per agent",
-                              Expectation::Always, &groups_within_need}},
-    CatalogueEntry{"safety", {"safety_group_members_at_object", "Lin & Hsu §3, Fig. 1: (I-)WAITING and (I-)MOVING agents are at their object",
-                              Expectation::Always, &group_members_at_object}},
-    CatalogueEntry{"safety", {"safety_no_lost_message", "protocol.md §4: no message is lost",
-                              Expectation::Always, &reply_exchange_open}},
-    CatalogueEntry{"safety", {"safety_channel_bound", "protocol.md §4: channels stay within their bound",
-                              Expectation::Always, &channels_within_bound}},
-    CatalogueEntry{"safety", {"safety_protocol_consistent", "Lin & Hsu §3, Fig. 1: every message has a transition",
-                              Expectation::Always, &protocol_consistent}},
-    CatalogueEntry{"deadlock", {"deadlock", "Lin & Hsu §4: all agents in WAITING or I-WAITING, nothing in flight, task unfinished",
-                                Expectation::Always, &no_paper_deadlock}},
-    CatalogueEntry{"stuck", {"stuck", "protocol.md §4: an unfinished state whose only successor is itself, or none",
-                             Expectation::AtTerminal, &never}},
+    CatalogueEntry{
+        "safety",
+        {"safety_group_complete_to_move", "Lin & Hsu §2: an object moves only with n_i agents",
+         Expectation::Always, &group_complete_to_move}},
+    CatalogueEntry{"safety",
+                   {"safety_groups_within_need",
+                    "Lin & Hsu §3, strategies 3-4: n_i - 1 partners, one group per agent",
+                    Expectation::Always, &groups_within_need}},
+    CatalogueEntry{"safety",
+                   {"safety_group_members_at_object",
+                    "Lin & Hsu §3, Fig. 1: (I-)WAITING and (I-)MOVING agents are at their object",
+                    Expectation::Always, &group_members_at_object}},
+    CatalogueEntry{"safety",
+                   {"safety_no_lost_message", "protocol.md §4: no message is lost",
+                    Expectation::Always, &reply_exchange_open}},
+    CatalogueEntry{"safety",
+                   {"safety_channel_bound", "protocol.md §4: channels stay within their bound",
+                    Expectation::Always, &channels_within_bound}},
+    CatalogueEntry{
+        "safety",
+        {"safety_protocol_consistent", "Lin & Hsu §3, Fig. 1: every message has a transition",
+         Expectation::Always, &protocol_consistent}},
+    CatalogueEntry{
+        "deadlock",
+        {"deadlock",
+         "Lin & Hsu §4: all agents in WAITING or I-WAITING, nothing in flight, task unfinished",
+         Expectation::Always, &no_paper_deadlock}},
+    CatalogueEntry{
+        "stuck",
+        {"stuck", "protocol.md §4: an unfinished state whose only successor is itself, or none",
+         Expectation::AtTerminal, &never}},
 };
 
-constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck", "termination",
-                                                   "fact1", "lemma1", "theorem1", "theorem2"};
+constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck",    "termination",
+                                                   "fact1",  "lemma1",   "theorem1", "theorem2"};
 
 [[nodiscard]] bool implemented(std::string_view group) {
-  return std::any_of(entries.begin(), entries.end(), [&](const CatalogueEntry& e) { return e.group == group; });
+  return std::any_of(entries.begin(), entries.end(),
+                     [&](const CatalogueEntry& e) { return e.group == group; });
 }
 
 }  // namespace
@@ -66,9 +84,10 @@ Selection select(std::string_view list) {
   for (const std::string_view w : wanted) {
     if (w == "all") continue;
     if (std::find(contract.begin(), contract.end(), w) == contract.end())
-      throw std::invalid_argument("unknown property '" + std::string(w) +
-                                  "' (expected a comma list of safety, deadlock, stuck, termination, "
-                                  "fact1, lemma1, theorem1, theorem2, or all)");
+      throw std::invalid_argument(
+          "unknown property '" + std::string(w) +
+          "' (expected a comma list of safety, deadlock, stuck, termination, "
+          "fact1, lemma1, theorem1, theorem2, or all)");
     if (!implemented(w))
       throw std::invalid_argument("property '" + std::string(w) +
                                   "' is not implemented in this version; nothing was checked");
@@ -89,7 +108,8 @@ Selection select(std::string_view list) {
   if (std::find(sel.groups.begin(), sel.groups.end(), "safety") == sel.groups.end()) {
     sel.groups.emplace_back("integrity");
     for (const auto& e : entries)
-      if (e.property.name == "safety_channel_bound" || e.property.name == "safety_protocol_consistent")
+      if (e.property.name == "safety_channel_bound" ||
+          e.property.name == "safety_protocol_consistent")
         sel.properties.push_back(e.property);
   }
   return sel;

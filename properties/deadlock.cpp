@@ -16,6 +16,8 @@ bool is_paper_deadlock(const WorldState& s) {
                      [](const model::AgentState& a) { return is_waiting(a.phase); });
 }
 
-bool no_paper_deadlock(const ObjectSortingModel&, const WorldState& s) { return !is_paper_deadlock(s); }
+bool no_paper_deadlock(const ObjectSortingModel&, const WorldState& s) {
+  return !is_paper_deadlock(s);
+}
 
 }  // namespace sortcheck::properties

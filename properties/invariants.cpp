@@ -50,7 +50,8 @@ bool reply_exchange_open(const ObjectSortingModel&, const WorldState& s) {
     if (!is_reply(a.phase)) continue;
     const auto open = std::count_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
       const bool offer = e.from == i && e.kind == MessageKind::WillHelp;
-      const bool answer = e.to == i && (e.kind == MessageKind::Accept || e.kind == MessageKind::Reject);
+      const bool answer =
+          e.to == i && (e.kind == MessageKind::Accept || e.kind == MessageKind::Reject);
       return (offer || answer) && e.object == a.object;
     });
     if (open != 1) return false;
@@ -60,6 +61,8 @@ bool reply_exchange_open(const ObjectSortingModel&, const WorldState& s) {
 
 bool channels_within_bound(const ObjectSortingModel&, const WorldState& s) { return !s.overflow; }
 
-bool protocol_consistent(const ObjectSortingModel&, const WorldState& s) { return !s.protocol_error; }
+bool protocol_consistent(const ObjectSortingModel&, const WorldState& s) {
+  return !s.protocol_error;
+}
 
 }  // namespace sortcheck::properties

@@ -24,8 +24,7 @@ struct Base {
 
   /// Lin & Hsu §3, strategies 3 and 4: the n-1 nearest will-help agents; ties at the
   /// cut-off are all explored.
-  static PartnerChoice select_partners(const LocalView&, std::span<const Offer> offers,
-                                       int slots) {
+  static PartnerChoice select_partners(const LocalView&, std::span<const Offer> offers, int slots) {
     return {nearest_sets(offers, slots), "nearest"};
   }
 };

@@ -35,8 +35,10 @@ std::vector<std::vector<std::uint16_t>> nearest_sets(std::span<const Offer> offe
   const int cutoff = offers[order[static_cast<std::size_t>(slots - 1)]].distance;
   std::vector<std::uint16_t> sure, tied;
   for (const std::uint16_t i : order) {
-    if (offers[i].distance < cutoff) sure.push_back(i);
-    else if (offers[i].distance == cutoff) tied.push_back(i);
+    if (offers[i].distance < cutoff)
+      sure.push_back(i);
+    else if (offers[i].distance == cutoff)
+      tied.push_back(i);
   }
   std::vector<std::vector<std::uint16_t>> tails, sets;
   std::vector<std::uint16_t> chosen;

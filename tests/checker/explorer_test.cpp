@@ -1,6 +1,7 @@
+#include "checker/explorer.hpp"
+
 #include <gtest/gtest.h>
 
-#include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "tests/checker/toy_systems.hpp"
 
@@ -26,13 +27,15 @@ TEST(Explorer, GridWalkCountsAreKnownUnderBothOrders) {
     EXPECT_EQ(r.stats.states, 12u);
     EXPECT_EQ(r.stats.transitions, 3u * 3 + 4u * 2);
   }
-  const auto bfs = explore(walk, std::span<const Property<GridWalk>>{}, {.order = SearchOrder::Bfs});
+  const auto bfs =
+      explore(walk, std::span<const Property<GridWalk>>{}, {.order = SearchOrder::Bfs});
   EXPECT_EQ(bfs.stats.depth, 5u);  // (3 + 2) steps to the far corner.
 }
 
 TEST(Explorer, BfsFindsAShortestCounterexample) {
   const GridWalk walk{.width = 5, .height = 4};
-  const std::array props{Property<GridWalk>{"not_at_corner", "test", Expectation::Always, &not_at_corner}};
+  const std::array props{
+      Property<GridWalk>{"not_at_corner", "test", Expectation::Always, &not_at_corner}};
   const auto r = explore(walk, std::span<const Property<GridWalk>>(props));
   ASSERT_EQ(r.verdict, Verdict::Violated);
   EXPECT_EQ(r.property, "not_at_corner");
@@ -44,8 +47,10 @@ TEST(Explorer, BfsFindsAShortestCounterexample) {
 
 TEST(Explorer, DfsFindsACounterexampleThatReplays) {
   const GridWalk walk{.width = 5, .height = 4};
-  const std::array props{Property<GridWalk>{"not_at_corner", "test", Expectation::Always, &not_at_corner}};
-  const auto r = explore(walk, std::span<const Property<GridWalk>>(props), {.order = SearchOrder::Dfs});
+  const std::array props{
+      Property<GridWalk>{"not_at_corner", "test", Expectation::Always, &not_at_corner}};
+  const auto r =
+      explore(walk, std::span<const Property<GridWalk>>(props), {.order = SearchOrder::Dfs});
   ASSERT_EQ(r.verdict, Verdict::Violated);
   const auto path = replay_indices(walk, r.path);
   ASSERT_TRUE(path.has_value());

@@ -1,8 +1,8 @@
+#include "checker/state_store.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
-
-#include "checker/state_store.hpp"
 
 namespace sortcheck::checker {
 namespace {

@@ -24,7 +24,9 @@ struct GridWalk {
   [[nodiscard]] State next_state(const State& s, Action a) const {
     return a == Action::Right ? State{s.x + 1, s.y} : State{s.x, s.y + 1};
   }
-  [[nodiscard]] bool is_valid_end(const State& s) const { return s.x + 1 == width && s.y + 1 == height; }
+  [[nodiscard]] bool is_valid_end(const State& s) const {
+    return s.x + 1 == width && s.y + 1 == height;
+  }
 };
 
 /// A counter modulo `n` that can add 1 or 2, plus a sink: from `stop` it can only stay.

@@ -71,7 +71,9 @@ Run run(const std::vector<std::string>& args) {
   command += " 2>";
   append_word(command, err.string());
   const int status = std::system(command.c_str());
-  return {.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1, .out = read_text(out), .err = read_text(err)};
+  return {.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+          .out = read_text(out),
+          .err = read_text(err)};
 }
 
 std::vector<fs::path> example_files() {
@@ -82,7 +84,11 @@ std::vector<fs::path> example_files() {
   return files;
 }
 
-std::string example(const std::string& name) { return (fs::path(SORTCHECK_EXAMPLES_DIR) / name).string(); }
-std::string data_file(const std::string& name) { return (fs::path(SORTCHECK_DATA_DIR) / name).string(); }
+std::string example(const std::string& name) {
+  return (fs::path(SORTCHECK_EXAMPLES_DIR) / name).string();
+}
+std::string data_file(const std::string& name) {
+  return (fs::path(SORTCHECK_DATA_DIR) / name).string();
+}
 
 }  // namespace sortcheck::cli::testing

@@ -47,14 +47,12 @@ TEST_P(CheckBadScenario, ExitsTwoNamingFileAndLine) {
   EXPECT_FALSE(contains(r.out, "result:")) << r.out;
 }
 
-INSTANTIATE_TEST_SUITE_P(DataFiles, CheckBadScenario,
-                         ::testing::Values(BadFile{"unknown-agent-key.toml", 9},
-                                           BadFile{"overlapping-subareas.toml", 9},
-                                           BadFile{"object-outside.toml", 11},
-                                           BadFile{"syntax-error.toml", 5},
-                                           BadFile{"too-few-agents.toml", 12},
-                                           BadFile{"two-objects-one-cell.toml", 14}),
-                         [](const auto& p) { return test_name(p.param.file); });
+INSTANTIATE_TEST_SUITE_P(
+    DataFiles, CheckBadScenario,
+    ::testing::Values(BadFile{"unknown-agent-key.toml", 9}, BadFile{"overlapping-subareas.toml", 9},
+                      BadFile{"object-outside.toml", 11}, BadFile{"syntax-error.toml", 5},
+                      BadFile{"too-few-agents.toml", 12}, BadFile{"two-objects-one-cell.toml", 14}),
+    [](const auto& p) { return test_name(p.param.file); });
 
 TEST(CheckCommand, NonexistentScenarioExitsTwo) {
   const std::string path = (temp_dir() / "no-such-file.toml").string();
@@ -116,7 +114,8 @@ TEST(CheckCommand, PaperSection4DeadlocksWithExitOne) {
 }
 
 TEST(CheckCommand, MaxStatesBoundGivesIncompleteWithExitThree) {
-  const auto r = run({"check", example("single-large.toml"), "--semantics", "async", "--max-states", "100", "--quiet"});
+  const auto r = run({"check", example("single-large.toml"), "--semantics", "async", "--max-states",
+                      "100", "--quiet"});
   EXPECT_EQ(r.exit, 3) << r.err;
   EXPECT_TRUE(contains(r.out, "result: incomplete\n")) << r.out;
 }
@@ -132,8 +131,8 @@ TEST(CheckCommand, JsonSummaryIsOneObjectOnTheLastLine) {
   EXPECT_EQ(r.exit, 1) << r.err;
   const auto summary = last_line_json(r.out);
   ASSERT_TRUE(summary.is_object()) << r.out;
-  for (const char* key : {"result", "property", "strategy", "semantics", "states", "transitions", "depth",
-                          "seconds", "states_per_second", "peak_memory_mb"})
+  for (const char* key : {"result", "property", "strategy", "semantics", "states", "transitions",
+                          "depth", "seconds", "states_per_second", "peak_memory_mb"})
     EXPECT_TRUE(summary.contains(key)) << key;
   EXPECT_EQ(summary["result"], "violated");
   EXPECT_EQ(summary["property"], "deadlock");

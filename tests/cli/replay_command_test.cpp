@@ -26,8 +26,9 @@ using sortcheck::cli::testing::write_text;
   static std::map<std::string, json> traces;
   if (const auto it = traces.find(semantics); it != traces.end()) return it->second;
   const auto file = temp_dir() / ("trace-" + semantics + ".json");
-  const auto r = run({"check", example("paper-section4.toml"), "--semantics", semantics, "--quiet", "--trace",
-                      (temp_dir() / "trace.txt").string(), "--trace-json", file.string()});
+  const auto r =
+      run({"check", example("paper-section4.toml"), "--semantics", semantics, "--quiet", "--trace",
+           (temp_dir() / "trace.txt").string(), "--trace-json", file.string()});
   EXPECT_EQ(r.exit, 1) << r.err;
   return traces[semantics] = json::parse(read_text(file));
 }
@@ -85,13 +86,18 @@ const Corruption corruptions[] = {
     {"NoSuchInitialState", "sync", [](json& t) { t["initial"]["index"] = 999; }, 1},
     {"Truncated", "sync", unchanged, 2, 1000},
     {"Empty", "sync", unchanged, 2, 0},
-    {"NotAnObject", "sync", [](json& t) { t = json::array({1, 2}); }, 2},
+    {"NotAnObject", "sync",
+     [](json& t) {
+       t = json::array({1, 2});
+     },
+     2},
     {"MissingSteps", "sync", [](json& t) { t.erase("steps"); }, 2},
     {"MissingStepState", "sync", [](json& t) { middle_step(t).erase("state"); }, 2},
     {"MissingActionKind", "sync", [](json& t) { middle_step(t)["action"].erase("kind"); }, 2},
     {"UnknownActionKind", "sync", [](json& t) { middle_step(t)["action"]["kind"] = "jump"; }, 2},
     {"NegativeAgent", "sync", [](json& t) { middle_step(t)["action"]["agent"] = -1; }, 2},
-    {"StringChoice", "sync", [](json& t) { middle_step(t)["action"]["choices"].push_back("x"); }, 2},
+    {"StringChoice", "sync", [](json& t) { middle_step(t)["action"]["choices"].push_back("x"); },
+     2},
     {"WrongFormat", "sync", [](json& t) { t["format"] = "other-trace"; }, 2},
     {"WrongVersion", "sync", [](json& t) { t["version"] = 2; }, 2},
     {"UnknownStrategy", "sync", [](json& t) { t["strategy"] = "nope"; }, 2},

@@ -1,6 +1,8 @@
 /// Every rejection of cli.md "Scenario files", through `parse_scenario`: a ScenarioError
 /// whose message starts with "ORIGIN:LINE:" naming the offending key or table.
 
+#include "cli/scenario_file.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "binary.hpp"
-#include "cli/scenario_file.hpp"
 
 namespace {
 
@@ -67,7 +68,8 @@ TEST(ScenarioFile, AcceptsEveryExample) {
   const auto files = sortcheck::cli::testing::example_files();
   EXPECT_GE(files.size(), 4u);
   for (const auto& file : files)
-    EXPECT_NO_THROW((void)parse_scenario(sortcheck::cli::testing::read_text(file), file.string())) << file;
+    EXPECT_NO_THROW((void)parse_scenario(sortcheck::cli::testing::read_text(file), file.string()))
+        << file;
 }
 
 TEST(ScenarioFile, RejectsAnUnknownTopLevelKeyNamingTheLine) {
@@ -79,7 +81,8 @@ TEST(ScenarioFile, RejectsAnUnknownAreaKeyNamingTheLine) {
 }
 
 TEST(ScenarioFile, RejectsAnUnknownAgentKeyNamingTheLine) {
-  expect_rejected(edited({{8, "subarea = [1, 0, 2, 0]\nspeed = 2"}}), 9, "unknown key 'speed' in agent r2");
+  expect_rejected(edited({{8, "subarea = [1, 0, 2, 0]\nspeed = 2"}}), 9,
+                  "unknown key 'speed' in agent r2");
 }
 
 TEST(ScenarioFile, RejectsAnUnknownObjectKeyNamingTheLine) {
@@ -111,8 +114,8 @@ TEST(ScenarioFile, RejectsADestinationOutsideTheAreaNamingTheLine) {
 }
 
 TEST(ScenarioFile, RejectsTwoObjectsOnOneCellNamingTheLine) {
-  expect_rejected(edited({{12, "agents = 2\n[[object]]\nto = [1, 0]\nat = [0, 0]\nagents = 1"}}), 15,
-                  "cell (0,0) already holds o1");
+  expect_rejected(edited({{12, "agents = 2\n[[object]]\nto = [1, 0]\nat = [0, 0]\nagents = 1"}}),
+                  15, "cell (0,0) already holds o1");
 }
 
 TEST(ScenarioFile, RejectsFewerThanOneAgentPerObjectNamingTheLine) {

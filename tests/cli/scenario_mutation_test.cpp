@@ -48,10 +48,12 @@ using namespace sortcheck;
     edited.erase(edited.begin() + static_cast<std::ptrdiff_t>(i));
     out.insert(joined(edited));
     const std::string code = lines[i].substr(0, lines[i].find('#'));
-    for (auto m = std::sregex_iterator(code.begin(), code.end(), integer); m != std::sregex_iterator(); ++m)
+    for (auto m = std::sregex_iterator(code.begin(), code.end(), integer);
+         m != std::sregex_iterator(); ++m)
       for (const char* by : {"-1", "0", "99999999999", "\"x\""}) {
         edited = lines;
-        edited[i].replace(static_cast<std::size_t>(m->position()), static_cast<std::size_t>(m->length()), by);
+        edited[i].replace(static_cast<std::size_t>(m->position()),
+                          static_cast<std::size_t>(m->length()), by);
         out.insert(joined(edited));
       }
   }

@@ -111,7 +111,7 @@ TEST_F(Figure1, MovingDeliversThenReturnsThenSearches) {
   s = take(m, s, carry(1));
   EXPECT_EQ(s.objects[1].status, ObjectStatus::Delivered);
   EXPECT_EQ(s.agents[1].phase, Phase::Returning);  // MOVING --delivered--> RETURNING
-  s = take(m, s, step(1));  // back to (1,1), its sweep point
+  s = take(m, s, step(1));                         // back to (1,1), its sweep point
   EXPECT_EQ(s.agents[1].phase, Phase::Searching);
   EXPECT_EQ(s.agents[1].pos, (Cell{1, 1}));
 }
@@ -149,7 +149,8 @@ TEST_F(Figure1, StaleWillHelpIsRejectedInAnyState) {
   WorldState t = s;
   t.agents[1].phase = Phase::SReply;
   t.agents[1].object = 0;
-  t.in_flight.push_back({.to = 0, .from = 1, .kind = MessageKind::WillHelp, .object = 0, .pos = {1, 0}});
+  t.in_flight.push_back(
+      {.to = 0, .from = 1, .kind = MessageKind::WillHelp, .object = 0, .pos = {1, 0}});
   t = take(m, t, deliver(1, 0));
   EXPECT_EQ(messages(t, MessageKind::Reject, 0, 1), 1);
 }

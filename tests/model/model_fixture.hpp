@@ -37,7 +37,8 @@ agents = 1
 )";
 
 [[nodiscard]] inline ObjectSortingModel make_model(const std::string& toml, Semantics semantics,
-                                                   const std::string& strategy = "base", int latency = 1) {
+                                                   const std::string& strategy = "base",
+                                                   int latency = 1) {
   return ObjectSortingModel(World(cli::parse_scenario(toml, "test.toml")), *find_strategy(strategy),
                             {.semantics = semantics, .latency = latency});
 }
@@ -49,7 +50,8 @@ agents = 1
 }
 
 /// Takes the async action `a`, which must be enabled in `s`, and returns the successor.
-[[nodiscard]] inline WorldState take(const ObjectSortingModel& m, const WorldState& s, const Action& a) {
+[[nodiscard]] inline WorldState take(const ObjectSortingModel& m, const WorldState& s,
+                                     const Action& a) {
   std::vector<Action> enabled;
   m.actions(s, enabled);
   EXPECT_NE(std::find(enabled.begin(), enabled.end(), a), enabled.end()) << "action not enabled";
@@ -62,16 +64,17 @@ agents = 1
 }
 [[nodiscard]] inline Action carry(ObjectId o) { return {.kind = ActionKind::Carry, .agent = o}; }
 
-[[nodiscard]] inline bool step_enabled(const ObjectSortingModel& m, const WorldState& s, AgentId a) {
+[[nodiscard]] inline bool step_enabled(const ObjectSortingModel& m, const WorldState& s,
+                                       AgentId a) {
   std::vector<Action> enabled;
   m.actions(s, enabled);
   return std::find(enabled.begin(), enabled.end(), step(a)) != enabled.end();
 }
 
 [[nodiscard]] inline int messages(const WorldState& s, MessageKind k, AgentId from, AgentId to) {
-  return static_cast<int>(std::count_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
-    return e.kind == k && e.from == from && e.to == to;
-  }));
+  return static_cast<int>(std::count_if(
+      s.in_flight.begin(), s.in_flight.end(),
+      [&](const Envelope& e) { return e.kind == k && e.from == from && e.to == to; }));
 }
 
 }  // namespace sortcheck::testing

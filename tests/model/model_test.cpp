@@ -1,13 +1,12 @@
 /// The model beyond single transitions: ties, the codec, the sweep, and the paper's scale.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <deque>
 #include <fstream>
-#include <sstream>
 #include <set>
-
-#include <fmt/format.h>
+#include <sstream>
 
 #include "checker/explorer.hpp"
 #include "model/state_codec.hpp"
@@ -26,7 +25,8 @@ std::string example(const std::string& name) {
 
 TEST(Sweep, IsBoustrophedon) {
   const auto cells = boustrophedon({1, 0, 3, 2});
-  const std::vector<Cell> expected{{1, 0}, {2, 0}, {3, 0}, {3, 1}, {2, 1}, {1, 1}, {1, 2}, {2, 2}, {3, 2}};
+  const std::vector<Cell> expected{{1, 0}, {2, 0}, {3, 0}, {3, 1}, {2, 1},
+                                   {1, 1}, {1, 2}, {2, 2}, {3, 2}};
   EXPECT_EQ(cells, expected);
 }
 
@@ -51,7 +51,8 @@ TEST(Transitions, IReplyAcceptedGoesIHelpingThenIncompleteGroupIWaiting) {
   s.agents[0] = {.phase = Phase::Waiting, .pos = {1, 0}, .sweep = 1, .object = 0};
   s.objects[0].status = ObjectStatus::Waiting;
   s.agents[2] = {.phase = Phase::IReply, .pos = {1, 1}, .sweep = 1, .object = 0};
-  s.in_flight.push_back({.to = 0, .from = 2, .kind = MessageKind::WillHelp, .object = 0, .pos = {1, 1}});
+  s.in_flight.push_back(
+      {.to = 0, .from = 2, .kind = MessageKind::WillHelp, .object = 0, .pos = {1, 1}});
   s = take(m, s, deliver(2, 0));
   s = take(m, s, deliver(0, 2));
   EXPECT_EQ(s.agents[2].phase, Phase::IHelping);

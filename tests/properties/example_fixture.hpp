@@ -26,7 +26,8 @@ using model::Semantics;
   return ObjectSortingModel(model::World(std::move(scenario)), strategy, {.semantics = semantics});
 }
 
-[[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m, const std::string& properties,
+[[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m,
+                                                const std::string& properties,
                                                 checker::CheckOptions options = {}) {
   const auto selection = properties::select(properties);
   return checker::explore(m, std::span<const properties::Property>(selection.properties), options);

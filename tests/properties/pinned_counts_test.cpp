@@ -1,9 +1,8 @@
 /// Every example under every strategy set and both semantics, with pinned verdicts and
 /// counts: a change to the model's semantics shows here, and must be deliberate.
 
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include "tests/properties/example_fixture.hpp"
 
@@ -35,7 +34,8 @@ const Pin pins[] = {
 // clang-format on
 
 void PrintTo(const Pin& p, std::ostream* os) {
-  *os << fmt::format("{} {} {} {}", p.example, p.strategy, model::semantics_name(p.semantics), p.properties);
+  *os << fmt::format("{} {} {} {}", p.example, p.strategy, model::semantics_name(p.semantics),
+                     p.properties);
 }
 
 /// The pins whose exploration is complete: there BFS and DFS must agree.

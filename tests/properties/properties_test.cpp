@@ -57,8 +57,10 @@ TEST(Deadlock, PaperSection4DeadlocksUnderBaseInBothSemantics) {
 TEST(Deadlock, SmallObjectsAndASingleLargeObjectNeverDeadlock) {
   for (const auto* example : {"small-objects", "single-large"})
     for (const auto semantics : {Semantics::Sync, Semantics::Async})
-      EXPECT_EQ(check(example_model(example, semantics, *find_strategy("base")), "safety,deadlock,stuck").verdict,
-                Verdict::Holds)
+      EXPECT_EQ(
+          check(example_model(example, semantics, *find_strategy("base")), "safety,deadlock,stuck")
+              .verdict,
+          Verdict::Holds)
           << example;
 }
 
@@ -72,7 +74,8 @@ TEST(Stuck, PaperDeadlockIsAlsoStuck) {
 }
 
 TEST(Safety, ChannelOverflowIsReportedNotDropped) {
-  const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy("base"), /*inbox=*/1);
+  const auto m =
+      example_model("paper-section4", Semantics::Sync, *find_strategy("base"), /*inbox=*/1);
   const auto r = check(m, "safety");
   ASSERT_EQ(r.verdict, Verdict::Violated);
   EXPECT_EQ(r.property, "safety_channel_bound");
@@ -80,7 +83,8 @@ TEST(Safety, ChannelOverflowIsReportedNotDropped) {
 
 TEST(Safety, AcceptingTooManyPartnersIsCaught) {
   // In feasible-3-2 under sync, r3 and r4 both offer to r2, whose o2 needs one partner.
-  const auto m = example_model("feasible-3-2", Semantics::Async, test_strategy("test-accept-everyone"));
+  const auto m =
+      example_model("feasible-3-2", Semantics::Async, test_strategy("test-accept-everyone"));
   const auto r = check(m, "safety");
   ASSERT_EQ(r.verdict, Verdict::Violated);
   EXPECT_EQ(r.property, "safety_groups_within_need");

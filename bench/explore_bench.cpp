@@ -1,0 +1,172 @@
+/// Whole explorations of scenario files under strategy `base`: states per second, bytes
+/// per stored state, and seconds to a verdict.
+///
+/// Throughput cases check `safety` only, so they walk the whole space (or up to their
+/// `max_states` bound) instead of stopping at the §4 deadlock; verdict cases check
+/// `safety,deadlock,stuck` and time the search to its first violation. A bounded case
+/// says so in its name (`max_states:N`), in its label and in its `complete` counter (0).
+/// A case whose verdict differs from the expected one is reported as an error: its
+/// figures would measure a different search.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <exception>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "checker/explorer.hpp"
+#include "cli/scenario_file.hpp"
+#include "model/object_sorting_model.hpp"
+#include "model/strategies/registry.hpp"
+#include "properties/catalogue.hpp"
+
+namespace {
+
+using sortcheck::checker::CheckResult;
+using sortcheck::checker::Verdict;
+using sortcheck::model::ObjectSortingModel;
+using sortcheck::model::Semantics;
+
+/// One benchmarked exploration.
+struct Case {
+  const char* scenario;  ///< Relative to the source tree.
+  Semantics semantics;
+  const char* properties;        ///< A `--property` list.
+  std::uint64_t max_states = 0;  ///< 0: the whole reachable space.
+  Verdict expected = Verdict::Holds;
+  bool big = false;  ///< Seconds per run: a few fixed iterations.
+};
+
+constexpr Case cases[] = {
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Sync,
+     .properties = "safety"},
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety",
+     .max_states = 2'000'000,
+     .expected = Verdict::Incomplete,
+     .big = true},
+    {.scenario = "bench/scenarios/five-agents-four-objects.toml",
+     .semantics = Semantics::Sync,
+     .properties = "safety"},
+    {.scenario = "bench/scenarios/five-agents-four-objects.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety",
+     .max_states = 2'000'000,
+     .expected = Verdict::Incomplete,
+     .big = true},
+    // Seconds to the paper's §4 deadlock.
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Sync,
+     .properties = "safety,deadlock,stuck",
+     .expected = Verdict::Violated},
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety,deadlock,stuck",
+     .expected = Verdict::Violated,
+     .big = true},
+};
+
+/// The model of `c` under strategy `base`. Throws on a missing or invalid scenario.
+[[nodiscard]] ObjectSortingModel load_model(const Case& c) {
+  auto strategy = sortcheck::model::find_strategy("base");
+  if (!strategy) throw std::invalid_argument("strategy 'base' is not registered");
+  auto scenario =
+      sortcheck::cli::load_scenario(std::string(SORTCHECK_SOURCE_DIR) + "/" + c.scenario);
+  return ObjectSortingModel(sortcheck::model::World(std::move(scenario)), *strategy,
+                            {.semantics = c.semantics});
+}
+
+/// "holds", "violated: deadlock", "bounded (max-states 2000000): incomplete".
+[[nodiscard]] std::string label_of(const Case& c, const CheckResult& r) {
+  std::string label = sortcheck::checker::verdict_name(r.verdict);
+  if (r.verdict == Verdict::Violated) label += ": " + r.property;
+  if (r.verdict == Verdict::Incomplete) label = "bounded (" + r.incomplete_reason + ")";
+  if (c.max_states != 0) label += " max_states=" + std::to_string(c.max_states);
+  return label;
+}
+
+void report(benchmark::State& state, const CheckResult& last, double states, double seconds) {
+  using benchmark::Counter;
+  const auto& st = last.stats;
+  const double n = st.states > 0 ? static_cast<double>(st.states) : 1.0;
+  const double per_state = static_cast<double>(st.store_bytes) / n;
+  const double encoded_per_state = static_cast<double>(st.payload_bytes) / n;
+  state.counters["states"] = Counter(static_cast<double>(st.states));
+  state.counters["transitions"] = Counter(static_cast<double>(st.transitions));
+  state.counters["states_per_second"] = Counter(seconds > 0 ? states / seconds : 0.0);
+  state.counters["bytes_per_state"] = Counter(per_state);
+  state.counters["encoded_bytes_per_state"] = Counter(encoded_per_state);
+  state.counters["overhead_ratio"] =
+      Counter(encoded_per_state > 0 ? per_state / encoded_per_state : 0.0);
+  state.counters["complete"] = Counter(last.verdict == Verdict::Incomplete ? 0.0 : 1.0);
+}
+
+/// Explores `c` once per iteration; the explorer's own seconds give states/s.
+void explore_case(benchmark::State& state, const Case& c) {
+  std::optional<ObjectSortingModel> model;
+  std::optional<sortcheck::properties::Selection> selection;
+  try {
+    model.emplace(load_model(c));
+    selection.emplace(sortcheck::properties::select(c.properties));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const std::span<const sortcheck::properties::Property> properties(selection->properties);
+  const sortcheck::checker::CheckOptions options{.max_states = c.max_states};
+  CheckResult last;
+  double states = 0, seconds = 0;
+  for (auto _ : state) {
+    last = sortcheck::checker::explore(*model, properties, options);
+    benchmark::DoNotOptimize(last.stats.states);
+    states += static_cast<double>(last.stats.states);
+    seconds += last.stats.seconds;
+  }
+  if (last.verdict != c.expected) {
+    state.SkipWithError(("unexpected verdict: " + label_of(c, last) + ", expected " +
+                         sortcheck::checker::verdict_name(c.expected))
+                            .c_str());
+    return;
+  }
+  report(state, last, states, seconds);
+  state.SetLabel(label_of(c, last));
+}
+
+/// "explore/paper-section4/async/safety/max_states:2000000".
+[[nodiscard]] std::string name_of(const Case& c) {
+  std::string file = c.scenario;
+  file = file.substr(file.rfind('/') + 1);
+  file = file.substr(0, file.rfind(".toml"));
+  std::string props = c.properties;
+  for (char& ch : props)
+    if (ch == ',') ch = '+';
+  std::string name = "explore/" + file + "/" +
+                     std::string(sortcheck::model::semantics_name(c.semantics)) + "/" + props;
+  if (c.max_states != 0) name += "/max_states:" + std::to_string(c.max_states);
+  return name;
+}
+
+void register_cases() {
+  for (const Case& c : cases) {
+    auto* b = benchmark::RegisterBenchmark(name_of(c).c_str(), explore_case, c);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+    if (c.big) b->Iterations(3);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  register_cases();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
