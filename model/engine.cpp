@@ -24,11 +24,7 @@ void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
 // ---- messages --------------------------------------------------------------------------
 
 void Engine::send(Envelope e) {
-  if (queued_.empty()) {  // Counted once per engine: sends are O(1) after that.
-    queued_.assign(s_.agents.size(), 0);
-    for (const Envelope& m : s_.in_flight) ++queued_[m.to];
-  }
-  if (queued_[e.to]++ >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
+  if (queued_to(e.to) >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
   if (log_ != nullptr) log_->agents[e.from].sent.push_back(e);
   if (buffer_)
     outbox_.push_back(e);
@@ -40,6 +36,21 @@ void Engine::broadcast(AgentId from, MessageKind kind, ObjectId object) {
   for (int to = 0; to < world_.agent_count(); ++to)
     if (to != from)
       send({.to = static_cast<AgentId>(to), .from = from, .kind = kind, .object = object});
+}
+
+int Engine::queued_to(AgentId to) {
+  if (buffer_) {  // A tick's many sends: count once, then O(1) per send.
+    if (queued_.empty()) {
+      queued_.assign(s_.agents.size(), 0);
+      for (const Envelope& m : s_.in_flight) ++queued_[m.to];
+    }
+    return queued_[to]++;
+  }
+  // In flight is sorted by receiver: a binary search, no allocation.
+  const auto [first, last] =
+      std::equal_range(s_.in_flight.begin(), s_.in_flight.end(), Envelope{.to = to},
+                       [](const Envelope& a, const Envelope& b) { return a.to < b.to; });
+  return static_cast<int>(last - first);
 }
 
 void Engine::flush_outbox() {

@@ -39,6 +39,8 @@ class Engine {
 
  private:
   void send(Envelope e);
+  /// Messages in flight (or buffered) to `to`, this send included from the next call on.
+  [[nodiscard]] int queued_to(AgentId to);
   void broadcast(AgentId from, MessageKind kind, ObjectId object);
   /// Moves agent `a` to phase `p` (Figure 1's transition), logged for traces.
   void enter(AgentId a, Phase p);

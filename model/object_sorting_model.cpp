@@ -107,9 +107,24 @@ void ObjectSortingModel::candidates(const State& s, std::vector<Action>& out) co
 }
 
 void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor visit) const {
-  std::vector<Action> base;
+  // Scratch reused across calls on this thread, so an expansion allocates nothing; a nested
+  // call (a visitor that asks for actions) gets its own.
+  struct Scratch {
+    std::vector<Action> base;
+    State next;
+    bool busy = false;
+  };
+  thread_local Scratch shared;
+  Scratch own;
+  Scratch& scratch = shared.busy ? own : shared;
+  struct Busy {
+    bool& flag;
+    explicit Busy(bool& f) : flag(f) { flag = true; }
+    ~Busy() { flag = false; }
+  } busy(scratch.busy);
+  auto& [base, next, unused] = scratch;
+  base.clear();
   candidates(s, base);
-  State next;
   for (const Action& a : base) {
     if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) {
 #ifndef NDEBUG
