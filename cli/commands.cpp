@@ -58,12 +58,6 @@ void write_file(const std::string& path, const std::string& text) {
   throw UsageError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
 }
 
-[[nodiscard]] std::string_view cite_of(std::string_view name) {
-  for (const auto& e : properties::catalogue())
-    if (e.property.name == name) return e.property.cite;
-  return "";
-}
-
 /// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
 void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
                    const properties::Selection& sel, bool json) {
@@ -143,7 +137,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     const TraceHeader header{.scenario_file = req.scenario,
                              .scenario_text = text,
                              .property = result.property,
-                             .property_cite = std::string(cite_of(result.property)),
+                             .property_cite = std::string(properties::find(result.property)->cite),
                              .search = req.search};
     // Validate before printing: the final state must violate the property.
     for (const auto& p : selection.properties)

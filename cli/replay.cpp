@@ -145,12 +145,11 @@ struct Illegal : std::runtime_error {
                                    : std::string();
   std::string cite;
   bool still_violated = true;
-  for (const auto& e : properties::catalogue())
-    if (e.property.name == property) {
-      cite = e.property.cite;
-      if (e.property.expectation == checker::Expectation::Always)
-        still_violated = !e.property.holds(m, path.states.back());
-    }
+  if (const auto* p = properties::find(property)) {
+    cite = p->cite;
+    if (p->expectation == checker::Expectation::Always)
+      still_violated = !p->holds(m, path.states.back());
+  }
   out << readable_trace(m, path,
                         {.scenario_file = scenario_file,
                          .scenario_text = text,

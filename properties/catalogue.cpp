@@ -64,6 +64,12 @@ constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck"
 std::span<const CatalogueEntry> catalogue() { return entries; }
 std::span<const std::string_view> contract_groups() { return contract; }
 
+const Property* find(std::string_view name) {
+  for (const auto& e : entries)
+    if (e.property.name == name) return &e.property;
+  return nullptr;
+}
+
 std::string_view group_of(std::string_view name) {
   for (const auto& e : entries)
     if (e.property.name == name) return e.group;

@@ -25,6 +25,9 @@ struct CatalogueEntry {
 /// The groups the CLI contract names (cli.md), implemented or not, in its order.
 [[nodiscard]] std::span<const std::string_view> contract_groups();
 
+/// The property called `name`, or null.
+[[nodiscard]] const Property* find(std::string_view name);
+
 /// The group of the property called `name` ("safety_channel_bound" -> "safety").
 [[nodiscard]] std::string_view group_of(std::string_view name);
 

@@ -20,13 +20,12 @@ TEST(GoldenTrace, PaperSection4DeadlockUnderBaseSync) {
   ASSERT_EQ(r.verdict, checker::Verdict::Violated);
   const auto path = checker::replay_indices(m, r.path);
   ASSERT_TRUE(path.has_value());
-  const std::string trace = cli::readable_trace(
-      m, *path,
-      {.scenario_file = "examples/paper-section4.toml",
-       .property = r.property,
-       .property_cite =
-           "Lin & Hsu §4: all agents in WAITING or I-WAITING, nothing in flight, task unfinished",
-       .search = "bfs"});
+  const std::string trace =
+      cli::readable_trace(m, *path,
+                          {.scenario_file = "examples/paper-section4.toml",
+                           .property = r.property,
+                           .property_cite = std::string(properties::find(r.property)->cite),
+                           .search = "bfs"});
   const std::string golden =
       std::string(SORTCHECK_EXAMPLES_DIR) + "/paper-section4.base.sync.trace";
   if (std::getenv("SORTCHECK_UPDATE_GOLDEN") != nullptr) std::ofstream(golden) << trace;
