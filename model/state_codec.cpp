@@ -12,11 +12,13 @@ class Writer {
   Writer(std::vector<std::uint8_t>& out, std::size_t max_bytes) : out_(out), start_(out.size()) {
     out_.resize(start_ + max_bytes);
     p_ = out_.data() + start_;
+    end_ = p_ + max_bytes;
   }
   ~Writer() { out_.resize(static_cast<std::size_t>(p_ - out_.data())); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
   void put(std::uint64_t v) {
+    assert(end_ - p_ >= 10 || (v >> (7 * (end_ - p_))) == 0);  // Within the bound.
     while (v >= 0x80) {
       *p_++ = static_cast<std::uint8_t>(v | 0x80);
       v >>= 7;
@@ -28,6 +30,7 @@ class Writer {
   std::vector<std::uint8_t>& out_;
   std::size_t start_;
   std::uint8_t* p_;
+  std::uint8_t* end_;
 };
 
 class Reader {
@@ -58,9 +61,12 @@ class Reader {
 }  // namespace
 
 void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out) {
-  constexpr std::size_t varint = 10;  // The longest LEB128 of 64 bits.
-  Writer w(out, varint * (s.agents.size() * 6 + s.objects.size() * 3 + s.held.size() * 2 +
-                          s.in_flight.size() * 6 + s.sub_fin.size() + 3));
+  // Every field but the sub-fin words is below 2^35, so at most 5 LEB128 bytes; a 64-bit
+  // word takes at most 10. A tight bound keeps the writer's zero-fill small.
+  constexpr std::size_t small_field = 5, word_field = 10;
+  Writer w(out, small_field * (s.agents.size() * 6 + s.objects.size() * 3 + s.held.size() * 2 +
+                               s.in_flight.size() * 6 + 3) +
+                    word_field * s.sub_fin.size());
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
     const bool implied =
