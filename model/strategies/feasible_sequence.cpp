@@ -57,8 +57,8 @@ std::vector<bool> free_mask(std::span<const ConcurrentObject> sequence, int agen
 
 }  // namespace
 
-FeasibleSequence find_feasible_sequence(std::span<const ConcurrentObject> found,
-                                        int agents_total, std::span<const int> agent_rank) {
+FeasibleSequence find_feasible_sequence(std::span<const ConcurrentObject> found, int agents_total,
+                                        std::span<const int> agent_rank) {
   check_objects(found, agents_total);
   check_rank(found, agents_total, agent_rank);
   const auto rank = [&](AgentId a) { return agent_rank.empty() ? int{a} : agent_rank[a]; };
@@ -110,9 +110,8 @@ std::vector<AgentId> non_finders(std::span<const ConcurrentObject> found, int ag
   return f;
 }
 
-std::optional<AgentId> load_balancing(std::span<const ConcurrentObject> sequence,
-                                      int agents_total, std::span<const AgentId> free_agents,
-                                      AgentId self) {
+std::optional<AgentId> load_balancing(std::span<const ConcurrentObject> sequence, int agents_total,
+                                      std::span<const AgentId> free_agents, AgentId self) {
   const std::vector<bool> in_f = free_mask(sequence, agents_total, free_agents);
   if (self >= in_f.size() || !in_f[self])
     throw std::invalid_argument("load balancing: the deciding agent is not in F");
