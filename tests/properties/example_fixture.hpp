@@ -20,10 +20,11 @@ using model::Semantics;
 
 [[nodiscard]] inline ObjectSortingModel example_model(const std::string& name, Semantics semantics,
                                                       const model::StrategyTable& strategy,
-                                                      int inbox_capacity = 0) {
+                                                      int latency = 1, int inbox_capacity = 0) {
   auto scenario = cli::load_scenario(example_path(name));
   if (inbox_capacity > 0) scenario.inbox_capacity = inbox_capacity;
-  return ObjectSortingModel(model::World(std::move(scenario)), strategy, {.semantics = semantics});
+  return ObjectSortingModel(model::World(std::move(scenario)), strategy,
+                            {.semantics = semantics, .latency = latency});
 }
 
 [[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m,

@@ -13,6 +13,7 @@ struct Pin {
   const char* example;
   const char* strategy;
   Semantics semantics;
+  int latency;
   const char* properties;
   checker::Verdict verdict;
   const char* violated;  ///< The failing property's name, "" if none.
@@ -34,8 +35,8 @@ const Pin pins[] = {
 // clang-format on
 
 void PrintTo(const Pin& p, std::ostream* os) {
-  *os << fmt::format("{} {} {} {}", p.example, p.strategy, model::semantics_name(p.semantics),
-                     p.properties);
+  *os << fmt::format("{} {} {} latency {} {}", p.example, p.strategy,
+                     model::semantics_name(p.semantics), p.latency, p.properties);
 }
 
 /// The pins whose exploration is complete: there BFS and DFS must agree.
@@ -47,8 +48,9 @@ std::vector<Pin> complete_pins() {
 }
 
 std::string name_of(const ::testing::TestParamInfo<Pin>& info) {
-  std::string n = fmt::format("{}_{}_{}_{}", info.param.example, info.param.strategy,
-                              model::semantics_name(info.param.semantics), info.param.properties);
+  std::string n = fmt::format("{}_{}_{}{}_{}", info.param.example, info.param.strategy,
+                              model::semantics_name(info.param.semantics), info.param.latency,
+                              info.param.properties);
   for (char& c : n)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return n + std::to_string(info.index);
@@ -58,7 +60,8 @@ class PinnedCounts : public ::testing::TestWithParam<Pin> {};
 
 TEST_P(PinnedCounts, VerdictAndCountsAreAsPinned) {
   const Pin& p = GetParam();
-  const auto m = example_model(p.example, p.semantics, *model::find_strategy(p.strategy));
+  const auto m =
+      example_model(p.example, p.semantics, *model::find_strategy(p.strategy), p.latency);
   const auto r = check(m, p.properties, {.max_states = p.max_states});
   EXPECT_EQ(r.verdict, p.verdict);
   EXPECT_EQ(r.property, p.violated);
@@ -72,7 +75,8 @@ class CompleteSpaces : public ::testing::TestWithParam<Pin> {};
 /// Depth-first search visits exactly the states breadth-first search does.
 TEST_P(CompleteSpaces, DfsAgreesWithBfs) {
   const Pin& p = GetParam();
-  const auto m = example_model(p.example, p.semantics, *model::find_strategy(p.strategy));
+  const auto m =
+      example_model(p.example, p.semantics, *model::find_strategy(p.strategy), p.latency);
   const auto r = check(m, p.properties, {.order = checker::SearchOrder::Dfs});
   EXPECT_EQ(r.verdict, Verdict::Holds);
   EXPECT_EQ(r.stats.states, p.states);

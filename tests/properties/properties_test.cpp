@@ -74,8 +74,8 @@ TEST(Stuck, PaperDeadlockIsAlsoStuck) {
 }
 
 TEST(Safety, ChannelOverflowIsReportedNotDropped) {
-  const auto m =
-      example_model("paper-section4", Semantics::Sync, *find_strategy("base"), /*inbox=*/1);
+  const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy("base"),
+                               /*latency=*/1, /*inbox=*/1);
   const auto r = check(m, "safety");
   ASSERT_EQ(r.verdict, Verdict::Violated);
   EXPECT_EQ(r.property, "safety_channel_bound");
