@@ -112,8 +112,10 @@ template <StorableSystem M>
   std::vector<std::uint8_t> bytes, current_bytes;
   State s;
 
+  StateId first_end = no_state;  // The first valid end found: BFS's is a shortest run.
   auto finish = [&](Verdict verdict) {
     result.verdict = verdict;
+    if (first_end != no_state) result.end_path = detail::path_to(store, first_end);
     result.stats.states = store.size();
     result.stats.seconds = std::chrono::duration<double>(detail::Clock::now() - start).count();
     result.stats.store_bytes = store.memory_bytes();
@@ -160,6 +162,7 @@ template <StorableSystem M>
     const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
     if (!fresh) continue;
     if (over_max_states()) return finish(Verdict::Incomplete);
+    if (first_end == no_state && model.is_valid_end(initial[i])) first_end = id;
     if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
     frontier.push(id, 0);
   }
@@ -186,6 +189,7 @@ template <StorableSystem M>
       const auto [next_id, fresh] = store.insert(bytes, Parent{id, i});
       if (!fresh) return;
       if (over_max_states()) return;
+      if (first_end == no_state && model.is_valid_end(next)) first_end = next_id;
       if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
         failed_id = next_id;
         return;

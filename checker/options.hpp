@@ -51,6 +51,9 @@ struct CheckResult {
   std::string property;           ///< The violated property's name, if any.
   std::string incomplete_reason;  ///< Which bound stopped the search.
   std::vector<std::uint32_t> path;
+  /// The path, in the same form, to the first valid end found (with BFS a shortest run
+  /// that finishes); empty if none was found.
+  std::vector<std::uint32_t> end_path;
   Stats stats;
 };
 

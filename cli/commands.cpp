@@ -59,8 +59,24 @@ void write_file(const std::string& path, const std::string& text) {
 }
 
 /// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
+/// Messages by kind along one run: the counterexample, else a shortest finishing run
+/// (Lin & Hsu §4.2-§4.3 compare schemes by the messages they send).
+struct RunMessages {
+  std::string run;  ///< "counterexample", "shortest finishing run", or "" for none.
+  MessageCounts counts{};
+};
+
+[[nodiscard]] RunMessages run_messages(const ObjectSortingModel& m, const checker::CheckResult& r) {
+  const bool violated = r.verdict == checker::Verdict::Violated;
+  const auto& indices = violated ? r.path : r.end_path;
+  if (indices.empty()) return {};
+  const auto path = checker::replay_indices(m, indices);
+  if (!path) throw std::logic_error("explored run does not replay");
+  return {violated ? "counterexample" : "shortest finishing run", count_messages(m, *path)};
+}
+
 void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
-                   const properties::Selection& sel, bool json) {
+                   const properties::Selection& sel, const RunMessages& messages, bool json) {
   const auto& st = r.stats;
   nlohmann::json j = {
       {"result", checker::verdict_name(r.verdict)},
@@ -80,6 +96,14 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (!r.property.empty()) j["rule"] = r.property;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
+  if (req.strategy == "detection") j["detection"] = req.detection;
+  if (!messages.run.empty()) {
+    nlohmann::json counts = {{"run", messages.run}};
+    for (std::size_t k = 0; k < messages.counts.size(); ++k)
+      counts[std::string(model::paper_name(static_cast<model::MessageKind>(k)))] =
+          messages.counts[k];
+    j["messages"] = counts;
+  }
   if (json) {
     out << j.dump() << "\n";
     return;
@@ -94,10 +118,13 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (!sel.not_checked.empty())
     out << fmt::format("not checked (not implemented): {}\n", fmt::join(sel.not_checked, ","));
   out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
+  if (req.strategy == "detection") out << fmt::format("detection: {}\n", req.detection);
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
                      st.depth);
   out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
                      st.seconds, st.states_per_second(), st.peak_memory_mb);
+  if (!messages.run.empty())
+    out << fmt::format("messages ({}): {}\n", messages.run, messages_text(messages.counts));
 }
 
 [[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
@@ -108,12 +135,21 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (req.search != "bfs" && req.search != "dfs")
     throw UsageError(fmt::format("unknown search '{}' (expected bfs|dfs)", req.search));
   const auto strategy = strategy_named(req.strategy);
+  if (req.detection != "timeout" && req.detection != "probe")
+    throw UsageError(
+        fmt::format("unknown detection '{}' (expected timeout|probe)", req.detection));
+  if (req.detection != "timeout" && strategy.handling != model::DeadlockHandling::Detection)
+    throw UsageError("--detection applies to --strategy detection only");
   const auto selection = properties::select(req.properties);
   const std::string text = read_file(req.scenario);
   model::Scenario scenario = parse_scenario(text, req.scenario);
   if (req.inbox_capacity > 0) scenario.inbox_capacity = req.inbox_capacity;
   const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
-                             {.semantics = semantics, .latency = req.latency});
+                             {.semantics = semantics,
+                              .latency = req.latency,
+                              .detection = req.detection == "probe"
+                                               ? model::DetectionMode::Probe
+                                               : model::DetectionMode::Timeout});
   if (!selection.not_checked.empty())
     err << fmt::format("note: not implemented in this version, not checked: {}\n",
                        fmt::join(selection.not_checked, ", "));
@@ -155,7 +191,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       write_file(req.trace_json_file,
                  json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
   }
-  print_summary(out, result, req, selection, req.json);
+  print_summary(out, result, req, selection, run_messages(m, result), req.json);
   switch (result.verdict) {
     case checker::Verdict::Holds: return exit_holds;
     case checker::Verdict::Violated: return exit_violated;

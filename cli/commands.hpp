@@ -15,6 +15,7 @@ struct CheckRequest {
   std::string strategy = "base";
   std::string semantics = "sync";
   int latency = 1;
+  std::string detection = "timeout";  ///< `detection` set: timeout|probe (Lin & Hsu §4.1).
   std::string properties = "safety,deadlock,stuck";
   std::string search = "bfs";
   unsigned threads = 0;  ///< 0 = all cores.

@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
                    "sync only: messages arrive 1..D time units after sending")
       ->capture_default_str();
   check
+      ->add_option("--detection", req.detection,
+                   "--strategy detection only: timeout (2(N-1)MTT) or probe (is-blocked)")
+      ->capture_default_str();
+  check
       ->add_option(
           "--property", req.properties,
           "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")

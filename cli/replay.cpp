@@ -107,10 +107,18 @@ struct Illegal : std::runtime_error {
       field(root, "latency", json::value_t::number_integer, "trace").get<long long>();
   if (latency < 1 || latency > 255) throw Malformed("trace: latency out of range");
   if (semantics == "async" && latency != 1) throw Malformed("trace: latency applies to sync only");
+  // Optional: traces written before detection modes existed have none.
+  std::string detection = "timeout";
+  if (root.contains("detection"))
+    detection = field(root, "detection", json::value_t::string, "trace").get<std::string>();
+  if (detection != "timeout" && detection != "probe")
+    throw Malformed("trace: unknown detection " + detection);
   const Model m(
       model::World(std::move(sc)), *strategy,
       {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
-       .latency = static_cast<int>(latency)});
+       .latency = static_cast<int>(latency),
+       .detection = detection == "probe" ? model::DetectionMode::Probe
+                                         : model::DetectionMode::Timeout});
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;

@@ -110,6 +110,29 @@ std::string wait_for_summary(const Model& m, const model::WorldState& s) {
   return out;
 }
 
+MessageCounts count_messages(const Model& m, const Path& path) {
+  MessageCounts counts{};
+  model::StepLog log;
+  for (std::size_t i = 0; i < path.actions.size(); ++i) {
+    (void)m.next_state_logged(path.states[i], path.actions[i], log);
+    for (const auto& agent : log.agents)
+      for (const auto& e : agent.sent) ++counts[static_cast<std::size_t>(e.kind)];
+  }
+  return counts;
+}
+
+std::string messages_text(const MessageCounts& counts) {
+  std::string out;
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    out += fmt::format("{}{} {}", out.empty() ? "" : ", ",
+                       model::paper_name(static_cast<model::MessageKind>(k)), counts[k]);
+  return out;
+}
+
+std::string_view detection_name(model::DetectionMode mode) {
+  return mode == model::DetectionMode::Probe ? "probe" : "timeout";
+}
+
 std::string readable_trace(const Model& m, const Path& path, const TraceHeader& header) {
   const bool sync = m.options().semantics == model::Semantics::Sync;
   std::string out = fmt::format("counterexample to {}", header.property);
@@ -118,6 +141,8 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
                      header.scenario_file, m.strategies().name,
                      model::semantics_name(m.options().semantics));
   if (sync && m.options().latency > 1) out += fmt::format(", latency {}", m.options().latency);
+  if (m.strategies().handling == model::DeadlockHandling::Detection)
+    out += fmt::format(", detection {}", detection_name(m.options().detection));
   out += fmt::format(", {} steps{}\n\n", path.actions.size(),
                      header.search == "bfs" ? " (bfs: shortest)" : "");
   out += fmt::format("initial state{}\n", sync ? " (t=0)" : "");
@@ -143,6 +168,7 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   full_state(out, m, path.states.back());
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;
+  out += fmt::format("messages sent: {}\n", messages_text(count_messages(m, path)));
   return out;
 }
 
@@ -170,6 +196,7 @@ nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& h
           {"strategy", m.strategies().name},
           {"semantics", model::semantics_name(m.options().semantics)},
           {"latency", m.options().latency},
+          {"detection", detection_name(m.options().detection)},
           {"inbox_capacity", m.world().inbox_capacity()},
           {"property", header.property},
           {"initial", {{"index", initial_index}, {"state", hex(bytes)}}},

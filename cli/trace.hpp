@@ -1,6 +1,7 @@
 #pragma once
 /// Counterexample traces: the readable log of cli.md and the JSON that `replay` reads.
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -33,6 +34,16 @@ struct TraceHeader {
 /// state's encoding (hex), which `replay` checks.
 [[nodiscard]] nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
                                         std::uint32_t initial_index);
+
+/// Messages sent along `path`, by kind (MessageKind order).
+using MessageCounts = std::array<std::uint64_t, model::message_kind_count>;
+[[nodiscard]] MessageCounts count_messages(const Model& m, const Path& path);
+
+/// "help 2, will-help 2, ..." with every kind, zeros included, so runs compare line by line.
+[[nodiscard]] std::string messages_text(const MessageCounts& counts);
+
+/// "timeout" or "probe".
+[[nodiscard]] std::string_view detection_name(model::DetectionMode mode);
 
 /// The wait-for summary of a state: each waiting agent, its object, the group it has and
 /// needs, and the queued messages it cannot act on.

@@ -8,6 +8,7 @@ add_library(sortcheck_model STATIC
   format.cpp
   strategies/strategy_set.cpp
   strategies/feasible_sequence.cpp
+  strategies/feasible.cpp
 )
 target_include_directories(sortcheck_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sortcheck_model PUBLIC sortcheck_checker fmt::fmt)

@@ -15,6 +15,10 @@ namespace {
   return a.to != b.to ? a.to < b.to : a.from < b.from;
 }
 
+[[nodiscard]] ObjectPriority priority_of(const World& world, ObjectId o) {
+  return object_priority(world.object(o).at, world.object(o).to);
+}
+
 }  // namespace
 
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
@@ -61,6 +65,7 @@ void Engine::flush_outbox() {
 }
 
 void Engine::enter(AgentId a, Phase p) {
+  if (is_waiting(s_.agents[a].phase) && !is_waiting(p)) clear_detection(a);
   s_.agents[a].phase = p;
   if (log_ != nullptr) log_->agents[a].phases.push_back(p);
 }
@@ -86,7 +91,17 @@ void Engine::set_sub_fin(AgentId a, AgentId finished) {
 
 LocalView Engine::view_of(AgentId a) const {
   const AgentState& me = s_.agents[a];
-  return {.self = a, .phase = me.phase, .pos = me.pos, .object = me.object};
+  LocalView v{.self = a,
+              .phase = me.phase,
+              .pos = me.pos,
+              .object = me.object,
+              .agents_total = world_.agent_count()};
+  if (me.object != no_object) {
+    v.finder = world_.finder(me.object) == a;
+    v.object_agents = world_.object(me.object).agents;
+    v.object_priority = priority_of(world_, me.object);
+  }
+  return v;
 }
 
 // ---- communication module --------------------------------------------------------------
@@ -141,6 +156,26 @@ void Engine::receive(const Envelope& e) {
     case MessageKind::Busy:
       if (me.phase == Phase::SubFinish) enter(e.to, Phase::Idle);
       break;
+    case MessageKind::Blocked:
+      // Lin & Hsu §3 strategy 5: the waiting agents exchange their states. One that no
+      // longer waits ignores it (docs/model.md "Deadlock detection").
+      if (!is_waiting(me.phase)) break;
+      ++me.heard;
+      if (me.best == no_object || priority_of(world_, e.object) < priority_of(world_, me.best))
+        me.best = e.object;
+      if ((me.detect & kDetected) == 0)
+        declare_deadlock(e.to);  // Another's detection proves the deadlock (Theorem 1).
+      else if (me.heard + 1 >= world_.agent_count())
+        resolve_deadlock(e.to);
+      break;
+    case MessageKind::IsBlocked:
+      // Lin & Hsu §4.1: "the other agents not in (I-)WAITING reply with not-blocked".
+      if (!is_waiting(me.phase) && me.phase != Phase::Finish)
+        send({.to = e.from, .from = e.to, .kind = MessageKind::NotBlocked});
+      break;
+    case MessageKind::NotBlocked:
+      if (is_waiting(me.phase) && (me.detect & kProbing) != 0) me.detect |= kAnswered;
+      break;
     case MessageKind::WillHelp: break;
   }
 }
@@ -161,20 +196,23 @@ void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
     log.received.insert(log.received.end(), offers.begin(), offers.end());
     log.module = "communication";
   }
+  // The object it still gathers partners for: the one it waits at, or the one it left to
+  // help another and will come back to (docs/model.md "Leaving a group").
   const bool waiting_finder =
       me.phase == Phase::Waiting && me.object != no_object && world_.finder(me.object) == finder;
+  const ObjectId mine = waiting_finder ? me.object : me.own;
   std::vector<Envelope> valid;
   for (const Envelope& e : offers) {
-    if (waiting_finder && e.object == me.object)
+    if (mine != no_object && e.object == mine)
       valid.push_back(e);
     else
       reject(finder, e);  // Stale: that object no longer needs this agent.
   }
   if (valid.empty()) return;
-  const Cell at = world_.object(me.object).at;
+  const Cell at = world_.object(mine).at;
   std::vector<Offer> list;
-  for (const Envelope& e : valid) list.push_back({e.from, e.pos, distance(e.pos, at)});
-  const int slots = world_.object(me.object).agents - 1 - me.partners;
+  for (const Envelope& e : valid) list.push_back({e.from, e.pos, distance(e.pos, at), e.waiting});
+  const int slots = world_.object(mine).agents - 1 - me.partners;
   const PartnerChoice choice = strategies_.select_partners(view_of(finder), list, slots);
   assert(!choice.allowed.empty());
   const auto& chosen =
@@ -209,11 +247,11 @@ bool Engine::offer_help(AgentId a) {
   std::vector<HelpRequest> requests;
   for (auto it = first; it != last; ++it) {
     const ObjectSpec& o = world_.object(it->object);
-    requests.push_back(
-        {world_.finder(it->object), it->object, o.at, o.agents, distance(me.pos, o.at)});
+    requests.push_back({world_.finder(it->object), it->object, o.at, o.agents,
+                        distance(me.pos, o.at), object_priority(o.at, o.to)});
   }
   const HelpChoice choice = strategies_.select_help(view_of(a), requests);
-  assert(!choice.allowed.empty());
+  if (choice.allowed.empty()) return false;  // Declined for now; the requests stay queued.
   const std::size_t pick =
       choice.allowed[choice.allowed.size() > 1 ? chooser_.choose(choice.allowed.size()) : 0];
   const HelpRequest chosen = requests[pick];
@@ -230,16 +268,44 @@ bool Engine::offer_help(AgentId a) {
                          choice.allowed.size() > 1 ? ", tie explored every way" : "");
     });
   }
-  enter(a, me.phase == Phase::Searching   ? Phase::SReply
-           : me.phase == Phase::Returning ? Phase::RReply
-                                          : Phase::IReply);
-  me.object = chosen.object;
-  send({.to = chosen.requester,
+  const bool from_waiting = is_waiting(me.phase);
+  if (from_waiting) leave_group(a);
+  send_will_help(a, chosen.requester, chosen.object, from_waiting);
+  return true;
+}
+
+void Engine::send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
+  AgentState& me = s_.agents[a];
+  // Figure 1: S-REPLY from SEARCHING, R-REPLY from RETURNING, I-REPLY from the I- states
+  // and IDLE; an agent leaving WAITING takes R-REPLY, as it must go back if rejected.
+  enter(a, me.phase == Phase::Searching                         ? Phase::SReply
+           : me.phase == Phase::Returning || me.phase == Phase::Waiting ? Phase::RReply
+                                                                         : Phase::IReply);
+  me.object = o;
+  send({.to = requester,
         .from = a,
         .kind = MessageKind::WillHelp,
-        .object = chosen.object,
-        .pos = me.pos});
-  return true;
+        .object = o,
+        .pos = me.pos,
+        .waiting = from_waiting});
+}
+
+void Engine::leave_group(AgentId a) {
+  AgentState& me = s_.agents[a];
+  const ObjectId o = me.object;
+  assert(is_waiting(me.phase) && o != no_object);
+  if (world_.finder(o) == a) {
+    me.own = o;  // It comes back once free, and still gathers partners for it.
+  } else {
+    // The finder sees a partner leave its object, and o still needs help: the leaver
+    // queues o's help again (docs/model.md "Leaving a group").
+    AgentState& finder = s_.agents[world_.finder(o)];
+    assert(finder.partners > 0);
+    --finder.partners;
+    hold_help(a, o);
+  }
+  me.object = no_object;
+  note(a, "motion", [&] { return fmt::format("leaves the group at {}", object_name(o)); });
 }
 
 // ---- search module ---------------------------------------------------------------------
@@ -297,19 +363,24 @@ bool Engine::travel_to_help(AgentId a) {
     return true;
   }
   me.pos = step_toward(me.pos, spec.at);
-  if (me.pos != spec.at) return true;
+  if (me.pos == spec.at) join_group(a, me.object, done);
+  return true;
+}
+
+void Engine::join_group(AgentId a, ObjectId o, bool done) {
+  AgentState& me = s_.agents[a];
+  const ObjectSpec& spec = world_.object(o);
+  me.object = o;
   int group = 1;
-  for (const AgentState& other : s_.agents)
-    if (is_waiting(other.phase) && other.object == me.object) ++group;
+  for (std::size_t b = 0; b < s_.agents.size(); ++b)
+    if (b != a && is_waiting(s_.agents[b].phase) && s_.agents[b].object == o) ++group;
   if (group < spec.agents) {
     enter(a, with_subtask(Phase::Waiting, done));
-    note(a, "motion", [&] {
-      return fmt::format("at {}, group {} of {}", object_name(me.object), group, spec.agents);
-    });
-    return true;
+    note(a, "motion",
+         [&] { return fmt::format("at {}, group {} of {}", object_name(o), group, spec.agents); });
+    return;
   }
   // Group complete at the object: all of it starts moving (Lin & Hsu §3, Fig. 1).
-  const ObjectId o = me.object;
   enter(a, with_subtask(Phase::Moving, done));
   for (std::size_t b = 0; b < s_.agents.size(); ++b)
     if (is_waiting(s_.agents[b].phase) && s_.agents[b].object == o)
@@ -318,11 +389,23 @@ bool Engine::travel_to_help(AgentId a) {
   note(a, "motion", [&] {
     return fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents);
   });
-  return true;
 }
 
 bool Engine::travel_back(AgentId a) {
   AgentState& me = s_.agents[a];
+  if (me.own != no_object) {
+    // A finder that left its object to help goes back to it (docs/model.md "Leaving a
+    // group"). Its partners cannot move it without it, so it is still waiting there.
+    const ObjectId o = me.own;
+    assert(s_.objects[o].status == ObjectStatus::Waiting);
+    const Cell at = world_.object(o).at;
+    me.pos = step_toward(me.pos, at);
+    if (me.pos == at) {
+      me.own = no_object;
+      join_group(a, o, false);
+    }
+    return true;
+  }
   const Cell home = world_.sweep(a)[me.sweep];
   me.pos = step_toward(me.pos, home);
   if (me.pos == home) enter(a, Phase::Searching);
@@ -343,7 +426,7 @@ bool Engine::carry(ObjectId o) {
     if (!delivered) continue;
     enter(static_cast<AgentId>(a), with_subtask(Phase::Returning, subtask_done(member.phase)));
     member.object = no_object;
-    member.partners = 0;
+    if (member.own == no_object) member.partners = 0;  // Else they count for its own object.
     note(static_cast<AgentId>(a), "motion",
          [&] { return fmt::format("delivered {} at {}", object_name(o), cell_name(to)); });
   }
@@ -352,7 +435,8 @@ bool Engine::carry(ObjectId o) {
 
 // ---- one agent's time unit -------------------------------------------------------------
 
-bool Engine::may_step(const World&, const StrategyTable&, const WorldState& s, AgentId a) {
+bool Engine::may_step(const World&, const StrategyTable& strategies, const WorldState& s,
+                      AgentId a) {
   switch (s.agents[a].phase) {
     case Phase::Searching:
     case Phase::Helping:
@@ -362,6 +446,10 @@ bool Engine::may_step(const World&, const StrategyTable&, const WorldState& s, A
     case Phase::SubFinish:
     case Phase::Idle: return true;
     case Phase::Finish: return false;
+    case Phase::Waiting:
+    case Phase::IWaiting:
+      if (strategies.handling == DeadlockHandling::Detection) return true;
+      break;
     default: break;
   }
   // Waiting, moving or awaiting a reply: only when-help could make it act.
@@ -383,8 +471,81 @@ bool Engine::step(AgentId a) {
     case Phase::IHelping: return travel_to_help(a);
     case Phase::Returning: return travel_back(a);
     case Phase::IReturning: enter(a, Phase::Idle); return true;  // Stays put.
+    case Phase::Waiting:
+    case Phase::IWaiting: return strategies_.handling == DeadlockHandling::Detection && wait(a);
     default: return false;
   }
+}
+
+// ---- deadlock detection (Lin & Hsu §4.1) -----------------------------------------------
+
+void Engine::clear_detection(AgentId a) {
+  AgentState& me = s_.agents[a];
+  me.waited = 0;
+  me.heard = 0;
+  me.best = no_object;
+  me.detect = 0;
+}
+
+bool Engine::wait(AgentId a) {
+  AgentState& me = s_.agents[a];
+  if ((me.detect & kDetected) != 0) return false;  // Awaits the others' blocked messages.
+  const int n = world_.agent_count();
+  if (detection_ == DetectionMode::Timeout) {
+    // Theorem 1: waiting 2(N-1)MTT time units means deadlock.
+    const int limit = 2 * (n - 1) * world_.mtt();
+    if (me.waited < limit) ++me.waited;
+    if (me.waited >= limit) declare_deadlock(a);
+    return true;
+  }
+  // The improved scheme: is-blocked every 2MTT; a period without not-blocked is deadlock.
+  const int period = std::max(1, 2 * world_.mtt());
+  if (++me.waited < period) return true;
+  me.waited = 0;
+  if ((me.detect & kProbing) != 0 && (me.detect & kAnswered) == 0) {
+    declare_deadlock(a);
+    return true;
+  }
+  me.detect = kProbing;
+  note(a, "communication", "waited 2MTT, broadcasts is-blocked");
+  broadcast(a, MessageKind::IsBlocked, no_object);
+  return true;
+}
+
+void Engine::declare_deadlock(AgentId a) {
+  AgentState& me = s_.agents[a];
+  me.detect |= kDetected;
+  if (me.best == no_object || priority_of(world_, me.object) < priority_of(world_, me.best))
+    me.best = me.object;
+  note(a, "communication", [&] {
+    return fmt::format("deadlock detected, broadcasts blocked({})", object_name(me.object));
+  });
+  broadcast(a, MessageKind::Blocked, me.object);
+  if (me.heard + 1 >= world_.agent_count()) resolve_deadlock(a);
+}
+
+void Engine::resolve_deadlock(AgentId a) {
+  // Lin & Hsu §3 strategy 5: "The lower priority agents will help the highest priority
+  // agent", the finder of the highest-priority object any waiting agent named.
+  AgentState& me = s_.agents[a];
+  const ObjectId target = me.best;
+  clear_detection(a);
+  if (target == me.object) {
+    note(a, "communication", [&] {
+      return fmt::format("{} has the highest priority: keeps waiting", object_name(target));
+    });
+    return;
+  }
+  const AgentId requester = world_.finder(target);
+  note(a, "communication", [&] {
+    return fmt::format("{} has the highest priority: helps {}", object_name(target),
+                       agent_name(requester));
+  });
+  leave_group(a);
+  if (requester == a)
+    enter(a, Phase::Returning);  // It found that object and left it: back to it.
+  else
+    send_will_help(a, requester, target, true);
 }
 
 }  // namespace sortcheck::model

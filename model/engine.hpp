@@ -2,6 +2,7 @@
 /// The agents' search, motion and communication modules (the reconstructed Figure 1),
 /// acting on a mutable world state. Both semantics are schedules over these operations.
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -13,12 +14,23 @@
 
 namespace sortcheck::model {
 
+/// How `detection` declares a deadlock (Lin & Hsu §4.1).
+enum class DetectionMode : std::uint8_t {
+  Timeout,  ///< After 2(N-1)MTT time units in (I-)WAITING (Theorem 1).
+  Probe,    ///< An is-blocked broadcast every 2MTT drew no not-blocked.
+};
+
 class Engine {
  public:
-  /// `log` may be null. Messages sent go to `outbox` when given, else straight into flight.
+  /// `log` may be null.
   Engine(const World& world, const StrategyTable& strategies, WorldState& state, Chooser& chooser,
-         StepLog* log)
-      : world_(world), strategies_(strategies), s_(state), chooser_(chooser), log_(log) {}
+         StepLog* log, DetectionMode detection = DetectionMode::Timeout)
+      : world_(world),
+        strategies_(strategies),
+        s_(state),
+        chooser_(chooser),
+        log_(log),
+        detection_(detection) {}
 
   /// Communication module: `e.to` handles one delivered message other than will-help.
   void receive(const Envelope& e);
@@ -60,6 +72,17 @@ class Engine {
   [[nodiscard]] LocalView view_of(AgentId a) const;
 
   bool offer_help(AgentId a);
+  /// Agent `a` leaves the group at its object to offer help elsewhere (Lin & Hsu §4.1-§4.3).
+  void leave_group(AgentId a);
+  void send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting);
+  /// Agent `a` arrives at `o`: it waits there, or the group is complete and moves.
+  void join_group(AgentId a, ObjectId o, bool done);
+  /// Deadlock detection (Lin & Hsu §4.1): one time unit of waiting.
+  bool wait(AgentId a);
+  void declare_deadlock(AgentId a);
+  /// After blocked from every other agent: the lower-priority agents help the highest.
+  void resolve_deadlock(AgentId a);
+  void clear_detection(AgentId a);
   bool search(AgentId a);
   bool travel_to_help(AgentId a);
   bool travel_back(AgentId a);
@@ -75,6 +98,7 @@ class Engine {
   WorldState& s_;
   Chooser& chooser_;
   StepLog* log_;
+  DetectionMode detection_;
   bool buffer_ = false;
   std::vector<Envelope> outbox_;
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.

@@ -10,11 +10,15 @@ std::string message_text(const Envelope& e) {
     case MessageKind::Help:
     case MessageKind::Accept:
     case MessageKind::Reject:
+    case MessageKind::Blocked:
       return fmt::format("{}({})", paper_name(e.kind), object_name(e.object));
     case MessageKind::WillHelp:
-      return fmt::format("will-help({}, at {})", object_name(e.object), cell_name(e.pos));
+      return fmt::format("will-help({}, at {}{})", object_name(e.object), cell_name(e.pos),
+                         e.waiting ? ", waiting" : "");
     case MessageKind::SubFin:
-    case MessageKind::Busy: return std::string(paper_name(e.kind));
+    case MessageKind::Busy:
+    case MessageKind::IsBlocked:
+    case MessageKind::NotBlocked: return std::string(paper_name(e.kind));
   }
   return "?";
 }

@@ -19,11 +19,16 @@ enum class MessageKind : std::uint8_t {
   Reject,    ///< From the requester: "I do not need you for `object`".
   SubFin,    ///< Broadcast: "my subtask is finished".
   Busy,      ///< Reply to sub-fin: "my subtask is not finished".
+  // Deadlock detection (Lin & Hsu §3 strategy 5, §4.1); only the `detection` set sends them.
+  Blocked,     ///< Broadcast on detecting a deadlock: "I wait at `object`".
+  IsBlocked,   ///< Probe broadcast every 2 MTT while waiting: "is anyone not waiting?".
+  NotBlocked,  ///< Reply to is-blocked from an agent not in (I-)WAITING.
 };
-inline constexpr int message_kind_count = 6;
+inline constexpr int message_kind_count = 9;
 
 [[nodiscard]] constexpr std::string_view paper_name(MessageKind k) {
-  constexpr std::string_view names[] = {"help", "will-help", "accept", "reject", "sub-fin", "busy"};
+  constexpr std::string_view names[] = {"help",    "will-help", "accept",     "reject",     "sub-fin",
+                                        "busy",    "blocked",   "is-blocked", "not-blocked"};
   return names[static_cast<int>(k)];
 }
 
@@ -36,6 +41,7 @@ struct Envelope {
   std::uint8_t age = 0;
   ObjectId object = no_object;
   Cell pos{};  ///< will-help: the sender's position when it offered.
+  bool waiting = false;  ///< will-help: the sender was in (I-)WAITING (Lin & Hsu §4.2).
   friend constexpr bool operator==(const Envelope&, const Envelope&) = default;
 };
 

@@ -176,7 +176,7 @@ ObjectSortingModel::State ObjectSortingModel::next_state_logged(const State& s, 
 }
 
 bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
-  Engine engine(world_, strategies_, s, chooser, log);
+  Engine engine(world_, strategies_, s, chooser, log, options_.detection);
   switch (a.kind) {
     case ActionKind::Tick: tick(s, chooser, log); return true;
     case ActionKind::Deliver: deliver(s, a, chooser, log); return true;
@@ -193,7 +193,7 @@ void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, St
   assert(it != s.in_flight.end());
   const Envelope e = *it;
   s.in_flight.erase(it);
-  Engine engine(world_, strategies_, s, chooser, log);
+  Engine engine(world_, strategies_, s, chooser, log, options_.detection);
   if (e.kind == MessageKind::WillHelp)
     engine.receive_offers(e.to, {&e, 1});
   else
@@ -219,7 +219,7 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
     }
   }
   s.in_flight = std::move(later);
-  Engine engine(world_, strategies_, s, chooser, log);
+  Engine engine(world_, strategies_, s, chooser, log, options_.detection);
   engine.buffer_sends(true);
   for (std::size_t i = 0; i < due.size();) {
     std::size_t j = i;

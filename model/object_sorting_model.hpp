@@ -15,6 +15,7 @@
 #include "checker/function_ref.hpp"
 #include "checker/transition_system.hpp"
 #include "model/action.hpp"
+#include "model/engine.hpp"
 #include "model/scenario.hpp"
 #include "model/step_log.hpp"
 #include "model/strategies/strategy_set.hpp"
@@ -31,6 +32,7 @@ enum class Semantics { Sync, Async };
 struct ModelOptions {
   Semantics semantics = Semantics::Sync;
   int latency = 1;  ///< sync only: messages arrive 1..latency time units after sending.
+  DetectionMode detection = DetectionMode::Timeout;  ///< `detection` set only.
 };
 
 class ObjectSortingModel {

@@ -64,7 +64,7 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
   // Every field but the sub-fin words is below 2^35, so at most 5 LEB128 bytes; a 64-bit
   // word takes at most 10. A tight bound keeps the writer's zero-fill small.
   constexpr std::size_t small_field = 5, word_field = 10;
-  Writer w(out, small_field * (s.agents.size() * 6 + s.objects.size() * 3 + s.held.size() * 2 +
+  Writer w(out, small_field * (s.agents.size() * 11 + s.objects.size() * 3 + s.held.size() * 2 +
                                s.in_flight.size() * 6 + 3) +
                     word_field * s.sub_fin.size());
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
@@ -79,6 +79,17 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
     w.put(g.sweep);
     w.put(static_cast<std::uint16_t>(g.object + 1));
     w.put(g.partners);
+    // Rarely set: one flag byte, then only the fields the flags name.
+    const bool has_own = g.own != no_object;
+    const bool has_detect = g.waited != 0 || g.heard != 0 || g.best != no_object || g.detect != 0;
+    w.put((has_own ? 1u : 0u) | (has_detect ? 2u : 0u));
+    if (has_own) w.put(g.own);
+    if (has_detect) {
+      w.put(g.waited);
+      w.put(g.heard);
+      w.put(static_cast<std::uint16_t>(g.best + 1));
+      w.put(g.detect);
+    }
   }
   for (const ObjectState& o : s.objects) {
     w.put(static_cast<std::uint64_t>(o.status));
@@ -97,7 +108,8 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
     w.put(e.to);
     w.put(e.from);
     static_assert(message_kind_count <= 16, "the kind takes the low 4 bits");
-    w.put(static_cast<std::uint64_t>(e.age) << 4 | static_cast<std::uint64_t>(e.kind));
+    w.put(static_cast<std::uint64_t>(e.age) << 5 | (e.waiting ? 16u : 0u) |
+          static_cast<std::uint64_t>(e.kind));
     w.put(static_cast<std::uint16_t>(e.object + 1));
     if (e.kind == MessageKind::WillHelp) {
       w.put(static_cast<std::uint64_t>(e.pos.x));
@@ -124,6 +136,18 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     if (implied) g.pos = world.sweep(static_cast<AgentId>(a))[g.sweep];
     g.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
     g.partners = in.get_as<std::uint16_t>();
+    const std::uint64_t extras = in.get();
+    g.own = (extras & 1) != 0 ? in.get_as<ObjectId>() : no_object;
+    if ((extras & 2) != 0) {
+      g.waited = in.get_as<std::uint16_t>();
+      g.heard = in.get_as<std::uint16_t>();
+      g.best = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
+      g.detect = in.get_as<std::uint8_t>();
+    } else {
+      g.waited = g.heard = 0;
+      g.best = no_object;
+      g.detect = 0;
+    }
   }
   s.objects.resize(static_cast<std::size_t>(world.object_count()));
   for (std::size_t o = 0; o < s.objects.size(); ++o) {
@@ -148,7 +172,8 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     e.from = in.get_as<AgentId>();
     const std::uint64_t kind_age = in.get();
     e.kind = static_cast<MessageKind>(kind_age & 15);
-    e.age = static_cast<std::uint8_t>(kind_age >> 4);
+    e.waiting = (kind_age & 16) != 0;
+    e.age = static_cast<std::uint8_t>(kind_age >> 5);
     e.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
     e.pos = {};
     if (e.kind == MessageKind::WillHelp) {

@@ -17,8 +17,23 @@ struct AgentState {
   Cell pos{};
   std::uint32_t sweep = 0;      ///< Index of the sweep cell it examines next (or returns to).
   ObjectId object = no_object;  ///< The object it finds, offers to, helps with or carries.
-  std::uint16_t partners = 0;   ///< As a waiting finder: partners accepted so far.
+  std::uint16_t partners = 0;   ///< As a finder: partners accepted so far for its object.
+  /// A large object it found and left unmoved to help another (Lin & Hsu §4.1-§4.3): it
+  /// goes back to it once free (docs/model.md "Leaving a group").
+  ObjectId own = no_object;
+  // Deadlock detection (Lin & Hsu §4.1), `detection` set only; all zero otherwise.
+  std::uint16_t waited = 0;  ///< Time units in (I-)WAITING (since the last probe, for probe).
+  std::uint16_t heard = 0;   ///< blocked messages heard in this detection round.
+  ObjectId best = no_object;  ///< Highest-priority object named in this round.
+  std::uint8_t detect = 0;    ///< DetectFlag bits.
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
+};
+
+/// Bits of AgentState::detect.
+enum DetectFlag : std::uint8_t {
+  kProbing = 1,     ///< An is-blocked probe is out.
+  kAnswered = 2,    ///< A not-blocked arrived since the probe went out.
+  kDetected = 4,    ///< It declared deadlock and broadcast blocked.
 };
 
 enum class ObjectStatus : std::uint8_t { Unfound, Waiting, Carried, Delivered };

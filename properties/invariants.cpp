@@ -24,13 +24,15 @@ bool group_complete_to_move(const ObjectSortingModel& m, const WorldState& s) {
 
 bool groups_within_need(const ObjectSortingModel& m, const WorldState& s) {
   std::vector<int> committed(s.objects.size(), 0);
-  for (const AgentState& a : s.agents) {
-    if (a.object == no_object) {
-      if (a.partners != 0) return false;  // Partners belong to a finder's object.
-      continue;
-    }
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const AgentState& a = s.agents[i];
+    // Partners belong to the object it found: the one it is with, or the one it left.
+    const bool found_current = a.object != no_object && m.world().finder(a.object) == i;
+    const model::ObjectId found = a.own != no_object ? a.own : found_current ? a.object : no_object;
+    if (found == no_object ? a.partners != 0 : a.partners >= m.world().object(found).agents)
+      return false;
+    if (a.object == no_object) continue;
     if (is_waiting(a.phase) || is_moving(a.phase) || is_helping(a.phase)) ++committed[a.object];
-    if (a.partners >= m.world().object(a.object).agents) return false;
   }
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     if (committed[o] > m.world().object(static_cast<model::ObjectId>(o)).agents) return false;

@@ -10,6 +10,7 @@ struct Base {
   static constexpr std::string_view name = "base";
   static constexpr std::string_view summary =
       "Lin & Hsu §3: nearest requester, nearest partners, no deadlock handling";
+  static constexpr DeadlockHandling handling = DeadlockHandling::None;
 
   /// Lin & Hsu §3, strategy 1: help only from SEARCHING, (I-)RETURNING or IDLE.
   static bool when_help(const LocalView& me) {

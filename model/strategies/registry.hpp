@@ -8,6 +8,9 @@
 #include <string_view>
 
 #include "model/strategies/base.hpp"
+#include "model/strategies/detection.hpp"
+#include "model/strategies/feasible.hpp"
+#include "model/strategies/priority.hpp"
 
 namespace sortcheck::model {
 
@@ -16,7 +19,7 @@ struct StrategyList {
   static constexpr std::array<StrategyTable, sizeof...(S)> tables{table_of<S>()...};
 };
 
-using AllStrategySets = StrategyList<Base>;
+using AllStrategySets = StrategyList<Base, Detection, Priority, Feasible>;
 
 /// The strategy set called `name`, if any.
 [[nodiscard]] inline std::optional<StrategyTable> find_strategy(std::string_view name) {

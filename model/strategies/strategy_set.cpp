@@ -25,19 +25,24 @@ void combinations(const std::vector<std::uint16_t>& pool, std::size_t k, std::si
 }  // namespace
 
 std::vector<std::vector<std::uint16_t>> nearest_sets(std::span<const Offer> offers, int slots) {
+  return preferred_sets(offers, slots, [](const Offer& o) { return o.distance; });
+}
+
+std::vector<std::vector<std::uint16_t>> preferred_sets(std::span<const Offer> offers, int slots,
+                                                       int (*rank)(const Offer&)) {
   std::vector<std::uint16_t> order(offers.size());
   std::iota(order.begin(), order.end(), std::uint16_t{0});
   if (static_cast<int>(offers.size()) <= slots) return {order};
   if (slots <= 0) return {{}};
   std::stable_sort(order.begin(), order.end(), [&](std::uint16_t a, std::uint16_t b) {
-    return offers[a].distance < offers[b].distance;
+    return rank(offers[a]) < rank(offers[b]);
   });
-  const int cutoff = offers[order[static_cast<std::size_t>(slots - 1)]].distance;
+  const int cutoff = rank(offers[order[static_cast<std::size_t>(slots - 1)]]);
   std::vector<std::uint16_t> sure, tied;
   for (const std::uint16_t i : order) {
-    if (offers[i].distance < cutoff)
+    if (rank(offers[i]) < cutoff)
       sure.push_back(i);
-    else if (offers[i].distance == cutoff)
+    else if (rank(offers[i]) == cutoff)
       tied.push_back(i);
   }
   std::vector<std::vector<std::uint16_t>> tails, sets;

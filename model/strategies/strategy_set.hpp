@@ -18,12 +18,29 @@
 
 namespace sortcheck::model {
 
+/// An object's priority (Lin & Hsu §4.2): nearer its destination first, then the lower
+/// x, then the lower y. Unique, since objects lie on distinct cells. Less is higher.
+struct ObjectPriority {
+  int distance = 0;  ///< From the object to its destination.
+  int x = 0;
+  int y = 0;
+  friend constexpr auto operator<=>(const ObjectPriority&, const ObjectPriority&) = default;
+};
+
+[[nodiscard]] constexpr ObjectPriority object_priority(Cell at, Cell to) {
+  return {distance(at, to), at.x, at.y};
+}
+
 /// What an agent knows of itself when a strategy decides for it.
 struct LocalView {
   AgentId self = 0;
   Phase phase = Phase::Searching;
   Cell pos{};
-  ObjectId object = no_object;  ///< Its own object, if it waits at or carries one.
+  ObjectId object = no_object;  ///< The object it waits at, helps with or carries.
+  int agents_total = 0;         ///< N: the scenario fixes the team, so every agent knows it.
+  bool finder = false;          ///< It found `object`.
+  int object_agents = 0;        ///< n of `object`, 0 if none.
+  ObjectPriority object_priority{};  ///< Of `object`, if any.
 };
 
 /// A queued *help* as the helper sees it: who asked, for what, and how far away it is.
@@ -33,18 +50,21 @@ struct HelpRequest {
   Cell at{};
   int agents = 0;    ///< n_i of the object.
   int distance = 0;  ///< From the helper's position to the object.
+  ObjectPriority priority{};
 };
 
 /// A *will-help* as the requester sees it.
 struct Offer {
   AgentId helper = 0;
   Cell pos{};
-  int distance = 0;  ///< From the helper's position (when it offered) to the object.
+  int distance = 0;      ///< From the helper's position (when it offered) to the object.
+  bool waiting = false;  ///< The helper offered from (I-)WAITING.
 };
 
-/// The requests select-help allows the agent to answer; each is explored.
+/// The requests select-help allows the agent to answer; each is explored. Empty when the
+/// strategy declines to help now: the requests stay queued.
 struct HelpChoice {
-  std::vector<std::uint16_t> allowed;  ///< Indices into the request list; never empty.
+  std::vector<std::uint16_t> allowed;  ///< Indices into the request list.
   std::string_view rule;               ///< For traces, e.g. "nearest".
 };
 
@@ -55,13 +75,18 @@ struct PartnerChoice {
   std::string_view rule;
 };
 
+/// Lin & Hsu §3 strategy 5 and §4: what the set does about deadlock. Prevention and
+/// avoidance live in the other strategies; detection is run by the engine (§4.1).
+enum class DeadlockHandling : std::uint8_t { None, Prevention, Avoidance, Detection };
+
 /// A bundle of when-help, select-help and select-partner (load-balancing is embedded in
-/// select-partner, Lin & Hsu §3 strategy 4).
+/// select-partner, Lin & Hsu §3 strategy 4), plus its deadlock handling.
 template <class S>
 concept StrategySet = requires(const LocalView& me, std::span<const HelpRequest> requests,
                                std::span<const Offer> offers, int slots) {
   { S::name } -> std::convertible_to<std::string_view>;
   { S::summary } -> std::convertible_to<std::string_view>;
+  { S::handling } -> std::convertible_to<DeadlockHandling>;
   { S::when_help(me) } -> std::same_as<bool>;
   { S::select_help(me, requests) } -> std::same_as<HelpChoice>;
   { S::select_partners(me, offers, slots) } -> std::same_as<PartnerChoice>;
@@ -71,6 +96,7 @@ concept StrategySet = requires(const LocalView& me, std::span<const HelpRequest>
 struct StrategyTable {
   std::string_view name;
   std::string_view summary;
+  DeadlockHandling handling = DeadlockHandling::None;
   bool (*when_help)(const LocalView&) = nullptr;
   HelpChoice (*select_help)(const LocalView&, std::span<const HelpRequest>) = nullptr;
   PartnerChoice (*select_partners)(const LocalView&, std::span<const Offer>, int) = nullptr;
@@ -78,7 +104,7 @@ struct StrategyTable {
 
 template <StrategySet S>
 [[nodiscard]] constexpr StrategyTable table_of() {
-  return {S::name, S::summary, &S::when_help, &S::select_help, &S::select_partners};
+  return {S::name, S::summary, S::handling, &S::when_help, &S::select_help, &S::select_partners};
 }
 
 /// Helpers shared by the strategy sets.
@@ -95,8 +121,12 @@ template <class T, class Key>
   return best;
 }
 
-/// Every set of `slots` offers that takes the nearest first: all offers strictly nearer
-/// than the cut-off distance, and every combination of the offers at the cut-off.
+/// Every set of `slots` offers that takes the least `rank` first: all offers ranked
+/// strictly before the cut-off, and every combination of the offers at the cut-off.
+[[nodiscard]] std::vector<std::vector<std::uint16_t>> preferred_sets(
+    std::span<const Offer> offers, int slots, int (*rank)(const Offer&));
+
+/// preferred_sets by distance: the nearest first.
 [[nodiscard]] std::vector<std::vector<std::uint16_t>> nearest_sets(std::span<const Offer> offers,
                                                                    int slots);
 
