@@ -136,20 +136,19 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     throw UsageError(fmt::format("unknown search '{}' (expected bfs|dfs)", req.search));
   const auto strategy = strategy_named(req.strategy);
   if (req.detection != "timeout" && req.detection != "probe")
-    throw UsageError(
-        fmt::format("unknown detection '{}' (expected timeout|probe)", req.detection));
+    throw UsageError(fmt::format("unknown detection '{}' (expected timeout|probe)", req.detection));
   if (req.detection != "timeout" && strategy.handling != model::DeadlockHandling::Detection)
     throw UsageError("--detection applies to --strategy detection only");
   const auto selection = properties::select(req.properties);
   const std::string text = read_file(req.scenario);
   model::Scenario scenario = parse_scenario(text, req.scenario);
   if (req.inbox_capacity > 0) scenario.inbox_capacity = req.inbox_capacity;
-  const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
-                             {.semantics = semantics,
-                              .latency = req.latency,
-                              .detection = req.detection == "probe"
-                                               ? model::DetectionMode::Probe
-                                               : model::DetectionMode::Timeout});
+  const ObjectSortingModel m(
+      model::World(std::move(scenario)), strategy,
+      {.semantics = semantics,
+       .latency = req.latency,
+       .detection =
+           req.detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout});
   if (!selection.not_checked.empty())
     err << fmt::format("note: not implemented in this version, not checked: {}\n",
                        fmt::join(selection.not_checked, ", "));
@@ -190,6 +189,16 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file,
                  json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
+  }
+  if (req.witness && result.verdict == checker::Verdict::Holds && !result.end_path.empty()) {
+    const auto path = checker::replay_indices(m, result.end_path);
+    if (!path) throw std::logic_error("finishing run does not replay");
+    const TraceHeader header{.scenario_file = req.scenario, .search = req.search};
+    const std::string trace = readable_trace(m, *path, header) + "\n";
+    if (req.trace_file.empty())
+      out << trace;
+    else
+      write_file(req.trace_file, trace);
   }
   print_summary(out, result, req, selection, run_messages(m, result), req.json);
   switch (result.verdict) {

@@ -26,6 +26,7 @@ struct CheckRequest {
   std::string trace_file;  ///< "" = stdout.
   std::string trace_json_file;
   bool json = false;
+  bool witness = false;  ///< On holds, print a shortest run that finishes the task.
   bool progress = true;
 };
 

@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
                     "write the readable counterexample here (default stdout)");
   check->add_option("--trace-json", req.trace_json_file,
                     "write the counterexample as JSON for replay");
+  check->add_flag("--witness", req.witness,
+                  "when the result holds, print a shortest run that finishes the task");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");
   bool quiet = false;
   check->add_flag("--quiet", quiet, "no progress line on stderr");

@@ -117,8 +117,8 @@ struct Illegal : std::runtime_error {
       model::World(std::move(sc)), *strategy,
       {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
        .latency = static_cast<int>(latency),
-       .detection = detection == "probe" ? model::DetectionMode::Probe
-                                         : model::DetectionMode::Timeout});
+       .detection =
+           detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout});
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;

@@ -71,8 +71,10 @@ void step_block(std::string& out, const model::WorldState& before, const model::
             : fmt::format("{} -> {}", model::cell_name(was.pos), model::cell_name(now.pos));
     const std::string module =
         !l.module.empty() ? l.module : std::string(model::module_of(was.phase));
-    out += fmt::format("  {} [{}] {} {}\n", model::agent_name(static_cast<AgentId>(a)), module,
-                       change, where);
+    const std::string waited =
+        now.waited != was.waited && now.waited != 0 ? fmt::format(", waited {}", now.waited) : "";
+    out += fmt::format("  {} [{}] {} {}{}\n", model::agent_name(static_cast<AgentId>(a)), module,
+                       change, where, waited);
     if (!l.received.empty()) {
       std::vector<std::string> got;
       for (const auto& e : l.received)
@@ -135,7 +137,9 @@ std::string_view detection_name(model::DetectionMode mode) {
 
 std::string readable_trace(const Model& m, const Path& path, const TraceHeader& header) {
   const bool sync = m.options().semantics == model::Semantics::Sync;
-  std::string out = fmt::format("counterexample to {}", header.property);
+  const bool witness = header.property.empty();
+  std::string out = witness ? std::string("shortest run to the finished task")
+                            : fmt::format("counterexample to {}", header.property);
   if (!header.property_cite.empty()) out += fmt::format(" ({})", header.property_cite);
   out += fmt::format("\nscenario {} ({}), strategy {}, semantics {}", m.world().scenario().name,
                      header.scenario_file, m.strategies().name,
@@ -163,8 +167,9 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
                        model::action_text(m, before, a));
     step_block(out, before, after, log);
   }
-  out += fmt::format("\nfinal state{}: {} violated\n",
-                     sync ? fmt::format(" (t={})", path.actions.size()) : "", header.property);
+  out +=
+      fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
+                  witness ? std::string("task finished") : header.property + " violated");
   full_state(out, m, path.states.back());
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;

@@ -117,6 +117,11 @@ void Engine::hold_help(AgentId a, ObjectId o) {
   s_.held.insert(std::lower_bound(s_.held.begin(), s_.held.end(), h), h);
 }
 
+void Engine::drop_help(AgentId a, ObjectId o) {
+  const auto it = std::lower_bound(s_.held.begin(), s_.held.end(), HeldHelp{a, o});
+  if (it != s_.held.end() && it->agent == a && it->object == o) s_.held.erase(it);
+}
+
 void Engine::unexpected(const Envelope& e) {
   // Only a broken strategy gets here; the run ends in a reported violation.
   s_.protocol_error = true;
@@ -276,11 +281,12 @@ bool Engine::offer_help(AgentId a) {
 
 void Engine::send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
   AgentState& me = s_.agents[a];
+  drop_help(a, o);  // Answered, whether from the queue or from a deadlock resolution.
   // Figure 1: S-REPLY from SEARCHING, R-REPLY from RETURNING, I-REPLY from the I- states
   // and IDLE; an agent leaving WAITING takes R-REPLY, as it must go back if rejected.
-  enter(a, me.phase == Phase::Searching                         ? Phase::SReply
+  enter(a, me.phase == Phase::Searching                                 ? Phase::SReply
            : me.phase == Phase::Returning || me.phase == Phase::Waiting ? Phase::RReply
-                                                                         : Phase::IReply);
+                                                                        : Phase::IReply);
   me.object = o;
   send({.to = requester,
         .from = a,
@@ -425,6 +431,7 @@ bool Engine::carry(ObjectId o) {
     member.pos = obj.pos;
     if (!delivered) continue;
     enter(static_cast<AgentId>(a), with_subtask(Phase::Returning, subtask_done(member.phase)));
+    drop_help(static_cast<AgentId>(a), o);  // It moved o itself: a queued help(o) is stale.
     member.object = no_object;
     if (member.own == no_object) member.partners = 0;  // Else they count for its own object.
     note(static_cast<AgentId>(a), "motion",

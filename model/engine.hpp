@@ -90,6 +90,7 @@ class Engine {
   void accept_partner(AgentId finder, const Envelope& offer);
   void reject(AgentId finder, const Envelope& offer);
   void hold_help(AgentId a, ObjectId o);
+  void drop_help(AgentId a, ObjectId o);
   /// Records a message that the receiver's state has no transition for.
   void unexpected(const Envelope& e);
 

@@ -27,8 +27,8 @@ enum class MessageKind : std::uint8_t {
 inline constexpr int message_kind_count = 9;
 
 [[nodiscard]] constexpr std::string_view paper_name(MessageKind k) {
-  constexpr std::string_view names[] = {"help",    "will-help", "accept",     "reject",     "sub-fin",
-                                        "busy",    "blocked",   "is-blocked", "not-blocked"};
+  constexpr std::string_view names[] = {"help", "will-help", "accept",     "reject",     "sub-fin",
+                                        "busy", "blocked",   "is-blocked", "not-blocked"};
   return names[static_cast<int>(k)];
 }
 
@@ -40,7 +40,7 @@ struct Envelope {
   MessageKind kind = MessageKind::Help;
   std::uint8_t age = 0;
   ObjectId object = no_object;
-  Cell pos{};  ///< will-help: the sender's position when it offered.
+  Cell pos{};            ///< will-help: the sender's position when it offered.
   bool waiting = false;  ///< will-help: the sender was in (I-)WAITING (Lin & Hsu §4.2).
   friend constexpr bool operator==(const Envelope&, const Envelope&) = default;
 };

@@ -22,8 +22,8 @@ struct AgentState {
   /// goes back to it once free (docs/model.md "Leaving a group").
   ObjectId own = no_object;
   // Deadlock detection (Lin & Hsu §4.1), `detection` set only; all zero otherwise.
-  std::uint16_t waited = 0;  ///< Time units in (I-)WAITING (since the last probe, for probe).
-  std::uint16_t heard = 0;   ///< blocked messages heard in this detection round.
+  std::uint16_t waited = 0;   ///< Time units in (I-)WAITING (since the last probe, for probe).
+  std::uint16_t heard = 0;    ///< blocked messages heard in this detection round.
   ObjectId best = no_object;  ///< Highest-priority object named in this round.
   std::uint8_t detect = 0;    ///< DetectFlag bits.
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
@@ -31,9 +31,9 @@ struct AgentState {
 
 /// Bits of AgentState::detect.
 enum DetectFlag : std::uint8_t {
-  kProbing = 1,     ///< An is-blocked probe is out.
-  kAnswered = 2,    ///< A not-blocked arrived since the probe went out.
-  kDetected = 4,    ///< It declared deadlock and broadcast blocked.
+  kProbing = 1,   ///< An is-blocked probe is out.
+  kAnswered = 2,  ///< A not-blocked arrived since the probe went out.
+  kDetected = 4,  ///< It declared deadlock and broadcast blocked.
 };
 
 enum class ObjectStatus : std::uint8_t { Unfound, Waiting, Carried, Delivered };

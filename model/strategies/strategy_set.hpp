@@ -36,10 +36,10 @@ struct LocalView {
   AgentId self = 0;
   Phase phase = Phase::Searching;
   Cell pos{};
-  ObjectId object = no_object;  ///< The object it waits at, helps with or carries.
-  int agents_total = 0;         ///< N: the scenario fixes the team, so every agent knows it.
-  bool finder = false;          ///< It found `object`.
-  int object_agents = 0;        ///< n of `object`, 0 if none.
+  ObjectId object = no_object;       ///< The object it waits at, helps with or carries.
+  int agents_total = 0;              ///< N: the scenario fixes the team, so every agent knows it.
+  bool finder = false;               ///< It found `object`.
+  int object_agents = 0;             ///< n of `object`, 0 if none.
   ObjectPriority object_priority{};  ///< Of `object`, if any.
 };
 
@@ -123,8 +123,9 @@ template <class T, class Key>
 
 /// Every set of `slots` offers that takes the least `rank` first: all offers ranked
 /// strictly before the cut-off, and every combination of the offers at the cut-off.
-[[nodiscard]] std::vector<std::vector<std::uint16_t>> preferred_sets(
-    std::span<const Offer> offers, int slots, int (*rank)(const Offer&));
+[[nodiscard]] std::vector<std::vector<std::uint16_t>> preferred_sets(std::span<const Offer> offers,
+                                                                     int slots,
+                                                                     int (*rank)(const Offer&));
 
 /// preferred_sets by distance: the nearest first.
 [[nodiscard]] std::vector<std::vector<std::uint16_t>> nearest_sets(std::span<const Offer> offers,

@@ -149,4 +149,55 @@ TEST(CheckCommand, JsonSummaryOfAHoldingCheckHasANullProperty) {
   EXPECT_TRUE(summary["property"].is_null());
 }
 
+TEST(CheckCommand, EveryStrategySetIsSelectable) {
+  for (const char* s : {"base", "detection", "priority", "feasible"}) {
+    const auto r =
+        run({"check", example("single-large.toml"), "--strategy", s, "--json", "--quiet"});
+    EXPECT_EQ(r.exit, 0) << s << r.err;
+    EXPECT_EQ(last_line_json(r.out)["strategy"], s);
+  }
+}
+
+TEST(CheckCommand, UnknownStrategyExitsTwoListingTheSets) {
+  const auto r = run({"check", example("single-large.toml"), "--strategy", "nearest", "--quiet"});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_TRUE(contains(r.err, "base|detection|priority|feasible")) << r.err;
+}
+
+TEST(CheckCommand, DetectionModeIsForTheDetectionSetOnly) {
+  const auto probe =
+      run({"check", example("paper-section4.toml"), "--strategy", "detection", "--detection",
+           "probe", "--property", "safety,stuck", "--json", "--quiet"});
+  EXPECT_EQ(probe.exit, 0) << probe.err;
+  EXPECT_EQ(last_line_json(probe.out)["detection"], "probe");
+  const auto other = run({"check", example("paper-section4.toml"), "--strategy", "priority",
+                          "--detection", "probe", "--quiet"});
+  EXPECT_EQ(other.exit, 2);
+  EXPECT_TRUE(contains(other.err, "--detection applies to --strategy detection only")) << other.err;
+  const auto bad = run({"check", example("paper-section4.toml"), "--strategy", "detection",
+                        "--detection", "sometimes", "--quiet"});
+  EXPECT_EQ(bad.exit, 2);
+}
+
+TEST(CheckCommand, MessagesAreCountedByKindAlongTheReportedRun) {
+  const auto deadlock = run({"check", example("paper-section4.toml"), "--json", "--quiet"});
+  const auto counted = last_line_json(deadlock.out)["messages"];
+  EXPECT_EQ(counted["run"], "counterexample");
+  EXPECT_EQ(counted["help"], 6);  // Two finders broadcast to three agents each.
+  EXPECT_EQ(counted["will-help"], 2);
+  EXPECT_EQ(counted["reject"], 0);
+  EXPECT_TRUE(contains(deadlock.out, "messages sent: help 6, will-help 2")) << deadlock.out;
+  const auto holds =
+      run({"check", example("paper-section4.toml"), "--strategy", "priority", "--json", "--quiet"});
+  EXPECT_EQ(last_line_json(holds.out)["messages"]["run"], "shortest finishing run");
+}
+
+TEST(CheckCommand, WitnessPrintsAShortestFinishingRun) {
+  const auto r = run(
+      {"check", example("paper-section4.toml"), "--strategy", "feasible", "--witness", "--quiet"});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "shortest run to the finished task")) << r.out;
+  EXPECT_TRUE(contains(r.out, ": task finished")) << r.out;
+}
+
 }  // namespace

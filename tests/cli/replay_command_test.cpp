@@ -102,6 +102,7 @@ const Corruption corruptions[] = {
     {"WrongVersion", "sync", [](json& t) { t["version"] = 2; }, 2},
     {"UnknownStrategy", "sync", [](json& t) { t["strategy"] = "nope"; }, 2},
     {"ZeroLatency", "sync", [](json& t) { t["latency"] = 0; }, 2},
+    {"UnknownDetection", "sync", [](json& t) { t["detection"] = "sometimes"; }, 2},
     {"InvalidScenario", "sync", [](json& t) { t["scenario"]["toml"] = "colour = 1\n"; }, 2},
 };
 
@@ -123,6 +124,19 @@ INSTANTIATE_TEST_SUITE_P(Traces, ReplayCorrupted, ::testing::ValuesIn(corruption
 TEST(ReplayCommand, NonexistentTraceExitsTwo) {
   const auto r = run({"replay", (temp_dir() / "no-such-trace.json").string()});
   EXPECT_EQ(r.exit, 2);
+}
+
+TEST(ReplayCommand, DetectionTraceReplaysInItsMode) {
+  // Under detection the §4 deadlock is reached by design; the probe mode is in the trace.
+  const auto file = temp_dir() / "trace-detection.json";
+  const auto r =
+      run({"check", example("paper-section4.toml"), "--strategy", "detection", "--detection",
+           "probe", "--property", "deadlock", "--quiet", "--trace",
+           (temp_dir() / "trace-detection.txt").string(), "--trace-json", file.string()});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  json t = json::parse(read_text(file));
+  EXPECT_EQ(t["detection"], "probe");
+  EXPECT_EQ(replay(t.dump()).exit, 0);
 }
 
 }  // namespace

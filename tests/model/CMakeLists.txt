@@ -2,6 +2,7 @@ add_executable(model_tests
   figure1_test.cpp
   model_test.cpp
   feasible_sequence_test.cpp
+  schemes_test.cpp
 )
 target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(model_tests PRIVATE sortcheck_cli GTest::gtest_main)
