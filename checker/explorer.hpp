@@ -11,12 +11,14 @@
 #include <chrono>
 #include <cstdio>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
 #include "checker/state_store.hpp"
+#include "checker/termination.hpp"
 #include "checker/transition_system.hpp"
 
 namespace sortcheck::checker {
@@ -83,6 +85,14 @@ class Frontier {
   std::size_t level_ = 0;
 };
 
+/// Why a state after `steps` steps is a termination counterexample.
+[[nodiscard]] inline std::string fmt_no_way(std::size_t steps, bool cycles) {
+  return "no run from the state after step " + std::to_string(steps) +
+         " finishes the task: from there it " +
+         (cycles ? "ends in a cycle of unfinished states"
+                 : "ends where time passing changes nothing");
+}
+
 /// Follows parents from `id` back to an initial state.
 [[nodiscard]] inline std::vector<std::uint32_t> path_to(const StateStore& store, StateId id) {
   std::vector<std::uint32_t> path;
@@ -113,6 +123,12 @@ template <StorableSystem M>
   State s;
 
   StateId first_end = no_state;  // The first valid end found: BFS's is a shortest run.
+  // Whole-graph properties need every edge and every valid end.
+  const Property<M>* terminates = nullptr;
+  for (const auto& p : properties)
+    if (p.expectation == Expectation::Terminates) terminates = &p;
+  std::vector<Edge> edges;
+  std::vector<StateId> ends;
   auto finish = [&](Verdict verdict) {
     result.verdict = verdict;
     if (first_end != no_state) result.end_path = detail::path_to(store, first_end);
@@ -162,7 +178,10 @@ template <StorableSystem M>
     const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
     if (!fresh) continue;
     if (over_max_states()) return finish(Verdict::Incomplete);
-    if (first_end == no_state && model.is_valid_end(initial[i])) first_end = id;
+    if (model.is_valid_end(initial[i])) {
+      if (first_end == no_state) first_end = id;
+      if (terminates != nullptr) ends.push_back(id);
+    }
     if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
     frontier.push(id, 0);
   }
@@ -187,9 +206,13 @@ template <StorableSystem M>
       if (bytes == current_bytes) return;  // Time passing changes nothing: a self-loop.
       terminal = false;
       const auto [next_id, fresh] = store.insert(bytes, Parent{id, i});
+      if (terminates != nullptr) edges.push_back({id, next_id, i});
       if (!fresh) return;
       if (over_max_states()) return;
-      if (first_end == no_state && model.is_valid_end(next)) first_end = next_id;
+      if (model.is_valid_end(next)) {
+        if (first_end == no_state) first_end = next_id;
+        if (terminates != nullptr) ends.push_back(next_id);
+      }
       if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
         failed_id = next_id;
         return;
@@ -203,6 +226,23 @@ template <StorableSystem M>
     if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
     if (terminal && !model.is_valid_end(s))
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
+  }
+  if (terminates != nullptr) {
+    if (const auto v = check_termination(store.size(), edges, ends)) {
+      result.path = detail::path_to(store, v->state);
+      const std::size_t first_bad = result.path.size() - 1;
+      result.path.insert(result.path.end(), v->tail.begin(), v->tail.end());
+      if (!v->cycle.empty()) {
+        result.cycle_start = result.path.size() - 1;
+        result.path.insert(result.path.end(), v->cycle.begin(), v->cycle.end());
+      }
+      if (v->kind == TerminationViolation::Kind::Livelock)
+        result.detail = "livelock: the cycle returns to an unfinished state forever";
+      else
+        result.detail = detail::fmt_no_way(first_bad, !v->cycle.empty());
+      result.property = terminates->name;
+      return finish(Verdict::Violated);
+    }
   }
   return finish(Verdict::Holds);
 }

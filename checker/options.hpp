@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,10 @@ struct CheckResult {
   /// The path, in the same form, to the first valid end found (with BFS a shortest run
   /// that finishes); empty if none was found.
   std::vector<std::uint32_t> end_path;
+  /// For a livelock: `path` ends with a cycle, whose first state is the one reached after
+  /// `cycle_start` actions. Empty otherwise.
+  std::optional<std::size_t> cycle_start;
+  std::string detail;  ///< A sentence on how a whole-graph property failed, if one did.
   Stats stats;
 };
 

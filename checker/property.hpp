@@ -11,6 +11,9 @@ namespace sortcheck::checker {
 enum class Expectation {
   Always,      ///< In every reachable state (a safety invariant).
   AtTerminal,  ///< In every reachable terminal state that is not a valid end.
+  /// Of the whole graph: from every reachable state a valid end is reachable, and no cycle
+  /// avoids the valid ends (termination). `holds` is unused.
+  Terminates,
 };
 
 /// A named, cited, captureless predicate. `holds` returning false is a violation.

@@ -94,6 +94,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       {"checked", sel.groups},
   };
   if (!r.property.empty()) j["rule"] = r.property;
+  if (!r.detail.empty()) j["detail"] = r.detail;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
   if (req.strategy == "detection") j["detection"] = req.detection;
@@ -112,6 +113,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   out << fmt::format("property: {}\n",
                      r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
   if (!r.property.empty()) out << fmt::format("rule: {}\n", r.property);
+  if (!r.detail.empty()) out << fmt::format("detail: {}\n", r.detail);
   if (r.verdict == checker::Verdict::Incomplete)
     out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
   out << fmt::format("checked: {}\n", fmt::join(sel.groups, ","));
@@ -173,7 +175,9 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
                              .scenario_text = text,
                              .property = result.property,
                              .property_cite = std::string(properties::find(result.property)->cite),
-                             .search = req.search};
+                             .search = req.search,
+                             .cycle_start = result.cycle_start,
+                             .detail = result.detail};
     // Validate before printing: the final state must violate the property.
     for (const auto& p : selection.properties)
       if (p.name == result.property && p.expectation == checker::Expectation::Always &&

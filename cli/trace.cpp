@@ -163,6 +163,9 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
     } else if (a.kind == model::ActionKind::Step) {
       when = fmt::format("{} local time {}", model::agent_name(a.agent), ++local_time[a.agent]);
     }
+    if (header.cycle_start && *header.cycle_start == i)
+      out += fmt::format("\n-- the cycle starts here: steps {}..{} return to this state --\n",
+                         i + 1, path.actions.size());
     out += fmt::format("\nstep {}{}{}: {}\n", i + 1, when.empty() ? "" : "  ", when,
                        model::action_text(m, before, a));
     step_block(out, before, after, log);
@@ -171,6 +174,7 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
       fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
                   witness ? std::string("task finished") : header.property + " violated");
   full_state(out, m, path.states.back());
+  if (!header.detail.empty()) out += header.detail + "\n";
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;
   out += fmt::format("messages sent: {}\n", messages_text(count_messages(m, path)));

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,9 @@ struct TraceHeader {
   std::string scenario_text;  ///< The TOML itself, so a JSON trace replays on its own.
   std::string property;       ///< The violated property's name ("" if none).
   std::string property_cite;
-  std::string search;  ///< "bfs" or "dfs".
+  std::string search;                      ///< "bfs" or "dfs".
+  std::optional<std::size_t> cycle_start;  ///< Livelock: the cycle starts after this many steps.
+  std::string detail;                      ///< How a whole-graph property failed.
 };
 
 /// The readable trace: the initial state in full, one block per step in the paper's

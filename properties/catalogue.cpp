@@ -49,6 +49,11 @@ const std::array entries{
         "stuck",
         {"stuck", "protocol.md §4: an unfinished state whose only successor is itself, or none",
          Expectation::AtTerminal, &never}},
+    CatalogueEntry{"termination",
+                   {"termination",
+                    "protocol.md §4: from every reachable state the finished state is reachable "
+                    "(AG EF finished), and no cycle of unfinished states (livelock)",
+                    Expectation::Terminates, nullptr}},
 };
 
 constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck",    "termination",

@@ -25,8 +25,19 @@ struct AcceptEveryone : Base {
 };
 static_assert(StrategySet<AcceptEveryone>);
 
+/// Broken the other way: like priority without its "strictly higher" rule, a waiting
+/// helper leaves its object for any other request it holds (docs/model.md "Priority").
+struct FickleHelpers : Base {
+  static constexpr std::string_view name = "test-fickle-helpers";
+  static constexpr std::string_view summary = "broken: waiting helpers leave for any request";
+  static bool when_help(const LocalView& me) {
+    return Base::when_help(me) || (is_waiting(me.phase) && !me.finder);
+  }
+};
+static_assert(StrategySet<FickleHelpers>);
+
 /// Adding a set is one definition plus one entry in a registry list.
-using TestStrategySets = StrategyList<Base, AcceptEveryone>;
+using TestStrategySets = StrategyList<Base, AcceptEveryone, FickleHelpers>;
 
 [[nodiscard]] StrategyTable test_strategy(std::string_view name) {
   for (const auto& t : TestStrategySets::tables)
@@ -118,6 +129,36 @@ TEST(Safety, InvariantPredicatesHoldOnReachableStatesAndFailOnBrokenOnes) {
   EXPECT_TRUE(properties::reply_exchange_open(p4, offered));
   offered.in_flight.clear();  // A lost will-help leaves r3 waiting forever.
   EXPECT_FALSE(properties::reply_exchange_open(p4, offered));
+}
+
+TEST(Termination, TheSection4DeadlockNeverFinishes) {
+  const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy("base"));
+  const auto r = check(m, "termination");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "termination");
+  EXPECT_FALSE(r.cycle_start.has_value());  // It ends in the deadlock, not in a cycle.
+}
+
+TEST(Termination, HelpersThatLeaveForAnyRequestLivelock) {
+  const auto m =
+      example_model("paper-section4", Semantics::Sync, test_strategy("test-fickle-helpers"));
+  const auto r = check(m, "termination");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  ASSERT_TRUE(r.cycle_start.has_value());
+  // The lasso replays, and its cycle returns to the state where it starts.
+  const auto path = checker::replay_indices(m, r.path);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_EQ(path->states[*r.cycle_start], path->states.back());
+  EXPECT_LT(*r.cycle_start + 1, path->states.size());
+}
+
+TEST(Termination, HoldsWhereEveryRunFinishes) {
+  for (const char* s : {"detection", "priority", "feasible"}) {
+    const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy(s));
+    EXPECT_EQ(check(m, "termination").verdict, Verdict::Holds) << s;
+  }
+  const auto bounded = example_model("feasible-3-2", Semantics::Async, *find_strategy("base"));
+  EXPECT_EQ(check(bounded, "termination", {.max_states = 1000}).verdict, Verdict::Incomplete);
 }
 
 }  // namespace

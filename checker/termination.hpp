@@ -1,0 +1,42 @@
+#pragma once
+/// Termination over an explored state graph (protocol.md §4): from every reachable state a
+/// valid end is reachable (AG EF end), and no cycle runs through states that are not valid
+/// ends (no livelock). A graph analysis after the search, outside the hot loop.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "checker/state_store.hpp"
+
+namespace sortcheck::checker {
+
+/// A transition of the explored graph: `to` follows `from` by its `action`-th successor.
+struct Edge {
+  StateId from = 0;
+  StateId to = 0;
+  std::uint32_t action = 0;
+};
+
+struct TerminationViolation {
+  enum class Kind { NoWayToEnd, Livelock };
+  Kind kind = Kind::NoWayToEnd;
+  /// NoWayToEnd: the first such state (lowest id, so shallowest under BFS). Livelock: the
+  /// cycle's first state.
+  StateId state = no_state;
+  /// NoWayToEnd: a witness that it never finishes, the actions from `state` to a state
+  /// with no successor, or to the first state of `cycle`.
+  std::vector<std::uint32_t> tail;
+  /// The action indices around a cycle of unfinished states, from its first state back to
+  /// it; empty if `tail` ends in a state without successors.
+  std::vector<std::uint32_t> cycle;
+};
+
+/// Checks termination on the graph of `states` states with `edges` (no self-loops needed:
+/// a state that only loops on itself simply has no edge) and valid ends `ends`.
+[[nodiscard]] std::optional<TerminationViolation> check_termination(std::size_t states,
+                                                                    std::span<const Edge> edges,
+                                                                    std::span<const StateId> ends);
+
+}  // namespace sortcheck::checker
