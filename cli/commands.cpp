@@ -118,7 +118,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
   out << fmt::format("checked: {}\n", fmt::join(sel.groups, ","));
   if (!sel.not_checked.empty())
-    out << fmt::format("not checked (not implemented): {}\n", fmt::join(sel.not_checked, ","));
+    out << fmt::format("not checked: {}\n", fmt::join(sel.not_checked, ","));
   out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
   if (req.strategy == "detection") out << fmt::format("detection: {}\n", req.detection);
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
@@ -141,19 +141,32 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     throw UsageError(fmt::format("unknown detection '{}' (expected timeout|probe)", req.detection));
   if (req.detection != "timeout" && strategy.handling != model::DeadlockHandling::Detection)
     throw UsageError("--detection applies to --strategy detection only");
-  const auto selection = properties::select(req.properties);
+  auto selection = properties::select(req.properties);
+  std::string not_applicable;
+  if (semantics == model::Semantics::Async && !selection.sync_only().empty() &&
+      (',' + req.properties + ',').find(",all,") != std::string::npos) {
+    // `all` under async: the clock-reading claims do not apply; say so, never claim them.
+    not_applicable = fmt::format("{}", fmt::join(selection.sync_only(), ", "));
+    selection.drop(selection.sync_only());
+  }
   const std::string text = read_file(req.scenario);
   model::Scenario scenario = parse_scenario(text, req.scenario);
   if (req.inbox_capacity > 0) scenario.inbox_capacity = req.inbox_capacity;
-  const ObjectSortingModel m(
-      model::World(std::move(scenario)), strategy,
-      {.semantics = semantics,
-       .latency = req.latency,
-       .detection =
-           req.detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout});
+  if (semantics == model::Semantics::Async && !selection.sync_only().empty())
+    throw UsageError(
+        fmt::format("--property {}: read off the sync clock, these claims do not apply under async "
+                    "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time",
+                    fmt::join(selection.sync_only(), ", ")));
+  const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
+                             {.semantics = semantics,
+                              .latency = req.latency,
+                              .detection = req.detection == "probe" ? model::DetectionMode::Probe
+                                                                    : model::DetectionMode::Timeout,
+                              .monitors = selection.needs_monitors()});
+  if (!not_applicable.empty())
+    err << fmt::format("note: {} do not apply under async, not checked\n", not_applicable);
   if (!selection.not_checked.empty())
-    err << fmt::format("note: not implemented in this version, not checked: {}\n",
-                       fmt::join(selection.not_checked, ", "));
+    err << fmt::format("note: not checked: {}\n", fmt::join(selection.not_checked, ", "));
   if (req.threads > 1)
     err << "note: this version explores on one thread; --threads is accepted for compatibility\n";
 

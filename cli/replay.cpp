@@ -113,12 +113,15 @@ struct Illegal : std::runtime_error {
     detection = field(root, "detection", json::value_t::string, "trace").get<std::string>();
   if (detection != "timeout" && detection != "probe")
     throw Malformed("trace: unknown detection " + detection);
+  const bool monitors = root.contains("monitors") &&
+                        field(root, "monitors", json::value_t::boolean, "trace").get<bool>();
   const Model m(
       model::World(std::move(sc)), *strategy,
       {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
        .latency = static_cast<int>(latency),
        .detection =
-           detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout});
+           detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout,
+       .monitors = monitors});
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;

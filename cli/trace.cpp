@@ -206,6 +206,7 @@ nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& h
           {"semantics", model::semantics_name(m.options().semantics)},
           {"latency", m.options().latency},
           {"detection", detection_name(m.options().detection)},
+          {"monitors", m.options().monitors},
           {"inbox_capacity", m.world().inbox_capacity()},
           {"property", header.property},
           {"initial", {{"index", initial_index}, {"state", hex(bytes)}}},

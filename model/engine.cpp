@@ -65,7 +65,10 @@ void Engine::flush_outbox() {
 }
 
 void Engine::enter(AgentId a, Phase p) {
-  if (is_waiting(s_.agents[a].phase) && !is_waiting(p)) clear_detection(a);
+  if (is_waiting(s_.agents[a].phase) && !is_waiting(p)) {
+    clear_detection(a);
+    if (s_.monitors.on()) s_.monitors.waited[a] = 0;
+  }
   s_.agents[a].phase = p;
   if (log_ != nullptr) log_->agents[a].phases.push_back(p);
 }
@@ -330,6 +333,7 @@ void Engine::find(AgentId a, ObjectId o) {
   } else {
     enter(a, Phase::Waiting);
     obj.status = ObjectStatus::Waiting;
+    if (s_.monitors.on()) s_.monitors.found_batch[o] = s_.monitors.batches + 1;
     note(a, "search", [&] {
       return fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
                          cell_name(me.pos));
@@ -455,7 +459,7 @@ bool Engine::may_step(const World&, const StrategyTable& strategies, const World
     case Phase::Finish: return false;
     case Phase::Waiting:
     case Phase::IWaiting:
-      if (strategies.handling == DeadlockHandling::Detection) return true;
+      if (strategies.handling == DeadlockHandling::Detection || s.monitors.on()) return true;
       break;
     default: break;
   }
@@ -479,12 +483,26 @@ bool Engine::step(AgentId a) {
     case Phase::Returning: return travel_back(a);
     case Phase::IReturning: enter(a, Phase::Idle); return true;  // Stays put.
     case Phase::Waiting:
-    case Phase::IWaiting: return strategies_.handling == DeadlockHandling::Detection && wait(a);
+    case Phase::IWaiting: {
+      const bool counted = count_waiting(a);
+      const bool detected = strategies_.handling == DeadlockHandling::Detection && wait(a);
+      return counted || detected;
+    }
     default: return false;
   }
 }
 
 // ---- deadlock detection (Lin & Hsu §4.1) -----------------------------------------------
+
+bool Engine::count_waiting(AgentId a) {
+  if (!s_.monitors.on()) return false;
+  // Theorem 1's threshold: beyond it the count changes no verdict.
+  const int cap = 2 * (world_.agent_count() - 1) * world_.mtt();
+  std::uint16_t& waited = s_.monitors.waited[a];
+  if (waited >= cap) return false;
+  if (++waited == cap) s_.monitors.reached[a] = 1;
+  return true;
+}
 
 void Engine::clear_detection(AgentId a) {
   AgentState& me = s_.agents[a];
@@ -537,6 +555,7 @@ void Engine::resolve_deadlock(AgentId a) {
   AgentState& me = s_.agents[a];
   const ObjectId target = me.best;
   clear_detection(a);
+  if (s_.monitors.on()) s_.monitors.waited[a] = 0;  // Its waiting restarts (Theorem 1's clock).
   if (target == me.object) {
     note(a, "communication", [&] {
       return fmt::format("{} has the highest priority: keeps waiting", object_name(target));

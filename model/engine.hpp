@@ -83,6 +83,8 @@ class Engine {
   /// After blocked from every other agent: the lower-priority agents help the highest.
   void resolve_deadlock(AgentId a);
   void clear_detection(AgentId a);
+  /// Theorem 1's monitor: one more time unit in (I-)WAITING. False once saturated.
+  bool count_waiting(AgentId a);
   bool search(AgentId a);
   bool travel_to_help(AgentId a);
   bool travel_back(AgentId a);

@@ -78,6 +78,11 @@ void ObjectSortingModel::init_states(std::vector<State>& out) const {
     s.objects.push_back(
         {.status = ObjectStatus::Unfound, .pos = world_.object(static_cast<ObjectId>(o)).at});
   s.sub_fin.assign(static_cast<std::size_t>(world_.agent_count() * world_.sub_fin_words()), 0);
+  if (options_.monitors) {
+    s.monitors.waited.assign(s.agents.size(), 0);
+    s.monitors.reached.assign(s.agents.size(), 0);
+    s.monitors.found_batch.assign(s.objects.size(), 0);
+  }
   out.push_back(std::move(s));
 }
 
@@ -176,6 +181,7 @@ ObjectSortingModel::State ObjectSortingModel::next_state_logged(const State& s, 
 }
 
 bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
+  std::fill(s.monitors.reached.begin(), s.monitors.reached.end(), 0);  // Of the last action only.
   Engine engine(world_, strategies_, s, chooser, log, options_.detection);
   switch (a.kind) {
     case ActionKind::Tick: tick(s, chooser, log); return true;
@@ -246,6 +252,24 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
   for (std::size_t a = 0; a < s.agents.size(); ++a)
     if (!acted[a]) engine.step(static_cast<AgentId>(a));
   engine.flush_outbox();
+  if (s.monitors.on()) update_monitors(s);
+}
+
+void ObjectSortingModel::update_monitors(State& s) const {
+  Monitors& mon = s.monitors;
+  if (std::find(mon.found_batch.begin(), mon.found_batch.end(), mon.batches + 1) !=
+      mon.found_batch.end())
+    ++mon.batches;  // Large objects were found in this unit: they share its batch.
+  std::vector<bool> waited_on(s.objects.size(), false);
+  for (const AgentState& a : s.agents)
+    if (is_waiting(a.phase)) waited_on[a.object] = true;
+  const auto w = static_cast<std::uint16_t>(std::count(waited_on.begin(), waited_on.end(), true));
+  const int cap = 2 * world_.mtt();  // Lemma 1's 2MTT: beyond it no verdict changes.
+  if (w == 0 || mon.w_size == 0 || w < mon.w_size)
+    mon.w_steady = 0;  // Empty, just become non-empty, or fell: the count starts again.
+  else if (mon.w_steady < cap)
+    ++mon.w_steady;
+  mon.w_size = w;
 }
 
 void ObjectSortingModel::encode(const State& s, std::vector<std::uint8_t>& out) const {

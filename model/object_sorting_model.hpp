@@ -33,6 +33,8 @@ struct ModelOptions {
   Semantics semantics = Semantics::Sync;
   int latency = 1;  ///< sync only: messages arrive 1..latency time units after sending.
   DetectionMode detection = DetectionMode::Timeout;  ///< `detection` set only.
+  /// Keep the history the timed claims need (WorldState::monitors). Adds states.
+  bool monitors = false;
 };
 
 class ObjectSortingModel {
@@ -68,6 +70,8 @@ class ObjectSortingModel {
   /// Applies `a` (its `choices` ignored: `chooser` resolves them). False if it is a no-op.
   bool apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const;
   void tick(State& s, Chooser& chooser, StepLog* log) const;
+  /// Sync: the end of a time unit, for the timed claims' monitors.
+  void update_monitors(State& s) const;
   void deliver(State& s, const Action& a, Chooser& chooser, StepLog* log) const;
   /// The actions before their choices are resolved, in canonical order.
   void candidates(const State& s, std::vector<Action>& out) const;

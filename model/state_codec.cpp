@@ -65,7 +65,8 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
   // word takes at most 10. A tight bound keeps the writer's zero-fill small.
   constexpr std::size_t small_field = 5, word_field = 10;
   Writer w(out, small_field * (s.agents.size() * 11 + s.objects.size() * 3 + s.held.size() * 2 +
-                               s.in_flight.size() * 6 + 3) +
+                               s.in_flight.size() * 6 + 6 + 2 * s.monitors.waited.size() +
+                               s.monitors.found_batch.size()) +
                     word_field * s.sub_fin.size());
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
@@ -117,7 +118,16 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
     }
   }
   for (const std::uint64_t word : s.sub_fin) w.put(word);
-  w.put((s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0));
+  const Monitors& mon = s.monitors;
+  w.put((s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0) | (mon.on() ? 4 : 0));
+  if (mon.on()) {
+    for (const std::uint16_t v : mon.waited) w.put(v);
+    for (const std::uint8_t v : mon.reached) w.put(v);
+    for (const std::uint16_t v : mon.found_batch) w.put(v);
+    w.put(mon.batches);
+    w.put(mon.w_size);
+    w.put(mon.w_steady);
+  }
 }
 
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s) {
@@ -186,6 +196,20 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
   const std::uint64_t flags = in.get();
   s.overflow = (flags & 1) != 0;
   s.protocol_error = (flags & 2) != 0;
+  Monitors& mon = s.monitors;
+  if ((flags & 4) != 0) {
+    mon.waited.resize(static_cast<std::size_t>(world.agent_count()));
+    for (std::uint16_t& v : mon.waited) v = in.get_as<std::uint16_t>();
+    mon.reached.resize(mon.waited.size());
+    for (std::uint8_t& v : mon.reached) v = in.get_as<std::uint8_t>();
+    mon.found_batch.resize(static_cast<std::size_t>(world.object_count()));
+    for (std::uint16_t& v : mon.found_batch) v = in.get_as<std::uint16_t>();
+    mon.batches = in.get_as<std::uint16_t>();
+    mon.w_size = in.get_as<std::uint16_t>();
+    mon.w_steady = in.get_as<std::uint16_t>();
+  } else {
+    mon = {};
+  }
   assert(in.done());
 }
 

@@ -53,6 +53,23 @@ struct HeldHelp {
   friend constexpr auto operator<=>(const HeldHelp&, const HeldHelp&) = default;
 };
 
+/// History that the paper's timed claims need (Fact 1, Lemma 1, Theorem 1), kept only when
+/// one of them is checked (ModelOptions::monitors); empty otherwise, so it costs nothing.
+/// Bounded: every counter saturates at the claim's threshold. docs/model.md "Timed claims".
+struct Monitors {
+  std::vector<std::uint16_t> waited;  ///< Per agent: time units in (I-)WAITING, capped.
+  /// Per agent: 1 if `waited` reached Theorem 1's 2(N-1)MTT in the last action, the moment
+  /// the theorem speaks of (and detection acts on).
+  std::vector<std::uint8_t> reached;
+  std::vector<std::uint16_t> found_batch;  ///< Per object: sync time units with a large find, up
+                                           ///< to and including its own; 0 if not found large.
+  std::uint16_t batches = 0;               ///< Time units so far in which a large object was found.
+  std::uint16_t w_size = 0;                ///< |W| at the end of the last time unit (sync).
+  std::uint16_t w_steady = 0;  ///< Time units since |W| last fell or was 0, capped at 2MTT.
+  [[nodiscard]] bool on() const { return !waited.empty(); }
+  friend bool operator==(const Monitors&, const Monitors&) = default;
+};
+
 struct WorldState {
   std::vector<AgentState> agents;
   std::vector<ObjectState> objects;
@@ -61,6 +78,7 @@ struct WorldState {
   std::vector<std::uint64_t> sub_fin;  ///< Bit set per agent: whose sub-fin it has seen.
   bool overflow = false;               ///< A channel exceeded its capacity (a violation).
   bool protocol_error = false;         ///< A message arrived that Figure 1 has no answer for.
+  Monitors monitors;
   friend bool operator==(const WorldState&, const WorldState&) = default;
 };
 

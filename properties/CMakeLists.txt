@@ -2,6 +2,7 @@
 add_library(sortcheck_properties STATIC
   invariants.cpp
   deadlock.cpp
+  timed.cpp
   catalogue.cpp
 )
 target_include_directories(sortcheck_properties PUBLIC ${PROJECT_SOURCE_DIR})

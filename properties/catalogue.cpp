@@ -6,6 +6,7 @@
 
 #include "properties/deadlock.hpp"
 #include "properties/invariants.hpp"
+#include "properties/timed.hpp"
 
 namespace sortcheck::properties {
 
@@ -54,6 +55,21 @@ const std::array entries{
                     "protocol.md §4: from every reachable state the finished state is reachable "
                     "(AG EF finished), and no cycle of unfinished states (livelock)",
                     Expectation::Terminates, nullptr}},
+    CatalogueEntry{"fact1",
+                   {"fact1",
+                    "Lin & Hsu §4, Fact 1: the objects of a deadlock are large and were found "
+                    "in the same time unit",
+                    Expectation::Always, &fact1}},
+    CatalogueEntry{"lemma1",
+                   {"lemma1",
+                    "Lin & Hsu §4.1, Lemma 1: |W| > 0 not falling for 2MTT time units means "
+                    "deadlock",
+                    Expectation::Always, &lemma1}},
+    CatalogueEntry{"theorem1",
+                   {"theorem1",
+                    "Lin & Hsu §4.1, Theorem 1: an agent in (I-)WAITING for 2(N-1)MTT time "
+                    "units means deadlock",
+                    Expectation::Always, &theorem1}},
 };
 
 constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck",    "termination",
@@ -79,6 +95,27 @@ std::string_view group_of(std::string_view name) {
   for (const auto& e : entries)
     if (e.property.name == name) return e.group;
   return name;
+}
+
+bool Selection::needs_monitors() const {
+  return std::any_of(groups.begin(), groups.end(), [](const std::string& g) {
+    return g == "fact1" || g == "lemma1" || g == "theorem1";
+  });
+}
+
+std::vector<std::string> Selection::sync_only() const {
+  std::vector<std::string> out;
+  for (const auto& g : groups)
+    if (g == "fact1" || g == "lemma1") out.push_back(g);
+  return out;
+}
+
+void Selection::drop(const std::vector<std::string>& names) {
+  for (const auto& g : names) {
+    std::erase(groups, g);
+    std::erase_if(properties, [&](const Property& p) { return group_of(p.name) == g; });
+    not_checked.push_back(g);
+  }
 }
 
 Selection select(std::string_view list) {

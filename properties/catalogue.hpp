@@ -36,6 +36,12 @@ struct Selection {
   std::vector<Property> properties;
   std::vector<std::string> groups;       ///< Checked, in contract order.
   std::vector<std::string> not_checked;  ///< Named by the contract but not implemented.
+  /// A timed claim is selected: the model must keep ModelOptions::monitors.
+  [[nodiscard]] bool needs_monitors() const;
+  /// The selected groups that read a global clock, so do not apply under async.
+  [[nodiscard]] std::vector<std::string> sync_only() const;
+  /// Moves the groups `names` from the checked to the not-checked ones.
+  void drop(const std::vector<std::string>& names);
 };
 
 /// Parses a `--property` list. Throws std::invalid_argument naming an unknown group, or a

@@ -36,8 +36,16 @@ struct FickleHelpers : Base {
 };
 static_assert(StrategySet<FickleHelpers>);
 
+/// Broken: nobody ever offers help, so finders wait whenever they found their objects.
+struct NeverHelp : Base {
+  static constexpr std::string_view name = "test-never-help";
+  static constexpr std::string_view summary = "broken: when-help never accepts";
+  static bool when_help(const LocalView&) { return false; }
+};
+static_assert(StrategySet<NeverHelp>);
+
 /// Adding a set is one definition plus one entry in a registry list.
-using TestStrategySets = StrategyList<Base, AcceptEveryone, FickleHelpers>;
+using TestStrategySets = StrategyList<Base, AcceptEveryone, FickleHelpers, NeverHelp>;
 
 [[nodiscard]] StrategyTable test_strategy(std::string_view name) {
   for (const auto& t : TestStrategySets::tables)
@@ -159,6 +167,79 @@ TEST(Termination, HoldsWhereEveryRunFinishes) {
   }
   const auto bounded = example_model("feasible-3-2", Semantics::Async, *find_strategy("base"));
   EXPECT_EQ(check(bounded, "termination", {.max_states = 1000}).verdict, Verdict::Incomplete);
+}
+
+/// Two agents on a 3x1 strip: r1 finds o1 (n=2) at once, r2 finds o2 (n=2) a unit later.
+constexpr const char* staggered_finds = R"(
+name = "staggered-finds"
+[area]
+width = 3
+height = 1
+[[agent]]
+subarea = [0, 0, 0, 0]
+[[agent]]
+subarea = [1, 0, 2, 0]
+[[object]]
+at = [0, 0]
+to = [1, 0]
+agents = 2
+[[object]]
+at = [2, 0]
+to = [1, 0]
+agents = 2
+)";
+
+[[nodiscard]] ObjectSortingModel timed_model(const model::Scenario& scenario,
+                                             const StrategyTable& strategy,
+                                             Semantics semantics = Semantics::Sync,
+                                             int latency = 1) {
+  return ObjectSortingModel(World(scenario), strategy,
+                            {.semantics = semantics, .latency = latency, .monitors = true});
+}
+
+TEST(Fact1, HoldsOnTheSection4DeadlockWhoseObjectsWereFoundTogether) {
+  for (const int latency : {1, 2}) {
+    const auto m = timed_model(cli::load_scenario(example_path("paper-section4")),
+                               *find_strategy("base"), Semantics::Sync, latency);
+    EXPECT_EQ(check(m, "fact1").verdict, Verdict::Holds) << latency;
+  }
+}
+
+TEST(Fact1, FailsWhenAgentsThatNeverHelpDeadlockOnObjectsFoundApart) {
+  const auto scenario = cli::parse_scenario(staggered_finds, "staggered.toml");
+  EXPECT_EQ(check(timed_model(scenario, *find_strategy("base")), "fact1,deadlock").verdict,
+            Verdict::Holds);  // r2 helps r1 first, as when-help says.
+  const auto r = check(timed_model(scenario, test_strategy("test-never-help")), "fact1");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "fact1");
+}
+
+TEST(Lemma1, HoldsWithUnitLatencyAndFailsWhenMessagesTakeTwoUnits) {
+  const auto scenario = cli::load_scenario(example_path("single-large"));
+  EXPECT_EQ(check(timed_model(scenario, *find_strategy("base")), "lemma1").verdict, Verdict::Holds);
+  const auto r = check(timed_model(scenario, *find_strategy("base"), Semantics::Sync, 2), "lemma1");
+  ASSERT_EQ(r.verdict, Verdict::Violated);  // docs/findings.md "Timed claims".
+  EXPECT_EQ(r.stats.depth, 8u);
+}
+
+TEST(Theorem1, HoldsUnderDetectionAndFailsWhenMessagesTakeThreeUnits) {
+  const auto p4 = cli::load_scenario(example_path("paper-section4"));
+  for (const char* s : {"base", "detection"})
+    EXPECT_EQ(check(timed_model(p4, *find_strategy(s)), "theorem1,termination").verdict,
+              s == std::string_view("base") ? Verdict::Violated : Verdict::Holds)
+        << s;  // base: theorem1 holds, but its deadlock never terminates.
+  EXPECT_EQ(check(timed_model(p4, *find_strategy("base")), "theorem1").verdict, Verdict::Holds);
+  const auto single = cli::load_scenario(example_path("single-large"));
+  const auto r =
+      check(timed_model(single, *find_strategy("detection"), Semantics::Sync, 3), "theorem1");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "theorem1");
+}
+
+TEST(Theorem1, UnderAsyncAWaitingAgentsOwnTimeRunsAhead) {
+  const auto single = cli::load_scenario(example_path("single-large"));
+  const auto r = check(timed_model(single, *find_strategy("base"), Semantics::Async), "theorem1");
+  ASSERT_EQ(r.verdict, Verdict::Violated);  // docs/findings.md "Timed claims".
 }
 
 }  // namespace

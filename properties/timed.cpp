@@ -1,0 +1,52 @@
+#include "properties/timed.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+#include "properties/deadlock.hpp"
+
+namespace sortcheck::properties {
+
+using model::MessageKind;
+
+bool all_blocked(const WorldState& s) {
+  const auto detection_only = [](const model::Envelope& e) {
+    return e.kind == MessageKind::Blocked || e.kind == MessageKind::IsBlocked ||
+           e.kind == MessageKind::NotBlocked;
+  };
+  return task_unfinished(s) &&
+         std::all_of(s.agents.begin(), s.agents.end(),
+                     [](const model::AgentState& a) { return is_waiting(a.phase); }) &&
+         std::all_of(s.in_flight.begin(), s.in_flight.end(), detection_only);
+}
+
+bool fact1(const ObjectSortingModel& m, const WorldState& s) {
+  assert(s.monitors.on());
+  if (!is_paper_deadlock(s)) return true;
+  int batch = -1;
+  for (const model::AgentState& a : s.agents) {
+    if (m.world().object(a.object).agents <= 1) return false;  // A small object in W.
+    const int found = s.monitors.found_batch[a.object];
+    if (batch >= 0 && found != batch) return false;  // Found in different time units.
+    batch = found;
+  }
+  return true;
+}
+
+bool lemma1(const ObjectSortingModel& m, const WorldState& s) {
+  assert(s.monitors.on());
+  const bool steady = s.monitors.w_size > 0 && s.monitors.w_steady >= 2 * m.world().mtt();
+  return !steady || all_blocked(s);
+}
+
+bool theorem1(const ObjectSortingModel& m, const WorldState& s) {
+  assert(s.monitors.on());
+  (void)m;
+  // Evaluated when an agent's wait reaches 2(N-1)MTT: the moment the theorem speaks of and
+  // detection acts on. Afterwards the scheme may already be breaking the deadlock.
+  const bool reached = std::any_of(s.monitors.reached.begin(), s.monitors.reached.end(),
+                                   [](std::uint8_t r) { return r != 0; });
+  return !reached || all_blocked(s);
+}
+
+}  // namespace sortcheck::properties
