@@ -70,6 +70,11 @@ const std::array entries{
                     "Lin & Hsu §4.1, Theorem 1: an agent in (I-)WAITING for 2(N-1)MTT time "
                     "units means deadlock",
                     Expectation::Always, &theorem1}},
+    CatalogueEntry{"theorem2",
+                   {"theorem2",
+                    "Lin & Hsu §4.3, Theorem 2: no deadlock on objects that admit a feasible "
+                    "sequence",
+                    Expectation::Always, &theorem2}},
 };
 
 constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck",    "termination",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "model/strategies/feasible_sequence.hpp"
 #include "properties/deadlock.hpp"
 
 namespace sortcheck::properties {
@@ -47,6 +48,20 @@ bool theorem1(const ObjectSortingModel& m, const WorldState& s) {
   const bool reached = std::any_of(s.monitors.reached.begin(), s.monitors.reached.end(),
                                    [](std::uint8_t r) { return r != 0; });
   return !reached || all_blocked(s);
+}
+
+bool theorem2(const ObjectSortingModel& m, const WorldState& s) {
+  if (!is_paper_deadlock(s)) return true;
+  std::vector<model::ConcurrentObject> found;
+  for (std::size_t o = 0; o < s.objects.size(); ++o) {
+    const bool waited_on = std::any_of(s.agents.begin(), s.agents.end(), [&](const auto& a) {
+      return a.object == o;
+    });
+    if (!waited_on) continue;
+    const auto id = static_cast<model::ObjectId>(o);
+    found.push_back({id, m.world().finder(id), m.world().object(id).agents});
+  }
+  return !model::find_feasible_sequence(found, m.world().agent_count()).feasible;
 }
 
 }  // namespace sortcheck::properties

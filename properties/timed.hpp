@@ -26,4 +26,9 @@ using model::WorldState;
 /// units, the system is deadlocked.
 [[nodiscard]] bool theorem1(const ObjectSortingModel& m, const WorldState& s);
 
+/// Theorem 2 (Lin & Hsu §4.3): a deadlock caused by L can be avoided if L has a feasible
+/// sequence; read as: no paper deadlock whose waited-on objects L admit one. Needs no
+/// monitor. Meant for `feasible`; under `base` the §4 example violates it.
+[[nodiscard]] bool theorem2(const ObjectSortingModel& m, const WorldState& s);
+
 }  // namespace sortcheck::properties

@@ -90,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Usage{"UnknownStrategy", {"--strategy", "nope"}},
                       Usage{"UnknownSemantics", {"--semantics", "parallel"}},
                       Usage{"UnknownProperty", {"--property", "liveness"}},
-                      Usage{"Theorem2NotImplemented", {"--property", "theorem2"}},
+                      Usage{"PropertyNotInContract", {"--property", "theorem3"}},
                       Usage{"EmptyPropertyName", {"--property", "safety,,deadlock"}},
                       Usage{"ZeroLatency", {"--latency", "0"}},
                       Usage{"LatencyUnderAsync", {"--semantics", "async", "--latency", "2"}},
