@@ -4,6 +4,8 @@ add_library(sortcheck_cli STATIC
   trace.cpp
   commands.cpp
   replay.cpp
+  family.cpp
+  sweep.cpp
 )
 target_include_directories(sortcheck_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sortcheck_cli PUBLIC

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/sweep.hpp"
 #include "model/strategies/registry.hpp"
 
 int main(int argc, char** argv) {
@@ -55,6 +56,16 @@ int main(int argc, char** argv) {
   auto* replay = app.add_subcommand("replay", "re-execute a JSON trace, checking every step");
   replay->add_option("trace", trace_json, "trace written by check --trace-json")->required();
 
+  cli::SweepRequest sweep_req;
+  auto* sweep = app.add_subcommand(
+      "sweep", "check every scenario of a family under every strategy set and property");
+  sweep->add_option("family", sweep_req.family, "family file (TOML)")->required();
+  sweep->add_option("--out", sweep_req.out_dir, "where the smallest failing scenarios go")
+      ->capture_default_str();
+  sweep->add_flag("--json", sweep_req.json, "print the matrix as one JSON object");
+  bool sweep_quiet = false;
+  sweep->add_flag("--quiet", sweep_quiet, "no progress line on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -68,5 +79,9 @@ int main(int argc, char** argv) {
   }
   req.progress = !quiet;
   if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
+  if (sweep->parsed()) {
+    sweep_req.progress = !sweep_quiet;
+    return cli::run_sweep(sweep_req, std::cout, std::cerr);
+  }
   return cli::run_replay(trace_json, std::cout, std::cerr);
 }

@@ -26,7 +26,7 @@ constexpr long max_objects = 10'000;
 
 class Loader {
  public:
-  explicit Loader(std::string origin) : origin_(std::move(origin)) {}
+  Loader(std::string origin, bool family) : origin_(std::move(origin)), family_(family) {}
 
   [[noreturn]] void fail(const toml::node& at, const std::string& message) const {
     throw ScenarioError(origin_, static_cast<long>(at.source().begin.line), message);
@@ -82,6 +82,7 @@ class Loader {
                    const std::vector<long>& lines) const;
 
   std::string origin_;
+  bool family_ = false;
 };
 
 const toml::table& table_at(const Loader& l, const toml::node& n, std::string_view what) {
@@ -194,7 +195,11 @@ void Loader::load_objects(const toml::table& root, model::Scenario& s) {
 }
 
 model::Scenario Loader::load(const toml::table& root) {
-  only_keys(root, {"name", "description", "area", "agent", "object", "limits"}, "the scenario");
+  if (family_)  // A family file: its [family] table is read by cli/family.cpp.
+    only_keys(root, {"name", "description", "area", "agent", "limits", "family"}, "the family");
+  else
+    only_keys(root, {"name", "description", "area", "agent", "object", "limits"},
+              "the scenario");
   model::Scenario s;
   if (const toml::node* name = root.get("name")) {
     const auto v = name->value_exact<std::string>();
@@ -219,7 +224,7 @@ model::Scenario Loader::load(const toml::table& root) {
 
 }  // namespace
 
-model::Scenario parse_scenario(std::string_view text, const std::string& origin) {
+model::Scenario parse_scenario(std::string_view text, const std::string& origin, bool family) {
   toml::table root;
   try {
     root = toml::parse(text, origin);
@@ -227,7 +232,7 @@ model::Scenario parse_scenario(std::string_view text, const std::string& origin)
     throw ScenarioError(origin, static_cast<long>(e.source().begin.line),
                         std::string(e.description()));
   }
-  model::Scenario s = Loader(origin).load(root);
+  model::Scenario s = Loader(origin, family).load(root);
   if (s.name.empty()) s.name = origin;
   return s;
 }
@@ -241,6 +246,24 @@ model::Scenario load_scenario(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scenario(text.str(), path);
+}
+
+std::string scenario_toml(const model::Scenario& s, std::string_view description) {
+  auto cell = [](model::Cell c) { return toml::array{c.x, c.y}; };
+  toml::array agents, objects;
+  for (const Rect& r : s.subareas)
+    agents.push_back(toml::table{{"subarea", toml::array{r.x0, r.y0, r.x1, r.y1}}});
+  for (const model::ObjectSpec& o : s.objects)
+    objects.push_back(toml::table{{"at", cell(o.at)}, {"to", cell(o.to)}, {"agents", o.agents}});
+  toml::table root{{"name", s.name},
+                   {"description", std::string(description)},
+                   {"area", toml::table{{"width", s.width}, {"height", s.height}}},
+                   {"agent", agents},
+                   {"object", objects}};
+  if (s.inbox_capacity > 0) root.insert("limits", toml::table{{"inbox", s.inbox_capacity}});
+  std::ostringstream out;
+  out << root << "\n";
+  return out.str();
 }
 
 }  // namespace sortcheck::cli

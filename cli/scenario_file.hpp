@@ -20,6 +20,11 @@ class ScenarioError : public std::runtime_error {
 [[nodiscard]] model::Scenario load_scenario(const std::string& path);
 
 /// Parses and validates TOML text; `origin` names it in messages. Throws ScenarioError.
-[[nodiscard]] model::Scenario parse_scenario(std::string_view text, const std::string& origin);
+/// With `family`, the text is a family file: it may have a [family] table and no objects.
+[[nodiscard]] model::Scenario parse_scenario(std::string_view text, const std::string& origin,
+                                             bool family = false);
+
+/// The scenario as a TOML file that load_scenario reads back to the same scenario.
+[[nodiscard]] std::string scenario_toml(const model::Scenario& s, std::string_view description);
 
 }  // namespace sortcheck::cli

@@ -252,6 +252,9 @@ bool Engine::offer_help(AgentId a) {
   auto last = first;
   while (last != s_.held.end() && last->agent == a) ++last;
   if (first == last || !strategies_.when_help(view_of(a))) return false;
+  // A finder that left its object goes back to it before it helps anyone else: there the
+  // scheme's rules for a waiting finder decide (docs/model.md "Leaving a group").
+  if (me.own != no_object && !is_waiting(me.phase)) return false;
   std::vector<HelpRequest> requests;
   for (auto it = first; it != last; ++it) {
     const ObjectSpec& o = world_.object(it->object);

@@ -258,18 +258,26 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
 void ObjectSortingModel::update_monitors(State& s) const {
   Monitors& mon = s.monitors;
   if (std::find(mon.found_batch.begin(), mon.found_batch.end(), mon.batches + 1) !=
-      mon.found_batch.end())
-    ++mon.batches;  // Large objects were found in this unit: they share its batch.
+      mon.found_batch.end()) {
+    ++mon.batches;  // Large objects were found in this unit: they share its batch, L_t.
+    mon.w_size.push_back(0);
+    mon.w_steady.push_back(0);
+  }
+  // W_{t,u} (Lin & Hsu §4.1): the objects of L_t that some agent waits at.
+  std::vector<std::uint16_t> w(mon.batches, 0);
   std::vector<bool> waited_on(s.objects.size(), false);
   for (const AgentState& a : s.agents)
     if (is_waiting(a.phase)) waited_on[a.object] = true;
-  const auto w = static_cast<std::uint16_t>(std::count(waited_on.begin(), waited_on.end(), true));
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    if (waited_on[o]) ++w[mon.found_batch[o] - 1];
   const int cap = 2 * world_.mtt();  // Lemma 1's 2MTT: beyond it no verdict changes.
-  if (w == 0 || mon.w_size == 0 || w < mon.w_size)
-    mon.w_steady = 0;  // Empty, just become non-empty, or fell: the count starts again.
-  else if (mon.w_steady < cap)
-    ++mon.w_steady;
-  mon.w_size = w;
+  for (std::size_t b = 0; b < w.size(); ++b) {
+    if (w[b] == 0 || mon.w_size[b] == 0 || w[b] < mon.w_size[b])
+      mon.w_steady[b] = 0;  // Empty, just become non-empty, or fell: the count starts again.
+    else if (mon.w_steady[b] < cap)
+      ++mon.w_steady[b];
+    mon.w_size[b] = w[b];
+  }
 }
 
 void ObjectSortingModel::encode(const State& s, std::vector<std::uint8_t>& out) const {

@@ -66,7 +66,7 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
   constexpr std::size_t small_field = 5, word_field = 10;
   Writer w(out, small_field * (s.agents.size() * 11 + s.objects.size() * 3 + s.held.size() * 2 +
                                s.in_flight.size() * 6 + 6 + 2 * s.monitors.waited.size() +
-                               s.monitors.found_batch.size()) +
+                               s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
                     word_field * s.sub_fin.size());
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
@@ -125,8 +125,10 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
     for (const std::uint8_t v : mon.reached) w.put(v);
     for (const std::uint16_t v : mon.found_batch) w.put(v);
     w.put(mon.batches);
-    w.put(mon.w_size);
-    w.put(mon.w_steady);
+    for (std::uint16_t b = 0; b < mon.batches; ++b) {
+      w.put(mon.w_size[b]);
+      w.put(mon.w_steady[b]);
+    }
   }
 }
 
@@ -205,8 +207,12 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     mon.found_batch.resize(static_cast<std::size_t>(world.object_count()));
     for (std::uint16_t& v : mon.found_batch) v = in.get_as<std::uint16_t>();
     mon.batches = in.get_as<std::uint16_t>();
-    mon.w_size = in.get_as<std::uint16_t>();
-    mon.w_steady = in.get_as<std::uint16_t>();
+    mon.w_size.resize(mon.batches);
+    mon.w_steady.resize(mon.batches);
+    for (std::uint16_t b = 0; b < mon.batches; ++b) {
+      mon.w_size[b] = in.get_as<std::uint16_t>();
+      mon.w_steady[b] = in.get_as<std::uint16_t>();
+    }
   } else {
     mon = {};
   }

@@ -64,8 +64,9 @@ struct Monitors {
   std::vector<std::uint16_t> found_batch;  ///< Per object: sync time units with a large find, up
                                            ///< to and including its own; 0 if not found large.
   std::uint16_t batches = 0;               ///< Time units so far in which a large object was found.
-  std::uint16_t w_size = 0;                ///< |W| at the end of the last time unit (sync).
-  std::uint16_t w_steady = 0;  ///< Time units since |W| last fell or was 0, capped at 2MTT.
+  /// Per batch b (the objects found in one time unit, the paper's L_t): |W_b| at the end of
+  /// the last time unit, and the units since it last fell or was 0, capped at 2MTT.
+  std::vector<std::uint16_t> w_size, w_steady;
   [[nodiscard]] bool on() const { return !waited.empty(); }
   friend bool operator==(const Monitors&, const Monitors&) = default;
 };

@@ -36,8 +36,10 @@ bool fact1(const ObjectSortingModel& m, const WorldState& s) {
 
 bool lemma1(const ObjectSortingModel& m, const WorldState& s) {
   assert(s.monitors.on());
-  const bool steady = s.monitors.w_size > 0 && s.monitors.w_steady >= 2 * m.world().mtt();
-  return !steady || all_blocked(s);
+  const auto& mon = s.monitors;
+  for (std::size_t b = 0; b < mon.w_size.size(); ++b)
+    if (mon.w_size[b] > 0 && mon.w_steady[b] >= 2 * m.world().mtt()) return all_blocked(s);
+  return true;
 }
 
 bool theorem1(const ObjectSortingModel& m, const WorldState& s) {

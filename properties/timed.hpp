@@ -18,8 +18,8 @@ using model::WorldState;
 /// and were all found in the same time unit.
 [[nodiscard]] bool fact1(const ObjectSortingModel& m, const WorldState& s);
 
-/// Lemma 1 (Lin & Hsu §4.1): if |W| > 0 and |W| has not fallen for 2MTT time units, the
-/// system is deadlocked.
+/// Lemma 1 (Lin & Hsu §4.1): for the objects L_t found in one time unit, if |W_{t,u}| > 0
+/// has not fallen for 2MTT time units, the system is deadlocked.
 [[nodiscard]] bool lemma1(const ObjectSortingModel& m, const WorldState& s);
 
 /// Theorem 1 (Lin & Hsu §4.1): if an agent has stayed in (I-)WAITING for 2(N-1)MTT time
