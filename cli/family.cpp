@@ -45,7 +45,8 @@ namespace {
 
 Family load_family(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw ScenarioError(path, 0, "not a readable file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ScenarioError(path, 0, "not a readable file");
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
@@ -54,7 +55,8 @@ Family load_family(const std::string& path) {
   const toml::table root = toml::parse(text.str(), path);        // Parsed fine just above.
   f.name = f.layout.name;
   const toml::node* table = root.get("family");
-  if (table == nullptr || !table->is_table()) fail(path, root, "a family file needs a [family] table");
+  if (table == nullptr || !table->is_table())
+    fail(path, root, "a family file needs a [family] table");
   const toml::table& t = *table->as_table();
   for (const auto& [key, node] : t) {
     const std::string_view k = key.str();
@@ -66,7 +68,8 @@ Family load_family(const std::string& path) {
         f.object_counts.push_back(static_cast<int>(integer(path, e, "family.objects", 1, 8)));
     } else if (k == "agents_needed") {
       const toml::array* a = node.as_array();
-      if (a == nullptr || a->size() != 2) fail(path, node, "family.agents_needed must be [min, max]");
+      if (a == nullptr || a->size() != 2)
+        fail(path, node, "family.agents_needed must be [min, max]");
       f.need_min = static_cast<int>(integer(path, *a->get(0), "family.agents_needed", 1, n_agents));
       f.need_max = static_cast<int>(integer(path, *a->get(1), "family.agents_needed", 1, n_agents));
       if (f.need_min > f.need_max) fail(path, node, "family.agents_needed: min above max");
@@ -79,8 +82,8 @@ Family load_family(const std::string& path) {
       f.strategies = strings(path, node, "family.strategies");
       for (const auto& s : f.strategies)
         if (!model::find_strategy(s))
-          fail(path, node, fmt::format("unknown strategy '{}' (expected {})", s,
-                                       model::strategy_names()));
+          fail(path, node,
+               fmt::format("unknown strategy '{}' (expected {})", s, model::strategy_names()));
     } else if (k == "properties") {
       f.properties = strings(path, node, "family.properties");
       for (const auto& p : f.properties) {
@@ -92,17 +95,20 @@ Family load_family(const std::string& path) {
       }
     } else if (k == "semantics") {
       const auto v = node.value_exact<std::string>();
-      if (!v || (*v != "sync" && *v != "async")) fail(path, node, "family.semantics must be sync or async");
+      if (!v || (*v != "sync" && *v != "async"))
+        fail(path, node, "family.semantics must be sync or async");
       f.semantics = *v;
     } else if (k == "latency") {
       f.latency = static_cast<int>(integer(path, node, "family.latency", 1, 255));
     } else if (k == "max_states") {
-      f.max_states = static_cast<std::uint64_t>(integer(path, node, "family.max_states", 1, 1L << 40));
+      f.max_states =
+          static_cast<std::uint64_t>(integer(path, node, "family.max_states", 1, 1L << 40));
     } else {
       throw ScenarioError(path, static_cast<long>(key.source().begin.line),
                           fmt::format("unknown key '{}' in [family] (allowed: objects, "
                                       "agents_needed, to, strategies, properties, semantics, "
-                                      "latency, max_states)", k));
+                                      "latency, max_states)",
+                                      k));
     }
   }
   if (f.object_counts.empty()) fail(path, t, "[family] needs 'objects'");

@@ -12,10 +12,10 @@ namespace sortcheck::cli {
 
 struct Family {
   std::string name;
-  model::Scenario layout;           ///< Area and agents; no objects.
-  std::vector<int> object_counts;   ///< How many objects, e.g. {2, 3}.
-  int need_min = 1, need_max = 1;   ///< The range of n_i, inclusive.
-  model::Cell to{};                 ///< Every object's destination; no object starts there.
+  model::Scenario layout;          ///< Area and agents; no objects.
+  std::vector<int> object_counts;  ///< How many objects, e.g. {2, 3}.
+  int need_min = 1, need_max = 1;  ///< The range of n_i, inclusive.
+  model::Cell to{};                ///< Every object's destination; no object starts there.
   std::vector<std::string> strategies;
   std::vector<std::string> properties;  ///< Property groups, each checked on its own.
   std::string semantics = "sync";

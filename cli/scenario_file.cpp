@@ -198,8 +198,7 @@ model::Scenario Loader::load(const toml::table& root) {
   if (family_)  // A family file: its [family] table is read by cli/family.cpp.
     only_keys(root, {"name", "description", "area", "agent", "limits", "family"}, "the family");
   else
-    only_keys(root, {"name", "description", "area", "agent", "object", "limits"},
-              "the scenario");
+    only_keys(root, {"name", "description", "area", "agent", "object", "limits"}, "the scenario");
   model::Scenario s;
   if (const toml::node* name = root.get("name")) {
     const auto v = name->value_exact<std::string>();

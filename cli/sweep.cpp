@@ -44,7 +44,8 @@ struct Cell {
 [[nodiscard]] int sweep(const SweepRequest& req, std::ostream& out, std::ostream& err) {
   const Family family = load_family(req.family);
   const auto scenarios = scenarios_of(family);
-  const auto semantics = family.semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async;
+  const auto semantics =
+      family.semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async;
   std::vector<Cell> cells;
   std::vector<properties::Selection> selections;
   for (const auto& s : family.strategies)
@@ -62,12 +63,11 @@ struct Cell {
       Cell& cell = cells[c];
       const auto& sel = selections[c];
       if (semantics == model::Semantics::Async && !sel.sync_only().empty())
-        throw std::invalid_argument(fmt::format(
-            "{}: property {} does not apply under async", req.family, cell.property));
-      const model::ObjectSortingModel m(world, *model::find_strategy(cell.strategy),
-                                        {.semantics = semantics,
-                                         .latency = family.latency,
-                                         .monitors = sel.needs_monitors()});
+        throw std::invalid_argument(
+            fmt::format("{}: property {} does not apply under async", req.family, cell.property));
+      const model::ObjectSortingModel m(
+          world, *model::find_strategy(cell.strategy),
+          {.semantics = semantics, .latency = family.latency, .monitors = sel.needs_monitors()});
       const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
                                       {.max_states = family.max_states});
       ++cell.checked;
@@ -79,12 +79,11 @@ struct Cell {
       if (req.progress && now - last >= std::chrono::seconds(1)) {
         last = now;
         const double secs = std::chrono::duration<double>(now - start).count();
-        err << fmt::format("sweep: {}/{} checks ({:.0f}%), {} scenarios, {} elapsed, ETA {}\n",
-                           done + 1, total,
-                           100.0 * static_cast<double>(done + 1) / static_cast<double>(total),
-                           scenarios.size(), duration(secs),
-                           duration(secs / static_cast<double>(done + 1) *
-                                    static_cast<double>(total - done - 1)));
+        err << fmt::format(
+            "sweep: {}/{} checks ({:.0f}%), {} scenarios, {} elapsed, ETA {}\n", done + 1, total,
+            100.0 * static_cast<double>(done + 1) / static_cast<double>(total), scenarios.size(),
+            duration(secs),
+            duration(secs / static_cast<double>(done + 1) * static_cast<double>(total - done - 1)));
         err.flush();
       }
       ++done;
@@ -99,9 +98,9 @@ struct Cell {
                  fmt::format("{}.{}.{}.toml", family.name, cell.strategy, cell.property))
                     .string();
     const std::string cmd = fmt::format(
-        "sortcheck check {} --strategy {} --semantics {}{} --property {}", cell.file,
-        cell.strategy, family.semantics,
-        family.latency > 1 ? fmt::format(" --latency {}", family.latency) : "", cell.property);
+        "sortcheck check {} --strategy {} --semantics {}{} --property {}", cell.file, cell.strategy,
+        family.semantics, family.latency > 1 ? fmt::format(" --latency {}", family.latency) : "",
+        cell.property);
     std::ofstream file(cell.file, std::ios::binary);
     file << "# The smallest scenario of family " << family.name << " on which " << cell.property
          << " fails under " << cell.strategy << ". Reproduce:\n#   " << cmd << "\n"
@@ -117,7 +116,9 @@ struct Cell {
       family.name, scenarios.size(), fmt::join(family.object_counts, " or "), family.need_min,
       family.need_max, model::cell_name(family.to), family.semantics,
       family.latency > 1 ? fmt::format(" latency {}", family.latency) : "", total, duration(secs));
-  table += "| strategy | property | result | scenarios | failing | incomplete | states | seconds | smallest failing |\n";
+  table +=
+      "| strategy | property | result | scenarios | failing | incomplete | states | seconds | "
+      "smallest failing |\n";
   table += "|---|---|---|---|---|---|---|---|---|\n";
   for (const Cell& c : cells) {
     violated = violated || c.verdict() == Verdict::Violated;
@@ -125,16 +126,16 @@ struct Cell {
     table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", c.strategy,
                          c.property, checker::verdict_name(c.verdict()), c.checked, c.failing,
                          c.incomplete, c.states, c.seconds, c.file.empty() ? "-" : c.file);
-    rows.push_back({{"strategy", c.strategy},
-                    {"property", c.property},
-                    {"result", checker::verdict_name(c.verdict())},
-                    {"scenarios", c.checked},
-                    {"failing", c.failing},
-                    {"incomplete", c.incomplete},
-                    {"states", c.states},
-                    {"seconds", c.seconds},
-                    {"smallest_failing",
-                     c.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.file)}});
+    rows.push_back(
+        {{"strategy", c.strategy},
+         {"property", c.property},
+         {"result", checker::verdict_name(c.verdict())},
+         {"scenarios", c.checked},
+         {"failing", c.failing},
+         {"incomplete", c.incomplete},
+         {"states", c.states},
+         {"seconds", c.seconds},
+         {"smallest_failing", c.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.file)}});
   }
   const char* result = violated ? "violated" : incomplete ? "incomplete" : "holds";
   if (req.json) {

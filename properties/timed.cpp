@@ -56,9 +56,8 @@ bool theorem2(const ObjectSortingModel& m, const WorldState& s) {
   if (!is_paper_deadlock(s)) return true;
   std::vector<model::ConcurrentObject> found;
   for (std::size_t o = 0; o < s.objects.size(); ++o) {
-    const bool waited_on = std::any_of(s.agents.begin(), s.agents.end(), [&](const auto& a) {
-      return a.object == o;
-    });
+    const bool waited_on =
+        std::any_of(s.agents.begin(), s.agents.end(), [&](const auto& a) { return a.object == o; });
     if (!waited_on) continue;
     const auto id = static_cast<model::ObjectId>(o);
     found.push_back({id, m.world().finder(id), m.world().object(id).agents});

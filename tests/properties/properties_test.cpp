@@ -244,21 +244,21 @@ TEST(Theorem1, UnderAsyncAWaitingAgentsOwnTimeRunsAhead) {
 
 TEST(Theorem2, FeasibleAvoidsDeadlockOnAFeasibleLUnderSyncWhereBaseDoesNot) {
   // paper-section4: L = {o1, o2} with n = 3, 3 and N = 4 has the feasible sequence o1, o2.
-  const auto base = check(example_model("paper-section4", Semantics::Sync, *find_strategy("base")),
-                          "theorem2");
+  const auto base =
+      check(example_model("paper-section4", Semantics::Sync, *find_strategy("base")), "theorem2");
   ASSERT_EQ(base.verdict, Verdict::Violated);
   EXPECT_EQ(base.property, "theorem2");
   for (const int latency : {1, 2})
-    EXPECT_EQ(check(example_model("paper-section4", Semantics::Sync, *find_strategy("feasible"),
-                                  latency),
-                    "theorem2")
-                  .verdict,
-              Verdict::Holds);
+    EXPECT_EQ(
+        check(example_model("paper-section4", Semantics::Sync, *find_strategy("feasible"), latency),
+              "theorem2")
+            .verdict,
+        Verdict::Holds);
   // infeasible-4-4's L has no feasible sequence: its base deadlock is not the theorem's case.
-  EXPECT_EQ(check(example_model("infeasible-4-4", Semantics::Sync, *find_strategy("base")),
-                  "theorem2")
-                .verdict,
-            Verdict::Holds);
+  EXPECT_EQ(
+      check(example_model("infeasible-4-4", Semantics::Sync, *find_strategy("base")), "theorem2")
+          .verdict,
+      Verdict::Holds);
 }
 
 }  // namespace
