@@ -177,6 +177,7 @@ template <StorableSystem M>
     encode_state(model, initial[i], bytes);
     const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
     if (!fresh) continue;
+    if (options.graph != nullptr) options.graph->states.push_back(bytes);
     if (over_max_states()) return finish(Verdict::Incomplete);
     if (model.is_valid_end(initial[i])) {
       if (first_end == no_state) first_end = id;
@@ -207,6 +208,10 @@ template <StorableSystem M>
       terminal = false;
       const auto [next_id, fresh] = store.insert(bytes, Parent{id, i});
       if (terminates != nullptr) edges.push_back({id, next_id, i});
+      if (options.graph != nullptr) {
+        options.graph->arcs.push_back({id, next_id});
+        if (fresh) options.graph->states.push_back(bytes);
+      }
       if (!fresh) return;
       if (over_max_states()) return;
       if (model.is_valid_end(next)) {

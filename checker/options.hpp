@@ -11,6 +11,15 @@ namespace sortcheck::checker {
 
 enum class SearchOrder { Bfs, Dfs };
 
+/// An explored state graph (CheckOptions::graph).
+struct Graph {
+  std::vector<std::vector<std::uint8_t>> states;  ///< Encoded, by state id.
+  struct Arc {
+    std::uint32_t from = 0, to = 0;
+  };
+  std::vector<Arc> arcs;
+};
+
 /// Bounds of zero mean "no bound". Hitting any bound yields `Verdict::Incomplete`.
 struct CheckOptions {
   SearchOrder order = SearchOrder::Bfs;
@@ -19,6 +28,9 @@ struct CheckOptions {
   std::uint64_t memory_limit_mb = 0;
   /// Where the progress line goes, about once a second; null for none.
   std::FILE* progress = nullptr;
+  /// If set, receives the explored graph: every state's encoding (by id) and every edge
+  /// other than self-loops. For drawing small spaces; it costs memory per state.
+  Graph* graph = nullptr;
 };
 
 enum class Verdict { Holds, Violated, Incomplete };

@@ -6,11 +6,16 @@ add_library(sortcheck_cli STATIC
   replay.cpp
   family.cpp
   sweep.cpp
+  graph_file.cpp
 )
 target_include_directories(sortcheck_cli PUBLIC ${PROJECT_SOURCE_DIR})
+# GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
+# Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file.
+set_source_files_properties(graph_file.cpp PROPERTIES
+  COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-stringop-overread")
 target_link_libraries(sortcheck_cli PUBLIC
   sortcheck_properties sortcheck_model sortcheck_checker
-  fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers)
 
 add_executable(sortcheck main.cpp)
 target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)

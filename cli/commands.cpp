@@ -12,6 +12,7 @@
 
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
+#include "cli/graph_file.hpp"
 #include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
 #include "model/strategies/registry.hpp"
@@ -170,12 +171,14 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (req.threads > 1)
     err << "note: this version explores on one thread; --threads is accepted for compatibility\n";
 
+  checker::Graph graph;
   const checker::CheckOptions options{
       .order = req.search == "dfs" ? checker::SearchOrder::Dfs : checker::SearchOrder::Bfs,
       .max_states = req.max_states,
       .time_limit_seconds = req.time_limit,
       .memory_limit_mb = req.memory_limit_mb,
       .progress = req.progress ? stderr : nullptr,
+      .graph = req.graph_file.empty() ? nullptr : &graph,
   };
   const auto result =
       checker::explore(m, std::span<const properties::Property>(selection.properties), options);
@@ -206,6 +209,16 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file,
                  json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
+  }
+  if (!req.graph_file.empty()) {
+    if (graph.states.size() > max_graph_states) {
+      err << fmt::format("note: --graph: {} states, more than the {} drawn; no graph written\n",
+                         graph.states.size(), max_graph_states);
+    } else {
+      std::ostringstream dot;
+      write_dot(m, graph, result, dot);
+      write_file(req.graph_file, dot.str());
+    }
   }
   if (req.witness && result.verdict == checker::Verdict::Holds && !result.end_path.empty()) {
     const auto path = checker::replay_indices(m, result.end_path);

@@ -25,6 +25,7 @@ struct CheckRequest {
   int inbox_capacity = 0;  ///< 0 = the scenario's, or the default.
   std::string trace_file;  ///< "" = stdout.
   std::string trace_json_file;
+  std::string graph_file;  ///< "" = none; else the explored graph as DOT (small spaces).
   bool json = false;
   bool witness = false;  ///< On holds, print a shortest run that finishes the task.
   bool progress = true;

@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
                     "write the readable counterexample here (default stdout)");
   check->add_option("--trace-json", req.trace_json_file,
                     "write the counterexample as JSON for replay");
+  check->add_option("--graph", req.graph_file,
+                    "write the explored state graph as Graphviz DOT (up to 5000 states)");
   check->add_flag("--witness", req.witness,
                   "when the result holds, print a shortest run that finishes the task");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");

@@ -80,9 +80,9 @@ struct Cell {
         last = now;
         const double secs = std::chrono::duration<double>(now - start).count();
         err << fmt::format(
-            "sweep: {}/{} checks ({:.0f}%), {} scenarios, {} elapsed, ETA {}\n", done + 1, total,
-            100.0 * static_cast<double>(done + 1) / static_cast<double>(total), scenarios.size(),
-            duration(secs),
+            "sweep: scenario {}/{}, {}/{} checks ({:.0f}%), {} elapsed, ETA {}\n", i + 1,
+            scenarios.size(), done + 1, total,
+            100.0 * static_cast<double>(done + 1) / static_cast<double>(total), duration(secs),
             duration(secs / static_cast<double>(done + 1) * static_cast<double>(total - done - 1)));
         err.flush();
       }

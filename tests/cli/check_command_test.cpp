@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -198,6 +199,24 @@ TEST(CheckCommand, WitnessPrintsAShortestFinishingRun) {
   EXPECT_EQ(r.exit, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "shortest run to the finished task")) << r.out;
   EXPECT_TRUE(contains(r.out, ": task finished")) << r.out;
+}
+
+TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
+  const auto file = temp_dir() / "p4.dot";
+  const auto r =
+      run({"check", example("paper-section4.toml"), "--graph", file.string(), "--quiet"});
+  EXPECT_EQ(r.exit, 1) << r.err;
+  const std::string dot = sortcheck::cli::testing::read_text(file);
+  EXPECT_TRUE(contains(dot, "digraph")) << dot;
+  EXPECT_TRUE(contains(dot, "6[label=")) << dot;  // The 7 states of the §4 run, 0..6.
+  EXPECT_FALSE(contains(dot, "7[label=")) << dot;
+  EXPECT_TRUE(contains(dot, "color=red")) << dot;  // The counterexample.
+  const auto big = temp_dir() / "big.dot";
+  const auto async = run({"check", example("single-large.toml"), "--semantics", "async", "--graph",
+                          big.string(), "--quiet"});
+  EXPECT_EQ(async.exit, 0) << async.err;
+  EXPECT_TRUE(contains(async.err, "no graph written")) << async.err;
+  EXPECT_FALSE(std::filesystem::exists(big));
 }
 
 }  // namespace
