@@ -3,6 +3,7 @@
 add_library(sortcheck_model STATIC
   scenario.cpp
   engine.cpp
+  engine_schemes.cpp
   object_sorting_model.cpp
   state_codec.cpp
   format.cpp

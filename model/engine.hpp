@@ -107,6 +107,11 @@ class Engine {
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.
 };
 
+/// An object's priority (Lin & Hsu §4.2) from its scenario facts.
+[[nodiscard]] inline ObjectPriority priority_of(const World& world, ObjectId o) {
+  return object_priority(world.object(o).at, world.object(o).to);
+}
+
 /// Inserts `e` into `in_flight` after every message with the same or a smaller (to, from).
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e);
 
