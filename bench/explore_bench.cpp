@@ -39,6 +39,7 @@ struct Case {
   std::uint64_t max_states = 0;  ///< 0: the whole reachable space.
   Verdict expected = Verdict::Holds;
   bool big = false;  ///< Seconds per run: a few fixed iterations.
+  const char* strategy = "base";
 };
 
 constexpr Case cases[] = {
@@ -70,12 +71,30 @@ constexpr Case cases[] = {
      .properties = "safety,deadlock,stuck",
      .expected = Verdict::Violated,
      .big = true},
+    // The schemes (Lin & Hsu §4): detection's whole sync space, and seconds to the async
+    // counterexamples of docs/findings.md.
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Sync,
+     .properties = "safety,stuck,termination",
+     .strategy = "detection"},
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety,deadlock,stuck",
+     .expected = Verdict::Violated,
+     .big = true,
+     .strategy = "priority"},
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety,stuck",
+     .expected = Verdict::Violated,
+     .big = true,
+     .strategy = "feasible"},
 };
 
-/// The model of `c` under strategy `base`. Throws on a missing or invalid scenario.
+/// The model of `c`. Throws on a missing or invalid scenario or strategy.
 [[nodiscard]] ObjectSortingModel load_model(const Case& c) {
-  auto strategy = sortcheck::model::find_strategy("base");
-  if (!strategy) throw std::invalid_argument("strategy 'base' is not registered");
+  auto strategy = sortcheck::model::find_strategy(c.strategy);
+  if (!strategy) throw std::invalid_argument(std::string("no strategy ") + c.strategy);
   auto scenario =
       sortcheck::cli::load_scenario(std::string(SORTCHECK_SOURCE_DIR) + "/" + c.scenario);
   return ObjectSortingModel(sortcheck::model::World(std::move(scenario)), *strategy,
@@ -147,6 +166,7 @@ void explore_case(benchmark::State& state, const Case& c) {
   for (char& ch : props)
     if (ch == ',') ch = '+';
   std::string name = "explore/" + file + "/" +
+                     (std::string_view(c.strategy) == "base" ? "" : std::string(c.strategy) + "/") +
                      std::string(sortcheck::model::semantics_name(c.semantics)) + "/" + props;
   if (c.max_states != 0) name += "/max_states:" + std::to_string(c.max_states);
   return name;
