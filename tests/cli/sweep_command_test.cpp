@@ -50,6 +50,11 @@ TEST(SweepCommand, MatrixCountsEveryScenarioAndWritesTheSmallestFailingOne) {
 }
 
 TEST(SweepCommand, TheFourByTwoFamilyGivesThePinnedMatrix) {
+#if defined(__SANITIZE_ADDRESS__)
+  // 82,432 checks: 3 s in Release, over 10 min under the sanitizers, where the small family
+  // above already runs the same code.
+  GTEST_SKIP() << "Release only: the whole 4x2 family";
+#endif
   const auto r = run({"sweep", example("families/quadrants-4x2.toml"), "--out",
                       (temp_dir() / "sweep-q").string(), "--json", "--quiet"});
   ASSERT_EQ(r.exit, 1) << r.err;
