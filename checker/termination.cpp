@@ -25,32 +25,6 @@ class Marker : public boost::default_bfs_visitor {
   std::vector<bool>* seen_;
 };
 
-/// The shortest cycle from `start` back to itself inside its component, as action indices.
-std::vector<std::uint32_t> cycle_through(StateId start, std::span<const Edge> edges,
-                                         const std::vector<int>& component) {
-  std::vector<std::vector<const Edge*>> out(component.size());
-  for (const Edge& e : edges)
-    if (component[e.from] == component[start] && component[e.to] == component[start])
-      out[e.from].push_back(&e);
-  std::vector<const Edge*> via(component.size(), nullptr);
-  std::deque<StateId> queue{start};
-  while (!queue.empty()) {
-    const StateId v = queue.front();
-    queue.pop_front();
-    for (const Edge* e : out[v]) {
-      if (e->to == start) {
-        std::vector<std::uint32_t> cycle{e->action};
-        for (StateId u = v; u != start; u = via[u]->from) cycle.push_back(via[u]->action);
-        return {cycle.rbegin(), cycle.rend()};
-      }
-      if (via[e->to] != nullptr) continue;
-      via[e->to] = e;
-      queue.push_back(e->to);
-    }
-  }
-  return {};  // Unreachable: `start` lies in a component of more than one state.
-}
-
 /// The shortest path from `start` to the first state `goal` accepts, as action indices, and
 /// that state; or nothing.
 template <class Goal>
@@ -78,6 +52,22 @@ std::optional<std::pair<std::vector<std::uint32_t>, StateId>> path_to_first(
   return std::nullopt;
 }
 
+/// The shortest cycle from `start` back to itself, as action indices; empty if none. A
+/// state that reaches `start` and is reached from it shares its component.
+std::vector<std::uint32_t> cycle_through(StateId start,
+                                         const std::vector<std::vector<const Edge*>>& out) {
+  const Edge* back = nullptr;
+  const auto to_start = [&](StateId v) {
+    for (const Edge* e : out[v])
+      if (e->to == start) back = e;
+    return back != nullptr;
+  };
+  auto path = path_to_first(start, out, to_start);
+  if (!path) return {};
+  path->first.push_back(back->action);
+  return std::move(path->first);
+}
+
 }  // namespace
 
 std::optional<TerminationViolation> check_termination(std::size_t states,
@@ -101,27 +91,26 @@ std::optional<TerminationViolation> check_termination(std::size_t states,
   for (std::size_t v = 0; v < states; ++v) ++size[static_cast<std::size_t>(component[v])];
   auto on_cycle = [&](StateId v) { return size[static_cast<std::size_t>(component[v])] > 1; };
 
+  std::vector<std::vector<const Edge*>> out(states);
+  for (const Edge& e : edges) out[e.from].push_back(&e);
   for (std::size_t v = 0; v < states; ++v) {
     if (reaches_end[v]) continue;
     // Witness: onwards to a state without successors, else into a cycle (one must exist).
     TerminationViolation bad{.kind = TerminationViolation::Kind::NoWayToEnd,
                              .state = static_cast<StateId>(v)};
-    std::vector<std::vector<const Edge*>> out(states);
-    for (const Edge& e : edges) out[e.from].push_back(&e);
     if (auto stuck = path_to_first(bad.state, out, [&](StateId u) { return out[u].empty(); })) {
       bad.tail = std::move(stuck->first);
     } else if (auto loop = path_to_first(bad.state, out, on_cycle)) {
       bad.tail = std::move(loop->first);
-      bad.cycle = cycle_through(loop->second, edges, component);
+      bad.cycle = cycle_through(loop->second, out);
     }
     return bad;
   }
   for (std::size_t v = 0; v < states; ++v)
     if (on_cycle(static_cast<StateId>(v)))
-      return TerminationViolation{
-          .kind = TerminationViolation::Kind::Livelock,
-          .state = static_cast<StateId>(v),
-          .cycle = cycle_through(static_cast<StateId>(v), edges, component)};
+      return TerminationViolation{.kind = TerminationViolation::Kind::Livelock,
+                                  .state = static_cast<StateId>(v),
+                                  .cycle = cycle_through(static_cast<StateId>(v), out)};
   return std::nullopt;
 }
 

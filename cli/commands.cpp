@@ -59,7 +59,6 @@ void write_file(const std::string& path, const std::string& text) {
   throw UsageError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
 }
 
-/// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
 /// Messages by kind along one run: the counterexample, else a shortest finishing run
 /// (Lin & Hsu §4.2-§4.3 compare schemes by the messages they send).
 struct RunMessages {
@@ -67,15 +66,7 @@ struct RunMessages {
   MessageCounts counts{};
 };
 
-[[nodiscard]] RunMessages run_messages(const ObjectSortingModel& m, const checker::CheckResult& r) {
-  const bool violated = r.verdict == checker::Verdict::Violated;
-  const auto& indices = violated ? r.path : r.end_path;
-  if (indices.empty()) return {};
-  const auto path = checker::replay_indices(m, indices);
-  if (!path) throw std::logic_error("explored run does not replay");
-  return {violated ? "counterexample" : "shortest finishing run", count_messages(m, *path)};
-}
-
+/// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
 void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
                    const properties::Selection& sel, const RunMessages& messages, bool json) {
   const auto& st = r.stats;
@@ -144,8 +135,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     throw UsageError("--detection applies to --strategy detection only");
   auto selection = properties::select(req.properties);
   std::string not_applicable;
-  if (semantics == model::Semantics::Async && !selection.sync_only().empty() &&
-      (',' + req.properties + ',').find(",all,") != std::string::npos) {
+  if (semantics == model::Semantics::Async && !selection.sync_only().empty() && selection.all) {
     // `all` under async: the clock-reading claims do not apply; say so, never claim them.
     not_applicable = fmt::format("{}", fmt::join(selection.sync_only(), ", "));
     selection.drop(selection.sync_only());
@@ -183,10 +173,16 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   const auto result =
       checker::explore(m, std::span<const properties::Property>(selection.properties), options);
 
-  if (result.verdict == checker::Verdict::Violated) {
+  // The reported run, rebuilt once: the counterexample, else a shortest finishing run.
+  const bool violated = result.verdict == checker::Verdict::Violated;
+  std::optional<Path> run;
+  if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
     std::string why;
-    const auto path = checker::replay_indices(m, result.path, &why);
-    if (!path) throw std::logic_error("counterexample does not replay: " + why);
+    run = checker::replay_indices(m, indices, &why);
+    if (!run) throw std::logic_error("explored run does not replay: " + why);
+  }
+  if (violated) {
+    const Path* path = &*run;
     const TraceHeader header{.scenario_file = req.scenario,
                              .scenario_text = text,
                              .property = result.property,
@@ -216,21 +212,22 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
                          graph.states.size(), max_graph_states);
     } else {
       std::ostringstream dot;
-      write_dot(m, graph, result, dot);
+      write_dot(m, graph, violated ? &*run : nullptr, dot);
       write_file(req.graph_file, dot.str());
     }
   }
-  if (req.witness && result.verdict == checker::Verdict::Holds && !result.end_path.empty()) {
-    const auto path = checker::replay_indices(m, result.end_path);
-    if (!path) throw std::logic_error("finishing run does not replay");
+  if (req.witness && result.verdict == checker::Verdict::Holds && run) {
     const TraceHeader header{.scenario_file = req.scenario, .search = req.search};
-    const std::string trace = readable_trace(m, *path, header) + "\n";
+    const std::string trace = readable_trace(m, *run, header) + "\n";
     if (req.trace_file.empty())
       out << trace;
     else
       write_file(req.trace_file, trace);
   }
-  print_summary(out, result, req, selection, run_messages(m, result), req.json);
+  RunMessages messages;
+  if (run)
+    messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run)};
+  print_summary(out, result, req, selection, messages, req.json);
   switch (result.verdict) {
     case checker::Verdict::Holds: return exit_holds;
     case checker::Verdict::Violated: return exit_violated;

@@ -16,7 +16,7 @@ namespace sortcheck::cli {
 
 namespace {
 
-[[nodiscard]] std::string label_of(const model::ObjectSortingModel& m, const model::WorldState& s) {
+[[nodiscard]] std::string label_of(const model::WorldState& s) {
   std::string label;
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const auto& g = s.agents[a];
@@ -28,14 +28,13 @@ namespace {
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     label += fmt::format("o{} {}{}", o + 1, status[static_cast<int>(s.objects[o].status)],
                          o + 1 < s.objects.size() ? "\\n" : "");
-  (void)m;
   return label;
 }
 
 }  // namespace
 
 void write_dot(const model::ObjectSortingModel& m, const checker::Graph& graph,
-               const checker::CheckResult& result, std::ostream& out) {
+               const checker::Path<model::ObjectSortingModel>* counterexample, std::ostream& out) {
   using Digraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
   Digraph g(graph.states.size());
   for (const auto& arc : graph.arcs) boost::add_edge(arc.from, arc.to, g);
@@ -43,13 +42,12 @@ void write_dot(const model::ObjectSortingModel& m, const checker::Graph& graph,
   for (std::size_t i = 0; i < states.size(); ++i) m.decode_into(graph.states[i], states[i]);
   // The counterexample's states, by their encodings.
   std::set<std::vector<std::uint8_t>> on_path;
-  if (result.verdict == checker::Verdict::Violated)
-    if (const auto path = checker::replay_indices(m, result.path))
-      for (const auto& s : path->states) {
-        std::vector<std::uint8_t> bytes;
-        m.encode(s, bytes);
-        on_path.insert(std::move(bytes));
-      }
+  if (counterexample != nullptr)
+    for (const auto& s : counterexample->states) {
+      std::vector<std::uint8_t> bytes;
+      m.encode(s, bytes);
+      on_path.insert(std::move(bytes));
+    }
   std::vector<bool> initial(states.size(), false);
   std::vector<model::WorldState> starts;
   m.init_states(starts);
@@ -57,7 +55,7 @@ void write_dot(const model::ObjectSortingModel& m, const checker::Graph& graph,
     for (std::size_t i = 0; i < states.size(); ++i)
       if (states[i] == s) initial[i] = true;
   boost::write_graphviz(out, g, [&](std::ostream& os, std::size_t v) {
-    std::string attrs = fmt::format("label=\"{}\"", label_of(m, states[v]));
+    std::string attrs = fmt::format("label=\"{}\"", label_of(states[v]));
     if (initial[v]) attrs += ",shape=box";
     if (m.is_valid_end(states[v])) attrs += ",peripheries=2";
     if (on_path.count(graph.states[v]) != 0) attrs += ",color=red,fontcolor=red";

@@ -5,6 +5,7 @@
 #include <iosfwd>
 
 #include "checker/options.hpp"
+#include "checker/path.hpp"
 #include "model/object_sorting_model.hpp"
 
 namespace sortcheck::cli {
@@ -13,9 +14,9 @@ namespace sortcheck::cli {
 inline constexpr std::size_t max_graph_states = 5000;
 
 /// Writes `graph` as DOT: one node per state labelled with the agents' phases and the
-/// objects' status, initial states boxed, finished states doubled, the states on the
-/// counterexample of `result` (if any) red.
+/// objects' status, initial states boxed, finished states doubled, the states of
+/// `counterexample` (if any) red.
 void write_dot(const model::ObjectSortingModel& m, const checker::Graph& graph,
-               const checker::CheckResult& result, std::ostream& out);
+               const checker::Path<model::ObjectSortingModel>* counterexample, std::ostream& out);
 
 }  // namespace sortcheck::cli

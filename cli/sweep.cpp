@@ -52,6 +52,9 @@ struct Cell {
     for (const auto& p : family.properties) {
       cells.push_back({.strategy = s, .property = p});
       selections.push_back(properties::select(p));
+      if (semantics == model::Semantics::Async && !selections.back().sync_only().empty())
+        throw std::invalid_argument(
+            fmt::format("{}: property {} does not apply under async", req.family, p));
     }
   const std::size_t total = scenarios.size() * cells.size();
   const auto start = Clock::now();
@@ -62,9 +65,6 @@ struct Cell {
     for (std::size_t c = 0; c < cells.size(); ++c) {
       Cell& cell = cells[c];
       const auto& sel = selections[c];
-      if (semantics == model::Semantics::Async && !sel.sync_only().empty())
-        throw std::invalid_argument(
-            fmt::format("{}: property {} does not apply under async", req.family, cell.property));
       const model::ObjectSortingModel m(
           world, *model::find_strategy(cell.strategy),
           {.semantics = semantics, .latency = family.latency, .monitors = sel.needs_monitors()});

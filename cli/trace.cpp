@@ -153,6 +153,7 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   full_state(out, m, path.states.front());
   std::vector<int> local_time(static_cast<std::size_t>(m.world().agent_count()), 0);
   model::StepLog log;
+  MessageCounts sent{};
   for (std::size_t i = 0; i < path.actions.size(); ++i) {
     const auto& a = path.actions[i];
     const auto& before = path.states[i];
@@ -169,6 +170,8 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
     out += fmt::format("\nstep {}{}{}: {}\n", i + 1, when.empty() ? "" : "  ", when,
                        model::action_text(m, before, a));
     step_block(out, before, after, log);
+    for (const auto& agent : log.agents)
+      for (const auto& e : agent.sent) ++sent[static_cast<std::size_t>(e.kind)];
   }
   out +=
       fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
@@ -177,7 +180,7 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   if (!header.detail.empty()) out += header.detail + "\n";
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;
-  out += fmt::format("messages sent: {}\n", messages_text(count_messages(m, path)));
+  out += fmt::format("messages sent: {}\n", messages_text(sent));
   return out;
 }
 

@@ -134,6 +134,7 @@ Selection select(std::string_view list) {
   }
   const bool all = std::find(wanted.begin(), wanted.end(), "all") != wanted.end();
   Selection sel;
+  sel.all = all;
   for (const std::string_view w : wanted) {
     if (w == "all") continue;
     if (std::find(contract.begin(), contract.end(), w) == contract.end())

@@ -35,7 +35,8 @@ struct CatalogueEntry {
 struct Selection {
   std::vector<Property> properties;
   std::vector<std::string> groups;       ///< Checked, in contract order.
-  std::vector<std::string> not_checked;  ///< Named by the contract but not implemented.
+  std::vector<std::string> not_checked;  ///< Named by the contract but not checked.
+  bool all = false;                      ///< The list said `all`.
   /// A timed claim is selected: the model must keep ModelOptions::monitors.
   [[nodiscard]] bool needs_monitors() const;
   /// The selected groups that read a global clock, so do not apply under async.

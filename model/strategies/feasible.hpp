@@ -5,7 +5,7 @@
 
 namespace sortcheck::model {
 
-struct Feasible {
+struct Feasible : Base {  // select-partner as base (§4.3 changes only select-help).
   static constexpr std::string_view name = "feasible";
   static constexpr std::string_view summary =
       "Lin & Hsu §4.3: select-help by find-feasible-sequence and load-balancing; finders "
@@ -22,11 +22,6 @@ struct Feasible {
   /// modified behaviour of a waiting agent of G. L is what the agent knows: the requests it
   /// holds, plus its own object if it is a waiting finder (docs/model.md "Feasible").
   static HelpChoice select_help(const LocalView& me, std::span<const HelpRequest> requests);
-
-  static PartnerChoice select_partners(const LocalView& me, std::span<const Offer> offers,
-                                       int slots) {
-    return Base::select_partners(me, offers, slots);
-  }
 };
 static_assert(StrategySet<Feasible>);
 
