@@ -1,6 +1,7 @@
 #pragma once
 /// Properties are data: a name, a citation, a kind and a predicate over a state.
 
+#include <cstdint>
 #include <string_view>
 
 #include "checker/transition_system.hpp"
@@ -23,6 +24,10 @@ struct Property {
   std::string_view cite;  ///< Where the claim comes from, e.g. "Lin & Hsu §4".
   Expectation expectation = Expectation::Always;
   bool (*holds)(const M&, const typename M::State&) = nullptr;
+  /// What the predicate reads, in the model's own terms (a bit mask the checker passes to
+  /// the model's reduction untouched); all bits set means "anything", which no reduction
+  /// can keep invisible.
+  std::uint32_t reads = ~std::uint32_t{0};
 };
 
 }  // namespace sortcheck::checker

@@ -5,6 +5,7 @@ add_library(sortcheck_model STATIC
   engine.cpp
   engine_schemes.cpp
   object_sorting_model.cpp
+  reduction.cpp
   state_codec.cpp
   format.cpp
   strategies/strategy_set.cpp

@@ -247,6 +247,9 @@ bool Engine::offer_help(AgentId a) {
   const auto first = std::lower_bound(s_.held.begin(), s_.held.end(), HeldHelp{a, 0});
   auto last = first;
   while (last != s_.held.end() && last->agent == a) ++last;
+  // Figure 1: will-help goes out only from a state that awaits no reply, so each agent has
+  // at most one offer open (docs/model.md "Capacity"; docs/reduction.md relies on it).
+  if (is_reply(me.phase)) return false;
   if (first == last || !strategies_.when_help(view_of(a))) return false;
   // A finder that left its object goes back to it before it helps anyone else: there the
   // scheme's rules for a waiting finder decide (docs/model.md "Leaving a group").

@@ -116,7 +116,6 @@ void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor vis
   // call (a visitor that asks for actions) gets its own.
   struct Scratch {
     std::vector<Action> base;
-    State next;
     bool busy = false;
   };
   thread_local Scratch shared;
@@ -127,31 +126,41 @@ void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor vis
     explicit Busy(bool& f) : flag(f) { flag = true; }
     ~Busy() { flag = false; }
   } busy(scratch.busy);
-  auto& [base, next, unused] = scratch;
-  base.clear();
-  candidates(s, base);
-  for (const Action& a : base) {
-    if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) {
+  scratch.base.clear();
+  candidates(s, scratch.base);
+  for (const Action& a : scratch.base) expand(s, a, visit);
+}
+
+void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisitor visit) const {
+  if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) {
 #ifndef NDEBUG
-      OdometerChooser probe_chooser;
-      State probe = s;
-      assert(!apply(probe, a, probe_chooser, nullptr) && "may_step filtered a real step");
+    OdometerChooser probe_chooser;
+    State probe = s;
+    assert(!apply(probe, a, probe_chooser, nullptr) && "may_step filtered a real step");
 #endif
-      continue;
-    }
-    OdometerChooser chooser;
-    do {
-      next = s;  // Copy-assignment reuses the scratch state's storage.
-      if (!apply(next, a, chooser, nullptr)) break;  // A no-op step is no action.
-      if (chooser.choices().empty()) {
-        visit(a, next);
-      } else {
-        Action resolved = a;
-        resolved.choices = chooser.choices();
-        visit(resolved, next);
-      }
-    } while (chooser.advance());
+    return;
   }
+  thread_local State shared_next;
+  thread_local int depth = 0;
+  State own_next;
+  State& next = depth == 0 ? shared_next : own_next;  // A nested call gets its own.
+  ++depth;
+  struct Leave {
+    int& d;
+    ~Leave() { --d; }
+  } leave{depth};
+  OdometerChooser chooser;
+  do {
+    next = s;  // Copy-assignment reuses the scratch state's storage.
+    if (!apply(next, a, chooser, nullptr)) break;  // A no-op step is no action.
+    if (chooser.choices().empty()) {
+      visit(a, next);
+    } else {
+      Action resolved = a;
+      resolved.choices = chooser.choices();
+      visit(resolved, next);
+    }
+  } while (chooser.advance());
 }
 
 void ObjectSortingModel::successors(const State& s,

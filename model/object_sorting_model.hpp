@@ -29,6 +29,20 @@ enum class Semantics { Sync, Async };
   return s == Semantics::Sync ? "sync" : "async";
 }
 
+/// What a property reads, for partial-order reduction's visibility condition (C2): a stubborn
+/// set holds no action that could make a property that reads these false again once it was
+/// violated, or (termination) change whether the task is finished. docs/reduction.md.
+enum ReadMask : std::uint32_t {
+  kReadsGroups = 1,     ///< Waiting, moving and helping agents, partners, objects.
+  kReadsReplies = 2,    ///< Agents in a REPLY state and their open exchange.
+  kReadsFlags = 4,      ///< The overflow and protocol-error flags.
+  kReadsDeadlock = 8,   ///< Whether every agent waits with nothing in flight.
+  kReadsFinished = 16,  ///< Whether every agent is in FINISH (termination).
+  kReadsEverything = 0xFFFFFFFFu,
+};
+inline constexpr std::uint32_t reduction_safe_reads =
+    kReadsGroups | kReadsReplies | kReadsFlags | kReadsDeadlock | kReadsFinished;
+
 struct ModelOptions {
   Semantics semantics = Semantics::Sync;
   int latency = 1;  ///< sync only: messages arrive 1..latency time units after sending.
@@ -52,6 +66,18 @@ class ObjectSortingModel {
   /// scratch state.
   void for_each_successor(const State& s, SuccessorVisitor visit) const;
   void successors(const State& s, std::vector<std::pair<Action, State>>& out) const;
+
+  // ---- partial-order reduction (async only; docs/reduction.md) ----
+  /// True if a stubborn set can be sound for properties that read `reads` (ReadMask bits):
+  /// async semantics, and no bit this model cannot keep invisible.
+  [[nodiscard]] bool reduction_applies(std::uint32_t reads) const;
+  /// Calls `visit` for the successors of a stubborn set of `s` smaller than all enabled
+  /// actions, in the order of `reduced_actions(s)`, and returns true; or returns false,
+  /// visiting nothing, when no such set is known to be safe here.
+  bool for_each_reduced_successor(const State& s, std::uint32_t reads,
+                                  SuccessorVisitor visit) const;
+  /// The actions `for_each_reduced_successor(s, reads)` visits (empty if it returns false).
+  void reduced_actions(const State& s, std::uint32_t reads, std::vector<Action>& out) const;
   /// The task is finished: every agent is in FINISH.
   [[nodiscard]] bool is_valid_end(const State& s) const;
 
@@ -75,6 +101,10 @@ class ObjectSortingModel {
   void deliver(State& s, const Action& a, Chooser& chooser, StepLog* log) const;
   /// The actions before their choices are resolved, in canonical order.
   void candidates(const State& s, std::vector<Action>& out) const;
+  /// Visits every resolution of the choices of base action `a` (none if it is a no-op).
+  void expand(const State& s, const Action& a, SuccessorVisitor visit) const;
+  /// The stubborn set chosen for `s`, as base actions, or false (model/reduction.cpp).
+  bool stubborn_set(const State& s, std::uint32_t reads, std::vector<Action>& out) const;
 
   World world_;
   StrategyTable strategies_;
