@@ -106,6 +106,43 @@ class Frontier {
   return path;
 }
 
+/// A parent's or an edge's action code with this bit set names the action by its index in
+/// the reduced list (`reduced_actions`), not in the full one.
+inline constexpr std::uint32_t reduced_bit = std::uint32_t{1} << 31;
+
+/// Rewrites a path of action codes (initial-state index, then codes) into indices of the
+/// full action lists, by replaying it: traces are always over `actions(s)`.
+template <TransitionSystem M>
+[[nodiscard]] std::vector<std::uint32_t> full_indices(const M& model,
+                                                      std::vector<std::uint32_t> path,
+                                                      std::uint32_t reads) {
+  if constexpr (HasReduction<M>) {
+    if (path.empty()) return path;
+    std::vector<typename M::State> initial;
+    model.init_states(initial);
+    typename M::State s = initial.at(path[0]);
+    std::vector<typename M::Action> full, reduced;
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      full.clear();
+      model.actions(s, full);
+      std::size_t index = path[k];
+      if ((path[k] & reduced_bit) != 0) {
+        reduced.clear();
+        model.reduced_actions(s, reads, reduced);
+        const auto& a = reduced.at(path[k] & ~reduced_bit);
+        index = static_cast<std::size_t>(std::find(full.begin(), full.end(), a) - full.begin());
+        assert(index < full.size() && "a reduced action is one of the full list");
+        path[k] = static_cast<std::uint32_t>(index);
+      }
+      s = model.next_state(s, full.at(index));
+    }
+  } else {
+    (void)model;
+    (void)reads;
+  }
+  return path;
+}
+
 }  // namespace detail
 
 /// Explores the reachable states of `model`, checking `properties`.
@@ -120,6 +157,7 @@ template <StorableSystem M>
   StateStore store;
   detail::Frontier frontier(options.order);
   std::vector<std::uint8_t> bytes, current_bytes;
+  std::vector<std::pair<StateId, std::uint32_t>> arcs;  // A stubborn set's, until kept.
   State s;
 
   StateId first_end = no_state;  // The first valid end found: BFS's is a shortest run.
@@ -129,9 +167,20 @@ template <StorableSystem M>
     if (p.expectation == Expectation::Terminates) terminates = &p;
   std::vector<Edge> edges;
   std::vector<StateId> ends;
+  // Partial-order reduction: the properties say what they read; the model says whether it
+  // can keep that invisible.
+  std::uint32_t reads = 0;
+  for (const auto& p : properties) reads |= p.reads;
+  bool reduce = false;
+  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
+  result.stats.reduced = reduce;
+  auto full_path = [&](std::vector<std::uint32_t> raw) {
+    return reduce ? detail::full_indices(model, std::move(raw), reads) : raw;
+  };
   auto finish = [&](Verdict verdict) {
     result.verdict = verdict;
-    if (first_end != no_state) result.end_path = detail::path_to(store, first_end);
+    if (first_end != no_state) result.end_path = full_path(detail::path_to(store, first_end));
+    if (!result.path.empty()) result.path = full_path(std::move(result.path));
     result.stats.states = store.size();
     result.stats.seconds = std::chrono::duration<double>(detail::Clock::now() - start).count();
     result.stats.store_bytes = store.memory_bytes();
@@ -188,8 +237,14 @@ template <StorableSystem M>
   }
 
   std::uint64_t expanded = 0;
+  std::uint32_t expanding_depth = 0;
+  StateId next_level_first = static_cast<StateId>(store.size());
   while (!frontier.empty()) {
     const auto [id, depth] = frontier.pop();
+    if (depth != expanding_depth) {  // BFS: a new level; its successors get ids from here.
+      expanding_depth = depth;
+      next_level_first = static_cast<StateId>(store.size());
+    }
     result.stats.depth = std::max(result.stats.depth, depth);
     if (out_of_bounds(++expanded, depth)) return finish(Verdict::Incomplete);
     const auto stored = store.bytes(id);
@@ -198,32 +253,72 @@ template <StorableSystem M>
     bool terminal = true;
     const Property<M>* failed = nullptr;
     StateId failed_id = no_state;
-    std::uint32_t index = 0;
-    for_each_successor(model, s, [&](const auto&, const State& next) {
-      const std::uint32_t i = index++;
-      if (failed != nullptr || !result.incomplete_reason.empty()) return;
+    // One successor, reached by the action with code `code`. Returns its id and freshness.
+    auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
       ++result.stats.transitions;
       encode_state(model, next, bytes);
-      if (bytes == current_bytes) return;  // Time passing changes nothing: a self-loop.
+      if (bytes == current_bytes) return {id, false};  // Time passing changes nothing.
       terminal = false;
-      const auto [next_id, fresh] = store.insert(bytes, Parent{id, i});
-      if (terminates != nullptr) edges.push_back({id, next_id, i});
-      if (options.graph != nullptr) {
-        options.graph->arcs.push_back({id, next_id});
-        if (fresh) options.graph->states.push_back(bytes);
-      }
-      if (!fresh) return;
-      if (over_max_states()) return;
+      const auto [next_id, fresh] = store.insert(bytes, Parent{id, code});
+      if (options.graph != nullptr && fresh) options.graph->states.push_back(bytes);
+      if (!fresh || over_max_states()) return {next_id, fresh};
       if (model.is_valid_end(next)) {
         if (first_end == no_state) first_end = next_id;
         if (terminates != nullptr) ends.push_back(next_id);
       }
       if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
         failed_id = next_id;
-        return;
+        return {next_id, fresh};
       }
       frontier.push(next_id, depth + 1);
-    });
+      return {next_id, fresh};
+    };
+    auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
+    auto record = [&](StateId from, StateId to, std::uint32_t code) {
+      if (to == from) return;
+      if (terminates != nullptr) edges.push_back({from, to, code});
+      if (options.graph != nullptr) options.graph->arcs.push_back({from, to});
+    };
+    ++result.stats.expanded;
+    bool reduced_here = false;
+    if constexpr (HasReduction<M>) {
+      if (reduce) {
+        // A stubborn set, kept only if it moves (one successor is not a self-loop) and
+        // passes the cycle proviso C3: every cycle of the reduced graph has a state
+        // expanded in full. BFS: every successor is new or one level deeper; around a
+        // cycle the depth cannot rise at every step, so the state where it does not is
+        // expanded in full (after Bošnački and Holzmann 2005). DFS: every successor is new;
+        // the state of a cycle expanded last sees its successor on the cycle already
+        // visited. Otherwise the state is expanded in full below; states already inserted
+        // keep their reduced parent, which replays the same.
+        arcs.clear();
+        bool all_fresh = true;
+        std::uint32_t index = 0;
+        const bool had = model.for_each_reduced_successor(s, reads, [&](const auto&, const State& next) {
+          const std::uint32_t code = index++ | detail::reduced_bit;
+          if (stopped()) return;
+          const auto [next_id, fresh] = visit(next, code);
+          const bool deeper = options.order == SearchOrder::Bfs && next_id != id &&
+                              next_id != no_state && next_id >= next_level_first;
+          if (!fresh && !deeper) all_fresh = false;
+          arcs.push_back({next_id, code});
+        });
+        reduced_here = had && all_fresh && !terminal;
+        if (reduced_here) {
+          ++result.stats.reduced_expanded;
+          for (const auto& [to, code] : arcs) record(id, to, code);
+        }
+        if (!reduced_here) terminal = true;
+      }
+    }
+    if (!reduced_here && !stopped()) {
+      std::uint32_t index = 0;
+      for_each_successor(model, s, [&](const auto&, const State& next) {
+        const std::uint32_t code = index++;
+        if (stopped()) return;
+        record(id, visit(next, code).first, code);
+      });
+    }
     if (failed != nullptr) {
       result.stats.depth = std::max(result.stats.depth, depth + 1);
       return violated(*failed, failed_id);

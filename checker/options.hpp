@@ -31,6 +31,9 @@ struct CheckOptions {
   /// If set, receives the explored graph: every state's encoding (by id) and every edge
   /// other than self-loops. For drawing small spaces; it costs memory per state.
   Graph* graph = nullptr;
+  /// Partial-order reduction, for a model that offers it (HasReduction) and properties it
+  /// can keep (`reduction_applies`); otherwise ignored, and `Stats::reduced` stays false.
+  bool reduce = false;
 };
 
 enum class Verdict { Holds, Violated, Incomplete };
@@ -52,6 +55,9 @@ struct Stats {
   std::uint64_t store_bytes = 0;    ///< Memory held by the visited store.
   std::uint64_t payload_bytes = 0;  ///< Encoded state bytes alone.
   double peak_memory_mb = 0;        ///< Peak resident set of the process.
+  bool reduced = false;             ///< Partial-order reduction ran.
+  std::uint64_t expanded = 0;       ///< States whose successors were computed.
+  std::uint64_t reduced_expanded = 0;  ///< Of those, expanded by a stubborn set alone.
   [[nodiscard]] double states_per_second() const {
     return seconds > 0 ? static_cast<double>(states) / seconds : 0;
   }

@@ -39,6 +39,22 @@ concept HasSuccessorVisitor = TransitionSystem<M> &&
   m.for_each_successor(s, visit);
 };
 
+/// Optional: partial-order reduction. `reduction_applies(reads)` says whether the model can
+/// reduce soundly for properties reading `reads` (the OR of their `Property::reads`);
+/// `for_each_reduced_successor(s, reads, visit)` visits the successors of a stubborn set of
+/// `s` smaller than all its actions and returns true, or visits nothing and returns false;
+/// `reduced_actions(s, reads, out)` lists the actions it visits, in its order. The explorer
+/// adds the cycle proviso (C3) and rebuilds traces over the full action list.
+template <class M>
+concept HasReduction = TransitionSystem<M> && std::equality_comparable<typename M::Action> &&
+    requires(const M& m, const typename M::State& s, std::uint32_t reads,
+             std::vector<typename M::Action>& out,
+             void (*visit)(const typename M::Action&, const typename M::State&)) {
+  { m.reduction_applies(reads) } -> std::convertible_to<bool>;
+  { m.for_each_reduced_successor(s, reads, visit) } -> std::convertible_to<bool>;
+  m.reduced_actions(s, reads, out);
+};
+
 /// Optional: a compact byte encoding for the state store. `decode(encode(s)) == s`.
 template <class M>
 concept HasCodec = TransitionSystem<M> &&

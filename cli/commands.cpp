@@ -66,9 +66,17 @@ struct RunMessages {
   MessageCounts counts{};
 };
 
+/// Which reduction ran, and what the audit found.
+struct ReductionReport {
+  std::string name = "none";  ///< none|por
+  std::string audit;          ///< "" = no audit; else agrees|disagrees|inconclusive.
+  std::string audit_detail;   ///< The unreduced search's verdict and states.
+};
+
 /// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
 void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
-                   const properties::Selection& sel, const RunMessages& messages, bool json) {
+                   const properties::Selection& sel, const RunMessages& messages,
+                   const ReductionReport& reduction, bool json) {
   const auto& st = r.stats;
   nlohmann::json j = {
       {"result", checker::verdict_name(r.verdict)},
@@ -84,7 +92,11 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       {"states_per_second", st.states_per_second()},
       {"peak_memory_mb", st.peak_memory_mb},
       {"checked", sel.groups},
+      {"reduction", reduction.name},
   };
+  if (st.reduced) j["reduced_expansions"] = {{"reduced", st.reduced_expanded}, {"of", st.expanded}};
+  if (!reduction.audit.empty())
+    j["audit"] = {{"result", reduction.audit}, {"unreduced", reduction.audit_detail}};
   if (!r.property.empty()) j["rule"] = r.property;
   if (!r.detail.empty()) j["detail"] = r.detail;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
@@ -113,12 +125,43 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     out << fmt::format("not checked: {}\n", fmt::join(sel.not_checked, ","));
   out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
   if (req.strategy == "detection") out << fmt::format("detection: {}\n", req.detection);
+  out << fmt::format("reduction: {}\n", reduction.name);
+  if (st.reduced)
+    out << fmt::format("reduced_expansions: {} of {}\n", st.reduced_expanded, st.expanded);
+  if (!reduction.audit.empty())
+    out << fmt::format("audit: {} (unreduced: {})\n", reduction.audit, reduction.audit_detail);
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
                      st.depth);
   out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
                      st.seconds, st.states_per_second(), st.peak_memory_mb);
   if (!messages.run.empty())
     out << fmt::format("messages ({}): {}\n", messages.run, messages_text(messages.counts));
+}
+
+/// --audit: the same search without reduction; their verdicts must agree wherever both
+/// searches are complete (docs/reduction.md "Audit").
+void audit(const ObjectSortingModel& m, const properties::Selection& selection,
+           checker::CheckOptions options, const checker::CheckResult& reduced,
+           ReductionReport& report, std::ostream& err) {
+  if (!reduced.stats.reduced) {
+    err << "note: --audit: no reduction ran, nothing to compare\n";
+    return;
+  }
+  options.reduce = false;
+  options.graph = nullptr;
+  const auto full =
+      checker::explore(m, std::span<const properties::Property>(selection.properties), options);
+  report.audit_detail = fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
+                                    full.property.empty() ? "" : " (" + full.property + ")",
+                                    full.stats.states);
+  if (full.verdict == checker::Verdict::Incomplete ||
+      reduced.verdict == checker::Verdict::Incomplete)
+    report.audit = "inconclusive";
+  else
+    report.audit = full.verdict == reduced.verdict ? "agrees" : "disagrees";
+  if (report.audit == "disagrees")
+    err << fmt::format("sortcheck: --audit: the reduced search says {}, the unreduced {}\n",
+                       checker::verdict_name(reduced.verdict), report.audit_detail);
 }
 
 [[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
@@ -161,6 +204,22 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (req.threads > 1)
     err << "note: this version explores on one thread; --threads is accepted for compatibility\n";
 
+  std::uint32_t reads = 0;
+  for (const auto& p : selection.properties) reads |= p.reads;
+  ReductionReport reduction;
+  if (req.reduce == "por") {
+    if (semantics != model::Semantics::Async)
+      throw UsageError(
+          "--reduce por applies to --semantics async only: under sync a state has one action "
+          "but for ties and latency choices");
+    if (!m.reduction_applies(reads))
+      throw UsageError(fmt::format(
+          "--reduce por does not preserve {} (timed claims read every step); use --reduce none",
+          fmt::join(selection.groups, ",")));
+  }
+  if (req.reduce == "por" || (req.reduce.empty() && m.reduction_applies(reads)))
+    reduction.name = "por";
+
   checker::Graph graph;
   const checker::CheckOptions options{
       .order = req.search == "dfs" ? checker::SearchOrder::Dfs : checker::SearchOrder::Bfs,
@@ -169,9 +228,11 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       .memory_limit_mb = req.memory_limit_mb,
       .progress = req.progress ? stderr : nullptr,
       .graph = req.graph_file.empty() ? nullptr : &graph,
+      .reduce = reduction.name == "por",
   };
   const auto result =
       checker::explore(m, std::span<const properties::Property>(selection.properties), options);
+  if (req.audit) audit(m, selection, options, result, reduction, err);
 
   // The reported run, rebuilt once: the counterexample, else a shortest finishing run.
   const bool violated = result.verdict == checker::Verdict::Violated;
@@ -227,7 +288,8 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   RunMessages messages;
   if (run)
     messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run)};
-  print_summary(out, result, req, selection, messages, req.json);
+  print_summary(out, result, req, selection, messages, reduction, req.json);
+  if (reduction.audit == "disagrees") return exit_violated;
   switch (result.verdict) {
     case checker::Verdict::Holds: return exit_holds;
     case checker::Verdict::Violated: return exit_violated;

@@ -19,6 +19,8 @@ struct CheckRequest {
   std::string properties = "safety,deadlock,stuck";
   std::string search = "bfs";
   unsigned threads = 0;  ///< 0 = all cores.
+  std::string reduce;    ///< none|por; "" = por where it preserves every selected property.
+  bool audit = false;    ///< Also run unreduced and compare verdicts.
   std::uint64_t max_states = 0;
   double time_limit = 0;
   std::uint64_t memory_limit_mb = 0;

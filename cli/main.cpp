@@ -36,6 +36,13 @@ int main(int argc, char** argv) {
   check->add_option("--search", req.search, "bfs|dfs (bfs gives shortest counterexamples)")
       ->capture_default_str();
   check->add_option("--threads", req.threads, "worker threads (0 = all cores)");
+  check
+      ->add_option("--reduce", req.reduce,
+                   "async only: none, or por (partial-order reduction; the default wherever "
+                   "every selected property is preserved)")
+      ->check(CLI::IsMember({"none", "por"}));
+  check->add_flag("--audit", req.audit,
+                  "also run the unreduced search and compare verdicts (exit 1 if they differ)");
   check->add_option("--max-states", req.max_states, "stop after this many states: incomplete");
   check->add_option("--time-limit", req.time_limit, "stop after this many seconds: incomplete");
   check->add_option("--memory-limit", req.memory_limit_mb,

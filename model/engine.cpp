@@ -88,20 +88,22 @@ void Engine::set_sub_fin(AgentId a, AgentId finished) {
   s_.sub_fin[a * world_.sub_fin_words() + finished / 64] |= std::uint64_t{1} << (finished % 64);
 }
 
-LocalView Engine::view_of(AgentId a) const {
-  const AgentState& me = s_.agents[a];
+LocalView local_view(const World& world, const WorldState& s, AgentId a) {
+  const AgentState& me = s.agents[a];
   LocalView v{.self = a,
               .phase = me.phase,
               .pos = me.pos,
               .object = me.object,
-              .agents_total = world_.agent_count()};
+              .agents_total = world.agent_count()};
   if (me.object != no_object) {
-    v.finder = world_.finder(me.object) == a;
-    v.object_agents = world_.object(me.object).agents;
-    v.object_priority = priority_of(world_, me.object);
+    v.finder = world.finder(me.object) == a;
+    v.object_agents = world.object(me.object).agents;
+    v.object_priority = priority_of(world, me.object);
   }
   return v;
 }
+
+LocalView Engine::view_of(AgentId a) const { return local_view(world_, s_, a); }
 
 // ---- communication module --------------------------------------------------------------
 

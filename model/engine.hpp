@@ -112,6 +112,9 @@ class Engine {
   return object_priority(world.object(o).at, world.object(o).to);
 }
 
+/// What agent `a` sees of itself: the only input its strategies get (Lin & Hsu §3).
+[[nodiscard]] LocalView local_view(const World& world, const WorldState& s, AgentId a);
+
 /// Inserts `e` into `in_flight` after every message with the same or a smaller (to, from).
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e);
 

@@ -1,14 +1,272 @@
-/// Partial-order reduction for async semantics: stubborn sets (docs/reduction.md).
+/// Partial-order reduction for async semantics: stubborn sets (Valmari 1990; Godefroid 1996),
+/// computed state by state. docs/reduction.md gives the independence relation and why
+/// each rule below is needed; the checker adds the cycle proviso (C3).
+///
+/// Two kinds of candidate set, tried in this order, the first that passes is taken:
+///  - {carry(o)}: a group's move commutes with everything its members can still receive;
+///  - A_i, every enabled action of one agent i (its step and the deliveries into it),
+///    when nothing another agent can do, and no message that may still arrive at i over a
+///    channel empty now, can change what those actions do (the trap of docs/reduction.md).
+/// Every rule is checked on the successors themselves where it can be (which agents,
+/// objects and channels an action changed), so a change in the engine that widens an
+/// action's footprint makes the set ineligible instead of unsound.
 
+#include <algorithm>
+#include <cassert>
+
+#include "model/engine.hpp"
 #include "model/object_sorting_model.hpp"
 
 namespace sortcheck::model {
 
-bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
-  return options_.semantics == Semantics::Async && (reads & ~reduction_safe_reads) == 0;
+namespace {
+
+[[nodiscard]] bool sent_sub_fin(const World& world, const WorldState& s, AgentId k) {
+  const int words = world.sub_fin_words();
+  return ((s.sub_fin[k * words + k / 64] >> (k % 64)) & 1u) != 0;
 }
 
-bool ObjectSortingModel::stubborn_set(const State&, std::uint32_t, std::vector<Action>&) const {
+/// Messages that may still arrive at agent i, before any of its own actions, over a channel
+/// k -> i that is empty now (a non-empty channel's next message is already in A_i).
+struct Arrivals {
+  bool help = false;       ///< Some such k has a large object still unfound in its subarea.
+  bool sub_fin = false;    ///< Some such k has not broadcast sub-fin yet.
+  bool busy = false;       ///< i has broadcast sub-fin: busy replies may follow.
+  bool reply = false;      ///< i awaits accept/reject and its requester's channel is empty.
+  bool detection = false;  ///< blocked, is-blocked, not-blocked: the detection set.
+};
+
+/// What the scenario fixes and every state shares, computed once per state (cheap: O(N+M)).
+struct Facts {
+  std::vector<bool> unfound_large;  ///< Per agent: it can still find a large object.
+  std::vector<std::uint8_t> channel;  ///< [to * N + from]: 1 if a message is in flight.
+  std::vector<int> inbox;             ///< Per agent: messages in flight to it.
+};
+
+[[nodiscard]] Facts facts_of(const World& world, const WorldState& s) {
+  const auto n = static_cast<std::size_t>(world.agent_count());
+  Facts f{std::vector<bool>(n, false), std::vector<std::uint8_t>(n * n, 0), std::vector<int>(n, 0)};
+  for (int o = 0; o < world.object_count(); ++o)
+    if (world.object(static_cast<ObjectId>(o)).agents > 1 &&
+        s.objects[o].status == ObjectStatus::Unfound)
+      f.unfound_large[world.finder(static_cast<ObjectId>(o))] = true;
+  for (const Envelope& e : s.in_flight) {
+    f.channel[e.to * n + e.from] = 1;
+    ++f.inbox[e.to];
+  }
+  return f;
+}
+
+/// Lin & Hsu's protocol bounds the messages in flight to agent i, outside the detection
+/// set: from each other agent k, one help per large object k can find, one sub-fin, one
+/// busy (answering i's one sub-fin), one will-help (an agent awaiting a reply offers no
+/// more) and one accept or reject (answering i's one open offer). When that sum fits the
+/// inbox, no channel into i can overflow, so a delivery into i (which frees a place)
+/// commutes with the sends into i that others make; otherwise it does not.
+[[nodiscard]] bool inbox_cannot_overflow(const World& world, const StrategyTable& strategies,
+                                         AgentId i) {
+  if (strategies.handling == DeadlockHandling::Detection) return false;  // Probes repeat.
+  std::vector<int> large(static_cast<std::size_t>(world.agent_count()), 0);
+  for (int o = 0; o < world.object_count(); ++o)
+    if (world.object(static_cast<ObjectId>(o)).agents > 1)
+      ++large[world.finder(static_cast<ObjectId>(o))];
+  long bound = 0;
+  for (int k = 0; k < world.agent_count(); ++k)
+    if (k != i) bound += large[k] + 4;
+  return bound <= world.inbox_capacity();
+}
+
+/// True if, in `next`, nothing changed but what `owners` may change: their own agent
+/// states and held helps, the objects `objects_ok` allows, and messages sent by `senders`
+/// or the one message `popped` (from the front of its channel).
+template <class AgentOk, class ObjectOk, class SenderOk>
+[[nodiscard]] bool footprint_within(const WorldState& s, const WorldState& next, AgentOk agent_ok,
+                                    ObjectOk object_ok, SenderOk sender_ok, const Envelope* popped,
+                                    int sub_fin_words) {
+  if (next.agents.size() != s.agents.size()) return false;
+  for (std::size_t a = 0; a < s.agents.size(); ++a)
+    if (!agent_ok(a) && !(next.agents[a] == s.agents[a])) return false;
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    if (!object_ok(o) && !(next.objects[o] == s.objects[o])) return false;
+  for (std::size_t a = 0; a < s.agents.size(); ++a) {
+    if (agent_ok(a)) continue;
+    for (int w = 0; w < sub_fin_words; ++w)
+      if (next.sub_fin[a * sub_fin_words + w] != s.sub_fin[a * sub_fin_words + w]) return false;
+  }
+  auto others_held = [&](const WorldState& x) {
+    std::vector<HeldHelp> out;
+    for (const HeldHelp& h : x.held)
+      if (!agent_ok(h.agent)) out.push_back(h);
+    return out;
+  };
+  if (others_held(s) != others_held(next)) return false;
+  // Messages: those of `next` not sent by a sender, after removing `popped` from `s`.
+  std::vector<Envelope> before, after;
+  bool skipped = popped == nullptr;
+  for (const Envelope& e : s.in_flight) {
+    if (!skipped && e == *popped) {
+      skipped = true;
+      continue;
+    }
+    if (!sender_ok(e.from)) before.push_back(e);
+  }
+  for (const Envelope& e : next.in_flight)
+    if (!sender_ok(e.from)) after.push_back(e);
+  return skipped && before == after;
+}
+
+using Successors = std::vector<std::pair<Action, WorldState>>;
+
+}  // namespace
+
+bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
+  return options_.semantics == Semantics::Async && !options_.monitors &&
+         (reads & ~reduction_safe_reads) == 0;
+}
+
+bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
+                                      std::vector<Action>& out) const {
+  if (s.overflow || s.protocol_error) return false;
+  const auto n = static_cast<std::size_t>(world_.agent_count());
+  std::vector<Action> all;
+  candidates(s, all);
+  const Facts f = facts_of(world_, s);
+  const int words = world_.sub_fin_words();
+  auto successors_of = [&](const Action& a) {
+    Successors succ;
+    expand(s, a, [&](const Action& r, const State& t) { succ.emplace_back(r, t); });
+    return succ;
+  };
+  auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, s, a)); };
+
+  // ---- {carry(o)} ----------------------------------------------------------------------
+  for (const Action& a : all) {
+    if (a.kind != ActionKind::Carry) continue;
+    const auto o = static_cast<ObjectId>(a.agent);
+    std::vector<bool> member(n, false);
+    bool ok = true;
+    for (std::size_t m = 0; m < n && ok; ++m) {
+      const AgentState& g = s.agents[m];
+      if (g.object != o) continue;
+      member[m] = is_moving(g.phase);
+      // Another agent committed to o (a broken select-partner): its move and o's delivery
+      // interact. A member that could offer help reads its position, which carry changes.
+      if (!member[m] || when_help(static_cast<AgentId>(m))) ok = false;
+    }
+    // A help(o) still to arrive at a member would be dropped on delivery by one order only.
+    for (const Envelope& e : s.in_flight)
+      if (e.kind == MessageKind::Help && e.object == o && member[e.to]) ok = false;
+    if (!ok) continue;
+    const Successors succ = successors_of(a);
+    if (succ.size() != 1) continue;
+    const bool local = footprint_within(
+        s, succ[0].second, [&](std::size_t m) { return member[m]; },
+        [&](std::size_t x) { return x == o; }, [](std::size_t) { return false; }, nullptr, words);
+    if (!local) continue;
+    out.push_back(a);
+    return true;
+  }
+
+  // ---- A_i: every enabled action of one agent --------------------------------------------
+  const std::size_t enabled_total = [&] {
+    std::size_t count = 0;
+    for (const Action& a : all)
+      if (a.kind != ActionKind::Step || Engine::may_step(world_, strategies_, s, a.agent)) ++count;
+    return count;
+  }();
+  // Smaller sets first; ties by agent id.
+  std::vector<std::pair<std::size_t, AgentId>> order;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t size = Engine::may_step(world_, strategies_, s, static_cast<AgentId>(i)) ? 1 : 0;
+    for (std::size_t k = 0; k < n; ++k) size += f.channel[i * n + k];
+    if (size > 0) order.push_back({size, static_cast<AgentId>(i)});
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [size, i] : order) {
+    if (size >= enabled_total) break;  // Not smaller than a full expansion.
+    const AgentState& me = s.agents[i];
+    // Others write a waiting or moving agent (joins, carries, partners leaving), and a
+    // finder whose object waits for it (own).
+    if (is_waiting(me.phase) || is_moving(me.phase) || me.own != no_object) continue;
+    Arrivals may;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == i || f.channel[i * n + k] != 0) continue;
+      may.help = may.help || f.unfound_large[k];
+      may.sub_fin = may.sub_fin || !sent_sub_fin(world_, s, static_cast<AgentId>(k));
+    }
+    may.busy = sent_sub_fin(world_, s, i);
+    may.reply = is_reply(me.phase) && me.object != no_object &&
+                f.channel[i * n + world_.finder(me.object)] == 0;
+    may.detection = strategies_.handling == DeadlockHandling::Detection;
+    const bool reads_help = when_help(i);
+    const bool finishing_phase = me.phase == Phase::SubFinish || me.phase == Phase::Idle;
+
+    std::vector<Action> set;
+    bool ok = true;
+    bool has_delivery = false;
+    bool delivers_read = false;  // A delivery of help, sub-fin, busy or a detection message.
+    bool delivers_sub_fin = false;  // FINISH waits for it, so cannot come first.
+    bool step_enabled = false;
+    for (const Action& a : all) {
+      if (a.agent != i || a.kind == ActionKind::Carry) continue;
+      if (a.kind == ActionKind::Deliver) has_delivery = true;
+      const Successors succ = successors_of(a);
+      if (succ.empty()) continue;  // A no-op step: disabled.
+      set.push_back(a);
+      const Envelope* popped = nullptr;
+      if (a.kind == ActionKind::Deliver) {
+        popped = &*std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
+          return e.to == i && e.from == a.peer;
+        });
+        delivers_read = delivers_read || popped->kind != MessageKind::WillHelp;
+        delivers_sub_fin = delivers_sub_fin || popped->kind == MessageKind::SubFin;
+      } else {
+        step_enabled = true;
+      }
+      for (const auto& [resolved, t] : succ) {
+        const AgentState& after = t.agents[i];
+        // Only i, the objects it finds, and its own sends.
+        const bool local = footprint_within(
+            s, t, [&](std::size_t x) { return x == i; },
+            [&](std::size_t o) { return s.objects[o].status == ObjectStatus::Unfound; },
+            [&](std::size_t k) { return k == i; }, popped, words);
+        if (!local) ok = false;
+        if (a.kind != ActionKind::Step) continue;
+        // A helper arriving joins a group that others may leave or complete; one whose
+        // object left without it lowers the object's commitments, which can make
+        // groups_within_need true again (C2).
+        if (is_helping(me.phase) && !is_helping(after.phase)) ok = false;
+        if (after.phase == Phase::Finish &&
+            ((reads & kReadsFinished) != 0 || may.help || may.detection))
+          ok = false;  // Visible; a help after FINISH is ignored; is-blocked is not answered.
+        if (may.help && reads_help) ok = false;  // A help arriving first is answered first.
+        if (may.sub_fin &&
+            (finishing_phase || subtask_done(me.phase) != subtask_done(after.phase)))
+          ok = false;  // The step reads the sub-fin bits, or changes whether i answers busy.
+        if (may.busy && me.phase == Phase::SubFinish) ok = false;  // busy: SUB-FINISH -> IDLE.
+        if (may.reply) ok = false;  // accept/reject changes the phase the step acts in.
+        if (may.detection && (is_waiting(after.phase) || after.phase == Phase::Finish))
+          ok = false;  // blocked and is-blocked are read by waiting (and finished) agents.
+      }
+      if (!ok) break;
+    }
+    if (!ok || set.empty()) continue;
+    // A disabled step that an arrival could enable would act between the others' actions
+    // and A_i's, so it must commute with A_i's deliveries. In SUB-FINISH or IDLE it can
+    // become an offer (a help held or arriving; busy makes IDLE, where when-help reads the
+    // queue) or FINISH (once the last sub-fin arrives), which ignores a help and does not
+    // answer is-blocked. Awaiting a reply, accept or reject resumes a phase whose step
+    // reads the help queue, the sub-fin bits or (detection) its waiting.
+    const auto mine = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{i, 0});
+    const bool holds_help = mine != s.held.end() && mine->agent == i;
+    if (!step_enabled && finishing_phase &&
+        (may.help || holds_help || (may.sub_fin && delivers_read && !delivers_sub_fin)))
+      continue;
+    if (!step_enabled && may.reply && delivers_read) continue;
+    if (has_delivery && !inbox_cannot_overflow(world_, strategies_, i)) continue;
+    out = std::move(set);
+    return true;
+  }
   return false;
 }
 

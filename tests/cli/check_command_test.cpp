@@ -212,11 +212,36 @@ TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
   EXPECT_FALSE(contains(dot, "7[label=")) << dot;
   EXPECT_TRUE(contains(dot, "color=red")) << dot;  // The counterexample.
   const auto big = temp_dir() / "big.dot";
-  const auto async = run({"check", example("single-large.toml"), "--semantics", "async", "--graph",
-                          big.string(), "--quiet"});
+  const auto async = run({"check", example("single-large.toml"), "--semantics", "async",
+                          "--reduce", "none", "--graph", big.string(), "--quiet"});
   EXPECT_EQ(async.exit, 0) << async.err;
   EXPECT_TRUE(contains(async.err, "no graph written")) << async.err;
   EXPECT_FALSE(std::filesystem::exists(big));
+}
+
+TEST(CheckCommand, ReductionIsNamedRefusedWhereItCannotHoldAndAudited) {
+  // Async: por by default, named in the summary; --audit agrees with the unreduced search.
+  const auto por = run({"check", example("paper-section4.toml"), "--semantics", "async",
+                        "--audit", "--json", "--quiet"});
+  EXPECT_EQ(por.exit, 1) << por.err;
+  EXPECT_TRUE(contains(por.out, R"("reduction":"por")")) << por.out;
+  EXPECT_TRUE(contains(por.out, R"("result":"agrees")")) << por.out;
+  const auto none = run({"check", example("paper-section4.toml"), "--semantics", "async",
+                         "--reduce", "none", "--quiet"});
+  EXPECT_TRUE(contains(none.out, "reduction: none")) << none.out;
+  // Sync has nothing to reduce; timed claims are not preserved: both refused, exit 2.
+  const auto sync = run({"check", example("paper-section4.toml"), "--reduce", "por", "--quiet"});
+  EXPECT_EQ(sync.exit, 2);
+  EXPECT_TRUE(contains(sync.err, "async only")) << sync.err;
+  const auto timed = run({"check", example("paper-section4.toml"), "--semantics", "async",
+                          "--property", "theorem1", "--reduce", "por", "--quiet"});
+  EXPECT_EQ(timed.exit, 2);
+  EXPECT_TRUE(contains(timed.err, "does not preserve")) << timed.err;
+  const auto timed_default = run({"check", example("paper-section4.toml"), "--semantics", "async",
+                                  "--property", "theorem1", "--quiet", "--max-states", "1000"});
+  EXPECT_TRUE(contains(timed_default.out, "reduction: none")) << timed_default.out;
+  const auto bad = run({"check", example("paper-section4.toml"), "--reduce", "some"});
+  EXPECT_EQ(bad.exit, 2);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@ add_executable(properties_tests
   properties_test.cpp
   golden_trace_test.cpp
   findings_test.cpp
+  reduction_audit_test.cpp
 )
 target_include_directories(properties_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(properties_tests PRIVATE sortcheck_cli GTest::gtest_main)
