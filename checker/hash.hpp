@@ -1,6 +1,7 @@
 #pragma once
 /// A fixed-seed 64-bit hash over bytes: stable across runs and platforms of one endianness.
 
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -16,18 +17,40 @@ namespace sortcheck::checker {
   return x;
 }
 
-/// Hashes `bytes` eight at a time; the length is folded in so prefixes differ.
+namespace detail {
+inline constexpr std::uint64_t hash_p1 = 0x9e3779b185ebca87ULL;
+inline constexpr std::uint64_t hash_p2 = 0xc2b2ae3d27d4eb4fULL;
+/// xxHash64's round: one word into one lane.
+[[nodiscard]] inline std::uint64_t hash_round(std::uint64_t acc, std::uint64_t w) {
+  return std::rotl(acc + w * hash_p2, 31) * hash_p1;
+}
+[[nodiscard]] inline std::uint64_t load64(const std::uint8_t* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, 8);
+  return w;
+}
+}  // namespace detail
+
+/// Hashes `bytes` sixteen at a time in two independent lanes; the length is folded in so
+/// prefixes differ.
 [[nodiscard]] inline std::uint64_t hash_bytes(std::span<const std::uint8_t> bytes) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ bytes.size();
+  using detail::hash_round, detail::load64;
+  const std::uint8_t* p = bytes.data();
+  const std::size_t n = bytes.size();
+  std::uint64_t a = 0x9e3779b97f4a7c15ULL ^ n, b = 0x60bee2bee120fc15ULL;
   std::size_t i = 0;
-  for (; i + 8 <= bytes.size(); i += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, bytes.data() + i, 8);
-    h = mix64(h ^ w) * 0x9e3779b97f4a7c15ULL;
+  for (; i + 16 <= n; i += 16) {
+    a = hash_round(a, load64(p + i));
+    b = hash_round(b, load64(p + i + 8));
+  }
+  if (i + 8 <= n) {
+    a = hash_round(a, load64(p + i));
+    i += 8;
   }
   std::uint64_t tail = 0;
-  if (i < bytes.size()) std::memcpy(&tail, bytes.data() + i, bytes.size() - i);
-  return mix64(h ^ tail);
+  if (i < n) std::memcpy(&tail, p + i, n - i);
+  b = hash_round(b, tail);
+  return mix64(a ^ std::rotl(b, 27));
 }
 
 }  // namespace sortcheck::checker

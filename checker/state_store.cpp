@@ -10,12 +10,18 @@
 namespace sortcheck::checker {
 
 namespace {
-constexpr std::size_t initial_slots = 1024;
-[[nodiscard]] std::uint32_t tag_of(std::uint64_t h) { return static_cast<std::uint32_t>(h >> 32); }
+constexpr int initial_bits = 10;
+constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
+[[nodiscard]] std::uint64_t slot_of(std::uint64_t h, StateId id) {
+  return (h & ~std::uint64_t{0xFFFFFFFF}) | id;
+}
+[[nodiscard]] StateId id_of(std::uint64_t slot) { return static_cast<StateId>(slot); }
 }  // namespace
 
 StateStore::StateStore()
-    : table_(initial_slots, no_state), tags_(initial_slots, 0), mask_(initial_slots - 1) {}
+    : table_(std::size_t{1} << initial_bits, empty_slot),
+      mask_((std::size_t{1} << initial_bits) - 1),
+      bits_(initial_bits) {}
 
 std::span<const std::uint8_t> StateStore::bytes(StateId id) const {
   assert(id < size());
@@ -63,41 +69,45 @@ std::pair<StateId, bool> StateStore::insert(std::span<const std::uint8_t> bytes,
   // Keep the load factor at or below 3/4.
   if ((size() + 1) * 4 > table_.size() * 3) grow();
   const std::uint64_t h = hash_bytes(bytes);
-  const std::uint32_t tag = tag_of(h);
-  for (std::size_t slot = h & mask_;; slot = (slot + 1) & mask_) {
-    const StateId id = table_[slot];
-    if (id == no_state) {
+  const std::uint64_t tag = h >> 32;
+  for (std::size_t slot = h >> (64 - bits_);; slot = (slot + 1) & mask_) {
+    const std::uint64_t entry = table_[slot];
+    if (entry == empty_slot) {
       const auto new_id = static_cast<StateId>(size());
       assert(new_id != no_state && "state store full");
-      table_[slot] = new_id;
-      tags_[slot] = tag;
+      table_[slot] = slot_of(h, new_id);
       records_.push_back({append(bytes), parent});
       return {new_id, true};
     }
-    if (tags_[slot] == tag && equal(id, bytes)) return {id, false};
+    if ((entry >> 32) == tag && equal(id_of(entry), bytes)) return {id_of(entry), false};
   }
 }
 
 void StateStore::grow() {
-  const std::size_t slots = table_.size() * 2;
-  std::vector<StateId> table(slots, no_state);
-  std::vector<std::uint32_t> tags(slots, 0);
-  const std::size_t mask = slots - 1;
-  for (StateId id = 0; id < size(); ++id) {
-    const std::uint64_t h = hash_bytes(bytes(id));
-    std::size_t slot = h & mask;
-    while (table[slot] != no_state) slot = (slot + 1) & mask;
-    table[slot] = id;
-    tags[slot] = tag_of(h);
+  const int bits = bits_ + 1;
+  std::vector<std::uint64_t> table(std::size_t{1} << bits, empty_slot);
+  const std::size_t mask = table.size() - 1;
+  auto place = [&](std::uint64_t h, StateId id) {
+    std::size_t slot = h >> (64 - bits);
+    while (table[slot] != empty_slot) slot = (slot + 1) & mask;
+    table[slot] = slot_of(h, id);
+  };
+  if (bits <= 32) {
+    // The stored high hash half holds the new home: walk the old table in order, so the
+    // new one fills nearly in order too.
+    for (const std::uint64_t entry : table_)
+      if (entry != empty_slot) place(entry, id_of(entry));
+  } else {
+    for (StateId id = 0; id < size(); ++id) place(hash_bytes(bytes(id)), id);
   }
   table_ = std::move(table);
-  tags_ = std::move(tags);
   mask_ = mask;
+  bits_ = bits;
 }
 
 std::size_t StateStore::memory_bytes() const {
   return arena_.size() * block_bytes + arena_.capacity() * sizeof(void*) + records_.memory_bytes() +
-         table_.capacity() * sizeof(StateId) + tags_.capacity() * sizeof(std::uint32_t);
+         table_.capacity() * sizeof(std::uint64_t);
 }
 
 }  // namespace sortcheck::checker

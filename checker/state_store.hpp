@@ -27,7 +27,9 @@ struct Parent {
 
 /// An insert-only set of byte strings with dense ids. Strings live in an arena of 1 MiB
 /// blocks, each prefixed by its length; open addressing with linear probing maps hashes to
-/// ids, with 32 hash bits per slot so that most probes need no byte comparison.
+/// ids. A slot is one word, 32 hash bits beside the id, so that a probe touches one cache
+/// line and most need no byte comparison; a slot's home is the top bits of the hash, so
+/// growing re-homes every id from its slot alone, without reading or rehashing its bytes.
 class StateStore {
  public:
   StateStore();
@@ -61,9 +63,10 @@ class StateStore {
   std::size_t arena_used_ = block_bytes;  // Bytes used in the last block.
   std::size_t payload_ = 0;
   ChunkedArray<Record> records_;
-  std::vector<StateId> table_;       // slot -> id, or no_state
-  std::vector<std::uint32_t> tags_;  // slot -> high hash bits, to skip most compares
+  /// slot -> hash >> 32 in the high half, the id (or no_state) in the low half.
+  std::vector<std::uint64_t> table_;
   std::size_t mask_ = 0;
+  int bits_ = 0;  ///< log2 of the slot count.
 };
 
 }  // namespace sortcheck::checker
