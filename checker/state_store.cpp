@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <stdexcept>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "checker/hash.hpp"
 
@@ -16,10 +22,32 @@ constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
   return (h & ~std::uint64_t{0xFFFFFFFF}) | id;
 }
 [[nodiscard]] StateId id_of(std::uint64_t slot) { return static_cast<StateId>(slot); }
+
+/// Uninitialised memory for `count` values of T, on huge pages where the system offers them.
+template <class T>
+[[nodiscard]] PageBuffer<T> allocate_pages(std::size_t count) {
+  constexpr std::size_t huge_page = std::size_t{1} << 21;
+  const std::size_t bytes = count * sizeof(T);
+  const std::size_t align = bytes >= huge_page ? huge_page : 64;
+  void* p = std::aligned_alloc(align, (bytes + align - 1) / align * align);
+  if (p == nullptr) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (align == huge_page) madvise(p, bytes, MADV_HUGEPAGE);  // Only a hint.
+#endif
+  return PageBuffer<T>(static_cast<T*>(p));
+}
+
+[[nodiscard]] PageBuffer<std::uint64_t> empty_table(std::size_t slots) {
+  auto table = allocate_pages<std::uint64_t>(slots);
+  std::fill(table.get(), table.get() + slots, empty_slot);
+  return table;
+}
 }  // namespace
 
+void PageFree::operator()(void* p) const noexcept { std::free(p); }
+
 StateStore::StateStore()
-    : table_(std::size_t{1} << initial_bits, empty_slot),
+    : table_(empty_table(std::size_t{1} << initial_bits)),
       mask_((std::size_t{1} << initial_bits) - 1),
       bits_(initial_bits) {}
 
@@ -44,9 +72,9 @@ std::uint64_t StateStore::append(std::span<const std::uint8_t> bytes) {
     if (v < 0x80) break;
   }
   const std::size_t need = n + bytes.size();
-  if (need > block_bytes) throw std::length_error("a state's encoding exceeds 1 MiB");
+  if (need > block_bytes) throw std::length_error("a state's encoding exceeds 2 MiB");
   if (arena_used_ + need > block_bytes) {
-    arena_.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(block_bytes));
+    arena_.push_back(allocate_pages<std::uint8_t>(block_bytes));
     arena_used_ = 0;
   }
   std::uint8_t* p = arena_.back().get() + arena_used_;
@@ -67,7 +95,7 @@ bool StateStore::equal(StateId id, std::span<const std::uint8_t> bytes) const {
 
 std::pair<StateId, bool> StateStore::insert(std::span<const std::uint8_t> bytes, Parent parent) {
   // Keep the load factor at or below 3/4.
-  if ((size() + 1) * 4 > table_.size() * 3) grow();
+  if ((size() + 1) * 4 > (mask_ + 1) * 3) grow();
   const std::uint64_t h = hash_bytes(bytes);
   const std::uint64_t tag = h >> 32;
   for (std::size_t slot = h >> (64 - bits_);; slot = (slot + 1) & mask_) {
@@ -85,8 +113,8 @@ std::pair<StateId, bool> StateStore::insert(std::span<const std::uint8_t> bytes,
 
 void StateStore::grow() {
   const int bits = bits_ + 1;
-  std::vector<std::uint64_t> table(std::size_t{1} << bits, empty_slot);
-  const std::size_t mask = table.size() - 1;
+  const std::size_t mask = (std::size_t{1} << bits) - 1;
+  auto table = empty_table(mask + 1);
   auto place = [&](std::uint64_t h, StateId id) {
     std::size_t slot = h >> (64 - bits);
     while (table[slot] != empty_slot) slot = (slot + 1) & mask;
@@ -95,8 +123,8 @@ void StateStore::grow() {
   if (bits <= 32) {
     // The stored high hash half holds the new home: walk the old table in order, so the
     // new one fills nearly in order too.
-    for (const std::uint64_t entry : table_)
-      if (entry != empty_slot) place(entry, id_of(entry));
+    for (std::size_t slot = 0; slot <= mask_; ++slot)
+      if (const std::uint64_t entry = table_[slot]; entry != empty_slot) place(entry, id_of(entry));
   } else {
     for (StateId id = 0; id < size(); ++id) place(hash_bytes(bytes(id)), id);
   }
@@ -107,7 +135,7 @@ void StateStore::grow() {
 
 std::size_t StateStore::memory_bytes() const {
   return arena_.size() * block_bytes + arena_.capacity() * sizeof(void*) + records_.memory_bytes() +
-         table_.capacity() * sizeof(std::uint64_t);
+         (mask_ + 1) * sizeof(std::uint64_t);
 }
 
 }  // namespace sortcheck::checker

@@ -25,11 +25,19 @@ struct Parent {
   std::uint32_t action = 0;
 };
 
-/// An insert-only set of byte strings with dense ids. Strings live in an arena of 1 MiB
+/// Frees memory from the store's page allocator.
+struct PageFree {
+  void operator()(void* p) const noexcept;
+};
+template <class T>
+using PageBuffer = std::unique_ptr<T[], PageFree>;
+
+/// An insert-only set of byte strings with dense ids. Strings live in an arena of 2 MiB
 /// blocks, each prefixed by its length; open addressing with linear probing maps hashes to
-/// ids. A slot is one word, 32 hash bits beside the id, so that a probe touches one cache
-/// line and most need no byte comparison; a slot's home is the top bits of the hash, so
-/// growing re-homes every id from its slot alone, without reading or rehashing its bytes.
+/// ids. A slot is one word, 32 hash bits beside the id, so a probe touches one cache line
+/// and most need no byte comparison; its home is the hash's top bits, so growing re-homes
+/// every id from its slot alone. Blocks and table ask for transparent huge pages, which
+/// spares the table's random probes most TLB misses.
 class StateStore {
  public:
   StateStore();
@@ -54,19 +62,19 @@ class StateStore {
     std::uint64_t where;  // Block << 20 | offset of the length prefix.
     Parent parent;
   };
-  static constexpr int block_bits = 20;
+  static constexpr int block_bits = 21;  // One huge page.
   static constexpr std::size_t block_bytes = std::size_t{1} << block_bits;
 
   [[nodiscard]] std::uint64_t append(std::span<const std::uint8_t> bytes);
 
-  std::vector<std::unique_ptr<std::uint8_t[]>> arena_;
+  std::vector<PageBuffer<std::uint8_t>> arena_;
   std::size_t arena_used_ = block_bytes;  // Bytes used in the last block.
   std::size_t payload_ = 0;
   ChunkedArray<Record> records_;
   /// slot -> hash >> 32 in the high half, the id (or no_state) in the low half.
-  std::vector<std::uint64_t> table_;
-  std::size_t mask_ = 0;
-  int bits_ = 0;  ///< log2 of the slot count.
+  PageBuffer<std::uint64_t> table_;
+  std::size_t mask_ = 0;  ///< Slots - 1.
+  int bits_ = 0;          ///< log2 of the slot count.
 };
 
 }  // namespace sortcheck::checker
