@@ -15,6 +15,31 @@ namespace {
   return a.to != b.to ? a.to < b.to : a.from < b.from;
 }
 
+[[nodiscard]] bool knows_all(const World& world, const WorldState& s, AgentId a) {
+  const int words = world.sub_fin_words();
+  for (int w = 0; w < words; ++w) {
+    const int bits = std::min(64, world.agent_count() - 64 * w);
+    const std::uint64_t full = bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
+    if (s.sub_fin[a * words + w] != full) return false;
+  }
+  return true;
+}
+
+[[nodiscard]] LocalView local_view(const World& world, const WorldState& s, AgentId a) {
+  const AgentState& me = s.agents[a];
+  LocalView v{.self = a,
+              .phase = me.phase,
+              .pos = me.pos,
+              .object = me.object,
+              .agents_total = world.agent_count()};
+  if (me.object != no_object) {
+    v.finder = world.finder(me.object) == a;
+    v.object_agents = world.object(me.object).agents;
+    v.object_priority = priority_of(world, me.object);
+  }
+  return v;
+}
+
 }  // namespace
 
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
@@ -74,34 +99,13 @@ void Engine::note_text(AgentId a, std::string_view module, std::string text) {
   log_->agents[a].notes.push_back(fmt::format("{}: {}", module, text));
 }
 
-bool Engine::knows_all_sub_fin(AgentId a) const {
-  const int words = world_.sub_fin_words();
-  for (int w = 0; w < words; ++w) {
-    const int bits = std::min(64, world_.agent_count() - 64 * w);
-    const std::uint64_t full = bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
-    if (s_.sub_fin[a * words + w] != full) return false;
-  }
-  return true;
-}
+bool Engine::knows_all_sub_fin(AgentId a) const { return knows_all(world_, s_, a); }
 
 void Engine::set_sub_fin(AgentId a, AgentId finished) {
   s_.sub_fin[a * world_.sub_fin_words() + finished / 64] |= std::uint64_t{1} << (finished % 64);
 }
 
-LocalView Engine::view_of(AgentId a) const {
-  const AgentState& me = s_.agents[a];
-  LocalView v{.self = a,
-              .phase = me.phase,
-              .pos = me.pos,
-              .object = me.object,
-              .agents_total = world_.agent_count()};
-  if (me.object != no_object) {
-    v.finder = world_.finder(me.object) == a;
-    v.object_agents = world_.object(me.object).agents;
-    v.object_priority = priority_of(world_, me.object);
-  }
-  return v;
-}
+LocalView Engine::view_of(AgentId a) const { return local_view(world_, s_, a); }
 
 // ---- communication module --------------------------------------------------------------
 
@@ -430,26 +434,35 @@ bool Engine::carry(ObjectId o) {
 
 // ---- one agent's time unit -------------------------------------------------------------
 
-bool Engine::may_step(const World&, const StrategyTable& strategies, const WorldState& s,
+bool Engine::may_step(const World& world, const StrategyTable& strategies, const WorldState& s,
                       AgentId a) {
-  switch (s.agents[a].phase) {
+  // `step` without its effects, up to select-help: the conditions under which it acts.
+  const AgentState& me = s.agents[a];
+  switch (me.phase) {
     case Phase::Searching:
     case Phase::Helping:
     case Phase::IHelping:
     case Phase::Returning:
-    case Phase::IReturning:
-    case Phase::SubFinish:
-    case Phase::Idle: return true;
+    case Phase::IReturning: return true;
     case Phase::Finish: return false;
+    case Phase::SubFinish:
+    case Phase::Idle:
+      if (knows_all(world, s, a)) return true;
+      break;
     case Phase::Waiting:
     case Phase::IWaiting:
-      if (strategies.handling == DeadlockHandling::Detection || s.monitors.on()) return true;
+      if (s.monitors.on() && s.monitors.waited[a] < 2 * (world.agent_count() - 1) * world.mtt())
+        return true;  // count_waiting.
+      if (strategies.handling == DeadlockHandling::Detection && (me.detect & kDetected) == 0)
+        return true;  // wait.
       break;
     default: break;
   }
-  // Waiting, moving or awaiting a reply: only when-help could make it act.
+  // Otherwise only offer_help can act: a queued help, no reply awaited, no own object to go
+  // back to first, and when-help agrees.
+  if (is_reply(me.phase) || (me.own != no_object && !is_waiting(me.phase))) return false;
   const auto it = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{a, 0});
-  return it != s.held.end() && it->agent == a;
+  return it != s.held.end() && it->agent == a && strategies.when_help(local_view(world, s, a));
 }
 
 bool Engine::step(AgentId a) {

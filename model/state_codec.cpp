@@ -6,17 +6,10 @@ namespace sortcheck::model {
 
 namespace {
 
-/// Appends LEB128 varints to a buffer sized in advance, without per-byte checks.
+/// Writes LEB128 varints to memory sized in advance, without per-byte checks.
 class Writer {
  public:
-  Writer(std::vector<std::uint8_t>& out, std::size_t max_bytes) : out_(out), start_(out.size()) {
-    out_.resize(start_ + max_bytes);
-    p_ = out_.data() + start_;
-    end_ = p_ + max_bytes;
-  }
-  ~Writer() { out_.resize(static_cast<std::size_t>(p_ - out_.data())); }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
+  Writer(std::uint8_t* p, std::size_t max_bytes) : p_(p), end_(p + max_bytes) {}
   void put(std::uint64_t v) {
     assert(end_ - p_ >= 10 || (v >> (7 * (end_ - p_))) == 0);  // Within the bound.
     while (v >= 0x80) {
@@ -25,10 +18,9 @@ class Writer {
     }
     *p_++ = static_cast<std::uint8_t>(v);
   }
+  [[nodiscard]] std::uint8_t* pos() const { return p_; }
 
  private:
-  std::vector<std::uint8_t>& out_;
-  std::size_t start_;
   std::uint8_t* p_;
   std::uint8_t* end_;
 };
@@ -58,16 +50,8 @@ class Reader {
 
 [[nodiscard]] bool position_implied(Phase p) { return p == Phase::Searching; }
 
-}  // namespace
-
-void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out) {
-  // Every field but the sub-fin words is below 2^35, so at most 5 LEB128 bytes; a 64-bit
-  // word takes at most 10. A tight bound keeps the writer's zero-fill small.
-  constexpr std::size_t small_field = 5, word_field = 10;
-  Writer w(out, small_field * (s.agents.size() * 11 + s.objects.size() * 3 + s.held.size() * 2 +
-                               s.in_flight.size() * 6 + 6 + 2 * s.monitors.waited.size() +
-                               s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
-                    word_field * s.sub_fin.size());
+/// The bytes of `s`, written to `w` (at most `encoding_bound(s)`).
+void write_world_state(const World& world, const WorldState& s, Writer& w) {
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
     const bool implied =
@@ -130,6 +114,36 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
       w.put(mon.w_steady[b]);
     }
   }
+}
+
+/// Every field but the sub-fin words is below 2^35, so at most 5 LEB128 bytes; a 64-bit
+/// word takes at most 10.
+[[nodiscard]] std::size_t encoding_bound(const WorldState& s) {
+  constexpr std::size_t small_field = 5, word_field = 10;
+  return small_field * (s.agents.size() * 11 + s.objects.size() * 3 + s.held.size() * 2 +
+                        s.in_flight.size() * 6 + 6 + 2 * s.monitors.waited.size() +
+                        s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
+         word_field * s.sub_fin.size();
+}
+
+}  // namespace
+
+void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out) {
+  // Usually through a stack buffer: no zero-fill of the whole bound in `out`.
+  constexpr std::size_t stack_bytes = 1024;
+  const std::size_t bound = encoding_bound(s);
+  if (bound <= stack_bytes) {
+    std::uint8_t buffer[stack_bytes];
+    Writer w(buffer, bound);
+    write_world_state(world, s, w);
+    out.insert(out.end(), buffer, w.pos());
+    return;
+  }
+  const std::size_t start = out.size();
+  out.resize(start + bound);
+  Writer w(out.data() + start, bound);
+  write_world_state(world, s, w);
+  out.resize(static_cast<std::size_t>(w.pos() - out.data()));
 }
 
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s) {
