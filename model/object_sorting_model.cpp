@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <optional>
 #include <stdexcept>
 
 #include "model/engine.hpp"
@@ -21,6 +22,7 @@ class OdometerChooser final : public Chooser {
     ++pos_;
     return v;
   }
+  [[nodiscard]] bool chose() const { return !taken_.empty(); }
   [[nodiscard]] std::vector<std::uint16_t> choices() const {
     std::vector<std::uint16_t> out;
     for (const auto& [v, n] : taken_) out.push_back(v);
@@ -142,8 +144,8 @@ void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisito
   }
   thread_local State shared_next;
   thread_local int depth = 0;
-  State own_next;
-  State& next = depth == 0 ? shared_next : own_next;  // A nested call gets its own.
+  std::optional<State> own_next;  // Built only for a nested call: zeroing it costs.
+  State& next = depth == 0 ? shared_next : own_next.emplace();
   ++depth;
   struct Leave {
     int& d;
@@ -153,7 +155,7 @@ void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisito
   do {
     next = s;  // Copy-assignment reuses the scratch state's storage.
     if (!apply(next, a, chooser, nullptr)) break;  // A no-op step is no action.
-    if (chooser.choices().empty()) {
+    if (!chooser.chose()) {
       visit(a, next);
     } else {
       Action resolved = a;
