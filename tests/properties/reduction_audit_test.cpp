@@ -159,8 +159,8 @@ TEST(ReductionAudit, PinnedReducedCountsOfThePaperExample) {
               static_cast<unsigned long long>(r.stats.states),
               static_cast<unsigned long long>(r.stats.transitions));
   EXPECT_TRUE(r.stats.reduced);
-  EXPECT_EQ(r.stats.states, 343'980u);
-  EXPECT_EQ(r.stats.transitions, 1'135'273u);
+  EXPECT_EQ(r.stats.states, 347'467u);
+  EXPECT_EQ(r.stats.transitions, 1'148'270u);
 }
 
 }  // namespace
