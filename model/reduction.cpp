@@ -167,6 +167,39 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     return true;
   }
 
+  // ---- {deliver(i <- k)} of a message that only leaves the inbox -----------------------
+  // A sub-fin into an agent whose subtask is done (no busy answer, whatever the order; the
+  // only reader of the bit, FINISH, waits for this very bit), a busy that finds no
+  // SUB-FINISH (SUB-FINISH is entered once), a help into FINISH (ignored), a will-help for
+  // an object that no longer gathers partners (stale forever: rejected in any order). Each
+  // changes nothing another action reads; the delivery frees an inbox place, so the
+  // inbox bound must make overflow impossible.
+  for (const Action& a : all) {
+    if (a.kind != ActionKind::Deliver) continue;
+    const AgentId i = a.agent;
+    const AgentState& me = s.agents[i];
+    const Envelope& e = *std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& m) {
+      return m.to == i && m.from == a.peer;
+    });
+    const bool gathering = (me.phase == Phase::Waiting && me.object == e.object &&
+                            world_.finder(e.object) == i) ||
+                           me.own == e.object;
+    const bool passive =
+        (e.kind == MessageKind::SubFin && subtask_done(me.phase)) ||
+        (e.kind == MessageKind::Busy && me.phase != Phase::SubFinish) ||
+        (e.kind == MessageKind::Help && me.phase == Phase::Finish) ||
+        (e.kind == MessageKind::WillHelp && !gathering);
+    if (!passive || !inbox_cannot_overflow(world_, strategies_, i)) continue;
+    const Successors succ = successors_of(a);
+    if (succ.size() != 1) continue;
+    const bool local = footprint_within(
+        s, succ[0].second, [&](std::size_t x) { return x == i; },
+        [](std::size_t) { return false; }, [&](std::size_t k) { return k == i; }, &e, words);
+    if (!local) continue;
+    out.push_back(a);
+    return true;
+  }
+
   // ---- A_i: every enabled action of one agent --------------------------------------------
   const std::size_t enabled_total = [&] {
     std::size_t count = 0;
@@ -206,6 +239,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     bool has_delivery = false;
     bool delivers_read = false;  // A delivery of help, sub-fin, busy or a detection message.
     bool delivers_sub_fin = false;  // FINISH waits for it, so cannot come first.
+    bool delivers_help = false;
     bool step_enabled = false;
     for (const Action& a : all) {
       if (a.agent != i || a.kind == ActionKind::Carry) continue;
@@ -220,6 +254,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         });
         delivers_read = delivers_read || popped->kind != MessageKind::WillHelp;
         delivers_sub_fin = delivers_sub_fin || popped->kind == MessageKind::SubFin;
+        delivers_help = delivers_help || popped->kind == MessageKind::Help;
       } else {
         step_enabled = true;
       }
@@ -255,14 +290,20 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     // and A_i's, so it must commute with A_i's deliveries. In SUB-FINISH or IDLE it can
     // become an offer (a help held or arriving; busy makes IDLE, where when-help reads the
     // queue) or FINISH (once the last sub-fin arrives), which ignores a help and does not
-    // answer is-blocked. Awaiting a reply, accept or reject resumes a phase whose step
-    // reads the help queue, the sub-fin bits or (detection) its waiting.
+    // answer is-blocked. Awaiting a reply, a reject resumes a phase whose step reads the
+    // help queue (so no help may be delivered in A_i) and, from S- or R-REPLY, a sweep
+    // that may end (so no sub-fin: whether i answers busy would change); an accept leads
+    // to I-HELPING or HELPING, whose steps read neither; detection reads the waiting a
+    // join may start.
     const auto mine = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{i, 0});
     const bool holds_help = mine != s.held.end() && mine->agent == i;
     if (!step_enabled && finishing_phase &&
         (may.help || holds_help || (may.sub_fin && delivers_read && !delivers_sub_fin)))
       continue;
-    if (!step_enabled && may.reply && delivers_read) continue;
+    if (!step_enabled && may.reply &&
+        (delivers_help || may.detection ||
+         (delivers_sub_fin && (me.phase == Phase::SReply || me.phase == Phase::RReply))))
+      continue;
     if (has_delivery && !inbox_cannot_overflow(world_, strategies_, i)) continue;
     out = std::move(set);
     return true;

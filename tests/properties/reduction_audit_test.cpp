@@ -56,6 +56,10 @@ std::vector<std::string> generated_scenarios() {
   };
   std::vector<std::string> out;
   for (const auto& s : sets) out.push_back(three_columns(s));
+  // And the four-agent examples whose unreduced space fits the budget.
+  for (const char* name : {"small-objects.toml", "single-large.toml"})
+    out.push_back(cli::scenario_toml(
+        cli::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name), name));
   return out;
 }
 
@@ -159,8 +163,8 @@ TEST(ReductionAudit, PinnedReducedCountsOfThePaperExample) {
               static_cast<unsigned long long>(r.stats.states),
               static_cast<unsigned long long>(r.stats.transitions));
   EXPECT_TRUE(r.stats.reduced);
-  EXPECT_EQ(r.stats.states, 347'467u);
-  EXPECT_EQ(r.stats.transitions, 1'148'270u);
+  EXPECT_EQ(r.stats.states, 212'284u);
+  EXPECT_EQ(r.stats.transitions, 546'650u);
 }
 
 }  // namespace
