@@ -138,6 +138,36 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     return succ;
   };
   auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, s, a)); };
+  // Whether waiting agent k could leave its group (Lin & Hsu §4.2: a waiting agent helps
+  // another): when-help admits its state, and select-help takes some set of the helps it
+  // holds or may still get (those in flight to it, and one per large object unfound).
+  auto may_leave = [&](AgentId k) {
+    if (!when_help(k)) return false;
+    const LocalView view = local_view(world_, s, k);
+    std::vector<ObjectId> objects;
+    for (const HeldHelp& h : s.held)
+      if (h.agent == k) objects.push_back(h.object);
+    for (const Envelope& e : s.in_flight)
+      if (e.to == k && e.kind == MessageKind::Help) objects.push_back(e.object);
+    for (int o = 0; o < world_.object_count(); ++o)
+      if (world_.object(static_cast<ObjectId>(o)).agents > 1 &&
+          s.objects[o].status == ObjectStatus::Unfound && world_.finder(static_cast<ObjectId>(o)) != k)
+        objects.push_back(static_cast<ObjectId>(o));
+    std::sort(objects.begin(), objects.end());
+    objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
+    if (objects.size() > 10) return true;  // Too many sets to try: assume it may.
+    for (std::uint32_t subset = 1; subset < (1u << objects.size()); ++subset) {
+      std::vector<HelpRequest> requests;
+      for (std::size_t b = 0; b < objects.size(); ++b) {
+        if ((subset >> b & 1u) == 0) continue;
+        const ObjectSpec& o = world_.object(objects[b]);
+        requests.push_back({world_.finder(objects[b]), objects[b], o.at, o.agents,
+                            distance(s.agents[k].pos, o.at), object_priority(o.at, o.to)});
+      }
+      if (!strategies_.select_help(view, requests).allowed.empty()) return true;
+    }
+    return false;
+  };
 
   // ---- {carry(o)} ----------------------------------------------------------------------
   for (const Action& a : all) {
@@ -233,6 +263,18 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     may.detection = strategies_.handling == DeadlockHandling::Detection;
     const bool reads_help = when_help(i);
     const bool finishing_phase = me.phase == Phase::SubFinish || me.phase == Phase::Idle;
+    // A helper's arrival joins the group at its object and may complete it, writing the
+    // members. That commutes with the others' arrivals (whoever comes last completes it,
+    // the same group moves) but not with a member leaving, nor with a partner accepted
+    // beyond the group (select-partner has filled every slot: none can be).
+    const ObjectId target = is_helping(me.phase) ? me.object : no_object;
+    const bool group_settled =
+        target != no_object && !may.detection &&
+        s.agents[world_.finder(target)].partners + 1 == world_.object(target).agents &&
+        std::none_of(s.agents.begin(), s.agents.end(), [&](const AgentState& k) {
+          return &k != &me && is_waiting(k.phase) && k.object == target &&
+                 may_leave(static_cast<AgentId>(&k - s.agents.data()));
+        });
 
     std::vector<Action> set;
     bool ok = true;
@@ -260,17 +302,25 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
       }
       for (const auto& [resolved, t] : succ) {
         const AgentState& after = t.agents[i];
-        // Only i, the objects it finds, and its own sends.
+        const bool joins = a.kind == ActionKind::Step && target != no_object &&
+                           (is_waiting(after.phase) || is_moving(after.phase));
+        // Only i, the objects it finds, and its own sends; joining, the group it joins.
         const bool local = footprint_within(
-            s, t, [&](std::size_t x) { return x == i; },
-            [&](std::size_t o) { return s.objects[o].status == ObjectStatus::Unfound; },
+            s, t,
+            [&](std::size_t x) {
+              return x == i || (joins && is_waiting(s.agents[x].phase) &&
+                                s.agents[x].object == target);
+            },
+            [&](std::size_t o) {
+              return s.objects[o].status == ObjectStatus::Unfound || (joins && o == target);
+            },
             [&](std::size_t k) { return k == i; }, popped, words);
         if (!local) ok = false;
         if (a.kind != ActionKind::Step) continue;
-        // A helper arriving joins a group that others may leave or complete; one whose
-        // object left without it lowers the object's commitments, which can make
-        // groups_within_need true again (C2).
-        if (is_helping(me.phase) && !is_helping(after.phase)) ok = false;
+        if (joins && !group_settled) ok = false;
+        // A helper whose object left without it lowers the object's commitments, which can
+        // make groups_within_need true again (C2).
+        if (is_helping(me.phase) && !is_helping(after.phase) && !joins) ok = false;
         if (after.phase == Phase::Finish &&
             ((reads & kReadsFinished) != 0 || may.help || may.detection))
           ok = false;  // Visible; a help after FINISH is ignored; is-blocked is not answered.
