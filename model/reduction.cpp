@@ -248,9 +248,29 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
   for (const auto& [size, i] : order) {
     if (size >= enabled_total) break;  // Not smaller than a full expansion.
     const AgentState& me = s.agents[i];
-    // Others write a waiting or moving agent (joins, carries, partners leaving), and a
-    // finder whose object waits for it (own).
-    if (is_waiting(me.phase) || is_moving(me.phase) || me.own != no_object) continue;
+    // Others write a waiting or moving agent (joins, carries, partners leaving).
+    if (is_waiting(me.phase) || is_moving(me.phase)) continue;
+    // A finder that left its object (own) still gathers partners for it: a partner waiting
+    // there that leaves lowers its count, so none may; offers for it that may still
+    // arrive compete with those delivered here and may meet a different step of i.
+    bool own_offers_may_arrive = false;
+    if (me.own != no_object) {
+      if (strategies_.handling == DeadlockHandling::Detection) continue;
+      const bool leaver = std::any_of(s.agents.begin(), s.agents.end(), [&](const AgentState& k) {
+        return &k != &me && is_waiting(k.phase) && k.object == me.own &&
+               may_leave(static_cast<AgentId>(&k - s.agents.data()));
+      });
+      if (leaver) continue;
+      for (std::size_t k = 0; k < n && !own_offers_may_arrive; ++k) {
+        if (k == i || f.channel[i * n + k] != 0) continue;
+        const bool holds = std::binary_search(s.held.begin(), s.held.end(),
+                                              HeldHelp{static_cast<AgentId>(k), me.own});
+        const bool coming = std::any_of(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
+          return e.to == k && e.kind == MessageKind::Help && e.object == me.own;
+        });
+        own_offers_may_arrive = holds || coming;
+      }
+    }
     Arrivals may;
     for (std::size_t k = 0; k < n; ++k) {
       if (k == i || f.channel[i * n + k] != 0) continue;
@@ -267,7 +287,9 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     // members. That commutes with the others' arrivals (whoever comes last completes it,
     // the same group moves) but not with a member leaving, nor with a partner accepted
     // beyond the group (select-partner has filled every slot: none can be).
-    const ObjectId target = is_helping(me.phase) ? me.object : no_object;
+    const ObjectId target = is_helping(me.phase)                               ? me.object
+                            : me.phase == Phase::Returning && me.own != no_object ? me.own
+                                                                                  : no_object;
     const bool group_settled =
         target != no_object && !may.detection &&
         s.agents[world_.finder(target)].partners + 1 == world_.object(target).agents &&
@@ -297,8 +319,12 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         delivers_read = delivers_read || popped->kind != MessageKind::WillHelp;
         delivers_sub_fin = delivers_sub_fin || popped->kind == MessageKind::SubFin;
         delivers_help = delivers_help || popped->kind == MessageKind::Help;
+        if (own_offers_may_arrive && popped->kind == MessageKind::WillHelp &&
+            popped->object == me.own)
+          ok = false;
       } else {
         step_enabled = true;
+        if (own_offers_may_arrive) ok = false;
       }
       for (const auto& [resolved, t] : succ) {
         const AgentState& after = t.agents[i];
