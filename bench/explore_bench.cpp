@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <optional>
@@ -40,6 +41,9 @@ struct Case {
   Verdict expected = Verdict::Holds;
   bool big = false;  ///< Seconds per run: a few fixed iterations.
   const char* strategy = "base";
+  /// Partial-order reduction (docs/reduction.md); the case also runs once unreduced and
+  /// reports `state_ratio`, reduced over unreduced states.
+  bool reduce = false;
 };
 
 constexpr Case cases[] = {
@@ -89,6 +93,20 @@ constexpr Case cases[] = {
      .expected = Verdict::Violated,
      .big = true,
      .strategy = "feasible"},
+    // Partial-order reduction: the §4 deadlock, and the async verdicts of the schemes.
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety,deadlock,stuck",
+     .expected = Verdict::Violated,
+     .big = true,
+     .reduce = true},
+    {.scenario = "examples/paper-section4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety",
+     .max_states = 2'000'000,
+     .expected = Verdict::Incomplete,
+     .big = true,
+     .reduce = true},
 };
 
 /// The model of `c`. Throws on a missing or invalid scenario or strategy.
@@ -138,7 +156,7 @@ void explore_case(benchmark::State& state, const Case& c) {
     return;
   }
   const std::span<const sortcheck::properties::Property> properties(selection->properties);
-  const sortcheck::checker::CheckOptions options{.max_states = c.max_states};
+  const sortcheck::checker::CheckOptions options{.max_states = c.max_states, .reduce = c.reduce};
   CheckResult last;
   double states = 0, seconds = 0;
   for (auto _ : state) {
@@ -154,6 +172,17 @@ void explore_case(benchmark::State& state, const Case& c) {
     return;
   }
   report(state, last, states, seconds);
+  if (c.reduce) {
+    auto unreduced_options = options;
+    unreduced_options.reduce = false;
+    const auto full = sortcheck::checker::explore(*model, properties, unreduced_options);
+    state.counters["unreduced_states"] = benchmark::Counter(static_cast<double>(full.stats.states));
+    state.counters["state_ratio"] = benchmark::Counter(
+        static_cast<double>(last.stats.states) / static_cast<double>(full.stats.states));
+    state.counters["reduced_expansions"] = benchmark::Counter(
+        static_cast<double>(last.stats.reduced_expanded) /
+        static_cast<double>(std::max<std::uint64_t>(1, last.stats.expanded)));
+  }
   state.SetLabel(label_of(c, last));
 }
 
@@ -169,6 +198,7 @@ void explore_case(benchmark::State& state, const Case& c) {
                      (std::string_view(c.strategy) == "base" ? "" : std::string(c.strategy) + "/") +
                      std::string(sortcheck::model::semantics_name(c.semantics)) + "/" + props;
   if (c.max_states != 0) name += "/max_states:" + std::to_string(c.max_states);
+  if (c.reduce) name += "/por";
   return name;
 }
 

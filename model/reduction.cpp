@@ -248,8 +248,39 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
   for (const auto& [size, i] : order) {
     if (size >= enabled_total) break;  // Not smaller than a full expansion.
     const AgentState& me = s.agents[i];
-    // Others write a waiting or moving agent (joins, carries, partners leaving).
-    if (is_waiting(me.phase) || is_moving(me.phase)) continue;
+    // Others write a moving agent (carries) and a waiting one (a join that completes its
+    // group, a partner that leaves its finder). A waiting finder that cannot leave is
+    // reducible while its group cannot complete before it acts (too few agents waiting,
+    // helping or accepted) and no partner can leave; offers for its object that may still
+    // arrive compete with those delivered here, so then none may be.
+    if (is_moving(me.phase)) continue;
+    bool mine_offers_may_arrive = false;
+    if (is_waiting(me.phase)) {
+      const ObjectId o = me.object;
+      if (strategies_.handling == DeadlockHandling::Detection || world_.finder(o) != i ||
+          may_leave(i))
+        continue;
+      int committed = 0;
+      bool leaver = false;
+      for (std::size_t k = 0; k < n; ++k) {
+        const AgentState& g = s.agents[k];
+        if (g.object != o) continue;
+        if (is_waiting(g.phase) || is_helping(g.phase)) ++committed;
+        if (k != i && is_waiting(g.phase) && may_leave(static_cast<AgentId>(k))) leaver = true;
+      }
+      for (const Envelope& e : s.in_flight)
+        if (e.kind == MessageKind::Accept && e.object == o) ++committed;
+      if (leaver || committed >= world_.object(o).agents) continue;
+      for (std::size_t k = 0; k < n && !mine_offers_may_arrive; ++k) {
+        if (k == i || f.channel[i * n + k] != 0) continue;
+        const bool holds =
+            std::binary_search(s.held.begin(), s.held.end(), HeldHelp{static_cast<AgentId>(k), o});
+        const bool coming = std::any_of(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
+          return e.to == k && e.kind == MessageKind::Help && e.object == o;
+        });
+        mine_offers_may_arrive = holds || coming;
+      }
+    }
     // A finder that left its object (own) still gathers partners for it: a partner waiting
     // there that leaves lowers its count, so none may; offers for it that may still
     // arrive compete with those delivered here and may meet a different step of i.
@@ -322,9 +353,12 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         if (own_offers_may_arrive && popped->kind == MessageKind::WillHelp &&
             popped->object == me.own)
           ok = false;
+        if (mine_offers_may_arrive && popped->kind == MessageKind::WillHelp &&
+            popped->object == me.object)
+          ok = false;
       } else {
         step_enabled = true;
-        if (own_offers_may_arrive) ok = false;
+        if (own_offers_may_arrive || is_waiting(me.phase)) ok = false;
       }
       for (const auto& [resolved, t] : succ) {
         const AgentState& after = t.agents[i];
