@@ -321,6 +321,12 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     const ObjectId target = is_helping(me.phase)                               ? me.object
                             : me.phase == Phase::Returning && me.own != no_object ? me.own
                                                                                   : no_object;
+    // While select-partner still has slots open, no group completes without i: the finder
+    // and its partners (i among them) are fewer than n, so i's arrival only makes it wait,
+    // whoever else arrives or leaves first.
+    const bool slots_open =
+        target != no_object &&
+        s.agents[world_.finder(target)].partners + 1 < world_.object(target).agents;
     const bool group_settled =
         target != no_object && !may.detection &&
         s.agents[world_.finder(target)].partners + 1 == world_.object(target).agents &&
@@ -377,7 +383,12 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
             [&](std::size_t k) { return k == i; }, popped, words);
         if (!local) ok = false;
         if (a.kind != ActionKind::Step) continue;
-        if (joins && !group_settled) ok = false;
+        if (joins && !group_settled &&
+            !(slots_open && !may.detection && is_waiting(after.phase) &&
+              footprint_within(
+                  s, t, [&](std::size_t x) { return x == i; }, [](std::size_t) { return false; },
+                  [&](std::size_t k) { return k == i; }, popped, words)))
+          ok = false;
         // A helper whose object left without it lowers the object's commitments, which can
         // make groups_within_need true again (C2).
         if (is_helping(me.phase) && !is_helping(after.phase) && !joins) ok = false;

@@ -163,8 +163,8 @@ TEST(ReductionAudit, PinnedReducedCountsOfThePaperExample) {
               static_cast<unsigned long long>(r.stats.states),
               static_cast<unsigned long long>(r.stats.transitions));
   EXPECT_TRUE(r.stats.reduced);
-  EXPECT_EQ(r.stats.states, 91'296u);
-  EXPECT_EQ(r.stats.transitions, 190'490u);
+  EXPECT_EQ(r.stats.states, 85'231u);
+  EXPECT_EQ(r.stats.transitions, 175'585u);
 }
 
 }  // namespace
