@@ -1,8 +1,10 @@
 # The generic explorer: links none of sortcheck's other libraries.
 add_library(sortcheck_checker STATIC
   state_store.cpp
+  concurrent_state_store.cpp
   process_memory.cpp
   termination.cpp
 )
 target_include_directories(sortcheck_checker PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sortcheck_checker PRIVATE Boost::headers)
+find_package(Threads REQUIRED)
+target_link_libraries(sortcheck_checker PUBLIC Threads::Threads PRIVATE Boost::headers)

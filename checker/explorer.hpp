@@ -93,8 +93,10 @@ class Frontier {
                  : "ends where time passing changes nothing");
 }
 
-/// Follows parents from `id` back to an initial state.
-[[nodiscard]] inline std::vector<std::uint32_t> path_to(const StateStore& store, StateId id) {
+/// Follows parents from `id` back to an initial state (in a `StateStore` or a
+/// `ConcurrentStateStore`).
+template <class Store>
+[[nodiscard]] std::vector<std::uint32_t> path_to(const Store& store, StateId id) {
   std::vector<std::uint32_t> path;
   for (;;) {
     const Parent p = store.parent(id);
@@ -143,6 +145,29 @@ template <TransitionSystem M>
   return path;
 }
 
+/// Fills `result` with termination's counterexample `v`, for the property named `name`.
+template <class Store>
+void report_termination(CheckResult& result, const Store& store, const TerminationViolation& v,
+                        std::string_view name) {
+  result.path = path_to(store, v.state);
+  const std::size_t first_bad = result.path.size() - 1;
+  result.path.insert(result.path.end(), v.tail.begin(), v.tail.end());
+  if (!v.cycle.empty()) {
+    result.cycle_start = result.path.size() - 1;
+    result.path.insert(result.path.end(), v.cycle.begin(), v.cycle.end());
+  }
+  if (v.kind == TerminationViolation::Kind::Livelock)
+    result.detail = "livelock: the cycle returns to an unfinished state forever";
+  else
+    result.detail = fmt_no_way(first_bad, !v.cycle.empty());
+  result.property = name;
+}
+
+/// The parallel BFS (checker/parallel_explorer.hpp), for `options.threads > 1`.
+template <StorableSystem M>
+[[nodiscard]] CheckResult explore_parallel(const M& model, std::span<const Property<M>> properties,
+                                           const CheckOptions& options);
+
 }  // namespace detail
 
 /// Explores the reachable states of `model`, checking `properties`.
@@ -150,6 +175,8 @@ template <StorableSystem M>
 [[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
                                                          std::span<const Property<M>> properties,
                                                          const CheckOptions& options = {}) {
+  if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr)
+    return detail::explore_parallel(model, properties, options);
   using State = typename M::State;
   const auto start = detail::Clock::now();
   detail::Progress progress(options.progress, start);
@@ -329,18 +356,7 @@ template <StorableSystem M>
   }
   if (terminates != nullptr) {
     if (const auto v = check_termination(store.size(), edges, ends)) {
-      result.path = detail::path_to(store, v->state);
-      const std::size_t first_bad = result.path.size() - 1;
-      result.path.insert(result.path.end(), v->tail.begin(), v->tail.end());
-      if (!v->cycle.empty()) {
-        result.cycle_start = result.path.size() - 1;
-        result.path.insert(result.path.end(), v->cycle.begin(), v->cycle.end());
-      }
-      if (v->kind == TerminationViolation::Kind::Livelock)
-        result.detail = "livelock: the cycle returns to an unfinished state forever";
-      else
-        result.detail = detail::fmt_no_way(first_bad, !v->cycle.empty());
-      result.property = terminates->name;
+      detail::report_termination(result, store, *v, terminates->name);
       return finish(Verdict::Violated);
     }
   }
@@ -348,3 +364,5 @@ template <StorableSystem M>
 }
 
 }  // namespace sortcheck::checker
+
+#include "checker/parallel_explorer.hpp"

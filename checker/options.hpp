@@ -34,6 +34,10 @@ struct CheckOptions {
   /// Partial-order reduction, for a model that offers it (HasReduction) and properties it
   /// can keep (`reduction_applies`); otherwise ignored, and `Stats::reduced` stays false.
   bool reduce = false;
+  /// Worker threads. 0 or 1: the sequential search. More: the level-synchronous parallel
+  /// BFS (checker/parallel_explorer.hpp), with the same verdict and, on a complete search,
+  /// the same state count. DFS and `graph` always run on one thread.
+  unsigned threads = 0;
 };
 
 enum class Verdict { Holds, Violated, Incomplete };
@@ -58,6 +62,7 @@ struct Stats {
   bool reduced = false;             ///< Partial-order reduction ran.
   std::uint64_t expanded = 0;       ///< States whose successors were computed.
   std::uint64_t reduced_expanded = 0;  ///< Of those, expanded by a stubborn set alone.
+  unsigned threads = 1;                ///< Worker threads the search ran on.
   [[nodiscard]] double states_per_second() const {
     return seconds > 0 ? static_cast<double>(states) / seconds : 0;
   }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -93,6 +94,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       {"peak_memory_mb", st.peak_memory_mb},
       {"checked", sel.groups},
       {"reduction", reduction.name},
+      {"threads", st.threads},
   };
   if (st.reduced) j["reduced_expansions"] = {{"reduced", st.reduced_expanded}, {"of", st.expanded}};
   if (!reduction.audit.empty())
@@ -130,6 +132,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
     out << fmt::format("reduced_expansions: {} of {}\n", st.reduced_expanded, st.expanded);
   if (!reduction.audit.empty())
     out << fmt::format("audit: {} (unreduced: {})\n", reduction.audit, reduction.audit_detail);
+  out << fmt::format("threads: {}\n", st.threads);
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
                      st.depth);
   out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
@@ -201,8 +204,15 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     err << fmt::format("note: {} do not apply under async, not checked\n", not_applicable);
   if (!selection.not_checked.empty())
     err << fmt::format("note: not checked: {}\n", fmt::join(selection.not_checked, ", "));
-  if (req.threads > 1)
-    err << "note: this version explores on one thread; --threads is accepted for compatibility\n";
+  // Worker threads: 0 = every core. DFS and --graph explore on one thread.
+  unsigned threads =
+      req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (threads > 1 && (req.search == "dfs" || !req.graph_file.empty())) {
+    if (req.threads > 1)
+      err << fmt::format("note: {} explores on one thread; --threads {} ignored\n",
+                         req.search == "dfs" ? "--search dfs" : "--graph", req.threads);
+    threads = 1;
+  }
 
   std::uint32_t reads = 0;
   for (const auto& p : selection.properties) reads |= p.reads;
@@ -229,6 +239,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
       .progress = req.progress ? stderr : nullptr,
       .graph = req.graph_file.empty() ? nullptr : &graph,
       .reduce = reduction.name == "por",
+      .threads = threads,
   };
   const auto result =
       checker::explore(m, std::span<const properties::Property>(selection.properties), options);

@@ -1,6 +1,7 @@
 #pragma once
 /// Tiny transition systems with known state spaces, for testing the explorers alone.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +54,52 @@ struct Counter {
   }
   [[nodiscard]] State next_state(const State& s, Action a) const { return {(s.value + a) % n}; }
   [[nodiscard]] bool is_valid_end(const State& s) const { return stop_is_fine && s.value == stop; }
+};
+
+/// `k` independent counters (k <= 4) over 0..n-1: action i adds 1 to counter i, if below
+/// n - 1, or wraps it to 0 when `wrap`. n^k states; all at n - 1 is the valid end, terminal
+/// unless `wrap`. With a reduction: the stubborn set is the lowest counter that can move
+/// (the counters are independent, and the toy's properties read nothing).
+struct Counters {
+  struct State {
+    std::array<std::uint8_t, 4> v{};
+    friend bool operator==(const State&, const State&) = default;
+  };
+  using Action = std::uint32_t;
+  std::uint32_t k = 3;
+  std::uint32_t n = 10;
+  bool wrap = false;
+
+  [[nodiscard]] bool can(const State& s, Action i) const { return wrap || s.v[i] + 1u < n; }
+  void init_states(std::vector<State>& out) const { out.push_back({}); }
+  void actions(const State& s, std::vector<Action>& out) const {
+    for (Action i = 0; i < k; ++i)
+      if (can(s, i)) out.push_back(i);
+  }
+  [[nodiscard]] State next_state(const State& s, Action i) const {
+    State t = s;
+    t.v[i] = static_cast<std::uint8_t>((s.v[i] + 1u) % n);
+    return t;
+  }
+  [[nodiscard]] bool is_valid_end(const State& s) const {
+    for (std::uint32_t i = 0; i < k; ++i)
+      if (s.v[i] + 1u != n) return false;
+    return true;
+  }
+  [[nodiscard]] bool reduction_applies(std::uint32_t reads) const { return reads == 0; }
+  template <class Visit>
+  bool for_each_reduced_successor(const State& s, std::uint32_t reads, Visit&& visit) const {
+    std::vector<Action> set;
+    reduced_actions(s, reads, set);
+    for (const Action i : set) visit(i, next_state(s, i));
+    return !set.empty();
+  }
+  /// The lowest movable counter, if another can move too (a stubborn set must be smaller).
+  void reduced_actions(const State& s, std::uint32_t, std::vector<Action>& out) const {
+    std::vector<Action> all;
+    actions(s, all);
+    if (all.size() >= 2) out.push_back(all.front());
+  }
 };
 
 }  // namespace sortcheck::testing

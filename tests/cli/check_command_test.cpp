@@ -244,4 +244,29 @@ TEST(CheckCommand, ReductionIsNamedRefusedWhereItCannotHoldAndAudited) {
   EXPECT_EQ(bad.exit, 2);
 }
 
+TEST(CheckCommand, ThreadsAreReportedAndGiveTheSameCounts) {
+  for (const char* reduce : {"none", "por"}) {
+    const auto one = run({"check", example("single-large.toml"), "--semantics", "async",
+                          "--reduce", reduce, "--threads", "1", "--json", "--quiet"});
+    const auto two = run({"check", example("single-large.toml"), "--semantics", "async",
+                          "--reduce", reduce, "--threads", "2", "--json", "--quiet"});
+    EXPECT_EQ(one.exit, 0) << one.err;
+    EXPECT_EQ(two.exit, 0) << two.err;
+    EXPECT_EQ(last_line_json(one.out)["threads"], 1);
+    EXPECT_EQ(last_line_json(two.out)["threads"], 2);
+    EXPECT_EQ(last_line_json(one.out)["states"], last_line_json(two.out)["states"]) << reduce;
+  }
+  const auto text = run({"check", example("small-objects.toml"), "--threads", "2", "--quiet"});
+  EXPECT_TRUE(contains(text.out, "threads: 2\n")) << text.out;
+  // A counterexample of the parallel search replays (check validates it before printing).
+  const auto deadlock = run({"check", example("paper-section4.toml"), "--threads", "2", "--quiet"});
+  EXPECT_EQ(deadlock.exit, 1) << deadlock.err;
+  EXPECT_TRUE(contains(deadlock.out, "replay: ok")) << deadlock.out;
+  // DFS explores on one thread, and says so when more were asked.
+  const auto dfs = run({"check", example("small-objects.toml"), "--search", "dfs", "--threads",
+                        "2", "--json", "--quiet"});
+  EXPECT_EQ(last_line_json(dfs.out)["threads"], 1);
+  EXPECT_TRUE(contains(dfs.err, "one thread")) << dfs.err;
+}
+
 }  // namespace

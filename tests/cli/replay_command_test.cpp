@@ -27,8 +27,11 @@ using sortcheck::cli::testing::write_text;
   if (const auto it = traces.find(semantics); it != traces.end()) return it->second;
   const auto file = temp_dir() / ("trace-" + semantics + ".json");
   const auto r =
-      run({"check", example("paper-section4.toml"), "--semantics", semantics, "--quiet", "--trace",
-           (temp_dir() / "trace.txt").string(), "--trace-json", file.string()});
+      // One thread: the corruptions edit a fixed run (ChangedChoice needs a step with
+      // choices); the parallel search may report another shortest counterexample.
+      run({"check", example("paper-section4.toml"), "--semantics", semantics, "--threads", "1",
+           "--quiet", "--trace", (temp_dir() / "trace.txt").string(), "--trace-json",
+           file.string()});
   EXPECT_EQ(r.exit, 1) << r.err;
   return traces[semantics] = json::parse(read_text(file));
 }

@@ -1,0 +1,146 @@
+#include "checker/concurrent_state_store.hpp"
+
+#include <cassert>
+#include <cstring>
+#include <stdexcept>
+
+#include "checker/hash.hpp"
+
+namespace sortcheck::checker {
+
+namespace {
+constexpr std::size_t initial_slots = 64;  // Per shard.
+[[nodiscard]] std::uint32_t tag_of(std::uint64_t h) { return static_cast<std::uint32_t>(h >> 32); }
+}  // namespace
+
+ConcurrentStateStore::ConcurrentStateStore(std::size_t workers)
+    : shards_(std::make_unique<Shard[]>(shards)),
+      arenas_(workers == 0 ? 1 : workers),
+      record_blocks_(std::make_unique<std::atomic<Record*>[]>(record_blocks)) {
+  for (std::size_t k = 0; k < shards; ++k) {
+    shards_[k].table.assign(initial_slots, no_state);
+    shards_[k].tags.assign(initial_slots, 0);
+    shards_[k].mask = initial_slots - 1;
+  }
+  for (std::size_t b = 0; b < record_blocks; ++b)
+    record_blocks_[b].store(nullptr, std::memory_order_relaxed);
+}
+
+ConcurrentStateStore::~ConcurrentStateStore() {
+  for (std::size_t b = 0; b < record_blocks; ++b) delete[] record_blocks_[b].load();
+}
+
+std::span<const std::uint8_t> ConcurrentStateStore::bytes(StateId id) const {
+  assert(id < size());
+  const std::uint8_t* p = record(id).data;
+  std::size_t length = 0;
+  for (int shift = 0;; shift += 7) {  // LEB128 length prefix.
+    const std::uint8_t b = *p++;
+    length |= static_cast<std::size_t>(b & 0x7F) << shift;
+    if ((b & 0x80) == 0) break;
+  }
+  return {p, length};
+}
+
+void ConcurrentStateStore::set_record(StateId id, const Record& r) {
+  auto& slot = record_blocks_[id >> record_bits];
+  Record* block = slot.load(std::memory_order_acquire);
+  if (block == nullptr) {
+    auto* fresh = new Record[records_per_block];
+    if (slot.compare_exchange_strong(block, fresh, std::memory_order_acq_rel))
+      block = fresh;
+    else
+      delete[] fresh;  // Another thread's block won; `block` now holds it.
+  }
+  block[id & (records_per_block - 1)] = r;
+}
+
+bool ConcurrentStateStore::equal(StateId id, std::span<const std::uint8_t> bytes) const {
+  const auto stored = this->bytes(id);
+  return stored.size() == bytes.size() &&
+         (bytes.empty() || std::memcmp(stored.data(), bytes.data(), bytes.size()) == 0);
+}
+
+std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
+                                                      std::span<const std::uint8_t> bytes,
+                                                      Parent parent) {
+  const std::uint64_t h = hash_bytes(bytes);
+  const std::uint32_t tag = tag_of(h);
+  Shard& shard = shards_[h & (shards - 1)];
+  const std::uint64_t probe = h >> shard_bits;  // The shard's own slot bits.
+  const std::lock_guard lock(shard.mutex);
+  if ((shard.count + 1) * 4 > shard.table.size() * 3) grow(shard);
+  for (std::size_t slot = probe & shard.mask;; slot = (slot + 1) & shard.mask) {
+    const StateId id = shard.table[slot];
+    if (id == no_state) break;
+    if (shard.tags[slot] == tag && equal(id, bytes)) return {id, false};
+  }
+  // New: append to this worker's arena, take an id, publish it in the shard.
+  std::uint8_t prefix[10];
+  std::size_t n = 0;
+  for (std::size_t v = bytes.size();; v >>= 7) {
+    prefix[n++] = static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0));
+    if (v < 0x80) break;
+  }
+  const std::size_t need = n + bytes.size();
+  if (need > block_bytes) throw std::length_error("a state's encoding exceeds 1 MiB");
+  const std::size_t raw_id = next_id_.fetch_add(1, std::memory_order_acq_rel);
+  if (raw_id >= no_state) throw std::length_error("state store full (2^32 - 1 states)");
+  const auto id = static_cast<StateId>(raw_id);
+  Arena& arena = arenas_.at(worker);
+  if (arena.used + need > block_bytes) {
+    arena.blocks.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(block_bytes));
+    arena.used = 0;
+  }
+  std::uint8_t* p = arena.blocks.back().get() + arena.used;
+  std::memcpy(p, prefix, n);
+  if (!bytes.empty()) std::memcpy(p + n, bytes.data(), bytes.size());
+  arena.used += need;
+  arena.payload += bytes.size();
+  set_record(id, {p, parent});
+  std::size_t slot = probe & shard.mask;
+  while (shard.table[slot] != no_state) slot = (slot + 1) & shard.mask;
+  shard.table[slot] = id;
+  shard.tags[slot] = tag;
+  ++shard.count;
+  return {id, true};
+}
+
+void ConcurrentStateStore::grow(Shard& shard) {
+  const std::size_t slots = shard.table.size() * 2;
+  std::vector<StateId> table(slots, no_state);
+  std::vector<std::uint32_t> tags(slots, 0);
+  const std::size_t mask = slots - 1;
+  for (const StateId id : shard.table) {
+    if (id == no_state) continue;
+    const std::uint64_t h = hash_bytes(bytes(id));
+    std::size_t slot = (h >> shard_bits) & mask;
+    while (table[slot] != no_state) slot = (slot + 1) & mask;
+    table[slot] = id;
+    tags[slot] = tag_of(h);
+  }
+  shard.table = std::move(table);
+  shard.tags = std::move(tags);
+  shard.mask = mask;
+}
+
+std::size_t ConcurrentStateStore::memory_bytes() const {
+  std::size_t total = record_blocks * sizeof(std::atomic<Record*>) + shards * sizeof(Shard);
+  for (std::size_t b = 0; b < record_blocks; ++b)
+    if (record_blocks_[b].load(std::memory_order_relaxed) != nullptr)
+      total += records_per_block * sizeof(Record);
+  for (std::size_t k = 0; k < shards; ++k)
+    total += shards_[k].table.capacity() * sizeof(StateId) +
+             shards_[k].tags.capacity() * sizeof(std::uint32_t);
+  for (const Arena& a : arenas_)
+    total += a.blocks.size() * block_bytes + a.blocks.capacity() * sizeof(void*);
+  return total;
+}
+
+std::size_t ConcurrentStateStore::payload_bytes() const {
+  std::size_t total = 0;
+  for (const Arena& a : arenas_) total += a.payload;
+  return total;
+}
+
+}  // namespace sortcheck::checker

@@ -1,0 +1,292 @@
+#pragma once
+/// The parallel exact search (`CheckOptions::threads > 1`): a level-synchronous BFS.
+///
+/// The ids of one BFS level form a range of the `ConcurrentStateStore`; workers take chunks
+/// of it from an atomic counter, expand them, and insert successors into the shared store.
+/// The next level is the range of ids first handed out during this one. So every level
+/// holds the same states as the sequential BFS's: the cycle proviso's "new or one level
+/// deeper" is "id at least the level's end", decided by the insert itself (a state another
+/// worker inserted during this level is one level deeper, which is allowed).
+///
+/// A violation does not stop the level: it ends when every state of it is expanded, and
+/// the violation reported is the shallowest, then the one with the smallest (parent id,
+/// action code). Bounds stop every worker at once. Edges for termination are collected per
+/// worker and merged. Progress is printed by worker 0 only.
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <limits>
+#include <span>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "checker/concurrent_state_store.hpp"
+#include "checker/explorer.hpp"
+
+namespace sortcheck::checker::detail {
+
+/// A violation found during one level. Smaller `key()` wins.
+template <class P>
+struct Candidate {
+  std::uint32_t depth = std::numeric_limits<std::uint32_t>::max();
+  StateId parent = no_state;  ///< Of the violating state.
+  std::uint32_t code = std::numeric_limits<std::uint32_t>::max();
+  StateId state = no_state;
+  const P* property = nullptr;
+  [[nodiscard]] auto key() const { return std::tuple(depth, parent, code); }
+  void offer(const Candidate& c) {
+    if (property == nullptr || c.key() < key()) *this = c;
+  }
+};
+
+template <StorableSystem M>
+CheckResult explore_parallel(const M& model, std::span<const Property<M>> properties,
+                             const CheckOptions& options) {
+  using State = typename M::State;
+  const unsigned threads = options.threads;
+  const auto start = Clock::now();
+  Progress progress(options.progress, start);
+  CheckResult result;
+  result.stats.threads = threads;
+  ConcurrentStateStore store(threads);
+
+  const Property<M>* terminates = nullptr;
+  for (const auto& p : properties)
+    if (p.expectation == Expectation::Terminates) terminates = &p;
+  std::uint32_t reads = 0;
+  for (const auto& p : properties) reads |= p.reads;
+  bool reduce = false;
+  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
+  result.stats.reduced = reduce;
+
+  struct alignas(64) Worker {  // Its own cache lines: the counters are hot.
+    std::vector<std::uint8_t> bytes, current_bytes;
+    std::vector<std::pair<StateId, std::uint32_t>> arcs;
+    State s;
+    std::vector<Edge> edges;
+    std::vector<StateId> ends;
+    StateId first_end = no_state;  // The smallest id of a valid end: a shallowest one.
+    Candidate<Property<M>> failed;
+    std::uint64_t transitions = 0, expanded = 0, reduced_expanded = 0;
+    std::exception_ptr error;
+  };
+  std::vector<Worker> workers(threads);
+
+  // Why the search stopped early: 0 not, else the index of a reason.
+  enum Stop : int { none, max_states, time_limit, memory_limit, error };
+  std::atomic<int> stop{none};
+  auto stop_for = [&](Stop why) {
+    int expected = none;
+    stop.compare_exchange_strong(expected, why);
+  };
+
+  auto first_failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
+    for (const auto& p : properties)
+      if (p.expectation == kind && !p.holds(model, candidate)) return &p;
+    return nullptr;
+  };
+  auto full_path = [&](std::vector<std::uint32_t> raw) {
+    return reduce ? full_indices(model, std::move(raw), reads) : raw;
+  };
+  auto finish = [&](Verdict verdict) {
+    result.verdict = verdict;
+    StateId first_end = no_state;
+    for (const Worker& w : workers) {
+      first_end = std::min(first_end, w.first_end);
+      result.stats.transitions += w.transitions;
+      result.stats.expanded += w.expanded;
+      result.stats.reduced_expanded += w.reduced_expanded;
+    }
+    if (first_end != no_state) result.end_path = full_path(path_to(store, first_end));
+    if (!result.path.empty()) result.path = full_path(std::move(result.path));
+    switch (stop.load()) {
+      case max_states: result.incomplete_reason = "max-states"; break;
+      case time_limit: result.incomplete_reason = "time-limit"; break;
+      case memory_limit: result.incomplete_reason = "memory-limit"; break;
+      default: break;
+    }
+    result.stats.states = store.size();
+    result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    result.stats.store_bytes = store.memory_bytes();
+    result.stats.payload_bytes = store.payload_bytes();
+    result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+    return result;
+  };
+  auto violated = [&](const Property<M>& p, StateId id) {
+    result.property = p.name;
+    result.path = path_to(store, id);
+    return finish(Verdict::Violated);
+  };
+  // A fresh state `id`: over the state bound, or checked. Returns false to stop.
+  auto admit = [&](Worker& me, const State& state, StateId id) {
+    if (options.max_states != 0 && id >= options.max_states) {
+      stop_for(max_states);
+      return false;
+    }
+    if (model.is_valid_end(state)) {
+      me.first_end = std::min(me.first_end, id);
+      if (terminates != nullptr) me.ends.push_back(id);
+    }
+    return true;
+  };
+
+  // Level 0, on this thread, as the sequential search does it.
+  {
+    Worker& me = workers[0];
+    std::vector<State> initial;
+    model.init_states(initial);
+    for (std::uint32_t i = 0; i < initial.size(); ++i) {
+      encode_state(model, initial[i], me.bytes);
+      const auto [id, fresh] = store.insert(0, me.bytes, Parent{no_state, i});
+      if (!fresh) continue;
+      if (!admit(me, initial[i], id)) return finish(Verdict::Incomplete);
+      if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
+    }
+  }
+
+  // Expands state `id` of the level at `depth`, whose next level starts at `next_first`.
+  auto expand = [&](Worker& me, std::size_t w, StateId id, std::uint32_t depth,
+                    StateId next_first) {
+    const auto stored = store.bytes(id);
+    me.current_bytes.assign(stored.begin(), stored.end());
+    decode_state(model, me.current_bytes, me.s);
+    const State& s = me.s;
+    bool terminal = true;
+    auto stopped = [&] { return stop.load(std::memory_order_relaxed) != none; };
+    auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
+      ++me.transitions;
+      encode_state(model, next, me.bytes);
+      if (me.bytes == me.current_bytes) return {id, false};  // Time passing changes nothing.
+      terminal = false;
+      const auto [next_id, fresh] = store.insert(w, me.bytes, Parent{id, code});
+      if (!fresh || !admit(me, next, next_id)) return {next_id, fresh};
+      if (const auto* p = first_failing(next, Expectation::Always))
+        me.failed.offer({depth + 1, id, code, next_id, p});
+      return {next_id, fresh};
+    };
+    auto record = [&](StateId to, std::uint32_t code) {
+      if (to != id && terminates != nullptr) me.edges.push_back({id, to, code});
+    };
+    ++me.expanded;
+    bool reduced_here = false;
+    if constexpr (HasReduction<M>) {
+      if (reduce) {
+        // The stubborn set and its proviso, as in `explore`: kept only if it moves and
+        // every successor is new or one level deeper (an id from this level on).
+        me.arcs.clear();
+        bool all_fresh = true;
+        std::uint32_t index = 0;
+        const bool had =
+            model.for_each_reduced_successor(s, reads, [&](const auto&, const State& next) {
+              const std::uint32_t code = index++ | reduced_bit;
+              if (stopped()) return;
+              const auto [next_id, fresh] = visit(next, code);
+              const bool deeper = next_id != id && next_id != no_state && next_id >= next_first;
+              if (!fresh && !deeper) all_fresh = false;
+              me.arcs.push_back({next_id, code});
+            });
+        reduced_here = had && all_fresh && !terminal;
+        if (reduced_here) {
+          ++me.reduced_expanded;
+          for (const auto& [to, code] : me.arcs) record(to, code);
+        }
+        if (!reduced_here) terminal = true;
+      }
+    }
+    if (!reduced_here && !stopped()) {
+      std::uint32_t index = 0;
+      for_each_successor(model, s, [&](const auto&, const State& next) {
+        const std::uint32_t code = index++;
+        if (stopped()) return;
+        record(visit(next, code).first, code);
+      });
+    }
+    if (!stopped() && terminal && !model.is_valid_end(s))
+      if (const auto* p = first_failing(s, Expectation::AtTerminal)) {
+        const Parent from = store.parent(id);
+        me.failed.offer({depth, from.parent, from.action, id, p});
+      }
+  };
+
+  StateId level_first = 0;
+  auto level_end = static_cast<StateId>(store.size());
+  for (std::uint32_t depth = 0; level_first < level_end; ++depth) {
+    result.stats.depth = depth;
+    const StateId level_size = level_end - level_first;
+    const StateId chunk = std::clamp<StateId>(level_size / (threads * 8), 1, 256);
+    std::atomic<StateId> next_chunk{level_first};
+    auto work = [&](std::size_t w) {
+      Worker& me = workers[w];
+      try {
+        std::uint64_t checks = 0;
+        while (stop.load(std::memory_order_relaxed) == none) {
+          const StateId first = next_chunk.fetch_add(chunk, std::memory_order_relaxed);
+          if (first >= level_end) return;
+          const StateId last = std::min<StateId>(level_end, first + chunk);
+          for (StateId id = first; id < last; ++id) {
+            const auto now = Clock::now();  // Every expansion: one can be slow at scale.
+            if (w == 0)
+              progress.maybe_print(
+                  now, store.size(), depth,
+                  level_end - std::min(level_end, next_chunk.load()) + (store.size() - level_end));
+            if (options.time_limit_seconds > 0 &&
+                std::chrono::duration<double>(now - start).count() >= options.time_limit_seconds)
+              stop_for(time_limit);
+            if (options.memory_limit_mb != 0 && ++checks % 1024 == 0 &&
+                current_rss_bytes() >= options.memory_limit_mb * 1024 * 1024)
+              stop_for(memory_limit);
+            if (stop.load(std::memory_order_relaxed) != none) return;
+            expand(me, w, id, depth, level_end);
+          }
+        }
+      } catch (...) {
+        me.error = std::current_exception();
+        stop_for(error);
+      }
+    };
+    if (level_size >= threads * 8) {
+      std::vector<std::jthread> pool;
+      for (std::size_t w = 1; w < threads; ++w) pool.emplace_back(work, w);
+      work(0);
+    } else {
+      work(0);  // Too small a level to share.
+    }
+    Candidate<Property<M>> failed;
+    for (Worker& me : workers) {
+      if (me.error) std::rethrow_exception(me.error);
+      if (me.failed.property != nullptr) failed.offer(me.failed);
+    }
+    if (failed.property != nullptr) {
+      result.stats.depth = failed.depth;
+      return violated(*failed.property, failed.state);
+    }
+    if (stop.load() != none) return finish(Verdict::Incomplete);
+    level_first = level_end;
+    level_end = static_cast<StateId>(store.size());
+  }
+
+  if (terminates != nullptr) {
+    std::vector<Edge> edges;
+    std::vector<StateId> ends;
+    for (Worker& me : workers) {
+      edges.insert(edges.end(), me.edges.begin(), me.edges.end());
+      ends.insert(ends.end(), me.ends.begin(), me.ends.end());
+      me.edges = {};
+      me.ends = {};
+    }
+    // The sequential search's order: by source, then by action.
+    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
+      return std::tie(a.from, a.action) < std::tie(b.from, b.action);
+    });
+    std::sort(ends.begin(), ends.end());
+    if (const auto v = check_termination(store.size(), edges, ends)) {
+      report_termination(result, store, *v, terminates->name);
+      return finish(Verdict::Violated);
+    }
+  }
+  return finish(Verdict::Holds);
+}
+
+}  // namespace sortcheck::checker::detail
