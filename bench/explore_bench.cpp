@@ -190,3 +190,70 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return 0;
 }
+
+// ---- The parallel search (CheckOptions::threads): 1 thread against 2 on the same run ----
+// Self-contained (its own includes), so the cases above can change independently.
+
+#include <algorithm>
+#include <vector>
+
+namespace {
+
+/// Explores the async §4 case up to 2 M states at 1 and then 2 threads, each iteration;
+/// reports both rates and the median speedup of the explorer's own seconds.
+void explore_threads_1_vs_2(benchmark::State& state) {
+  const Case c{.scenario = "examples/paper-section4.toml",
+               .semantics = Semantics::Async,
+               .properties = "safety",
+               .max_states = 2'000'000,
+               .expected = Verdict::Incomplete};
+  std::optional<ObjectSortingModel> model;
+  std::optional<sortcheck::properties::Selection> selection;
+  try {
+    model.emplace(load_model(c));
+    selection.emplace(sortcheck::properties::select(c.properties));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const std::span<const sortcheck::properties::Property> properties(selection->properties);
+  std::vector<double> ratios;
+  double rate[2] = {0, 0};
+  std::uint64_t states[2] = {0, 0};
+  for (auto _ : state) {
+    double seconds[2] = {0, 0};
+    for (unsigned t = 1; t <= 2; ++t) {
+      const auto r = sortcheck::checker::explore(*model, properties,
+                                                 {.max_states = c.max_states, .threads = t});
+      if (r.verdict != c.expected) {
+        state.SkipWithError(("unexpected verdict: " + label_of(c, r)).c_str());
+        return;
+      }
+      seconds[t - 1] = r.stats.seconds;
+      states[t - 1] = r.stats.states;
+      rate[t - 1] += r.stats.states_per_second();
+    }
+    ratios.push_back(seconds[1] > 0 ? seconds[0] / seconds[1] : 0.0);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const auto n = static_cast<double>(ratios.size());
+  state.counters["states_1"] = benchmark::Counter(static_cast<double>(states[0]));
+  state.counters["states_2"] = benchmark::Counter(static_cast<double>(states[1]));
+  state.counters["states_per_second_1"] = benchmark::Counter(rate[0] / n);
+  state.counters["states_per_second_2"] = benchmark::Counter(rate[1] / n);
+  state.counters["speedup_median"] = benchmark::Counter(ratios[ratios.size() / 2]);
+  state.SetLabel("bounded (max-states) max_states=2000000, threads 1 vs 2");
+}
+
+/// Registered at start-up, so `main` needs no change.
+[[maybe_unused]] const bool threads_registered = [] {
+  benchmark::RegisterBenchmark(
+      "explore_threads/paper-section4/async/safety/max_states:2000000/1_vs_2",
+      explore_threads_1_vs_2)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(3);
+  return true;
+}();
+
+}  // namespace

@@ -10,7 +10,6 @@ namespace sortcheck::checker {
 
 namespace {
 constexpr std::size_t initial_slots = 64;  // Per shard.
-[[nodiscard]] std::uint32_t tag_of(std::uint64_t h) { return static_cast<std::uint32_t>(h >> 32); }
 }  // namespace
 
 ConcurrentStateStore::ConcurrentStateStore(std::size_t workers)
@@ -65,12 +64,13 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
                                                       std::span<const std::uint8_t> bytes,
                                                       Parent parent) {
   const std::uint64_t h = hash_bytes(bytes);
-  const std::uint32_t tag = tag_of(h);
   Shard& shard = shards_[h & (shards - 1)];
-  const std::uint64_t probe = h >> shard_bits;  // The shard's own slot bits.
+  // The 32 hash bits above the shard's: the home slot is their low bits, so growing
+  // rehashes from the tags alone, never touching the states.
+  const auto tag = static_cast<std::uint32_t>(h >> shard_bits);
   const std::lock_guard lock(shard.mutex);
   if ((shard.count + 1) * 4 > shard.table.size() * 3) grow(shard);
-  for (std::size_t slot = probe & shard.mask;; slot = (slot + 1) & shard.mask) {
+  for (std::size_t slot = tag & shard.mask;; slot = (slot + 1) & shard.mask) {
     const StateId id = shard.table[slot];
     if (id == no_state) break;
     if (shard.tags[slot] == tag && equal(id, bytes)) return {id, false};
@@ -98,7 +98,7 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
   arena.used += need;
   arena.payload += bytes.size();
   set_record(id, {p, parent});
-  std::size_t slot = probe & shard.mask;
+  std::size_t slot = tag & shard.mask;
   while (shard.table[slot] != no_state) slot = (slot + 1) & shard.mask;
   shard.table[slot] = id;
   shard.tags[slot] = tag;
@@ -111,13 +111,12 @@ void ConcurrentStateStore::grow(Shard& shard) {
   std::vector<StateId> table(slots, no_state);
   std::vector<std::uint32_t> tags(slots, 0);
   const std::size_t mask = slots - 1;
-  for (const StateId id : shard.table) {
-    if (id == no_state) continue;
-    const std::uint64_t h = hash_bytes(bytes(id));
-    std::size_t slot = (h >> shard_bits) & mask;
+  for (std::size_t old = 0; old < shard.table.size(); ++old) {
+    if (shard.table[old] == no_state) continue;
+    std::size_t slot = shard.tags[old] & mask;
     while (table[slot] != no_state) slot = (slot + 1) & mask;
-    table[slot] = id;
-    tags[slot] = tag_of(h);
+    table[slot] = shard.table[old];
+    tags[slot] = shard.tags[old];
   }
   shard.table = std::move(table);
   shard.tags = std::move(tags);

@@ -60,7 +60,7 @@ class ConcurrentStateStore {
   struct alignas(64) Shard {
     std::mutex mutex;
     std::vector<StateId> table;       // slot -> id, or no_state
-    std::vector<std::uint32_t> tags;  // slot -> high hash bits
+    std::vector<std::uint32_t> tags;  // slot -> 32 hash bits above the shard's
     std::size_t mask = 0;
     std::size_t count = 0;
   };
