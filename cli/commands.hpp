@@ -18,7 +18,9 @@ struct CheckRequest {
   std::string detection = "timeout";  ///< `detection` set: timeout|probe (Lin & Hsu §4.1).
   std::string properties = "safety,deadlock,stuck";
   std::string search = "bfs";
-  unsigned threads = 0;  ///< 0 = all cores.
+  /// Worker threads; 0 = all cores. 1 by default: on this 2-core machine the parallel
+  /// search does not yet pay (docs/cli-extensions.md).
+  unsigned threads = 1;
   std::string reduce;    ///< none|por; "" = por where it preserves every selected property.
   bool audit = false;    ///< Also run unreduced and compare verdicts.
   std::uint64_t max_states = 0;

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   check->add_option("--search", req.search, "bfs|dfs (bfs gives shortest counterexamples)")
       ->capture_default_str();
-  check->add_option("--threads", req.threads, "worker threads (0 = all cores)");
+  check->add_option("--threads", req.threads, "worker threads (0 = all cores)")
+      ->capture_default_str();
   check
       ->add_option("--reduce", req.reduce,
                    "async only: none, or por (partial-order reduction; the default wherever "
