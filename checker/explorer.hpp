@@ -355,6 +355,13 @@ template <StorableSystem M>
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
+    // The graph analysis needs memory of its own: stop before it would pass the bound.
+    if (options.memory_limit_mb != 0 &&
+        current_rss_bytes() + termination_memory_bytes(store.size(), edges.size()) >=
+            options.memory_limit_mb * 1024 * 1024) {
+      result.incomplete_reason = "memory-limit";
+      return finish(Verdict::Incomplete);
+    }
     if (const auto v = check_termination(store.size(), edges, ends)) {
       detail::report_termination(result, store, *v, terminates->name);
       return finish(Verdict::Violated);

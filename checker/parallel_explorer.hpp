@@ -281,6 +281,13 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return std::tie(a.from, a.action) < std::tie(b.from, b.action);
     });
     std::sort(ends.begin(), ends.end());
+    // The graph analysis needs memory of its own: stop before it would pass the bound.
+    if (options.memory_limit_mb != 0 &&
+        current_rss_bytes() + termination_memory_bytes(store.size(), edges.size()) >=
+            options.memory_limit_mb * 1024 * 1024) {
+      result.incomplete_reason = "memory-limit";
+      return finish(Verdict::Incomplete);
+    }
     if (const auto v = check_termination(store.size(), edges, ends)) {
       report_termination(result, store, *v, terminates->name);
       return finish(Verdict::Violated);

@@ -70,6 +70,13 @@ std::vector<std::uint32_t> cycle_through(StateId start,
 
 }  // namespace
 
+std::size_t termination_memory_bytes(std::size_t states, std::size_t edges) {
+  // Per edge: a list node and two stored edges in Graph (about 72 bytes), a pointer in
+  // the adjacency. Per state: two edge vectors and a property in Graph, an adjacency
+  // vector, a component, marks and a parent pointer for one search.
+  return edges * 96 + states * 112;
+}
+
 std::optional<TerminationViolation> check_termination(std::size_t states,
                                                       std::span<const Edge> edges,
                                                       std::span<const StateId> ends) {

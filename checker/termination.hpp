@@ -33,6 +33,11 @@ struct TerminationViolation {
   std::vector<std::uint32_t> cycle;
 };
 
+/// An upper estimate of the memory `check_termination` takes on a graph of this size (the
+/// Boost.Graph copy with its edge list and in/out lists, the adjacency, the components and
+/// one search's marks), so `--memory-limit` can hold in this phase too.
+[[nodiscard]] std::size_t termination_memory_bytes(std::size_t states, std::size_t edges);
+
 /// Checks termination on the graph of `states` states with `edges` (no self-loops needed:
 /// a state that only loops on itself simply has no edge) and valid ends `ends`.
 [[nodiscard]] std::optional<TerminationViolation> check_termination(std::size_t states,

@@ -269,4 +269,18 @@ TEST(CheckCommand, ThreadsAreReportedAndGiveTheSameCounts) {
   EXPECT_TRUE(contains(dfs.err, "one thread")) << dfs.err;
 }
 
+TEST(CheckCommand, MemoryLimitHoldsInTheTerminationPhase) {
+  // The search itself fits in 120 MB; the termination graph would not (about 140 MB
+  // peak unbounded): the run stops before building it, incomplete, never holds.
+  const auto r = run({"check", example("single-large.toml"), "--semantics", "async", "--strategy",
+                      "detection", "--property", "termination", "--memory-limit", "120",
+                      "--json", "--quiet"});
+  EXPECT_EQ(r.exit, 3) << r.out << r.err;
+  const auto j = last_line_json(r.out);
+  EXPECT_EQ(j["bound"], "memory-limit");
+#ifdef NDEBUG  // Sanitizer builds add shadow memory the limit is checked against late.
+  EXPECT_LT(j["peak_memory_mb"].get<double>(), 120.0);
+#endif
+}
+
 }  // namespace
