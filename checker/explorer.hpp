@@ -192,8 +192,11 @@ template <StorableSystem M>
   const Property<M>* terminates = nullptr;
   for (const auto& p : properties)
     if (p.expectation == Expectation::Terminates) terminates = &p;
+  // The state graph is recorded once, as one edge list, and only when a whole-graph
+  // property or a drawing asks for it: the plain safety search keeps no edges.
   std::vector<Edge> edges;
   std::vector<StateId> ends;
+  const bool keep_edges = terminates != nullptr || options.graph != nullptr;
   // Partial-order reduction: the properties say what they read; the model says whether it
   // can keep that invisible.
   std::uint32_t reads = 0;
@@ -206,6 +209,16 @@ template <StorableSystem M>
   };
   auto finish = [&](Verdict verdict) {
     result.verdict = verdict;
+    if (options.graph != nullptr) {  // The drawing: the store's states and the edge list.
+      options.graph->total_states = store.size();
+      if (options.graph->max_states == 0 || store.size() <= options.graph->max_states) {
+        for (StateId v = 0; v < store.size(); ++v) {
+          const auto b = store.bytes(v);
+          options.graph->states.emplace_back(b.begin(), b.end());
+        }
+        for (const Edge& e : edges) options.graph->arcs.push_back({e.from, e.to});
+      }
+    }
     if (first_end != no_state) result.end_path = full_path(detail::path_to(store, first_end));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
     result.stats.states = store.size();
@@ -253,7 +266,6 @@ template <StorableSystem M>
     encode_state(model, initial[i], bytes);
     const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
     if (!fresh) continue;
-    if (options.graph != nullptr) options.graph->states.push_back(bytes);
     if (over_max_states()) return finish(Verdict::Incomplete);
     if (model.is_valid_end(initial[i])) {
       if (first_end == no_state) first_end = id;
@@ -287,7 +299,6 @@ template <StorableSystem M>
       if (bytes == current_bytes) return {id, false};  // Time passing changes nothing.
       terminal = false;
       const auto [next_id, fresh] = store.insert(bytes, Parent{id, code});
-      if (options.graph != nullptr && fresh) options.graph->states.push_back(bytes);
       if (!fresh || over_max_states()) return {next_id, fresh};
       if (model.is_valid_end(next)) {
         if (first_end == no_state) first_end = next_id;
@@ -303,8 +314,7 @@ template <StorableSystem M>
     auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
     auto record = [&](StateId from, StateId to, std::uint32_t code) {
       if (to == from) return;
-      if (terminates != nullptr) edges.push_back({from, to, code});
-      if (options.graph != nullptr) options.graph->arcs.push_back({from, to});
+      if (keep_edges) edges.push_back({from, to, code});
     };
     ++result.stats.expanded;
     bool reduced_here = false;

@@ -18,6 +18,9 @@ struct Graph {
     std::uint32_t from = 0, to = 0;
   };
   std::vector<Arc> arcs;
+  /// Draw nothing (leave `states` and `arcs` empty) above this many states; 0: no bound.
+  std::size_t max_states = 0;
+  std::size_t total_states = 0;  ///< States explored, drawn or not.
 };
 
 /// Bounds of zero mean "no bound". Hitting any bound yields `Verdict::Incomplete`.

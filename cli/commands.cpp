@@ -230,7 +230,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
   if (req.reduce == "por" || (req.reduce.empty() && m.reduction_applies(reads)))
     reduction.name = "por";
 
-  checker::Graph graph;
+  checker::Graph graph{.max_states = max_graph_states};
   const checker::CheckOptions options{
       .order = req.search == "dfs" ? checker::SearchOrder::Dfs : checker::SearchOrder::Bfs,
       .max_states = req.max_states,
@@ -279,9 +279,9 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
                  json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
   }
   if (!req.graph_file.empty()) {
-    if (graph.states.size() > max_graph_states) {
+    if (graph.total_states > max_graph_states) {
       err << fmt::format("note: --graph: {} states, more than the {} drawn; no graph written\n",
-                         graph.states.size(), max_graph_states);
+                         graph.total_states, max_graph_states);
     } else {
       std::ostringstream dot;
       write_dot(m, graph, violated ? &*run : nullptr, dot);
