@@ -69,6 +69,7 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
     : world_(std::move(world)), strategies_(strategies), options_(options) {
   if (options_.latency < 1 || options_.latency > 255)
     throw std::invalid_argument("latency must be between 1 and 255");
+  partners_within_slots_ = partners_within_slots(strategies_);
 }
 
 void ObjectSortingModel::init_states(std::vector<State>& out) const {

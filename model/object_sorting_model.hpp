@@ -43,6 +43,10 @@ enum ReadMask : std::uint32_t {
 inline constexpr std::uint32_t reduction_safe_reads =
     kReadsGroups | kReadsReplies | kReadsFlags | kReadsDeadlock | kReadsFinished;
 
+/// Whether `strategies`' select-partner keeps within its free slots on a sample of offer
+/// lists (sizes 1..4, slots 0..3, waiting or not, in several orders of distance).
+[[nodiscard]] bool partners_within_slots(const StrategyTable& strategies);
+
 struct ModelOptions {
   Semantics semantics = Semantics::Sync;
   int latency = 1;  ///< sync only: messages arrive 1..latency time units after sending.
@@ -109,6 +113,9 @@ class ObjectSortingModel {
   World world_;
   StrategyTable strategies_;
   ModelOptions options_;
+  /// select-partner took no more offers than its free slots on every sample tried
+  /// (model/reduction.cpp): the reduction's rules for joining a group rely on it.
+  bool partners_within_slots_ = false;
 };
 
 static_assert(checker::TransitionSystem<ObjectSortingModel>);

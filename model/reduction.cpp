@@ -119,6 +119,24 @@ using Successors = std::vector<std::pair<Action, WorldState>>;
 
 }  // namespace
 
+bool partners_within_slots(const StrategyTable& strategies) {
+  for (int size = 1; size <= 4; ++size)
+    for (int slots = 0; slots <= 3; ++slots)
+      for (int variant = 0; variant < 4; ++variant) {
+        std::vector<Offer> offers;
+        for (int k = 0; k < size; ++k)
+          offers.push_back({.helper = static_cast<AgentId>(k + 1),
+                            .pos = {k, variant},
+                            .distance = variant % 2 == 0 ? k + 1 : size - k,
+                            .waiting = (k + variant) % 3 == 0});
+        const LocalView me{.self = 0, .phase = Phase::Waiting, .object = 0, .agents_total = size + 1,
+                           .finder = true, .object_agents = slots + 1};
+        for (const auto& set : strategies.select_partners(me, offers, slots).allowed)
+          if (static_cast<int>(set.size()) > slots) return false;
+      }
+  return true;
+}
+
 bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
   return options_.semantics == Semantics::Async && !options_.monitors &&
          (reads & ~reduction_safe_reads) == 0;
@@ -325,10 +343,10 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     // and its partners (i among them) are fewer than n, so i's arrival only makes it wait,
     // whoever else arrives or leaves first.
     const bool slots_open =
-        target != no_object &&
+        target != no_object && partners_within_slots_ &&
         s.agents[world_.finder(target)].partners + 1 < world_.object(target).agents;
     const bool group_settled =
-        target != no_object && !may.detection &&
+        target != no_object && !may.detection && partners_within_slots_ &&
         s.agents[world_.finder(target)].partners + 1 == world_.object(target).agents &&
         std::none_of(s.agents.begin(), s.agents.end(), [&](const AgentState& k) {
           return &k != &me && is_waiting(k.phase) && k.object == target &&

@@ -261,5 +261,30 @@ TEST(Theorem2, FeasibleAvoidsDeadlockOnAFeasibleLUnderSyncWhereBaseDoesNot) {
       Verdict::Holds);
 }
 
+TEST(ReductionAudit, BrokenStrategiesGetTheUnreducedVerdicts) {
+  // Partial-order reduction must stay sound for the strategies users write, broken ones
+  // included: a select-partner that takes more than its slots turns off the rules that
+  // trust it, and the verdicts of every property group agree with the unreduced search.
+  EXPECT_FALSE(model::partners_within_slots(test_strategy("test-accept-everyone")));
+  for (const auto& t : AllStrategySets::tables) EXPECT_TRUE(model::partners_within_slots(t));
+  int compared = 0;
+  for (const char* example : {"small-objects", "single-large", "paper-section4"}) {
+    for (const char* strategy :
+         {"test-accept-everyone", "test-fickle-helpers", "test-never-help"}) {
+      const auto m = example_model(example, Semantics::Async, test_strategy(strategy));
+      for (const char* group : {"safety", "deadlock", "stuck", "termination"}) {
+        const auto sel = properties::select(group);
+        const std::span<const properties::Property> props(sel.properties);
+        const auto full = checker::explore(m, props, {.max_states = 20'000});
+        if (full.verdict == Verdict::Incomplete) continue;
+        const auto reduced = checker::explore(m, props, {.max_states = 20'000, .reduce = true});
+        EXPECT_EQ(reduced.verdict, full.verdict) << example << " " << strategy << " " << group;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 12);
+}
+
 }  // namespace
 }  // namespace sortcheck::testing
