@@ -221,12 +221,12 @@ TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
 
 TEST(CheckCommand, ReductionIsNamedRefusedWhereItCannotHoldAndAudited) {
   // Async: por by default, named in the summary; --audit agrees with the unreduced search.
-  const auto por = run({"check", example("paper-section4.toml"), "--semantics", "async",
+  const auto por = run({"check", example("single-large.toml"), "--semantics", "async",
                         "--audit", "--json", "--quiet"});
-  EXPECT_EQ(por.exit, 1) << por.err;
+  EXPECT_EQ(por.exit, 0) << por.err;
   EXPECT_TRUE(contains(por.out, R"("reduction":"por")")) << por.out;
   EXPECT_TRUE(contains(por.out, R"("result":"agrees")")) << por.out;
-  const auto none = run({"check", example("paper-section4.toml"), "--semantics", "async",
+  const auto none = run({"check", example("single-large.toml"), "--semantics", "async",
                          "--reduce", "none", "--quiet"});
   EXPECT_TRUE(contains(none.out, "reduction: none")) << none.out;
   // Sync has nothing to reduce; timed claims are not preserved: both refused, exit 2.

@@ -66,9 +66,12 @@ std::vector<std::string> generated_scenarios() {
 #ifdef NDEBUG
 constexpr std::uint64_t budget = 12'000;  // States per unreduced search.
 constexpr int min_compared = 60, min_violations = 20;
+constexpr checker::SearchOrder search_orders[] = {checker::SearchOrder::Bfs,
+                                                  checker::SearchOrder::Dfs};
 #else
 constexpr std::uint64_t budget = 2'000;  // Sanitizer builds run about ten times slower.
 constexpr int min_compared = 10, min_violations = 5;
+constexpr checker::SearchOrder search_orders[] = {checker::SearchOrder::Bfs};
 #endif
 
 TEST(ReductionAudit, VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios) {
@@ -81,7 +84,7 @@ TEST(ReductionAudit, VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios) {
       for (const char* group : {"safety", "deadlock", "stuck", "termination"}) {
         const auto sel = properties::select(group);
         const std::span<const properties::Property> props(sel.properties);
-        for (const auto order : {checker::SearchOrder::Bfs, checker::SearchOrder::Dfs}) {
+        for (const auto order : search_orders) {
           const checker::CheckOptions options{.order = order, .max_states = budget};
           const auto full = checker::explore(m, props, options);
           if (full.verdict == checker::Verdict::Incomplete) continue;
