@@ -69,8 +69,8 @@ constexpr int min_compared = 60, min_violations = 20;
 constexpr checker::SearchOrder search_orders[] = {checker::SearchOrder::Bfs,
                                                   checker::SearchOrder::Dfs};
 #else
-constexpr std::uint64_t budget = 2'000;  // Sanitizer builds run about ten times slower.
-constexpr int min_compared = 10, min_violations = 5;
+constexpr std::uint64_t budget = 5'000;  // Sanitizer builds run about ten times slower.
+constexpr int min_compared = 30, min_violations = 8;
 constexpr checker::SearchOrder search_orders[] = {checker::SearchOrder::Bfs};
 #endif
 
