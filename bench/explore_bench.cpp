@@ -107,6 +107,15 @@ constexpr Case cases[] = {
      .expected = Verdict::Incomplete,
      .big = true,
      .reduce = true},
+    // Seconds to the first async verdict on a 4-agent example that only the reduction
+    // reaches (docs/findings.md); its unreduced run is bounded to keep the case short.
+    {.scenario = "examples/infeasible-4-4.toml",
+     .semantics = Semantics::Async,
+     .properties = "safety,stuck",
+     .expected = Verdict::Holds,
+     .big = true,
+     .strategy = "priority",
+     .reduce = true},
 };
 
 /// The model of `c`. Throws on a missing or invalid scenario or strategy.
@@ -175,7 +184,10 @@ void explore_case(benchmark::State& state, const Case& c) {
   if (c.reduce) {
     auto unreduced_options = options;
     unreduced_options.reduce = false;
+    if (unreduced_options.max_states == 0) unreduced_options.max_states = 4 * last.stats.states;
     const auto full = sortcheck::checker::explore(*model, properties, unreduced_options);
+    state.counters["unreduced_complete"] =
+        benchmark::Counter(full.verdict == Verdict::Incomplete ? 0.0 : 1.0);
     state.counters["unreduced_states"] = benchmark::Counter(static_cast<double>(full.stats.states));
     state.counters["state_ratio"] = benchmark::Counter(
         static_cast<double>(last.stats.states) / static_cast<double>(full.stats.states));
