@@ -128,6 +128,22 @@ constexpr Case cases[] = {
                             {.semantics = c.semantics});
 }
 
+/// A case's model and properties, loaded once.
+struct Loaded {
+  ObjectSortingModel model;
+  sortcheck::properties::Selection selection;
+};
+
+/// Loads `c`, or marks the benchmark as skipped with the reason and returns nothing.
+[[nodiscard]] std::optional<Loaded> load_case(benchmark::State& state, const Case& c) {
+  try {
+    return Loaded{load_model(c), sortcheck::properties::select(c.properties)};
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return std::nullopt;
+  }
+}
+
 /// "holds", "violated: deadlock", "bounded (max-states 2000000): incomplete".
 [[nodiscard]] std::string label_of(const Case& c, const CheckResult& r) {
   std::string label = sortcheck::checker::verdict_name(r.verdict);
@@ -155,16 +171,10 @@ void report(benchmark::State& state, const CheckResult& last, double states, dou
 
 /// Explores `c` once per iteration; the explorer's own seconds give states/s.
 void explore_case(benchmark::State& state, const Case& c) {
-  std::optional<ObjectSortingModel> model;
-  std::optional<sortcheck::properties::Selection> selection;
-  try {
-    model.emplace(load_model(c));
-    selection.emplace(sortcheck::properties::select(c.properties));
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  const std::span<const sortcheck::properties::Property> properties(selection->properties);
+  auto loaded = load_case(state, c);
+  if (!loaded) return;
+  const ObjectSortingModel* model = &loaded->model;
+  const std::span<const sortcheck::properties::Property> properties(loaded->selection.properties);
   const sortcheck::checker::CheckOptions options{.max_states = c.max_states, .reduce = c.reduce};
   CheckResult last;
   double states = 0, seconds = 0;
@@ -249,16 +259,10 @@ void explore_threads_1_vs_2(benchmark::State& state) {
                .properties = "safety",
                .max_states = 2'000'000,
                .expected = Verdict::Incomplete};
-  std::optional<ObjectSortingModel> model;
-  std::optional<sortcheck::properties::Selection> selection;
-  try {
-    model.emplace(load_model(c));
-    selection.emplace(sortcheck::properties::select(c.properties));
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  const std::span<const sortcheck::properties::Property> properties(selection->properties);
+  auto loaded = load_case(state, c);
+  if (!loaded) return;
+  const ObjectSortingModel* model = &loaded->model;
+  const std::span<const sortcheck::properties::Property> properties(loaded->selection.properties);
   std::vector<double> ratios;
   double rate[2] = {0, 0};
   std::uint64_t states[2] = {0, 0};

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "checker/hash.hpp"
+#include "checker/length_prefix.hpp"
 
 namespace sortcheck::checker {
 
@@ -32,13 +33,7 @@ ConcurrentStateStore::~ConcurrentStateStore() {
 std::span<const std::uint8_t> ConcurrentStateStore::bytes(StateId id) const {
   assert(id < size());
   const std::uint8_t* p = record(id).data;
-  std::size_t length = 0;
-  for (int shift = 0;; shift += 7) {  // LEB128 length prefix.
-    const std::uint8_t b = *p++;
-    length |= static_cast<std::size_t>(b & 0x7F) << shift;
-    if ((b & 0x80) == 0) break;
-  }
-  return {p, length};
+  return read_length_prefixed(p);
 }
 
 void ConcurrentStateStore::set_record(StateId id, const Record& r) {
@@ -76,12 +71,8 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
     if (shard.tags[slot] == tag && equal(id, bytes)) return {id, false};
   }
   // New: append to this worker's arena, take an id, publish it in the shard.
-  std::uint8_t prefix[10];
-  std::size_t n = 0;
-  for (std::size_t v = bytes.size();; v >>= 7) {
-    prefix[n++] = static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0));
-    if (v < 0x80) break;
-  }
+  std::uint8_t prefix[max_length_prefix];
+  const std::size_t n = write_length_prefix(bytes.size(), prefix);
   const std::size_t need = n + bytes.size();
   if (need > block_bytes) throw std::length_error("a state's encoding exceeds 1 MiB");
   const std::size_t raw_id = next_id_.fetch_add(1, std::memory_order_acq_rel);

@@ -85,6 +85,16 @@ class Frontier {
   std::size_t level_ = 0;
 };
 
+/// The figures of a finished search: states, seconds since `start`, store and peak memory.
+template <class Store>
+void fill_final_stats(Stats& stats, const Store& store, Clock::time_point start) {
+  stats.states = store.size();
+  stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  stats.store_bytes = store.memory_bytes();
+  stats.payload_bytes = store.payload_bytes();
+  stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+}
+
 /// Why a state after `steps` steps is a termination counterexample.
 [[nodiscard]] inline std::string fmt_no_way(std::size_t steps, bool cycles) {
   return "no run from the state after step " + std::to_string(steps) +
@@ -144,6 +154,64 @@ template <TransitionSystem M>
   }
   return path;
 }
+
+/// Expands `s` (stored as `id`): by the model's stubborn set where it passes the cycle
+/// proviso, else in full. `visit(next, code)` handles one successor and returns its id and
+/// whether it is new (it clears `terminal` unless the successor is `s` itself);
+/// `record(to, code)` keeps an edge of the expansion that stands; `deeper(to)` says a
+/// successor seen before lies one BFS level deeper (always false under DFS); `arcs` is
+/// scratch. Returns true if the stubborn set was kept.
+///
+/// The set is kept only if it moves (one successor is not a self-loop) and passes C3:
+/// every cycle of the reduced graph has a state expanded in full. BFS: every successor is
+/// new or one level deeper; around a cycle the depth cannot rise at every step, so the
+/// state where it does not is expanded in full (after Bošnački and Holzmann 2005). DFS:
+/// every successor is new; the state of a cycle expanded last sees its successor on the
+/// cycle already visited. States inserted by a rejected set keep their reduced parent,
+/// which replays the same.
+template <TransitionSystem M, class Visit, class Record, class Stopped, class Deeper>
+bool expand_state(const M& model, const typename M::State& s, StateId id, bool reduce,
+                  std::uint32_t reads, bool& terminal,
+                  std::vector<std::pair<StateId, std::uint32_t>>& arcs, Visit&& visit,
+                  Record&& record, Stopped&& stopped, Deeper&& deeper) {
+  bool reduced_here = false;
+  if constexpr (HasReduction<M>) {
+    if (reduce) {
+      arcs.clear();
+      bool all_fresh = true;
+      std::uint32_t index = 0;
+      const bool had = model.for_each_reduced_successor(
+          s, reads, [&](const auto&, const typename M::State& next) {
+            const std::uint32_t code = index++ | reduced_bit;
+            if (stopped()) return;
+            const auto [next_id, fresh] = visit(next, code);
+            if (!fresh && !(next_id != id && next_id != no_state && deeper(next_id)))
+              all_fresh = false;
+            arcs.push_back({next_id, code});
+          });
+      reduced_here = had && all_fresh && !terminal;
+      if (reduced_here)
+        for (const auto& [to, code] : arcs) record(to, code);
+      else
+        terminal = true;
+    }
+  } else {
+    (void)reads;
+    (void)arcs;
+    (void)deeper;
+    (void)reduce;
+  }
+  if (!reduced_here && !stopped()) {
+    std::uint32_t index = 0;
+    for_each_successor(model, s, [&](const auto&, const typename M::State& next) {
+      const std::uint32_t code = index++;
+      if (stopped()) return;
+      record(visit(next, code).first, code);
+    });
+  }
+  return reduced_here;
+}
+
 
 /// Fills `result` with termination's counterexample `v`, for the property named `name`.
 template <class Store>
@@ -221,11 +289,7 @@ template <StorableSystem M>
     }
     if (first_end != no_state) result.end_path = full_path(detail::path_to(store, first_end));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
-    result.stats.states = store.size();
-    result.stats.seconds = std::chrono::duration<double>(detail::Clock::now() - start).count();
-    result.stats.store_bytes = store.memory_bytes();
-    result.stats.payload_bytes = store.payload_bytes();
-    result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+    detail::fill_final_stats(result.stats, store, start);
     return result;
   };
   auto violated = [&](const Property<M>& p, StateId id) {
@@ -317,45 +381,11 @@ template <StorableSystem M>
       if (keep_edges) edges.push_back({from, to, code});
     };
     ++result.stats.expanded;
-    bool reduced_here = false;
-    if constexpr (HasReduction<M>) {
-      if (reduce) {
-        // A stubborn set, kept only if it moves (one successor is not a self-loop) and
-        // passes the cycle proviso C3: every cycle of the reduced graph has a state
-        // expanded in full. BFS: every successor is new or one level deeper; around a
-        // cycle the depth cannot rise at every step, so the state where it does not is
-        // expanded in full (after Bošnački and Holzmann 2005). DFS: every successor is new;
-        // the state of a cycle expanded last sees its successor on the cycle already
-        // visited. Otherwise the state is expanded in full below; states already inserted
-        // keep their reduced parent, which replays the same.
-        arcs.clear();
-        bool all_fresh = true;
-        std::uint32_t index = 0;
-        const bool had = model.for_each_reduced_successor(s, reads, [&](const auto&, const State& next) {
-          const std::uint32_t code = index++ | detail::reduced_bit;
-          if (stopped()) return;
-          const auto [next_id, fresh] = visit(next, code);
-          const bool deeper = options.order == SearchOrder::Bfs && next_id != id &&
-                              next_id != no_state && next_id >= next_level_first;
-          if (!fresh && !deeper) all_fresh = false;
-          arcs.push_back({next_id, code});
-        });
-        reduced_here = had && all_fresh && !terminal;
-        if (reduced_here) {
-          ++result.stats.reduced_expanded;
-          for (const auto& [to, code] : arcs) record(id, to, code);
-        }
-        if (!reduced_here) terminal = true;
-      }
-    }
-    if (!reduced_here && !stopped()) {
-      std::uint32_t index = 0;
-      for_each_successor(model, s, [&](const auto&, const State& next) {
-        const std::uint32_t code = index++;
-        if (stopped()) return;
-        record(id, visit(next, code).first, code);
-      });
-    }
+    const bool kept = detail::expand_state(
+        model, s, id, reduce, reads, terminal, arcs, visit,
+        [&](StateId to, std::uint32_t code) { record(id, to, code); }, stopped,
+        [&](StateId to) { return options.order == SearchOrder::Bfs && to >= next_level_first; });
+    if (kept) ++result.stats.reduced_expanded;
     if (failed != nullptr) {
       result.stats.depth = std::max(result.stats.depth, depth + 1);
       return violated(*failed, failed_id);

@@ -107,11 +107,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       case memory_limit: result.incomplete_reason = "memory-limit"; break;
       default: break;
     }
-    result.stats.states = store.size();
-    result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    result.stats.store_bytes = store.memory_bytes();
-    result.stats.payload_bytes = store.payload_bytes();
-    result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+    fill_final_stats(result.stats, store, start);
     return result;
   };
   auto violated = [&](const Property<M>& p, StateId id) {
@@ -170,39 +166,11 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       if (to != id && terminates != nullptr) me.edges.push_back({id, to, code});
     };
     ++me.expanded;
-    bool reduced_here = false;
-    if constexpr (HasReduction<M>) {
-      if (reduce) {
-        // The stubborn set and its proviso, as in `explore`: kept only if it moves and
-        // every successor is new or one level deeper (an id from this level on).
-        me.arcs.clear();
-        bool all_fresh = true;
-        std::uint32_t index = 0;
-        const bool had =
-            model.for_each_reduced_successor(s, reads, [&](const auto&, const State& next) {
-              const std::uint32_t code = index++ | reduced_bit;
-              if (stopped()) return;
-              const auto [next_id, fresh] = visit(next, code);
-              const bool deeper = next_id != id && next_id != no_state && next_id >= next_first;
-              if (!fresh && !deeper) all_fresh = false;
-              me.arcs.push_back({next_id, code});
-            });
-        reduced_here = had && all_fresh && !terminal;
-        if (reduced_here) {
-          ++me.reduced_expanded;
-          for (const auto& [to, code] : me.arcs) record(to, code);
-        }
-        if (!reduced_here) terminal = true;
-      }
-    }
-    if (!reduced_here && !stopped()) {
-      std::uint32_t index = 0;
-      for_each_successor(model, s, [&](const auto&, const State& next) {
-        const std::uint32_t code = index++;
-        if (stopped()) return;
-        record(visit(next, code).first, code);
-      });
-    }
+    // The stubborn set and its proviso, as in `explore`: a successor seen before is one
+    // level deeper when its id is from this level on.
+    if (expand_state(model, s, id, reduce, reads, terminal, me.arcs, visit, record, stopped,
+                     [&](StateId to) { return to >= next_first; }))
+      ++me.reduced_expanded;
     if (!stopped() && terminal && !model.is_valid_end(s))
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) {
         const Parent from = store.parent(id);

@@ -12,6 +12,7 @@
 #endif
 
 #include "checker/hash.hpp"
+#include "checker/length_prefix.hpp"
 
 namespace sortcheck::checker {
 
@@ -55,22 +56,12 @@ std::span<const std::uint8_t> StateStore::bytes(StateId id) const {
   assert(id < size());
   const std::uint64_t where = records_[id].where;
   const std::uint8_t* p = arena_[where >> block_bits].get() + (where & (block_bytes - 1));
-  std::size_t length = 0;
-  for (int shift = 0;; shift += 7) {  // LEB128 length prefix.
-    const std::uint8_t b = *p++;
-    length |= static_cast<std::size_t>(b & 0x7F) << shift;
-    if ((b & 0x80) == 0) break;
-  }
-  return {p, length};
+  return read_length_prefixed(p);
 }
 
 std::uint64_t StateStore::append(std::span<const std::uint8_t> bytes) {
-  std::uint8_t prefix[10];
-  std::size_t n = 0;
-  for (std::size_t v = bytes.size();; v >>= 7) {
-    prefix[n++] = static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0));
-    if (v < 0x80) break;
-  }
+  std::uint8_t prefix[max_length_prefix];
+  const std::size_t n = write_length_prefix(bytes.size(), prefix);
   const std::size_t need = n + bytes.size();
   if (need > block_bytes) throw std::length_error("a state's encoding exceeds 2 MiB");
   if (arena_used_ + need > block_bytes) {

@@ -70,6 +70,7 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
   if (options_.latency < 1 || options_.latency > 255)
     throw std::invalid_argument("latency must be between 1 and 255");
   partners_within_slots_ = partners_within_slots(strategies_);
+  inbox_cannot_overflow_ = inboxes_that_cannot_overflow(world_, strategies_);
 }
 
 void ObjectSortingModel::init_states(std::vector<State>& out) const {

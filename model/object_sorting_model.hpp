@@ -43,6 +43,15 @@ enum ReadMask : std::uint32_t {
 inline constexpr std::uint32_t reduction_safe_reads =
     kReadsGroups | kReadsReplies | kReadsFlags | kReadsDeadlock | kReadsFinished;
 
+/// Per agent i, whether its inbox can never overflow. Lin & Hsu's protocol bounds the
+/// messages in flight to i, outside the detection set: from each other agent k, one help
+/// per large object k can find, one sub-fin, one busy (answering i's one sub-fin), one
+/// will-help (an agent awaiting a reply offers no more) and one accept or reject (answering
+/// i's one open offer). When that sum fits the inbox, a delivery into i (which frees a
+/// place) commutes with the sends into i that others make; otherwise it does not.
+[[nodiscard]] std::vector<bool> inboxes_that_cannot_overflow(const World& world,
+                                                             const StrategyTable& strategies);
+
 /// Whether `strategies`' select-partner keeps within its free slots on a sample of offer
 /// lists (sizes 1..4, slots 0..3, waiting or not, in several orders of distance).
 [[nodiscard]] bool partners_within_slots(const StrategyTable& strategies);
@@ -116,6 +125,7 @@ class ObjectSortingModel {
   /// select-partner took no more offers than its free slots on every sample tried
   /// (model/reduction.cpp): the reduction's rules for joining a group rely on it.
   bool partners_within_slots_ = false;
+  std::vector<bool> inbox_cannot_overflow_;  ///< inboxes_that_cannot_overflow, per agent.
 };
 
 static_assert(checker::TransitionSystem<ObjectSortingModel>);

@@ -2,8 +2,9 @@
 /// computed state by state. docs/reduction.md gives the independence relation and why
 /// each rule below is needed; the checker adds the cycle proviso (C3).
 ///
-/// Two kinds of candidate set, tried in this order, the first that passes is taken:
+/// Three kinds of candidate set, tried in this order, the first that passes is taken:
 ///  - {carry(o)}: a group's move commutes with everything its members can still receive;
+///  - {deliver(i <- k)} of a message that only leaves the inbox;
 ///  - A_i, every enabled action of one agent i (its step and the deliveries into it),
 ///    when nothing another agent can do, and no message that may still arrive at i over a
 ///    channel empty now, can change what those actions do (the trap of docs/reduction.md).
@@ -40,40 +41,17 @@ struct Arrivals {
 struct Facts {
   std::vector<bool> unfound_large;  ///< Per agent: it can still find a large object.
   std::vector<std::uint8_t> channel;  ///< [to * N + from]: 1 if a message is in flight.
-  std::vector<int> inbox;             ///< Per agent: messages in flight to it.
 };
 
 [[nodiscard]] Facts facts_of(const World& world, const WorldState& s) {
   const auto n = static_cast<std::size_t>(world.agent_count());
-  Facts f{std::vector<bool>(n, false), std::vector<std::uint8_t>(n * n, 0), std::vector<int>(n, 0)};
+  Facts f{std::vector<bool>(n, false), std::vector<std::uint8_t>(n * n, 0)};
   for (int o = 0; o < world.object_count(); ++o)
     if (world.object(static_cast<ObjectId>(o)).agents > 1 &&
         s.objects[o].status == ObjectStatus::Unfound)
       f.unfound_large[world.finder(static_cast<ObjectId>(o))] = true;
-  for (const Envelope& e : s.in_flight) {
-    f.channel[e.to * n + e.from] = 1;
-    ++f.inbox[e.to];
-  }
+  for (const Envelope& e : s.in_flight) f.channel[e.to * n + e.from] = 1;
   return f;
-}
-
-/// Lin & Hsu's protocol bounds the messages in flight to agent i, outside the detection
-/// set: from each other agent k, one help per large object k can find, one sub-fin, one
-/// busy (answering i's one sub-fin), one will-help (an agent awaiting a reply offers no
-/// more) and one accept or reject (answering i's one open offer). When that sum fits the
-/// inbox, no channel into i can overflow, so a delivery into i (which frees a place)
-/// commutes with the sends into i that others make; otherwise it does not.
-[[nodiscard]] bool inbox_cannot_overflow(const World& world, const StrategyTable& strategies,
-                                         AgentId i) {
-  if (strategies.handling == DeadlockHandling::Detection) return false;  // Probes repeat.
-  std::vector<int> large(static_cast<std::size_t>(world.agent_count()), 0);
-  for (int o = 0; o < world.object_count(); ++o)
-    if (world.object(static_cast<ObjectId>(o)).agents > 1)
-      ++large[world.finder(static_cast<ObjectId>(o))];
-  long bound = 0;
-  for (int k = 0; k < world.agent_count(); ++k)
-    if (k != i) bound += large[k] + 4;
-  return bound <= world.inbox_capacity();
 }
 
 /// True if, in `next`, nothing changed but what `owners` may change: their own agent
@@ -117,7 +95,30 @@ template <class AgentOk, class ObjectOk, class SenderOk>
 
 using Successors = std::vector<std::pair<Action, WorldState>>;
 
+/// The message `deliver(a.agent <- a.peer)` takes: the front of that pair's channel.
+[[nodiscard]] const Envelope& front_of(const WorldState& s, const Action& a) {
+  return *std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
+    return e.to == a.agent && e.from == a.peer;
+  });
+}
+
 }  // namespace
+
+std::vector<bool> inboxes_that_cannot_overflow(const World& world,
+                                               const StrategyTable& strategies) {
+  const auto n = static_cast<std::size_t>(world.agent_count());
+  // Under detection the probes repeat: no bound.
+  if (strategies.handling == DeadlockHandling::Detection) return std::vector<bool>(n, false);
+  std::vector<int> large(n, 0);
+  for (int o = 0; o < world.object_count(); ++o)
+    if (world.object(static_cast<ObjectId>(o)).agents > 1)
+      ++large[world.finder(static_cast<ObjectId>(o))];
+  long all = 0;
+  for (std::size_t k = 0; k < n; ++k) all += large[k] + 4;
+  std::vector<bool> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = all - (large[i] + 4) <= world.inbox_capacity();
+  return out;
+}
 
 bool partners_within_slots(const StrategyTable& strategies) {
   for (int size = 1; size <= 4; ++size)
@@ -226,9 +227,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     if (a.kind != ActionKind::Deliver) continue;
     const AgentId i = a.agent;
     const AgentState& me = s.agents[i];
-    const Envelope& e = *std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& m) {
-      return m.to == i && m.from == a.peer;
-    });
+    const Envelope& e = front_of(s, a);
     const bool gathering = (me.phase == Phase::Waiting && me.object == e.object &&
                             world_.finder(e.object) == i) ||
                            me.own == e.object;
@@ -237,7 +236,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         (e.kind == MessageKind::Busy && me.phase != Phase::SubFinish) ||
         (e.kind == MessageKind::Help && me.phase == Phase::Finish) ||
         (e.kind == MessageKind::WillHelp && !gathering);
-    if (!passive || !inbox_cannot_overflow(world_, strategies_, i)) continue;
+    if (!passive || !inbox_cannot_overflow_[i]) continue;
     const Successors succ = successors_of(a);
     if (succ.size() != 1) continue;
     const bool local = footprint_within(
@@ -368,9 +367,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
       set.push_back(a);
       const Envelope* popped = nullptr;
       if (a.kind == ActionKind::Deliver) {
-        popped = &*std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
-          return e.to == i && e.from == a.peer;
-        });
+        popped = &front_of(s, a);
         delivers_read = delivers_read || popped->kind != MessageKind::WillHelp;
         delivers_sub_fin = delivers_sub_fin || popped->kind == MessageKind::SubFin;
         delivers_help = delivers_help || popped->kind == MessageKind::Help;
@@ -443,7 +440,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         (delivers_help || may.detection ||
          (delivers_sub_fin && (me.phase == Phase::SReply || me.phase == Phase::RReply))))
       continue;
-    if (has_delivery && !inbox_cannot_overflow(world_, strategies_, i)) continue;
+    if (has_delivery && !inbox_cannot_overflow_[i]) continue;
     out = std::move(set);
     return true;
   }
