@@ -1,6 +1,7 @@
 # The generic explorer: links none of sortcheck's other libraries.
 add_library(sortcheck_checker STATIC
   state_store.cpp
+  tree_store.cpp
   concurrent_state_store.cpp
   process_memory.cpp
   termination.cpp

@@ -17,6 +17,7 @@
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
+#include "checker/search_store.hpp"
 #include "checker/state_store.hpp"
 #include "checker/termination.hpp"
 #include "checker/transition_system.hpp"
@@ -249,7 +250,7 @@ template <StorableSystem M>
   const auto start = detail::Clock::now();
   detail::Progress progress(options.progress, start);
   CheckResult result;
-  StateStore store;
+  SearchStore<M> store(model);
   detail::Frontier frontier(options.order);
   std::vector<std::uint8_t> bytes, current_bytes;
   std::vector<std::pair<StateId, std::uint32_t>> arcs;  // A stubborn set's, until kept.
@@ -280,10 +281,7 @@ template <StorableSystem M>
     if (options.graph != nullptr) {  // The drawing: the store's states and the edge list.
       options.graph->total_states = store.size();
       if (options.graph->max_states == 0 || store.size() <= options.graph->max_states) {
-        for (StateId v = 0; v < store.size(); ++v) {
-          const auto b = store.bytes(v);
-          options.graph->states.emplace_back(b.begin(), b.end());
-        }
+        for (StateId v = 0; v < store.size(); ++v) store.read(v, options.graph->states.emplace_back());
         for (const Edge& e : edges) options.graph->arcs.push_back({e.from, e.to});
       }
     }
@@ -327,7 +325,7 @@ template <StorableSystem M>
   std::vector<State> initial;
   model.init_states(initial);
   for (std::uint32_t i = 0; i < initial.size(); ++i) {
-    encode_state(model, initial[i], bytes);
+    store.encode(initial[i], bytes);
     const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
     if (!fresh) continue;
     if (over_max_states()) return finish(Verdict::Incomplete);
@@ -350,8 +348,7 @@ template <StorableSystem M>
     }
     result.stats.depth = std::max(result.stats.depth, depth);
     if (out_of_bounds(++expanded, depth)) return finish(Verdict::Incomplete);
-    const auto stored = store.bytes(id);
-    current_bytes.assign(stored.begin(), stored.end());
+    store.read(id, current_bytes);
     decode_state(model, current_bytes, s);
     bool terminal = true;
     const Property<M>* failed = nullptr;
@@ -359,7 +356,7 @@ template <StorableSystem M>
     // One successor, reached by the action with code `code`. Returns its id and freshness.
     auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
       ++result.stats.transitions;
-      encode_state(model, next, bytes);
+      store.encode(next, bytes);
       if (bytes == current_bytes) return {id, false};  // Time passing changes nothing.
       terminal = false;
       const auto [next_id, fresh] = store.insert(bytes, Parent{id, code});

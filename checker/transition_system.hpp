@@ -64,6 +64,18 @@ concept HasCodec = TransitionSystem<M> &&
   { m.decode(bytes) } -> std::same_as<typename M::State>;
 };
 
+/// Optional: the codec's bytes come in `part_count()` parts, and `encode_parts(s, out, ends)`
+/// writes `encode`'s bytes with the offset where part k ends in `ends[k]`. The sequential
+/// explorer then keeps states as trees of shared parts (checker/tree_store.hpp): parts
+/// that many states share, such as one agent's local state, are stored once.
+template <class M>
+concept HasParts = HasCodec<M> &&
+    requires(const M& m, const typename M::State& s, std::vector<std::uint8_t>& out,
+             std::span<std::uint32_t> ends) {
+  { m.part_count() } -> std::convertible_to<std::size_t>;
+  m.encode_parts(s, out, ends);
+};
+
 /// A model the checker can store: it has a codec, or a trivially copyable state.
 template <class M>
 concept StorableSystem = TransitionSystem<M> &&

@@ -82,10 +82,15 @@ struct Illegal : std::runtime_error {
   } catch (const json::parse_error& e) {
     throw Malformed(fmt::format("not JSON: {}", e.what()));
   }
-  if (field(root, "format", json::value_t::string, "trace").get<std::string>() !=
-          "sortcheck-trace" ||
-      field(root, "version", json::value_t::number_integer, "trace").get<long long>() != 1)
-    throw Malformed("not a sortcheck trace of version 1");
+  if (field(root, "format", json::value_t::string, "trace").get<std::string>() != "sortcheck-trace")
+    throw Malformed("not a sortcheck trace");
+  if (const auto version =
+          field(root, "version", json::value_t::number_integer, "trace").get<long long>();
+      version != trace_version)
+    throw Malformed(version == 1 ? "a trace of version 1, whose states are encoded as this "
+                                   "version no longer does: write it again with check"
+                                 : fmt::format("not a sortcheck trace of version {}",
+                                               trace_version));
   const json& scenario = field(root, "scenario", json::value_t::object, "trace");
   const auto scenario_file =
       field(scenario, "file", json::value_t::string, "scenario").get<std::string>();

@@ -203,7 +203,7 @@ nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& h
   bytes.clear();
   m.encode(path.states.front(), bytes);
   return {{"format", "sortcheck-trace"},
-          {"version", 1},
+          {"version", trace_version},
           {"scenario", {{"file", header.scenario_file}, {"toml", header.scenario_text}}},
           {"strategy", m.strategies().name},
           {"semantics", model::semantics_name(m.options().semantics)},

@@ -33,6 +33,10 @@ struct TraceHeader {
 [[nodiscard]] std::string readable_trace(const Model& m, const Path& path,
                                          const TraceHeader& header);
 
+/// The JSON trace format's version. 2: states encoded in one part per agent
+/// (model/state_codec.hpp); version 1 traces no longer replay.
+inline constexpr int trace_version = 2;
+
 /// The JSON trace: header, scenario text, and per step the action and the resulting
 /// state's encoding (hex), which `replay` checks.
 [[nodiscard]] nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,

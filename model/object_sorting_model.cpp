@@ -297,6 +297,12 @@ void ObjectSortingModel::encode(const State& s, std::vector<std::uint8_t>& out) 
   encode_world_state(world_, s, out);
 }
 
+void ObjectSortingModel::encode_parts(const State& s, std::vector<std::uint8_t>& out,
+                                      std::span<std::uint32_t> part_ends) const {
+  assert(part_ends.size() == part_count());
+  encode_world_state(world_, s, out, part_ends.data());
+}
+
 ObjectSortingModel::State ObjectSortingModel::decode(std::span<const std::uint8_t> bytes) const {
   State s;
   decode_world_state(world_, bytes, s);

@@ -95,6 +95,13 @@ class ObjectSortingModel {
   [[nodiscard]] bool is_valid_end(const State& s) const;
 
   void encode(const State& s, std::vector<std::uint8_t>& out) const;
+  /// The encoding's parts (model/state_codec.hpp): one per agent, then the objects.
+  [[nodiscard]] std::size_t part_count() const {
+    return static_cast<std::size_t>(world_.agent_count()) + 1;
+  }
+  /// `encode`, writing where each part ends into `part_ends` (part_count() entries).
+  void encode_parts(const State& s, std::vector<std::uint8_t>& out,
+                    std::span<std::uint32_t> part_ends) const;
   [[nodiscard]] State decode(std::span<const std::uint8_t> bytes) const;
   void decode_into(std::span<const std::uint8_t> bytes, State& s) const;
 

@@ -50,8 +50,15 @@ class Reader {
 
 [[nodiscard]] bool position_implied(Phase p) { return p == Phase::Searching; }
 
-/// The bytes of `s`, written to `w` (at most `encoding_bound(s)`).
-void write_world_state(const World& world, const WorldState& s, Writer& w) {
+/// The bytes of `s`, written to `w` (at most `encoding_bound(s)`), in one part per agent
+/// (its local state, the helps it holds, the messages to it, the sub-fin it has seen) and a
+/// last part for the objects and flags. When `ends` is given, `ends[k]` gets the offset from
+/// `base` where part k ends: a store can then keep each part once (docs/model.md "State
+/// encoding").
+void write_world_state(const World& world, const WorldState& s, Writer& w, std::uint32_t* ends,
+                       const std::uint8_t* base) {
+  const int words = world.sub_fin_words();
+  std::size_t held = 0, flight = 0;
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const AgentState& g = s.agents[a];
     const bool implied =
@@ -75,7 +82,30 @@ void write_world_state(const World& world, const WorldState& s, Writer& w) {
       w.put(static_cast<std::uint16_t>(g.best + 1));
       w.put(g.detect);
     }
+    // Held helps and messages in flight are sorted by agent: each agent's run is next.
+    std::size_t held_end = held;
+    while (held_end < s.held.size() && s.held[held_end].agent == a) ++held_end;
+    w.put(held_end - held);
+    for (; held < held_end; ++held) w.put(s.held[held].object);
+    std::size_t flight_end = flight;
+    while (flight_end < s.in_flight.size() && s.in_flight[flight_end].to == a) ++flight_end;
+    w.put(flight_end - flight);
+    for (; flight < flight_end; ++flight) {
+      const Envelope& e = s.in_flight[flight];
+      w.put(e.from);
+      static_assert(message_kind_count <= 16, "the kind takes the low 4 bits");
+      w.put(static_cast<std::uint64_t>(e.age) << 5 | (e.waiting ? 16u : 0u) |
+            static_cast<std::uint64_t>(e.kind));
+      w.put(static_cast<std::uint16_t>(e.object + 1));
+      if (e.kind == MessageKind::WillHelp) {
+        w.put(static_cast<std::uint64_t>(e.pos.x));
+        w.put(static_cast<std::uint64_t>(e.pos.y));
+      }
+    }
+    for (int k = 0; k < words; ++k) w.put(s.sub_fin[a * words + k]);
+    if (ends != nullptr) ends[a] = static_cast<std::uint32_t>(w.pos() - base);
   }
+  assert(held == s.held.size() && flight == s.in_flight.size());
   for (const ObjectState& o : s.objects) {
     w.put(static_cast<std::uint64_t>(o.status));
     if (o.status == ObjectStatus::Carried) {
@@ -83,25 +113,6 @@ void write_world_state(const World& world, const WorldState& s, Writer& w) {
       w.put(static_cast<std::uint64_t>(o.pos.y));
     }
   }
-  w.put(s.held.size());
-  for (const HeldHelp& h : s.held) {
-    w.put(h.agent);
-    w.put(h.object);
-  }
-  w.put(s.in_flight.size());
-  for (const Envelope& e : s.in_flight) {
-    w.put(e.to);
-    w.put(e.from);
-    static_assert(message_kind_count <= 16, "the kind takes the low 4 bits");
-    w.put(static_cast<std::uint64_t>(e.age) << 5 | (e.waiting ? 16u : 0u) |
-          static_cast<std::uint64_t>(e.kind));
-    w.put(static_cast<std::uint16_t>(e.object + 1));
-    if (e.kind == MessageKind::WillHelp) {
-      w.put(static_cast<std::uint64_t>(e.pos.x));
-      w.put(static_cast<std::uint64_t>(e.pos.y));
-    }
-  }
-  for (const std::uint64_t word : s.sub_fin) w.put(word);
   const Monitors& mon = s.monitors;
   w.put((s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0) | (mon.on() ? 4 : 0));
   if (mon.on()) {
@@ -114,41 +125,47 @@ void write_world_state(const World& world, const WorldState& s, Writer& w) {
       w.put(mon.w_steady[b]);
     }
   }
+  if (ends != nullptr) ends[s.agents.size()] = static_cast<std::uint32_t>(w.pos() - base);
 }
 
 /// Every field but the sub-fin words is below 2^35, so at most 5 LEB128 bytes; a 64-bit
 /// word takes at most 10.
 [[nodiscard]] std::size_t encoding_bound(const WorldState& s) {
   constexpr std::size_t small_field = 5, word_field = 10;
-  return small_field * (s.agents.size() * 11 + s.objects.size() * 3 + s.held.size() * 2 +
-                        s.in_flight.size() * 6 + 6 + 2 * s.monitors.waited.size() +
+  return small_field * (s.agents.size() * 13 + s.objects.size() * 3 + s.held.size() +
+                        s.in_flight.size() * 5 + 6 + 2 * s.monitors.waited.size() +
                         s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
          word_field * s.sub_fin.size();
 }
 
 }  // namespace
 
-void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out) {
+void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out,
+                        std::uint32_t* part_ends) {
   // Usually through a stack buffer: no zero-fill of the whole bound in `out`.
   constexpr std::size_t stack_bytes = 1024;
   const std::size_t bound = encoding_bound(s);
+  const std::size_t start = out.size();
   if (bound <= stack_bytes) {
     std::uint8_t buffer[stack_bytes];
     Writer w(buffer, bound);
-    write_world_state(world, s, w);
+    write_world_state(world, s, w, part_ends, buffer);
     out.insert(out.end(), buffer, w.pos());
-    return;
+  } else {
+    out.resize(start + bound);
+    Writer w(out.data() + start, bound);
+    write_world_state(world, s, w, part_ends, out.data() + start);
+    out.resize(static_cast<std::size_t>(w.pos() - out.data()));
   }
-  const std::size_t start = out.size();
-  out.resize(start + bound);
-  Writer w(out.data() + start, bound);
-  write_world_state(world, s, w);
-  out.resize(static_cast<std::size_t>(w.pos() - out.data()));
 }
 
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s) {
   Reader in(bytes);
   s.agents.resize(static_cast<std::size_t>(world.agent_count()));
+  const int words = world.sub_fin_words();
+  s.sub_fin.resize(static_cast<std::size_t>(world.agent_count() * words));
+  s.held.clear();
+  s.in_flight.clear();
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     AgentState& g = s.agents[a];
     const std::uint64_t head = in.get();
@@ -174,6 +191,23 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
       g.best = no_object;
       g.detect = 0;
     }
+    for (std::uint64_t n = in.get(); n > 0; --n)
+      s.held.push_back({.agent = static_cast<AgentId>(a), .object = in.get_as<ObjectId>()});
+    for (std::uint64_t n = in.get(); n > 0; --n) {
+      Envelope& e = s.in_flight.emplace_back();
+      e.to = static_cast<AgentId>(a);
+      e.from = in.get_as<AgentId>();
+      const std::uint64_t kind_age = in.get();
+      e.kind = static_cast<MessageKind>(kind_age & 15);
+      e.waiting = (kind_age & 16) != 0;
+      e.age = static_cast<std::uint8_t>(kind_age >> 5);
+      e.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
+      if (e.kind == MessageKind::WillHelp) {
+        e.pos.x = in.get_as<std::int32_t>();
+        e.pos.y = in.get_as<std::int32_t>();
+      }
+    }
+    for (int k = 0; k < words; ++k) s.sub_fin[a * words + k] = in.get();
   }
   s.objects.resize(static_cast<std::size_t>(world.object_count()));
   for (std::size_t o = 0; o < s.objects.size(); ++o) {
@@ -187,28 +221,6 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
       obj.pos = obj.status == ObjectStatus::Delivered ? spec.to : spec.at;
     }
   }
-  s.held.resize(in.get());
-  for (HeldHelp& h : s.held) {
-    h.agent = in.get_as<AgentId>();
-    h.object = in.get_as<ObjectId>();
-  }
-  s.in_flight.resize(in.get());
-  for (Envelope& e : s.in_flight) {
-    e.to = in.get_as<AgentId>();
-    e.from = in.get_as<AgentId>();
-    const std::uint64_t kind_age = in.get();
-    e.kind = static_cast<MessageKind>(kind_age & 15);
-    e.waiting = (kind_age & 16) != 0;
-    e.age = static_cast<std::uint8_t>(kind_age >> 5);
-    e.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
-    e.pos = {};
-    if (e.kind == MessageKind::WillHelp) {
-      e.pos.x = in.get_as<std::int32_t>();
-      e.pos.y = in.get_as<std::int32_t>();
-    }
-  }
-  s.sub_fin.resize(static_cast<std::size_t>(world.agent_count() * world.sub_fin_words()));
-  for (std::uint64_t& w : s.sub_fin) w = in.get();
   const std::uint64_t flags = in.get();
   s.overflow = (flags & 1) != 0;
   s.protocol_error = (flags & 2) != 0;

@@ -2,6 +2,10 @@
 /// The compact byte encoding of a world state for the visited store: LEB128 varints, and
 /// nothing that the scenario already determines (a searching agent's position is its
 /// sweep cell; an object not being carried sits at its origin or its destination).
+///
+/// The bytes come in `agent_count() + 1` parts: one per agent (its local state, the helps it
+/// holds, the messages to it, the sub-fin it has seen), then the objects and flags. An action
+/// changes the parts of the agents it touches, so a store can keep each distinct part once.
 
 #include <cstdint>
 #include <span>
@@ -12,7 +16,10 @@
 
 namespace sortcheck::model {
 
-void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out);
+/// Appends the bytes of `s` to `out`. With `part_ends` (agent_count() + 1 entries), entry k
+/// gets the offset, from where the encoding starts in `out`, at which part k ends.
+void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out,
+                        std::uint32_t* part_ends = nullptr);
 /// Decodes into `s`, reusing its storage.
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s);
 

@@ -1,7 +1,11 @@
 #include "checker/state_store.hpp"
 
+#include "checker/tree_store.hpp"
+
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
 #include <vector>
 
 namespace sortcheck::checker {
@@ -39,6 +43,80 @@ TEST(StateStore, KeysThatArePrefixesOfEachOtherAreDistinct) {
   EXPECT_TRUE(store.insert(empty, {}).second);
   EXPECT_FALSE(store.insert(a, {}).second);
   EXPECT_FALSE(store.insert(empty, {}).second);
+}
+
+/// A state of `parts` parts whose part k is `value(k)` repeated `1 + k % 3` times.
+struct Parted {
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint32_t> ends;
+};
+template <class Value>
+Parted parted(std::size_t parts, Value value) {
+  Parted p;
+  for (std::size_t k = 0; k < parts; ++k) {
+    p.bytes.insert(p.bytes.end(), 1 + k % 3, value(k));
+    p.ends.push_back(static_cast<std::uint32_t>(p.bytes.size()));
+  }
+  return p;
+}
+
+/// Every combination of a few values per part is a distinct state, rebuilt exactly, with
+/// dense ids in first-insert order; parts are shared, so the store holds far fewer part bytes
+/// than the states' bytes.
+TEST(TreeStore, StoresEveryCombinationOfSharedPartsExactly) {
+  for (const std::size_t parts : {1u, 2u, 5u, 8u}) {
+    TreeStore store(parts);
+    const std::uint32_t count = parts == 1 ? 4 : 4096;
+    auto state = [&](std::uint32_t i) {
+      return parted(parts, [&](std::size_t k) {
+        return static_cast<std::uint8_t>((i >> (2 * (k % 6))) & 3);  // 4 values per part.
+      });
+    };
+    std::size_t state_bytes = 0;
+    std::map<std::string, StateId> expected;  // The first insert's id.
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const Parted p = state(i);
+      state_bytes += p.bytes.size();
+      const auto [id, fresh] = store.insert(p.bytes, p.ends, {i == 0 ? no_state : i - 1, i % 5});
+      const auto [it, first] = expected.try_emplace(std::string(p.bytes.begin(), p.bytes.end()), static_cast<StateId>(expected.size()));
+      ASSERT_EQ(fresh, first) << parts << " parts, state " << i;
+      ASSERT_EQ(id, it->second);
+    }
+    ASSERT_EQ(store.size(), expected.size());
+    // Each read state becomes the base of the next inserts: itself and the others are
+    // still found, under their own ids.
+    std::vector<std::uint8_t> out;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const Parted p = state(i);
+      const StateId id = expected.at(std::string(p.bytes.begin(), p.bytes.end()));
+      store.read(id, out);
+      ASSERT_EQ(out, p.bytes) << parts << " parts, state " << id;
+      ASSERT_EQ(store.insert(p.bytes, p.ends, {}), std::make_pair(id, false));
+      const Parted q = state((i * 7 + 3) % count);
+      const StateId other = expected.at(std::string(q.bytes.begin(), q.bytes.end()));
+      ASSERT_EQ(store.insert(q.bytes, q.ends, {}), std::make_pair(other, false));
+    }
+    ASSERT_EQ(store.size(), expected.size());
+    if (parts > 1) {
+      EXPECT_LT(store.payload_bytes() * 50, state_bytes);
+    }
+  }
+}
+
+/// Parts are compared whole: moving bytes from one part to the next makes another state.
+TEST(TreeStore, PartBoundariesAreKeptApart) {
+  TreeStore store(2);
+  const std::vector<std::uint8_t> bytes{1, 2, 3};
+  const std::vector<std::uint32_t> at1{1, 3}, at2{2, 3}, at3{3, 3};
+  EXPECT_TRUE(store.insert(bytes, at1, {}).second);
+  EXPECT_TRUE(store.insert(bytes, at2, {}).second);
+  EXPECT_TRUE(store.insert(bytes, at3, {}).second);
+  EXPECT_FALSE(store.insert(bytes, at2, {}).second);
+  std::vector<std::uint8_t> out;
+  for (StateId id = 0; id < 3; ++id) {
+    store.read(id, out);
+    EXPECT_EQ(out, bytes);
+  }
 }
 
 }  // namespace

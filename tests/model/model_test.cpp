@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <deque>
 #include <fstream>
 #include <set>
@@ -117,7 +118,7 @@ TEST(NearestSets, TiesAtTheCutOffGiveEveryCombination) {
 /// Every reachable state decodes to itself, under both semantics.
 TEST(StateCodec, RoundTripsEveryReachableState) {
   for (const auto semantics : {Semantics::Sync, Semantics::Async}) {
-    const auto m = make_model(example("single-large.toml"), semantics, "base", 2);
+    const auto m = make_model(example("small-objects.toml"), semantics, "priority", 2);
     std::set<std::string> seen;  // Encodings, as strings.
     std::deque<WorldState> todo{initial(m)};
     std::vector<std::pair<Action, WorldState>> succ;
@@ -128,6 +129,13 @@ TEST(StateCodec, RoundTripsEveryReachableState) {
       m.encode(s, bytes);
       if (!seen.insert(std::string(bytes.begin(), bytes.end())).second) continue;
       ASSERT_EQ(m.decode(bytes), s);
+      // The parts tile the same bytes, one per agent and one for the objects.
+      std::vector<std::uint8_t> parted;
+      std::vector<std::uint32_t> ends(m.part_count());
+      m.encode_parts(s, parted, ends);
+      ASSERT_EQ(parted, bytes);
+      ASSERT_TRUE(std::is_sorted(ends.begin(), ends.end()));
+      ASSERT_EQ(ends.back(), bytes.size());
       succ.clear();
       m.successors(s, succ);
       for (auto& [a, t] : succ) todo.push_back(std::move(t));

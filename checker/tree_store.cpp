@@ -1,0 +1,118 @@
+#include "checker/tree_store.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+#include "checker/hash.hpp"
+
+namespace sortcheck::checker {
+
+namespace {
+[[nodiscard]] std::uint64_t pair_of(StateId left, StateId right) {
+  return static_cast<std::uint64_t>(right) << 32 | left;
+}
+[[nodiscard]] std::uint64_t hash_pair(std::uint64_t pair) {
+  return mix64(pair + 0x9e3779b97f4a7c15ULL);
+}
+}  // namespace
+
+std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
+  const auto found = index_.find_or_add(
+      hash_pair(pair), pairs_.size(), [&](StateId id) { return pairs_[id] == pair; },
+      [&](StateId id) { return hash_pair(pairs_[id]); });
+  if (found.second) pairs_.push_back(pair);
+  return found;
+}
+
+TreeStore::TreeStore(std::size_t parts) : leaves_(parts) {
+  assert(parts >= 1);
+  build(0, parts);
+  ids_.resize(parts + nodes_.size());
+  base_ids_.assign(ids_.size(), no_state);
+  base_ends_.assign(parts, 0);
+}
+
+TreeStore::Ref TreeStore::build(std::size_t lo, std::size_t hi) {
+  if (hi - lo == 1) return -static_cast<Ref>(lo) - 1;
+  const std::size_t mid = lo + (hi - lo) / 2;
+  const Ref left = build(lo, mid);
+  const Ref right = build(mid, hi);
+  nodes_.push_back({.left = left, .right = right, .table = {}});
+  return static_cast<Ref>(nodes_.size() - 1);
+}
+
+std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
+                                           std::span<const std::uint32_t> part_ends,
+                                           Parent parent) {
+  assert(part_ends.size() == leaves_.size() && part_ends.back() == bytes.size());
+  const std::size_t k = leaves_.size();
+  std::pair<StateId, bool> found{};
+  bool changed = false;  // Some part differs from the base's.
+  std::uint32_t begin = 0, base_begin = 0;
+  for (std::size_t leaf = 0; leaf < k; ++leaf) {
+    const auto part = bytes.subspan(begin, part_ends[leaf] - begin);
+    const std::uint32_t base_size = base_ends_[leaf] - base_begin;
+    if (base_ids_[leaf] != no_state && part.size() == base_size &&
+        std::equal(part.begin(), part.end(), base_bytes_.begin() + base_begin)) {
+      found = {base_ids_[leaf], false};
+    } else {
+      found = leaves_[leaf].insert(part, hash_bytes(part));
+      changed = true;
+    }
+    ids_[leaf] = found.first;
+    begin = part_ends[leaf];
+    base_begin = base_ends_[leaf];
+  }
+  if (!changed) return {base_ids_.back(), false};  // The base itself.
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const StateId left = ids_[slot_of(nodes_[n].left)], right = ids_[slot_of(nodes_[n].right)];
+    if (left == base_ids_[slot_of(nodes_[n].left)] && right == base_ids_[slot_of(nodes_[n].right)])
+      found = {base_ids_[k + n], false};
+    else
+      found = nodes_[n].table.insert(pair_of(left, right));
+    ids_[k + n] = found.first;
+  }
+  // `found` is the root's: a leaf's when there is one part, else the last node's.
+  if (found.second) {
+    assert(found.first == parents_.size());
+    parents_.push_back(parent);
+  }
+  return found;
+}
+
+void TreeStore::append(Ref ref, StateId id, std::vector<std::uint8_t>& out) {
+  base_ids_[slot_of(ref)] = id;
+  if (ref < 0) {
+    const auto leaf = static_cast<std::size_t>(-ref - 1);
+    const auto b = leaves_[leaf].bytes(id);
+    out.insert(out.end(), b.begin(), b.end());
+    base_ends_[leaf] = static_cast<std::uint32_t>(out.size());  // Leaves come in order.
+    return;
+  }
+  const Node& node = nodes_[static_cast<std::size_t>(ref)];
+  const std::uint64_t pair = node.table.pair(id);
+  append(node.left, static_cast<StateId>(pair), out);
+  append(node.right, static_cast<StateId>(pair >> 32), out);
+}
+
+void TreeStore::read(StateId id, std::vector<std::uint8_t>& out) {
+  assert(id < size());
+  out.clear();
+  append(nodes_.empty() ? Ref{-1} : static_cast<Ref>(nodes_.size() - 1), id, out);
+  base_bytes_ = out;
+}
+
+std::size_t TreeStore::memory_bytes() const {
+  std::size_t bytes = parents_.memory_bytes() + ids_.capacity() * sizeof(StateId);
+  for (const ByteTable& t : leaves_) bytes += t.memory_bytes();
+  for (const Node& n : nodes_) bytes += n.table.memory_bytes();
+  return bytes;
+}
+
+std::size_t TreeStore::payload_bytes() const {
+  std::size_t bytes = 0;
+  for (const ByteTable& t : leaves_) bytes += t.payload_bytes();
+  return bytes;
+}
+
+}  // namespace sortcheck::checker
