@@ -104,6 +104,13 @@ void fill_final_stats(Stats& stats, const Store& store, Clock::time_point start)
                  : "ends where time passing changes nothing");
 }
 
+/// The memory the termination analysis may take: what is left under `--memory-limit`.
+[[nodiscard]] inline std::size_t termination_budget(const CheckOptions& options) {
+  if (options.memory_limit_mb == 0) return SIZE_MAX;
+  const std::size_t limit = options.memory_limit_mb * 1024 * 1024, used = current_rss_bytes();
+  return used < limit ? limit - used : 0;
+}
+
 /// Follows parents from `id` back to an initial state (in a `StateStore` or a
 /// `ConcurrentStateStore`).
 template <class Store>
@@ -392,15 +399,14 @@ template <StorableSystem M>
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
-    // The graph analysis needs memory of its own: stop before it would pass the bound.
-    if (options.memory_limit_mb != 0 &&
-        current_rss_bytes() + termination_memory_bytes(store.size(), edges.size()) >=
-            options.memory_limit_mb * 1024 * 1024) {
+    const auto outcome =
+        check_termination(store.size(), edges, ends, detail::termination_budget(options));
+    if (outcome.out_of_memory) {
       result.incomplete_reason = "memory-limit";
       return finish(Verdict::Incomplete);
     }
-    if (const auto v = check_termination(store.size(), edges, ends)) {
-      detail::report_termination(result, store, *v, terminates->name);
+    if (outcome.violation) {
+      detail::report_termination(result, store, *outcome.violation, terminates->name);
       return finish(Verdict::Violated);
     }
   }

@@ -249,15 +249,14 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return std::tie(a.from, a.action) < std::tie(b.from, b.action);
     });
     std::sort(ends.begin(), ends.end());
-    // The graph analysis needs memory of its own: stop before it would pass the bound.
-    if (options.memory_limit_mb != 0 &&
-        current_rss_bytes() + termination_memory_bytes(store.size(), edges.size()) >=
-            options.memory_limit_mb * 1024 * 1024) {
+    const auto outcome =
+        check_termination(store.size(), edges, ends, termination_budget(options));
+    if (outcome.out_of_memory) {
       result.incomplete_reason = "memory-limit";
       return finish(Verdict::Incomplete);
     }
-    if (const auto v = check_termination(store.size(), edges, ends)) {
-      report_termination(result, store, *v, terminates->name);
+    if (outcome.violation) {
+      report_termination(result, store, *outcome.violation, terminates->name);
       return finish(Verdict::Violated);
     }
   }

@@ -2,8 +2,13 @@
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/breadth_first_search.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/topological_sort.hpp>
+#include <boost/iterator/function_output_iterator.hpp>
+#include <boost/iterator/transform_iterator.hpp>
 #include <boost/graph/reverse_graph.hpp>
 #include <boost/graph/strong_components.hpp>
+#include <cassert>
 #include <deque>
 
 namespace sortcheck::checker {
@@ -77,9 +82,42 @@ std::size_t termination_memory_bytes(std::size_t states, std::size_t edges) {
   return edges * 96 + states * 112;
 }
 
-std::optional<TerminationViolation> check_termination(std::size_t states,
-                                                      std::span<const Edge> edges,
-                                                      std::span<const StateId> ends) {
+std::size_t acyclic_check_memory_bytes(std::size_t states, std::size_t edges) {
+  // Per edge: its target in the row copy. Per state: a row offset, a colour, two marks,
+  // and a depth-first stack entry at worst.
+  return edges * sizeof(StateId) + states * 72;
+}
+
+namespace {
+
+/// Whether the graph has no cycle and every state without successors is a valid end: then
+/// every run ends in a valid end (AG EF end, and no livelock).
+bool acyclic_with_valid_sinks(std::size_t states, std::span<const Edge> edges,
+                              std::span<const StateId> ends) {
+  std::vector<bool> has_successor(states, false), is_end(states, false);
+  for (const Edge& e : edges) has_successor[e.from] = true;
+  for (const StateId end : ends) is_end[end] = true;
+  for (std::size_t v = 0; v < states; ++v)
+    if (!has_successor[v] && !is_end[v]) return false;
+  using Rows = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property,
+                                                  boost::no_property, boost::no_property,
+                                                  StateId, std::size_t>;
+  const auto as_pair = [](const Edge& e) { return std::pair<StateId, StateId>(e.from, e.to); };
+  const Rows g(boost::edges_are_unsorted_multi_pass,
+               boost::make_transform_iterator(edges.begin(), as_pair),
+               boost::make_transform_iterator(edges.end(), as_pair), static_cast<StateId>(states));
+  try {
+    boost::topological_sort(g, boost::make_function_output_iterator([](StateId) {}));
+  } catch (const boost::not_a_dag&) {
+    return false;
+  }
+  return true;
+}
+
+/// The full analysis: the first state that cannot finish, or the first cycle.
+std::optional<TerminationViolation> find_violation(std::size_t states,
+                                                   std::span<const Edge> edges,
+                                                   std::span<const StateId> ends) {
   // AG EF end: search backwards from a sink that every valid end points to.
   const std::size_t sink = states;
   Graph g(states + 1);
@@ -119,6 +157,19 @@ std::optional<TerminationViolation> check_termination(std::size_t states,
                                   .state = static_cast<StateId>(v),
                                   .cycle = cycle_through(static_cast<StateId>(v), out)};
   return std::nullopt;
+}
+
+}  // namespace
+
+TerminationOutcome check_termination(std::size_t states, std::span<const Edge> edges,
+                                     std::span<const StateId> ends, std::size_t budget_bytes) {
+  if (acyclic_check_memory_bytes(states, edges.size()) > budget_bytes) return {.out_of_memory = true};
+  if (acyclic_with_valid_sinks(states, edges, ends)) return {};
+  if (termination_memory_bytes(states, edges.size()) > budget_bytes) return {.out_of_memory = true};
+  auto violation = find_violation(states, edges, ends);
+  // The light pass found a cycle or a bad end, so the full analysis finds it too.
+  assert(violation.has_value());
+  return {.violation = std::move(violation)};
 }
 
 }  // namespace sortcheck::checker

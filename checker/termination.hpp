@@ -33,15 +33,28 @@ struct TerminationViolation {
   std::vector<std::uint32_t> cycle;
 };
 
-/// An upper estimate of the memory `check_termination` takes on a graph of this size (the
-/// Boost.Graph copy with its edge list and in/out lists, the adjacency, the components and
-/// one search's marks), so `--memory-limit` can hold in this phase too.
+/// An upper estimate of the memory the full analysis of `check_termination` takes on a
+/// graph of this size (the Boost.Graph copy with its edge list and in/out lists, the
+/// adjacency, the components and one search's marks).
 [[nodiscard]] std::size_t termination_memory_bytes(std::size_t states, std::size_t edges);
 
+/// An upper estimate of the memory of the first, light pass (a compressed sparse row copy
+/// of the edges and a topological sort).
+[[nodiscard]] std::size_t acyclic_check_memory_bytes(std::size_t states, std::size_t edges);
+
+struct TerminationOutcome {
+  bool out_of_memory = false;  ///< A pass would have passed the budget: no verdict.
+  std::optional<TerminationViolation> violation;
+};
+
 /// Checks termination on the graph of `states` states with `edges` (no self-loops needed:
-/// a state that only loops on itself simply has no edge) and valid ends `ends`.
-[[nodiscard]] std::optional<TerminationViolation> check_termination(std::size_t states,
-                                                                    std::span<const Edge> edges,
-                                                                    std::span<const StateId> ends);
+/// a state that only loops on itself simply has no edge) and valid ends `ends`, using at
+/// most about `budget_bytes` of memory of its own. First a light pass: a graph without
+/// cycles whose every state without successors is a valid end terminates. Only when that
+/// fails does the full analysis run, to find the first state that cannot finish and build
+/// its witness.
+[[nodiscard]] TerminationOutcome check_termination(std::size_t states, std::span<const Edge> edges,
+                                                   std::span<const StateId> ends,
+                                                   std::size_t budget_bytes = SIZE_MAX);
 
 }  // namespace sortcheck::checker

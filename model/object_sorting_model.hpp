@@ -123,8 +123,10 @@ class ObjectSortingModel {
   void candidates(const State& s, std::vector<Action>& out) const;
   /// Visits every resolution of the choices of base action `a` (none if it is a no-op).
   void expand(const State& s, const Action& a, SuccessorVisitor visit) const;
-  /// The stubborn set chosen for `s`, as base actions, or false (model/reduction.cpp).
-  bool stubborn_set(const State& s, std::uint32_t reads, std::vector<Action>& out) const;
+  using StubbornSuccessors = std::vector<std::pair<Action, State>>;
+  /// The successors of the stubborn set chosen for `s`, in the order `expand` gives them
+  /// action by action, or false (model/reduction.cpp).
+  bool stubborn_set(const State& s, std::uint32_t reads, StubbornSuccessors& out) const;
 
   World world_;
   StrategyTable strategies_;

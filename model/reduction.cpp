@@ -144,17 +144,28 @@ bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
 }
 
 bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
-                                      std::vector<Action>& out) const {
+                                      StubbornSuccessors& out) const {
   if (s.overflow || s.protocol_error) return false;
   const auto n = static_cast<std::size_t>(world_.agent_count());
   std::vector<Action> all;
   candidates(s, all);
   const Facts f = facts_of(world_, s);
   const int words = world_.sub_fin_words();
-  auto successors_of = [&](const Action& a) {
-    Successors succ;
-    expand(s, a, [&](const Action& r, const State& t) { succ.emplace_back(r, t); });
-    return succ;
+  // Each candidate's successors are built once, for the checks and for the set's visit.
+  std::vector<Successors> memo(all.size());
+  std::vector<bool> built(all.size(), false);
+  auto successors_of = [&](const Action& a) -> const Successors& {
+    const auto k = static_cast<std::size_t>(&a - all.data());
+    assert(k < all.size());
+    if (!built[k]) {
+      expand(s, a, [&](const Action& r, const State& t) { memo[k].emplace_back(r, t); });
+      built[k] = true;
+    }
+    return memo[k];
+  };
+  // Takes `a`'s successors (built already) into the set.
+  auto take = [&](const Action& a) {
+    for (auto& st : memo[static_cast<std::size_t>(&a - all.data())]) out.push_back(std::move(st));
   };
   auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, s, a)); };
   // Whether waiting agent k could leave its group (Lin & Hsu §4.2: a waiting agent helps
@@ -206,13 +217,13 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     for (const Envelope& e : s.in_flight)
       if (e.kind == MessageKind::Help && e.object == o && member[e.to]) ok = false;
     if (!ok) continue;
-    const Successors succ = successors_of(a);
+    const Successors& succ = successors_of(a);
     if (succ.size() != 1) continue;
     const bool local = footprint_within(
         s, succ[0].second, [&](std::size_t m) { return member[m]; },
         [&](std::size_t x) { return x == o; }, [](std::size_t) { return false; }, nullptr, words);
     if (!local) continue;
-    out.push_back(a);
+    take(a);
     return true;
   }
 
@@ -237,13 +248,13 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         (e.kind == MessageKind::Help && me.phase == Phase::Finish) ||
         (e.kind == MessageKind::WillHelp && !gathering);
     if (!passive || !inbox_cannot_overflow_[i]) continue;
-    const Successors succ = successors_of(a);
+    const Successors& succ = successors_of(a);
     if (succ.size() != 1) continue;
     const bool local = footprint_within(
         s, succ[0].second, [&](std::size_t x) { return x == i; },
         [](std::size_t) { return false; }, [&](std::size_t k) { return k == i; }, &e, words);
     if (!local) continue;
-    out.push_back(a);
+    take(a);
     return true;
   }
 
@@ -352,7 +363,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
                  may_leave(static_cast<AgentId>(&k - s.agents.data()));
         });
 
-    std::vector<Action> set;
+    std::vector<const Action*> set;
     bool ok = true;
     bool has_delivery = false;
     bool delivers_read = false;  // A delivery of help, sub-fin, busy or a detection message.
@@ -362,9 +373,9 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     for (const Action& a : all) {
       if (a.agent != i || a.kind == ActionKind::Carry) continue;
       if (a.kind == ActionKind::Deliver) has_delivery = true;
-      const Successors succ = successors_of(a);
+      const Successors& succ = successors_of(a);
       if (succ.empty()) continue;  // A no-op step: disabled.
-      set.push_back(a);
+      set.push_back(&a);
       const Envelope* popped = nullptr;
       if (a.kind == ActionKind::Deliver) {
         popped = &front_of(s, a);
@@ -441,7 +452,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
          (delivers_sub_fin && (me.phase == Phase::SReply || me.phase == Phase::RReply))))
       continue;
     if (has_delivery && !inbox_cannot_overflow_[i]) continue;
-    out = std::move(set);
+    for (const Action* a : set) take(*a);
     return true;
   }
   return false;
@@ -449,9 +460,9 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
 
 bool ObjectSortingModel::for_each_reduced_successor(const State& s, std::uint32_t reads,
                                                     SuccessorVisitor visit) const {
-  std::vector<Action> chosen;
+  StubbornSuccessors chosen;
   if (!reduction_applies(reads) || !stubborn_set(s, reads, chosen)) return false;
-  for (const Action& a : chosen) expand(s, a, visit);
+  for (const auto& [a, t] : chosen) visit(a, t);
   return true;
 }
 

@@ -270,16 +270,18 @@ TEST(CheckCommand, ThreadsAreReportedAndGiveTheSameCounts) {
 }
 
 TEST(CheckCommand, MemoryLimitHoldsInTheTerminationPhase) {
-  // The search itself fits in 120 MB; the termination graph would not (about 140 MB
-  // peak unbounded): the run stops before building it, incomplete, never holds.
+  // The search itself fits in 40 MB (about 24 MB); with the graph analysis on top it would
+  // not (about 30 MB peak unbounded, estimated higher): the whole space is explored, then
+  // the run stops before the analysis, incomplete, never holds.
   const auto r = run({"check", example("single-large.toml"), "--semantics", "async", "--strategy",
-                      "detection", "--property", "termination", "--memory-limit", "120",
+                      "detection", "--property", "termination", "--memory-limit", "40",
                       "--json", "--quiet"});
   EXPECT_EQ(r.exit, 3) << r.out << r.err;
   const auto j = last_line_json(r.out);
   EXPECT_EQ(j["bound"], "memory-limit");
 #ifdef NDEBUG  // Sanitizer builds add shadow memory the limit is checked against late.
-  EXPECT_LT(j["peak_memory_mb"].get<double>(), 120.0);
+  EXPECT_EQ(j["states"], 240143);  // The search was complete.
+  EXPECT_LT(j["peak_memory_mb"].get<double>(), 40.0);
 #endif
 }
 
