@@ -123,10 +123,10 @@ class ObjectSortingModel {
   void candidates(const State& s, std::vector<Action>& out) const;
   /// Visits every resolution of the choices of base action `a` (none if it is a no-op).
   void expand(const State& s, const Action& a, SuccessorVisitor visit) const;
-  using StubbornSuccessors = std::vector<std::pair<Action, State>>;
-  /// The successors of the stubborn set chosen for `s`, in the order `expand` gives them
-  /// action by action, or false (model/reduction.cpp).
-  bool stubborn_set(const State& s, std::uint32_t reads, StubbornSuccessors& out) const;
+  struct SuccessorMemo;
+  /// Chooses a stubborn set for `s`, or returns false; `memo` holds every candidate's
+  /// successors it built and the set's candidates (model/reduction.cpp).
+  bool stubborn_set(const State& s, std::uint32_t reads, SuccessorMemo& memo) const;
 
   World world_;
   StrategyTable strategies_;

@@ -93,7 +93,7 @@ template <class AgentOk, class ObjectOk, class SenderOk>
   return skipped && before == after;
 }
 
-using Successors = std::vector<std::pair<Action, WorldState>>;
+using Successors = std::span<const std::pair<Action, WorldState>>;
 
 /// The message `deliver(a.agent <- a.peer)` takes: the front of that pair's channel.
 [[nodiscard]] const Envelope& front_of(const WorldState& s, const Action& a) {
@@ -143,8 +143,38 @@ bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
          (reads & ~reduction_safe_reads) == 0;
 }
 
+/// The successors built while a stubborn set is chosen, by candidate action. Kept on the
+/// thread from one expansion to the next, so building them reuses the states' storage.
+struct ObjectSortingModel::SuccessorMemo {
+  struct Slot {
+    std::vector<std::pair<Action, WorldState>> items;  ///< The first `used` are current.
+    std::size_t used = 0;
+    bool built = false;
+  };
+  std::vector<Slot> slots;
+  std::vector<std::size_t> chosen;  ///< The set's candidates, by index.
+  bool busy = false;
+
+  void reset(std::size_t candidates) {
+    if (slots.size() < candidates) slots.resize(candidates);
+    for (std::size_t k = 0; k < candidates; ++k) slots[k].used = 0, slots[k].built = false;
+    chosen.clear();
+  }
+  void add(std::size_t k, const Action& a, const WorldState& t) {
+    Slot& slot = slots[k];
+    if (slot.used < slot.items.size()) {
+      slot.items[slot.used].first = a;
+      slot.items[slot.used].second = t;  // Reuses the storage of an earlier expansion's state.
+    } else {
+      slot.items.emplace_back(a, t);
+    }
+    ++slot.used;
+  }
+  [[nodiscard]] Successors of(std::size_t k) const { return {slots[k].items.data(), slots[k].used}; }
+};
+
 bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
-                                      StubbornSuccessors& out) const {
+                                      SuccessorMemo& memo) const {
   if (s.overflow || s.protocol_error) return false;
   const auto n = static_cast<std::size_t>(world_.agent_count());
   std::vector<Action> all;
@@ -152,21 +182,21 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
   const Facts f = facts_of(world_, s);
   const int words = world_.sub_fin_words();
   // Each candidate's successors are built once, for the checks and for the set's visit.
-  std::vector<Successors> memo(all.size());
-  std::vector<bool> built(all.size(), false);
-  auto successors_of = [&](const Action& a) -> const Successors& {
+  memo.reset(all.size());
+  auto index_of = [&](const Action& a) {
     const auto k = static_cast<std::size_t>(&a - all.data());
     assert(k < all.size());
-    if (!built[k]) {
-      expand(s, a, [&](const Action& r, const State& t) { memo[k].emplace_back(r, t); });
-      built[k] = true;
+    return k;
+  };
+  auto successors_of = [&](const Action& a) -> Successors {
+    const std::size_t k = index_of(a);
+    if (!memo.slots[k].built) {
+      expand(s, a, [&](const Action& r, const State& t) { memo.add(k, r, t); });
+      memo.slots[k].built = true;
     }
-    return memo[k];
+    return memo.of(k);
   };
-  // Takes `a`'s successors (built already) into the set.
-  auto take = [&](const Action& a) {
-    for (auto& st : memo[static_cast<std::size_t>(&a - all.data())]) out.push_back(std::move(st));
-  };
+  auto take = [&](const Action& a) { memo.chosen.push_back(index_of(a)); };
   auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, s, a)); };
   // Whether waiting agent k could leave its group (Lin & Hsu §4.2: a waiting agent helps
   // another): when-help admits its state, and select-help takes some set of the helps it
@@ -217,7 +247,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     for (const Envelope& e : s.in_flight)
       if (e.kind == MessageKind::Help && e.object == o && member[e.to]) ok = false;
     if (!ok) continue;
-    const Successors& succ = successors_of(a);
+    const Successors succ = successors_of(a);
     if (succ.size() != 1) continue;
     const bool local = footprint_within(
         s, succ[0].second, [&](std::size_t m) { return member[m]; },
@@ -248,7 +278,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         (e.kind == MessageKind::Help && me.phase == Phase::Finish) ||
         (e.kind == MessageKind::WillHelp && !gathering);
     if (!passive || !inbox_cannot_overflow_[i]) continue;
-    const Successors& succ = successors_of(a);
+    const Successors succ = successors_of(a);
     if (succ.size() != 1) continue;
     const bool local = footprint_within(
         s, succ[0].second, [&](std::size_t x) { return x == i; },
@@ -373,7 +403,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     for (const Action& a : all) {
       if (a.agent != i || a.kind == ActionKind::Carry) continue;
       if (a.kind == ActionKind::Deliver) has_delivery = true;
-      const Successors& succ = successors_of(a);
+      const Successors succ = successors_of(a);
       if (succ.empty()) continue;  // A no-op step: disabled.
       set.push_back(&a);
       const Envelope* popped = nullptr;
@@ -460,9 +490,19 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
 
 bool ObjectSortingModel::for_each_reduced_successor(const State& s, std::uint32_t reads,
                                                     SuccessorVisitor visit) const {
-  StubbornSuccessors chosen;
-  if (!reduction_applies(reads) || !stubborn_set(s, reads, chosen)) return false;
-  for (const auto& [a, t] : chosen) visit(a, t);
+  if (!reduction_applies(reads)) return false;
+  // One memo per thread; a nested call (a visitor that asks again) gets its own.
+  thread_local SuccessorMemo shared;
+  SuccessorMemo own;
+  SuccessorMemo& memo = shared.busy ? own : shared;
+  memo.busy = true;
+  struct Release {
+    bool& busy;
+    ~Release() { busy = false; }
+  } release{memo.busy};
+  if (!stubborn_set(s, reads, memo)) return false;
+  for (const std::size_t k : memo.chosen)
+    for (const auto& [a, t] : memo.of(k)) visit(a, t);
   return true;
 }
 
