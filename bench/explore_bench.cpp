@@ -163,9 +163,9 @@ void report(benchmark::State& state, const CheckResult& last, double states, dou
   state.counters["transitions"] = Counter(static_cast<double>(st.transitions));
   state.counters["states_per_second"] = Counter(seconds > 0 ? states / seconds : 0.0);
   state.counters["bytes_per_state"] = Counter(per_state);
-  state.counters["encoded_bytes_per_state"] = Counter(encoded_per_state);
-  state.counters["overhead_ratio"] =
-      Counter(encoded_per_state > 0 ? per_state / encoded_per_state : 0.0);
+  // The store keeps each distinct part once (docs/model.md "State encoding"): these bytes
+  // are what the parts themselves take, per state.
+  state.counters["part_bytes_per_state"] = Counter(encoded_per_state);
   state.counters["complete"] = Counter(last.verdict == Verdict::Incomplete ? 0.0 : 1.0);
 }
 

@@ -1,16 +1,26 @@
 #include "checker/concurrent_state_store.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cstring>
 #include <stdexcept>
 
 #include "checker/hash.hpp"
 #include "checker/length_prefix.hpp"
+#include "checker/page_memory.hpp"
 
 namespace sortcheck::checker {
 
 namespace {
 constexpr std::size_t initial_slots = 64;  // Per shard.
+constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
+[[nodiscard]] PageBuffer<std::uint64_t> empty_table(std::size_t slots) {
+  auto table = allocate_pages<std::uint64_t>(slots);
+  std::fill(table.get(), table.get() + slots, empty_slot);
+  return table;
+}
+[[nodiscard]] std::uint32_t tag_of(std::uint64_t slot) { return static_cast<std::uint32_t>(slot >> 32); }
+[[nodiscard]] StateId id_of(std::uint64_t slot) { return static_cast<StateId>(slot); }
 }  // namespace
 
 ConcurrentStateStore::ConcurrentStateStore(std::size_t workers)
@@ -18,8 +28,7 @@ ConcurrentStateStore::ConcurrentStateStore(std::size_t workers)
       arenas_(workers == 0 ? 1 : workers),
       record_blocks_(std::make_unique<std::atomic<Record*>[]>(record_blocks)) {
   for (std::size_t k = 0; k < shards; ++k) {
-    shards_[k].table.assign(initial_slots, no_state);
-    shards_[k].tags.assign(initial_slots, 0);
+    shards_[k].table = empty_table(initial_slots);
     shards_[k].mask = initial_slots - 1;
   }
   for (std::size_t b = 0; b < record_blocks; ++b)
@@ -64,11 +73,11 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
   // rehashes from the tags alone, never touching the states.
   const auto tag = static_cast<std::uint32_t>(h >> shard_bits);
   const std::lock_guard lock(shard.mutex);
-  if ((shard.count + 1) * 4 > shard.table.size() * 3) grow(shard);
+  if ((shard.count + 1) * 4 > (shard.mask + 1) * 3) grow(shard);
   for (std::size_t slot = tag & shard.mask;; slot = (slot + 1) & shard.mask) {
-    const StateId id = shard.table[slot];
-    if (id == no_state) break;
-    if (shard.tags[slot] == tag && equal(id, bytes)) return {id, false};
+    const std::uint64_t entry = shard.table[slot];
+    if (entry == empty_slot) break;
+    if (tag_of(entry) == tag && equal(id_of(entry), bytes)) return {id_of(entry), false};
   }
   // New: append to this worker's arena, take an id, publish it in the shard.
   std::uint8_t prefix[max_length_prefix];
@@ -90,27 +99,24 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
   arena.payload += bytes.size();
   set_record(id, {p, parent});
   std::size_t slot = tag & shard.mask;
-  while (shard.table[slot] != no_state) slot = (slot + 1) & shard.mask;
-  shard.table[slot] = id;
-  shard.tags[slot] = tag;
+  while (shard.table[slot] != empty_slot) slot = (slot + 1) & shard.mask;
+  shard.table[slot] = static_cast<std::uint64_t>(tag) << 32 | id;
   ++shard.count;
   return {id, true};
 }
 
 void ConcurrentStateStore::grow(Shard& shard) {
-  const std::size_t slots = shard.table.size() * 2;
-  std::vector<StateId> table(slots, no_state);
-  std::vector<std::uint32_t> tags(slots, 0);
-  const std::size_t mask = slots - 1;
-  for (std::size_t old = 0; old < shard.table.size(); ++old) {
-    if (shard.table[old] == no_state) continue;
-    std::size_t slot = shard.tags[old] & mask;
-    while (table[slot] != no_state) slot = (slot + 1) & mask;
-    table[slot] = shard.table[old];
-    tags[slot] = shard.tags[old];
+  // The home is the tag's low bits: growing re-homes every slot from itself.
+  const std::size_t slots = (shard.mask + 1) * 2, mask = slots - 1;
+  auto table = empty_table(slots);
+  for (std::size_t old = 0; old <= shard.mask; ++old) {
+    const std::uint64_t entry = shard.table[old];
+    if (entry == empty_slot) continue;
+    std::size_t slot = tag_of(entry) & mask;
+    while (table[slot] != empty_slot) slot = (slot + 1) & mask;
+    table[slot] = entry;
   }
   shard.table = std::move(table);
-  shard.tags = std::move(tags);
   shard.mask = mask;
 }
 
@@ -120,8 +126,7 @@ std::size_t ConcurrentStateStore::memory_bytes() const {
     if (record_blocks_[b].load(std::memory_order_relaxed) != nullptr)
       total += records_per_block * sizeof(Record);
   for (std::size_t k = 0; k < shards; ++k)
-    total += shards_[k].table.capacity() * sizeof(StateId) +
-             shards_[k].tags.capacity() * sizeof(std::uint32_t);
+    total += (shards_[k].mask + 1) * sizeof(std::uint64_t);
   for (const Arena& a : arenas_)
     total += a.blocks.size() * block_bytes + a.blocks.capacity() * sizeof(void*);
   return total;

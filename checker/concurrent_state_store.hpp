@@ -57,11 +57,12 @@ class ConcurrentStateStore {
   static constexpr std::size_t shards = std::size_t{1} << shard_bits;
   static constexpr std::size_t block_bytes = std::size_t{1} << 20;
 
+  /// A slot is one word, the 32 hash bits above the shard's beside the id, so a probe
+  /// touches one cache line (empty: all ones).
   struct alignas(64) Shard {
     std::mutex mutex;
-    std::vector<StateId> table;       // slot -> id, or no_state
-    std::vector<std::uint32_t> tags;  // slot -> 32 hash bits above the shard's
-    std::size_t mask = 0;
+    PageBuffer<std::uint64_t> table;
+    std::size_t mask = 0;  ///< Slots - 1.
     std::size_t count = 0;
   };
   struct alignas(64) Arena {
