@@ -28,7 +28,8 @@ namespace detail {
 
 using Clock = std::chrono::steady_clock;
 
-/// Prints "states, states/s, depth, frontier" about once a second, as SPIN and TLC do.
+/// Prints "states, states/s, depth, frontier, memory" about once a second, as SPIN and TLC
+/// do, and says when the search gives way to the termination analysis.
 class Progress {
  public:
   Progress(std::FILE* out, Clock::time_point start) : out_(out), start_(start), last_(start) {}
@@ -38,9 +39,19 @@ class Progress {
     if (out_ == nullptr || now - last_ < std::chrono::seconds(1)) return;
     last_ = now;
     const double secs = std::chrono::duration<double>(now - start_).count();
-    std::fprintf(out_, "progress: %llu states, %.0f states/s, depth %u, frontier %zu, %.0fs\n",
+    std::fprintf(out_,
+                 "progress: %llu states, %.0f states/s, depth %u, frontier %zu, %.0f MB, %.0fs\n",
                  static_cast<unsigned long long>(states), static_cast<double>(states) / secs, depth,
-                 frontier, secs);
+                 frontier, static_cast<double>(current_rss_bytes()) / 1e6, secs);
+    std::fflush(out_);
+  }
+
+  /// The search is over; the graph analysis of `termination` starts (it prints nothing else).
+  void termination(std::size_t states, std::size_t edges) const {
+    if (out_ == nullptr) return;
+    const double secs = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::fprintf(out_, "progress: search done at %.0fs; checking termination on %zu states, %zu edges\n",
+                 secs, states, edges);
     std::fflush(out_);
   }
 
@@ -399,6 +410,7 @@ template <StorableSystem M>
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
+    progress.termination(store.size(), edges.size());
     const auto outcome =
         check_termination(store.size(), edges, ends, detail::termination_budget(options));
     if (outcome.out_of_memory) {

@@ -249,6 +249,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return std::tie(a.from, a.action) < std::tie(b.from, b.action);
     });
     std::sort(ends.begin(), ends.end());
+    progress.termination(store.size(), edges.size());
     const auto outcome =
         check_termination(store.size(), edges, ends, termination_budget(options));
     if (outcome.out_of_memory) {
