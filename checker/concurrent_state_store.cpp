@@ -1,6 +1,5 @@
 #include "checker/concurrent_state_store.hpp"
 
-#include <algorithm>
 #include <cassert>
 #include <cstring>
 #include <stdexcept>
@@ -14,12 +13,9 @@ namespace sortcheck::checker {
 namespace {
 constexpr std::size_t initial_slots = 64;  // Per shard.
 constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
-[[nodiscard]] PageBuffer<std::uint64_t> empty_table(std::size_t slots) {
-  auto table = allocate_pages<std::uint64_t>(slots);
-  std::fill(table.get(), table.get() + slots, empty_slot);
-  return table;
+[[nodiscard]] std::uint32_t tag_of(std::uint64_t slot) {
+  return static_cast<std::uint32_t>(slot >> 32);
 }
-[[nodiscard]] std::uint32_t tag_of(std::uint64_t slot) { return static_cast<std::uint32_t>(slot >> 32); }
 [[nodiscard]] StateId id_of(std::uint64_t slot) { return static_cast<StateId>(slot); }
 }  // namespace
 
@@ -28,7 +24,7 @@ ConcurrentStateStore::ConcurrentStateStore(std::size_t workers)
       arenas_(workers == 0 ? 1 : workers),
       record_blocks_(std::make_unique<std::atomic<Record*>[]>(record_blocks)) {
   for (std::size_t k = 0; k < shards; ++k) {
-    shards_[k].table = empty_table(initial_slots);
+    shards_[k].table = filled_pages(initial_slots, empty_slot);
     shards_[k].mask = initial_slots - 1;
   }
   for (std::size_t b = 0; b < record_blocks; ++b)
@@ -108,7 +104,7 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
 void ConcurrentStateStore::grow(Shard& shard) {
   // The home is the tag's low bits: growing re-homes every slot from itself.
   const std::size_t slots = (shard.mask + 1) * 2, mask = slots - 1;
-  auto table = empty_table(slots);
+  auto table = filled_pages(slots, empty_slot);
   for (std::size_t old = 0; old <= shard.mask; ++old) {
     const std::uint64_t entry = shard.table[old];
     if (entry == empty_slot) continue;

@@ -10,8 +10,10 @@
 #include <cassert>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "checker/options.hpp"
@@ -50,7 +52,8 @@ class Progress {
   void termination(std::size_t states, std::size_t edges) const {
     if (out_ == nullptr) return;
     const double secs = std::chrono::duration<double>(Clock::now() - start_).count();
-    std::fprintf(out_, "progress: search done at %.0fs; checking termination on %zu states, %zu edges\n",
+    std::fprintf(out_,
+                 "progress: search done at %.0fs; checking termination on %zu states, %zu edges\n",
                  secs, states, edges);
     std::fflush(out_);
   }
@@ -122,7 +125,7 @@ void fill_final_stats(Stats& stats, const Store& store, Clock::time_point start)
   return used < limit ? limit - used : 0;
 }
 
-/// Follows parents from `id` back to an initial state (in a `StateStore` or a
+/// Follows parents from `id` back to an initial state (in a `SearchStore` or a
 /// `ConcurrentStateStore`).
 template <class Store>
 [[nodiscard]] std::vector<std::uint32_t> path_to(const Store& store, StateId id) {
@@ -231,7 +234,6 @@ bool expand_state(const M& model, const typename M::State& s, StateId id, bool r
   return reduced_here;
 }
 
-
 /// Fills `result` with termination's counterexample `v`, for the property named `name`.
 template <class Store>
 void report_termination(CheckResult& result, const Store& store, const TerminationViolation& v,
@@ -248,6 +250,30 @@ void report_termination(CheckResult& result, const Store& store, const Terminati
   else
     result.detail = fmt_no_way(first_bad, !v.cycle.empty());
   result.property = name;
+}
+
+/// After a complete search: the termination analysis of the graph (`edges`, valid ends
+/// `ends`) within what `--memory-limit` leaves. Returns `Incomplete` (the analysis would
+/// pass the limit) or `Violated` (with the counterexample in `result`), or nothing when
+/// termination holds.
+template <class Store>
+[[nodiscard]] std::optional<Verdict> judge_termination(CheckResult& result, const Store& store,
+                                                       std::span<const Edge> edges,
+                                                       std::span<const StateId> ends,
+                                                       const CheckOptions& options,
+                                                       const Progress& progress,
+                                                       std::string_view name) {
+  progress.termination(store.size(), edges.size());
+  const auto outcome = check_termination(store.size(), edges, ends, termination_budget(options));
+  if (outcome.out_of_memory) {
+    result.incomplete_reason = "memory-limit";
+    return Verdict::Incomplete;
+  }
+  if (outcome.violation) {
+    report_termination(result, store, *outcome.violation, name);
+    return Verdict::Violated;
+  }
+  return std::nullopt;
 }
 
 /// The parallel BFS (checker/parallel_explorer.hpp), for `options.threads > 1`.
@@ -299,7 +325,8 @@ template <StorableSystem M>
     if (options.graph != nullptr) {  // The drawing: the store's states and the edge list.
       options.graph->total_states = store.size();
       if (options.graph->max_states == 0 || store.size() <= options.graph->max_states) {
-        for (StateId v = 0; v < store.size(); ++v) store.read(v, options.graph->states.emplace_back());
+        for (StateId v = 0; v < store.size(); ++v)
+          store.read(v, options.graph->states.emplace_back());
         for (const Edge& e : edges) options.graph->arcs.push_back({e.from, e.to});
       }
     }
@@ -410,17 +437,9 @@ template <StorableSystem M>
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
-    progress.termination(store.size(), edges.size());
-    const auto outcome =
-        check_termination(store.size(), edges, ends, detail::termination_budget(options));
-    if (outcome.out_of_memory) {
-      result.incomplete_reason = "memory-limit";
-      return finish(Verdict::Incomplete);
-    }
-    if (outcome.violation) {
-      detail::report_termination(result, store, *outcome.violation, terminates->name);
-      return finish(Verdict::Violated);
-    }
+    if (const auto verdict = detail::judge_termination(result, store, edges, ends, options,
+                                                       progress, terminates->name))
+      return finish(*verdict);
   }
   return finish(Verdict::Holds);
 }

@@ -2,6 +2,7 @@
 /// Uninitialised memory for the stores' big arrays, on transparent huge pages where the
 /// system offers them.
 
+#include <algorithm>
 #include <cstdlib>
 #include <new>
 
@@ -25,6 +26,14 @@ template <class T>
   if (align == huge_page) madvise(p, bytes, MADV_HUGEPAGE);  // Only a hint.
 #endif
   return PageBuffer<T>(static_cast<T*>(p));
+}
+
+/// `count` values of T, each `value`: a hash table's empty slots.
+template <class T>
+[[nodiscard]] PageBuffer<T> filled_pages(std::size_t count, T value) {
+  auto buffer = allocate_pages<T>(count);
+  std::fill(buffer.get(), buffer.get() + count, value);
+  return buffer;
 }
 
 }  // namespace sortcheck::checker

@@ -249,17 +249,9 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return std::tie(a.from, a.action) < std::tie(b.from, b.action);
     });
     std::sort(ends.begin(), ends.end());
-    progress.termination(store.size(), edges.size());
-    const auto outcome =
-        check_termination(store.size(), edges, ends, termination_budget(options));
-    if (outcome.out_of_memory) {
-      result.incomplete_reason = "memory-limit";
-      return finish(Verdict::Incomplete);
-    }
-    if (outcome.violation) {
-      report_termination(result, store, *outcome.violation, terminates->name);
-      return finish(Verdict::Violated);
-    }
+    if (const auto verdict =
+            judge_termination(result, store, edges, ends, options, progress, terminates->name))
+      return finish(*verdict);
   }
   return finish(Verdict::Holds);
 }

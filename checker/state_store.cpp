@@ -4,7 +4,6 @@
 #include <cassert>
 #include <cstdlib>
 #include <cstring>
-#include <new>
 #include <stdexcept>
 
 #include "checker/hash.hpp"
@@ -22,9 +21,7 @@ void PageFree::operator()(void* p) const noexcept { std::free(p); }
 // ---- HashIndex -------------------------------------------------------------------------
 
 PageBuffer<std::uint64_t> HashIndex::empty_table(std::size_t slots) {
-  auto table = allocate_pages<std::uint64_t>(slots);
-  std::fill(table.get(), table.get() + slots, empty_slot);
-  return table;
+  return filled_pages(slots, empty_slot);
 }
 
 HashIndex::HashIndex()
@@ -71,7 +68,8 @@ std::uint64_t ByteTable::append(std::span<const std::uint8_t> bytes) {
   if (need > block_bytes) throw std::length_error("a state's encoding exceeds 2 MiB");
   if (arena_used_ + need > arena_capacity_) {
     // Blocks grow from 4 KiB to 2 MiB: a store of many small tables stays small.
-    arena_capacity_ = std::max(need, std::min(block_bytes, std::size_t{4096} << std::min<std::size_t>(arena_.size(), 9)));
+    const std::size_t next = std::size_t{4096} << std::min<std::size_t>(arena_.size(), 9);
+    arena_capacity_ = std::max(need, std::min(block_bytes, next));
     arena_.push_back(allocate_pages<std::uint8_t>(arena_capacity_));
     arena_bytes_ += arena_capacity_;
     arena_used_ = 0;
@@ -103,8 +101,8 @@ std::pair<StateId, bool> ByteTable::insert(std::span<const std::uint8_t> bytes, 
 }
 
 std::size_t ByteTable::memory_bytes() const {
-  return arena_bytes_ + arena_.capacity() * sizeof(void*) +
-         where_.memory_bytes() + index_.memory_bytes();
+  return arena_bytes_ + arena_.capacity() * sizeof(void*) + where_.memory_bytes() +
+         index_.memory_bytes();
 }
 
 // ---- StateStore ------------------------------------------------------------------------

@@ -3,11 +3,11 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/reverse_graph.hpp>
+#include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 #include <boost/iterator/function_output_iterator.hpp>
 #include <boost/iterator/transform_iterator.hpp>
-#include <boost/graph/reverse_graph.hpp>
-#include <boost/graph/strong_components.hpp>
 #include <cassert>
 #include <deque>
 
@@ -105,7 +105,8 @@ bool acyclic_with_valid_sinks(std::size_t states, std::span<const Edge> edges,
   const auto as_pair = [](const Edge& e) { return std::pair<StateId, StateId>(e.from, e.to); };
   const Rows g(boost::edges_are_unsorted_multi_pass,
                boost::make_transform_iterator(edges.begin(), as_pair),
-               boost::make_transform_iterator(edges.end(), as_pair), static_cast<StateId>(states));
+               boost::make_transform_iterator(edges.end(), as_pair),
+               static_cast<StateId>(states));
   try {
     boost::topological_sort(g, boost::make_function_output_iterator([](StateId) {}));
   } catch (const boost::not_a_dag&) {
@@ -163,9 +164,11 @@ std::optional<TerminationViolation> find_violation(std::size_t states,
 
 TerminationOutcome check_termination(std::size_t states, std::span<const Edge> edges,
                                      std::span<const StateId> ends, std::size_t budget_bytes) {
-  if (acyclic_check_memory_bytes(states, edges.size()) > budget_bytes) return {.out_of_memory = true};
+  if (acyclic_check_memory_bytes(states, edges.size()) > budget_bytes)
+    return {.out_of_memory = true};
   if (acyclic_with_valid_sinks(states, edges, ends)) return {};
-  if (termination_memory_bytes(states, edges.size()) > budget_bytes) return {.out_of_memory = true};
+  if (termination_memory_bytes(states, edges.size()) > budget_bytes)
+    return {.out_of_memory = true};
   auto violation = find_violation(states, edges, ends);
   // The light pass found a cycle or a bad end, so the full analysis finds it too.
   assert(violation.has_value());

@@ -35,7 +35,6 @@ class TreeStore {
   void read(StateId id, std::vector<std::uint8_t>& out);
   [[nodiscard]] Parent parent(StateId id) const { return parents_[id]; }
   [[nodiscard]] std::size_t size() const { return parents_.size(); }
-  [[nodiscard]] std::size_t parts() const { return leaves_.size(); }
 
   /// Bytes held by the store's own containers (parts, nodes, parents, tables).
   [[nodiscard]] std::size_t memory_bytes() const;
@@ -50,7 +49,6 @@ class TreeStore {
    public:
     std::pair<StateId, bool> insert(std::uint64_t pair);
     [[nodiscard]] std::uint64_t pair(StateId id) const { return pairs_[id]; }
-    [[nodiscard]] std::size_t size() const { return pairs_.size(); }
     [[nodiscard]] std::size_t memory_bytes() const {
       return pairs_.memory_bytes() + index_.memory_bytes();
     }
@@ -68,8 +66,10 @@ class TreeStore {
   Ref build(std::size_t lo, std::size_t hi);
   /// Appends the bytes under `ref`, whose id is `id`, recording the ids met in base_ids_.
   void append(Ref ref, StateId id, std::vector<std::uint8_t>& out);
+  /// Where `ref`'s id lies in ids_ and base_ids_: leaves first, then nodes.
   [[nodiscard]] std::size_t slot_of(Ref ref) const {
-    return ref < 0 ? static_cast<std::size_t>(-ref - 1) : leaves_.size() + static_cast<std::size_t>(ref);
+    return ref < 0 ? static_cast<std::size_t>(-ref - 1)
+                   : leaves_.size() + static_cast<std::size_t>(ref);
   }
 
   std::vector<ByteTable> leaves_;

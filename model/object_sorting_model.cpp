@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cassert>
-#include <optional>
 #include <stdexcept>
 
 #include "model/engine.hpp"
 #include "model/state_codec.hpp"
+#include "model/thread_scratch.hpp"
 
 namespace sortcheck::model {
 
@@ -116,23 +116,11 @@ void ObjectSortingModel::candidates(const State& s, std::vector<Action>& out) co
 }
 
 void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor visit) const {
-  // Scratch reused across calls on this thread, so an expansion allocates nothing; a nested
-  // call (a visitor that asks for actions) gets its own.
-  struct Scratch {
-    std::vector<Action> base;
-    bool busy = false;
-  };
-  thread_local Scratch shared;
-  Scratch own;
-  Scratch& scratch = shared.busy ? own : shared;
-  struct Busy {
-    bool& flag;
-    explicit Busy(bool& f) : flag(f) { flag = true; }
-    ~Busy() { flag = false; }
-  } busy(scratch.busy);
-  scratch.base.clear();
-  candidates(s, scratch.base);
-  for (const Action& a : scratch.base) expand(s, a, visit);
+  // Reused across calls on this thread, so an expansion allocates nothing.
+  ThreadScratch<std::vector<Action>> base;
+  base->clear();
+  candidates(s, *base);
+  for (const Action& a : *base) expand(s, a, visit);
 }
 
 void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisitor visit) const {
@@ -144,15 +132,8 @@ void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisito
 #endif
     return;
   }
-  thread_local State shared_next;
-  thread_local int depth = 0;
-  std::optional<State> own_next;  // Built only for a nested call: zeroing it costs.
-  State& next = depth == 0 ? shared_next : own_next.emplace();
-  ++depth;
-  struct Leave {
-    int& d;
-    ~Leave() { --d; }
-  } leave{depth};
+  ThreadScratch<State> scratch;  // Reused across calls on this thread.
+  State& next = *scratch;
   OdometerChooser chooser;
   do {
     next = s;  // Copy-assignment reuses the scratch state's storage.

@@ -17,6 +17,7 @@
 
 #include "model/engine.hpp"
 #include "model/object_sorting_model.hpp"
+#include "model/thread_scratch.hpp"
 
 namespace sortcheck::model {
 
@@ -151,13 +152,13 @@ struct ObjectSortingModel::SuccessorMemo {
     std::size_t used = 0;
     bool built = false;
   };
-  std::vector<Slot> slots;
+  std::vector<Action> candidates;  ///< The state's actions before their choices.
+  std::vector<Slot> slots;         ///< By candidate.
   std::vector<std::size_t> chosen;  ///< The set's candidates, by index.
-  bool busy = false;
 
-  void reset(std::size_t candidates) {
-    if (slots.size() < candidates) slots.resize(candidates);
-    for (std::size_t k = 0; k < candidates; ++k) slots[k].used = 0, slots[k].built = false;
+  void reset(std::size_t count) {
+    if (slots.size() < count) slots.resize(count);
+    for (std::size_t k = 0; k < count; ++k) slots[k].used = 0, slots[k].built = false;
     chosen.clear();
   }
   void add(std::size_t k, const Action& a, const WorldState& t) {
@@ -170,14 +171,17 @@ struct ObjectSortingModel::SuccessorMemo {
     }
     ++slot.used;
   }
-  [[nodiscard]] Successors of(std::size_t k) const { return {slots[k].items.data(), slots[k].used}; }
+  [[nodiscard]] Successors of(std::size_t k) const {
+    return {slots[k].items.data(), slots[k].used};
+  }
 };
 
 bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
                                       SuccessorMemo& memo) const {
   if (s.overflow || s.protocol_error) return false;
   const auto n = static_cast<std::size_t>(world_.agent_count());
-  std::vector<Action> all;
+  std::vector<Action>& all = memo.candidates;
+  all.clear();
   candidates(s, all);
   const Facts f = facts_of(world_, s);
   const int words = world_.sub_fin_words();
@@ -491,18 +495,10 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
 bool ObjectSortingModel::for_each_reduced_successor(const State& s, std::uint32_t reads,
                                                     SuccessorVisitor visit) const {
   if (!reduction_applies(reads)) return false;
-  // One memo per thread; a nested call (a visitor that asks again) gets its own.
-  thread_local SuccessorMemo shared;
-  SuccessorMemo own;
-  SuccessorMemo& memo = shared.busy ? own : shared;
-  memo.busy = true;
-  struct Release {
-    bool& busy;
-    ~Release() { busy = false; }
-  } release{memo.busy};
-  if (!stubborn_set(s, reads, memo)) return false;
-  for (const std::size_t k : memo.chosen)
-    for (const auto& [a, t] : memo.of(k)) visit(a, t);
+  ThreadScratch<SuccessorMemo> memo;  // Reused across calls on this thread.
+  if (!stubborn_set(s, reads, *memo)) return false;
+  for (const std::size_t k : memo->chosen)
+    for (const auto& [a, t] : memo->of(k)) visit(a, t);
   return true;
 }
 
