@@ -60,6 +60,39 @@ void write_file(const std::string& path, const std::string& text) {
   throw UsageError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
 }
 
+/// The reading a check runs under: the scenario's [variants], then `--detection`, then each
+/// `--variant KEY=VALUE` in order.
+[[nodiscard]] model::Readings readings_of(const model::Scenario& scenario, const CheckRequest& req,
+                                          const model::StrategyTable& strategy,
+                                          std::ostream& err) {
+  model::Readings r = scenario.readings;
+  if (req.detection != "timeout") (void)model::set_variant(r, "detection", req.detection);
+  for (const std::string& kv : req.variants) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError(fmt::format("--variant {}: expected KEY=VALUE (see 'sortcheck variants')", kv));
+    if (const std::string error = model::set_variant(r, kv.substr(0, eq), kv.substr(eq + 1));
+        !error.empty())
+      throw UsageError("--variant " + kv + ": " + error);
+  }
+  if (r.detection != model::DetectionMode::Timeout &&
+      strategy.handling != model::DeadlockHandling::Detection)
+    throw UsageError("--detection applies to --strategy detection only (as does variant detection)");
+  // A reading of another strategy set's rule changes nothing here: say so.
+  const model::Readings defaults;
+  if (r.priority_leave != defaults.priority_leave && strategy.name != "priority")
+    err << "note: variant priority-leave applies to --strategy priority; no effect here\n";
+  if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
+    err << "note: variant feasible-l applies to --strategy feasible; no effect here\n";
+  return r;
+}
+
+/// "defaults" or the readings that differ from them, for summaries.
+[[nodiscard]] std::string readings_text(const model::Readings& r) {
+  const auto changed = model::non_default_readings(r);
+  return changed.empty() ? std::string("defaults") : fmt::format("{}", fmt::join(changed, " "));
+}
+
 /// Messages by kind along one run: the counterexample, else a shortest finishing run
 /// (Lin & Hsu §4.2-§4.3 compare schemes by the messages they send).
 struct RunMessages {
@@ -76,8 +109,8 @@ struct ReductionReport {
 
 /// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
 void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
-                   const properties::Selection& sel, const RunMessages& messages,
-                   const ReductionReport& reduction, bool json) {
+                   const model::Readings& readings, const properties::Selection& sel,
+                   const RunMessages& messages, const ReductionReport& reduction, bool json) {
   const auto& st = r.stats;
   nlohmann::json j = {
       {"result", checker::verdict_name(r.verdict)},
@@ -103,7 +136,8 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (!r.detail.empty()) j["detail"] = r.detail;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
-  if (req.strategy == "detection") j["detection"] = req.detection;
+  if (req.strategy == "detection") j["detection"] = model::variant_value(readings, "detection");
+  j["readings"] = readings_json(readings);
   if (!messages.run.empty()) {
     nlohmann::json counts = {{"run", messages.run}};
     for (std::size_t k = 0; k < messages.counts.size(); ++k)
@@ -126,7 +160,9 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   if (!sel.not_checked.empty())
     out << fmt::format("not checked: {}\n", fmt::join(sel.not_checked, ","));
   out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
-  if (req.strategy == "detection") out << fmt::format("detection: {}\n", req.detection);
+  if (req.strategy == "detection")
+    out << fmt::format("detection: {}\n", model::variant_value(readings, "detection"));
+  out << fmt::format("readings: {}\n", readings_text(readings));
   out << fmt::format("reduction: {}\n", reduction.name);
   if (st.reduced)
     out << fmt::format("reduced_expansions: {} of {}\n", st.reduced_expanded, st.expanded);
@@ -177,8 +213,6 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
   const auto strategy = strategy_named(req.strategy);
   if (req.detection != "timeout" && req.detection != "probe")
     throw UsageError(fmt::format("unknown detection '{}' (expected timeout|probe)", req.detection));
-  if (req.detection != "timeout" && strategy.handling != model::DeadlockHandling::Detection)
-    throw UsageError("--detection applies to --strategy detection only");
   auto selection = properties::select(req.properties);
   std::string not_applicable;
   if (semantics == model::Semantics::Async && !selection.sync_only().empty() && selection.all) {
@@ -194,11 +228,11 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
         fmt::format("--property {}: read off the sync clock, these claims do not apply under async "
                     "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time",
                     fmt::join(selection.sync_only(), ", ")));
+  const model::Readings readings = readings_of(scenario, req, strategy, err);
   const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
                              {.semantics = semantics,
                               .latency = req.latency,
-                              .detection = req.detection == "probe" ? model::DetectionMode::Probe
-                                                                    : model::DetectionMode::Timeout,
+                              .readings = readings,
                               .monitors = selection.needs_monitors()});
   if (!not_applicable.empty())
     err << fmt::format("note: {} do not apply under async, not checked\n", not_applicable);
@@ -299,7 +333,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
   RunMessages messages;
   if (run)
     messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run)};
-  print_summary(out, result, req, selection, messages, reduction, req.json);
+  print_summary(out, result, req, m.options().readings, selection, messages, reduction, req.json);
   if (reduction.audit == "disagrees") return exit_violated;
   switch (result.verdict) {
     case checker::Verdict::Holds: return exit_holds;
@@ -310,6 +344,18 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
 }
 
 }  // namespace
+
+int run_variants(std::ostream& out) {
+  out << "Readings of the rules Lin & Hsu leave open. Set with --variant KEY=VALUE or a\n"
+         "[variants] table in a scenario or family file; the first value is the default.\n";
+  for (const auto& v : model::variant_catalogue()) {
+    out << fmt::format("\n{}: {}  (default {})\n", v.key, fmt::join(v.values, " | "),
+                       v.values.front());
+    out << fmt::format("  applies: {}\n  reads:   {}\n  values:  {}\n", v.applies, v.passage,
+                       v.meaning);
+  }
+  return exit_holds;
+}
 
 int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err) {
   try {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace sortcheck::cli {
 
@@ -16,6 +17,8 @@ struct CheckRequest {
   std::string semantics = "sync";
   int latency = 1;
   std::string detection = "timeout";  ///< `detection` set: timeout|probe (Lin & Hsu §4.1).
+  /// KEY=VALUE readings (model/readings.hpp), applied over the scenario's [variants].
+  std::vector<std::string> variants;
   std::string properties = "safety,deadlock,stuck";
   std::string search = "bfs";
   /// Worker threads; 0 = all cores. 1 by default: on this 2-core machine the parallel
@@ -36,6 +39,9 @@ struct CheckRequest {
 };
 
 [[nodiscard]] int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err);
+/// `sortcheck variants`: every variant with its values (default first), where it applies,
+/// the passage it reads and what each value means.
+[[nodiscard]] int run_variants(std::ostream& out);
 [[nodiscard]] int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err);
 
 }  // namespace sortcheck::cli

@@ -29,6 +29,12 @@ int main(int argc, char** argv) {
                    "--strategy detection only: timeout (2(N-1)MTT) or probe (is-blocked)")
       ->capture_default_str();
   check
+      ->add_option("--variant", req.variants,
+                   "KEY=VALUE, repeatable: a reading of an open rule of the paper, over the "
+                   "scenario's [variants] ('sortcheck variants' lists them)")
+      ->take_all()
+      ->allow_extra_args(false);
+  check
       ->add_option(
           "--property", req.properties,
           "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
@@ -76,6 +82,9 @@ int main(int argc, char** argv) {
   bool sweep_quiet = false;
   sweep->add_flag("--quiet", sweep_quiet, "no progress line on stderr");
 
+  auto* variants = app.add_subcommand(
+      "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -89,6 +98,7 @@ int main(int argc, char** argv) {
   }
   req.progress = !quiet;
   if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
+  if (variants->parsed()) return cli::run_variants(std::cout);
   if (sweep->parsed()) {
     sweep_req.progress = !sweep_quiet;
     return cli::run_sweep(sweep_req, std::cout, std::cerr);

@@ -118,14 +118,27 @@ struct Illegal : std::runtime_error {
     detection = field(root, "detection", json::value_t::string, "trace").get<std::string>();
   if (detection != "timeout" && detection != "probe")
     throw Malformed("trace: unknown detection " + detection);
+  // Optional: traces written before readings were named ran under the defaults.
+  model::Readings readings;
+  (void)model::set_variant(readings, "detection", detection);
+  if (root.contains("readings"))
+    for (const auto& [key, value] :
+         field(root, "readings", json::value_t::object, "trace").items()) {
+      if (!value.is_string()) throw Malformed(fmt::format("trace: readings.{} must be a string", key));
+      if (const std::string error = model::set_variant(readings, key, value.get<std::string>());
+          !error.empty())
+        throw Malformed("trace: readings: " + error);
+    }
+  if (readings.detection != (detection == "probe" ? model::DetectionMode::Probe
+                                                  : model::DetectionMode::Timeout))
+    throw Malformed("trace: detection and readings.detection differ");
   const bool monitors = root.contains("monitors") &&
                         field(root, "monitors", json::value_t::boolean, "trace").get<bool>();
   const Model m(
       model::World(std::move(sc)), *strategy,
       {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
        .latency = static_cast<int>(latency),
-       .detection =
-           detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout,
+       .readings = readings,
        .monitors = monitors});
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");

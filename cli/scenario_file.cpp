@@ -196,9 +196,11 @@ void Loader::load_objects(const toml::table& root, model::Scenario& s) {
 
 model::Scenario Loader::load(const toml::table& root) {
   if (family_)  // A family file: its [family] table is read by cli/family.cpp.
-    only_keys(root, {"name", "description", "area", "agent", "limits", "family"}, "the family");
+    only_keys(root, {"name", "description", "area", "agent", "limits", "variants", "family"},
+              "the family");
   else
-    only_keys(root, {"name", "description", "area", "agent", "object", "limits"}, "the scenario");
+    only_keys(root, {"name", "description", "area", "agent", "object", "limits", "variants"},
+              "the scenario");
   model::Scenario s;
   if (const toml::node* name = root.get("name")) {
     const auto v = name->value_exact<std::string>();
@@ -212,6 +214,21 @@ model::Scenario Loader::load(const toml::table& root) {
   load_agents(root, s, lines);
   check_cover(root, s, lines);
   load_objects(root, s);
+  if (const toml::node* variants = root.get("variants")) {
+    // The file's reading of the paper (model/readings.hpp): KEY = "VALUE" (or a number).
+    for (const auto& [key, node] : table_at(*this, *variants, "variants")) {
+      std::string value;
+      if (const auto text = node.value_exact<std::string>())
+        value = *text;
+      else if (const auto number = node.value_exact<int64_t>())
+        value = std::to_string(*number);
+      else
+        fail(node, fmt::format("variants.{} must be a string", key.str()));
+      if (const std::string error = model::set_variant(s.readings, key.str(), value);
+          !error.empty())
+        fail(node, error);
+    }
+  }
   if (const toml::node* limits = root.get("limits")) {
     const toml::table& t = table_at(*this, *limits, "limits");
     only_keys(t, {"inbox"}, "[limits]");
@@ -260,6 +277,12 @@ std::string scenario_toml(const model::Scenario& s, std::string_view description
                    {"agent", agents},
                    {"object", objects}};
   if (s.inbox_capacity > 0) root.insert("limits", toml::table{{"inbox", s.inbox_capacity}});
+  toml::table variants;
+  for (const std::string& kv : model::non_default_readings(s.readings)) {
+    const auto eq = kv.find('=');
+    variants.insert(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  if (!variants.empty()) root.insert("variants", std::move(variants));
   std::ostringstream out;
   out << root << "\n";
   return out.str();

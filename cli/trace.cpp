@@ -146,7 +146,9 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
                      model::semantics_name(m.options().semantics));
   if (sync && m.options().latency > 1) out += fmt::format(", latency {}", m.options().latency);
   if (m.strategies().handling == model::DeadlockHandling::Detection)
-    out += fmt::format(", detection {}", detection_name(m.options().detection));
+    out += fmt::format(", detection {}", detection_name(m.options().readings.detection));
+  for (const std::string& kv : model::non_default_readings(m.options().readings))
+    if (!kv.starts_with("detection=")) out += ", " + kv;
   out += fmt::format(", {} steps{}\n\n", path.actions.size(),
                      header.search == "bfs" ? " (bfs: shortest)" : "");
   out += fmt::format("initial state{}\n", sync ? " (t=0)" : "");
@@ -184,6 +186,13 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   return out;
 }
 
+nlohmann::json readings_json(const model::Readings& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& v : model::variant_catalogue())
+    j[std::string(v.key)] = model::variant_value(r, v.key);
+  return j;
+}
+
 nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
                           std::uint32_t initial_index) {
   nlohmann::json steps = nlohmann::json::array();
@@ -208,7 +217,8 @@ nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& h
           {"strategy", m.strategies().name},
           {"semantics", model::semantics_name(m.options().semantics)},
           {"latency", m.options().latency},
-          {"detection", detection_name(m.options().detection)},
+          {"detection", detection_name(m.options().readings.detection)},
+          {"readings", readings_json(m.options().readings)},
           {"monitors", m.options().monitors},
           {"inbox_capacity", m.world().inbox_capacity()},
           {"property", header.property},

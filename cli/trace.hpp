@@ -49,6 +49,9 @@ using MessageCounts = std::array<std::uint64_t, model::message_kind_count>;
 /// "help 2, will-help 2, ..." with every kind, zeros included, so runs compare line by line.
 [[nodiscard]] std::string messages_text(const MessageCounts& counts);
 
+/// Every variant's value, as a JSON object (the summary's and the trace's `readings`).
+[[nodiscard]] nlohmann::json readings_json(const model::Readings& r);
+
 /// "timeout" or "probe".
 [[nodiscard]] std::string_view detection_name(model::DetectionMode mode);
 

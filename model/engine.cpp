@@ -76,6 +76,7 @@ void Engine::enter(AgentId a, Phase p) {
     if (s_.monitors.on()) s_.monitors.waited[a] = 0;
   }
   s_.agents[a].phase = p;
+  s_.agents[a].slack = 0;  // A new leg, if any, starts with its slack unused.
   if (log_ != nullptr) log_->agents[a].phases.push_back(p);
 }
 
@@ -90,22 +91,25 @@ void Engine::set_sub_fin(AgentId a, AgentId finished) {
   s_.sub_fin[a * world_.sub_fin_words() + finished / 64] |= std::uint64_t{1} << (finished % 64);
 }
 
-LocalView local_view(const World& world, const WorldState& s, AgentId a) {
+LocalView local_view(const World& world, const Readings& readings, const WorldState& s,
+                     AgentId a) {
   const AgentState& me = s.agents[a];
   LocalView v{.self = a,
               .phase = me.phase,
               .pos = me.pos,
               .object = me.object,
-              .agents_total = world.agent_count()};
+              .agents_total = world.agent_count(),
+              .readings = readings};
   if (me.object != no_object) {
     v.finder = world.finder(me.object) == a;
     v.object_agents = world.object(me.object).agents;
     v.object_priority = priority_of(world, me.object);
+    if (!s.monitors.found_batch.empty()) v.object_batch = s.monitors.found_batch[me.object];
   }
   return v;
 }
 
-LocalView Engine::view_of(AgentId a) const { return local_view(world_, s_, a); }
+LocalView Engine::view_of(AgentId a) const { return local_view(world_, readings_, s_, a); }
 
 // ---- communication module --------------------------------------------------------------
 
@@ -246,8 +250,20 @@ void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
   });
 }
 
+void Engine::expire_stale_helps(AgentId a) {
+  // `stale-help=expire`, an oracle reading: the object no longer needs this agent once it
+  // is carried or delivered, or once its finder has accepted every partner it needs.
+  std::erase_if(s_.held, [&](const HeldHelp& h) {
+    if (h.agent != a) return false;
+    const AgentState& finder = s_.agents[world_.finder(h.object)];
+    return s_.objects[h.object].status != ObjectStatus::Waiting ||
+           finder.partners + 1 >= world_.object(h.object).agents;
+  });
+}
+
 bool Engine::offer_help(AgentId a) {
   AgentState& me = s_.agents[a];
+  if (readings_.stale_help == StaleHelp::Expire) expire_stale_helps(a);
   const auto first = std::lower_bound(s_.held.begin(), s_.held.end(), HeldHelp{a, 0});
   auto last = first;
   while (last != s_.held.end() && last->agent == a) ++last;
@@ -261,8 +277,15 @@ bool Engine::offer_help(AgentId a) {
   std::vector<HelpRequest> requests;
   for (auto it = first; it != last; ++it) {
     const ObjectSpec& o = world_.object(it->object);
-    requests.push_back({world_.finder(it->object), it->object, o.at, o.agents,
-                        distance(me.pos, o.at), object_priority(o.at, o.to)});
+    requests.push_back(
+        {.requester = world_.finder(it->object),
+         .object = it->object,
+         .at = o.at,
+         .agents = o.agents,
+         .distance = distance(me.pos, o.at),
+         .priority = object_priority(o.at, o.to),
+         .batch = s_.monitors.tracks_batches() ? s_.monitors.found_batch[it->object] : 0,
+         .object_waiting = s_.objects[it->object].status == ObjectStatus::Waiting});
   }
   const HelpChoice choice = strategies_.select_help(view_of(a), requests);
   if (choice.allowed.empty()) return false;  // Declined for now; the requests stay queued.
@@ -321,7 +344,7 @@ void Engine::find(AgentId a, ObjectId o) {
   } else {
     enter(a, Phase::Waiting);
     obj.status = ObjectStatus::Waiting;
-    if (s_.monitors.on()) s_.monitors.found_batch[o] = s_.monitors.batches + 1;
+    if (s_.monitors.tracks_batches()) s_.monitors.found_batch[o] = s_.monitors.batches + 1;
     note(a, "search", [&] {
       return fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
                          cell_name(me.pos));
@@ -349,6 +372,19 @@ bool Engine::search(AgentId a) {
 
 // ---- motion module ---------------------------------------------------------------------
 
+bool Engine::linger(AgentId a) {
+  // `travel-slack` J: MTT is the maximum travel time (Lin & Hsu §4.1), so a leg may take up
+  // to J units more than its Manhattan distance; each unit may be one of them.
+  AgentState& me = s_.agents[a];
+  if (me.slack >= readings_.travel_slack || chooser_.choose(2) == 0) return false;
+  ++me.slack;
+  note(a, "motion", [&] {
+    return fmt::format("lingers on the way ({} of {} extra units)", me.slack,
+                       readings_.travel_slack);
+  });
+  return true;
+}
+
 bool Engine::travel_to_help(AgentId a) {
   AgentState& me = s_.agents[a];
   const bool done = subtask_done(me.phase);
@@ -360,6 +396,7 @@ bool Engine::travel_to_help(AgentId a) {
     me.object = no_object;
     return true;
   }
+  if (linger(a)) return true;
   me.pos = step_toward(me.pos, spec.at);
   if (me.pos == spec.at) join_group(a, me.object, done);
   return true;
@@ -391,6 +428,7 @@ void Engine::join_group(AgentId a, ObjectId o, bool done) {
 
 bool Engine::travel_back(AgentId a) {
   AgentState& me = s_.agents[a];
+  if (linger(a)) return true;
   if (me.own != no_object) {
     // A finder that left its object to help goes back to it (docs/model.md "Leaving a
     // group"). Its partners cannot move it without it, so it is still waiting there.
@@ -434,8 +472,8 @@ bool Engine::carry(ObjectId o) {
 
 // ---- one agent's time unit -------------------------------------------------------------
 
-bool Engine::may_step(const World& world, const StrategyTable& strategies, const WorldState& s,
-                      AgentId a) {
+bool Engine::may_step(const World& world, const StrategyTable& strategies,
+                      const Readings& readings, const WorldState& s, AgentId a) {
   // `step` without its effects, up to select-help: the conditions under which it acts.
   const AgentState& me = s.agents[a];
   switch (me.phase) {
@@ -462,7 +500,7 @@ bool Engine::may_step(const World& world, const StrategyTable& strategies, const
   // back to first, and when-help agrees.
   if (is_reply(me.phase) || (me.own != no_object && !is_waiting(me.phase))) return false;
   const auto it = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{a, 0});
-  return it != s.held.end() && it->agent == a && strategies.when_help(local_view(world, s, a));
+  return it != s.held.end() && it->agent == a && strategies.when_help(local_view(world, readings, s, a));
 }
 
 bool Engine::step(AgentId a) {

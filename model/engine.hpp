@@ -7,6 +7,7 @@
 #include <string>
 #include <type_traits>
 
+#include "model/readings.hpp"
 #include "model/scenario.hpp"
 #include "model/step_log.hpp"
 #include "model/strategies/strategy_set.hpp"
@@ -14,23 +15,17 @@
 
 namespace sortcheck::model {
 
-/// How `detection` declares a deadlock (Lin & Hsu §4.1).
-enum class DetectionMode : std::uint8_t {
-  Timeout,  ///< After 2(N-1)MTT time units in (I-)WAITING (Theorem 1).
-  Probe,    ///< An is-blocked broadcast every 2MTT drew no not-blocked.
-};
-
 class Engine {
  public:
   /// `log` may be null.
   Engine(const World& world, const StrategyTable& strategies, WorldState& state, Chooser& chooser,
-         StepLog* log, DetectionMode detection = DetectionMode::Timeout)
+         StepLog* log, const Readings& readings)
       : world_(world),
         strategies_(strategies),
         s_(state),
         chooser_(chooser),
         log_(log),
-        detection_(detection) {}
+        readings_(readings) {}
 
   /// Communication module: `e.to` handles one delivered message other than will-help.
   void receive(const Envelope& e);
@@ -40,7 +35,7 @@ class Engine {
   bool step(AgentId a);
   /// False only if `step(a)` would surely do nothing: a cheap filter before copying a state.
   [[nodiscard]] static bool may_step(const World& world, const StrategyTable& strategies,
-                                     const WorldState& s, AgentId a);
+                                     const Readings& readings, const WorldState& s, AgentId a);
   /// Motion module: the complete group carrying object `o` moves it one cell.
   bool carry(ObjectId o);
 
@@ -72,6 +67,8 @@ class Engine {
   [[nodiscard]] LocalView view_of(AgentId a) const;
 
   bool offer_help(AgentId a);
+  /// `stale-help=expire`: drops the helps `a` holds for objects that need no more agents.
+  void expire_stale_helps(AgentId a);
   /// Agent `a` leaves the group at its object to offer help elsewhere (Lin & Hsu §4.1-§4.3).
   void leave_group(AgentId a);
   void send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting);
@@ -86,6 +83,8 @@ class Engine {
   /// Theorem 1's monitor: one more time unit in (I-)WAITING. False once saturated.
   bool count_waiting(AgentId a);
   bool search(AgentId a);
+  /// `travel-slack`: whether `a` spends this unit of its leg without moving (a choice).
+  bool linger(AgentId a);
   bool travel_to_help(AgentId a);
   bool travel_back(AgentId a);
   void find(AgentId a, ObjectId o);
@@ -101,7 +100,7 @@ class Engine {
   WorldState& s_;
   Chooser& chooser_;
   StepLog* log_;
-  DetectionMode detection_;
+  const Readings& readings_;
   bool buffer_ = false;
   std::vector<Envelope> outbox_;
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.
@@ -113,7 +112,8 @@ class Engine {
 }
 
 /// What agent `a` sees of itself: the only input its strategies get (Lin & Hsu §3).
-[[nodiscard]] LocalView local_view(const World& world, const WorldState& s, AgentId a);
+[[nodiscard]] LocalView local_view(const World& world, const Readings& readings,
+                                   const WorldState& s, AgentId a);
 
 /// Inserts `e` into `in_flight` after every message with the same or a smaller (to, from).
 void enqueue(std::vector<Envelope>& in_flight, const Envelope& e);

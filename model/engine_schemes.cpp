@@ -56,7 +56,7 @@ bool Engine::wait(AgentId a) {
   AgentState& me = s_.agents[a];
   if ((me.detect & kDetected) != 0) return false;  // Awaits the others' blocked messages.
   const int n = world_.agent_count();
-  if (detection_ == DetectionMode::Timeout) {
+  if (readings_.detection == DetectionMode::Timeout) {
     // Theorem 1: waiting 2(N-1)MTT time units means deadlock.
     const int limit = 2 * (n - 1) * world_.mtt();
     if (me.waited < limit) ++me.waited;

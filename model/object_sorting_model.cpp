@@ -4,6 +4,8 @@
 #include <cassert>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "model/engine.hpp"
 #include "model/state_codec.hpp"
 #include "model/thread_scratch.hpp"
@@ -69,6 +71,21 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
     : world_(std::move(world)), strategies_(strategies), options_(options) {
   if (options_.latency < 1 || options_.latency > 255)
     throw std::invalid_argument("latency must be between 1 and 255");
+  const Readings& r = options_.readings;
+  if (options_.semantics == Semantics::Async && r.travel_slack > 0)
+    throw std::invalid_argument(
+        "variant travel-slack applies to --semantics sync: async already lets any agent's step "
+        "wait behind any other action");
+  if (options_.semantics == Semantics::Async && r.module_order != ModuleOrder::CommunicationFirst)
+    throw std::invalid_argument(
+        "variant module-order applies to --semantics sync: async has no time units to order");
+  if (options_.semantics == Semantics::Async && r.feasible_l == FeasibleL::FoundTogether)
+    throw std::invalid_argument(
+        "variant feasible-l=found-together applies to --semantics sync: without a common clock "
+        "\"found at the same time\" has no meaning");
+  if (r.travel_slack > max_travel_slack)
+    throw std::invalid_argument(
+        fmt::format("variant travel-slack must be at most {}", max_travel_slack));
   partners_within_slots_ = partners_within_slots(strategies_);
   inbox_cannot_overflow_ = inboxes_that_cannot_overflow(world_, strategies_);
 }
@@ -85,8 +102,10 @@ void ObjectSortingModel::init_states(std::vector<State>& out) const {
   if (options_.monitors) {
     s.monitors.waited.assign(s.agents.size(), 0);
     s.monitors.reached.assign(s.agents.size(), 0);
-    s.monitors.found_batch.assign(s.objects.size(), 0);
   }
+  // Which time unit found each object: for the timed claims, and for the reading of L_t.
+  if (options_.monitors || options_.readings.feasible_l == FeasibleL::FoundTogether)
+    s.monitors.found_batch.assign(s.objects.size(), 0);
   out.push_back(std::move(s));
 }
 
@@ -124,7 +143,7 @@ void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor vis
 }
 
 void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisitor visit) const {
-  if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, s, a.agent)) {
+  if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, options_.readings, s, a.agent)) {
 #ifndef NDEBUG
     OdometerChooser probe_chooser;
     State probe = s;
@@ -176,7 +195,7 @@ ObjectSortingModel::State ObjectSortingModel::next_state_logged(const State& s, 
 
 bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
   std::fill(s.monitors.reached.begin(), s.monitors.reached.end(), 0);  // Of the last action only.
-  Engine engine(world_, strategies_, s, chooser, log, options_.detection);
+  Engine engine(world_, strategies_, s, chooser, log, options_.readings);
   switch (a.kind) {
     case ActionKind::Tick: tick(s, chooser, log); return true;
     case ActionKind::Deliver: deliver(s, a, chooser, log); return true;
@@ -193,7 +212,7 @@ void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, St
   assert(it != s.in_flight.end());
   const Envelope e = *it;
   s.in_flight.erase(it);
-  Engine engine(world_, strategies_, s, chooser, log, options_.detection);
+  Engine engine(world_, strategies_, s, chooser, log, options_.readings);
   if (e.kind == MessageKind::WillHelp)
     engine.receive_offers(e.to, {&e, 1});
   else
@@ -219,20 +238,27 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
     }
   }
   s.in_flight = std::move(later);
-  Engine engine(world_, strategies_, s, chooser, log, options_.detection);
-  engine.buffer_sends(true);
-  for (std::size_t i = 0; i < due.size();) {
-    std::size_t j = i;
-    std::vector<Envelope> offers;
-    for (; j < due.size() && due[j].to == due[i].to; ++j) {
-      if (due[j].kind == MessageKind::WillHelp)
-        offers.push_back(due[j]);
-      else
-        engine.receive(due[j]);
+  Engine engine(world_, strategies_, s, chooser, log, options_.readings);
+  engine.buffer_sends(true);  // What is sent in this unit arrives in a later one.
+  auto communicate = [&] {
+    for (std::size_t i = 0; i < due.size();) {
+      std::size_t j = i;
+      std::vector<Envelope> offers;
+      for (; j < due.size() && due[j].to == due[i].to; ++j) {
+        if (due[j].kind == MessageKind::WillHelp)
+          offers.push_back(due[j]);
+        else
+          engine.receive(due[j]);
+      }
+      if (!offers.empty()) engine.receive_offers(due[i].to, offers);
+      i = j;
     }
-    if (!offers.empty()) engine.receive_offers(due[i].to, offers);
-    i = j;
-  }
+  };
+  // `module-order` (Lin & Hsu §5 lists "search, motion and communication"): by default the
+  // unit's deliveries come first, so an agent acts on a message in the unit it arrives.
+  const bool communication_first =
+      options_.readings.module_order == ModuleOrder::CommunicationFirst;
+  if (communication_first) communicate();
   // 2. Groups that are complete carry their objects one cell.
   std::vector<bool> acted(s.agents.size(), false);
   for (int o = 0; o < world_.object_count(); ++o) {
@@ -245,8 +271,9 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
   // the order (docs/model.md "Sync semantics").
   for (std::size_t a = 0; a < s.agents.size(); ++a)
     if (!acted[a]) engine.step(static_cast<AgentId>(a));
+  if (!communication_first) communicate();
   engine.flush_outbox();
-  if (s.monitors.on()) update_monitors(s);
+  if (s.monitors.tracks_batches()) update_monitors(s);
 }
 
 void ObjectSortingModel::update_monitors(State& s) const {
@@ -254,9 +281,12 @@ void ObjectSortingModel::update_monitors(State& s) const {
   if (std::find(mon.found_batch.begin(), mon.found_batch.end(), mon.batches + 1) !=
       mon.found_batch.end()) {
     ++mon.batches;  // Large objects were found in this unit: they share its batch, L_t.
-    mon.w_size.push_back(0);
-    mon.w_steady.push_back(0);
+    if (mon.on()) {
+      mon.w_size.push_back(0);
+      mon.w_steady.push_back(0);
+    }
   }
+  if (!mon.on()) return;
   // W_{t,u} (Lin & Hsu §4.1): the objects of L_t that some agent waits at.
   std::vector<std::uint16_t> w(mon.batches, 0);
   std::vector<bool> waited_on(s.objects.size(), false);

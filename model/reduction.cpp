@@ -140,8 +140,10 @@ bool partners_within_slots(const StrategyTable& strategies) {
 }
 
 bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
+  // `stale-help=expire` lets a step read other agents' state (its oracle): no set is known
+  // to be safe.
   return options_.semantics == Semantics::Async && !options_.monitors &&
-         (reads & ~reduction_safe_reads) == 0;
+         options_.readings.stale_help == StaleHelp::Keep && (reads & ~reduction_safe_reads) == 0;
 }
 
 /// The successors built while a stubborn set is chosen, by candidate action. Kept on the
@@ -201,13 +203,13 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     return memo.of(k);
   };
   auto take = [&](const Action& a) { memo.chosen.push_back(index_of(a)); };
-  auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, s, a)); };
+  auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, options_.readings, s, a)); };
   // Whether waiting agent k could leave its group (Lin & Hsu §4.2: a waiting agent helps
   // another): when-help admits its state, and select-help takes some set of the helps it
   // holds or may still get (those in flight to it, and one per large object unfound).
   auto may_leave = [&](AgentId k) {
     if (!when_help(k)) return false;
-    const LocalView view = local_view(world_, s, k);
+    const LocalView view = local_view(world_, options_.readings, s, k);
     std::vector<ObjectId> objects;
     for (const HeldHelp& h : s.held)
       if (h.agent == k) objects.push_back(h.object);
@@ -296,13 +298,13 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
   const std::size_t enabled_total = [&] {
     std::size_t count = 0;
     for (const Action& a : all)
-      if (a.kind != ActionKind::Step || Engine::may_step(world_, strategies_, s, a.agent)) ++count;
+      if (a.kind != ActionKind::Step || Engine::may_step(world_, strategies_, options_.readings, s, a.agent)) ++count;
     return count;
   }();
   // Smaller sets first; ties by agent id.
   std::vector<std::pair<std::size_t, AgentId>> order;
   for (std::size_t i = 0; i < n; ++i) {
-    std::size_t size = Engine::may_step(world_, strategies_, s, static_cast<AgentId>(i)) ? 1 : 0;
+    std::size_t size = Engine::may_step(world_, strategies_, options_.readings, s, static_cast<AgentId>(i)) ? 1 : 0;
     for (std::size_t k = 0; k < n; ++k) size += f.channel[i * n + k];
     if (size > 0) order.push_back({size, static_cast<AgentId>(i)});
   }

@@ -8,6 +8,7 @@
 
 #include "model/geometry.hpp"
 #include "model/message.hpp"
+#include "model/readings.hpp"
 
 namespace sortcheck::model {
 
@@ -26,6 +27,7 @@ struct Scenario {
   std::vector<Rect> subareas;  ///< subareas[i] belongs to agent r(i+1).
   std::vector<ObjectSpec> objects;
   int inbox_capacity = 0;  ///< Messages in flight to one agent; 0 picks the default.
+  Readings readings;       ///< The [variants] table: the file's reading of the paper.
 };
 
 /// A scenario together with the facts derived from it. Immutable once built.

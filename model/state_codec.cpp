@@ -74,8 +74,10 @@ void write_world_state(const World& world, const WorldState& s, Writer& w, std::
     // Rarely set: one flag byte, then only the fields the flags name.
     const bool has_own = g.own != no_object;
     const bool has_detect = g.waited != 0 || g.heard != 0 || g.best != no_object || g.detect != 0;
-    w.put((has_own ? 1u : 0u) | (has_detect ? 2u : 0u));
+    const bool has_slack = g.slack != 0;
+    w.put((has_own ? 1u : 0u) | (has_detect ? 2u : 0u) | (has_slack ? 4u : 0u));
     if (has_own) w.put(g.own);
+    if (has_slack) w.put(g.slack);
     if (has_detect) {
       w.put(g.waited);
       w.put(g.heard);
@@ -114,7 +116,13 @@ void write_world_state(const World& world, const WorldState& s, Writer& w, std::
     }
   }
   const Monitors& mon = s.monitors;
-  w.put((s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0) | (mon.on() ? 4 : 0));
+  const bool batches_only = !mon.on() && mon.tracks_batches();
+  w.put((s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0) | (mon.on() ? 4 : 0) |
+        (batches_only ? 8 : 0));
+  if (batches_only) {
+    for (const std::uint16_t v : mon.found_batch) w.put(v);
+    w.put(mon.batches);
+  }
   if (mon.on()) {
     for (const std::uint16_t v : mon.waited) w.put(v);
     for (const std::uint8_t v : mon.reached) w.put(v);
@@ -132,7 +140,7 @@ void write_world_state(const World& world, const WorldState& s, Writer& w, std::
 /// word takes at most 10.
 [[nodiscard]] std::size_t encoding_bound(const WorldState& s) {
   constexpr std::size_t small_field = 5, word_field = 10;
-  return small_field * (s.agents.size() * 13 + s.objects.size() * 3 + s.held.size() +
+  return small_field * (s.agents.size() * 14 + s.objects.size() * 3 + s.held.size() +
                         s.in_flight.size() * 5 + 6 + 2 * s.monitors.waited.size() +
                         s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
          word_field * s.sub_fin.size();
@@ -181,6 +189,7 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     g.partners = in.get_as<std::uint16_t>();
     const std::uint64_t extras = in.get();
     g.own = (extras & 1) != 0 ? in.get_as<ObjectId>() : no_object;
+    g.slack = (extras & 4) != 0 ? in.get_as<std::uint8_t>() : 0;
     if ((extras & 2) != 0) {
       g.waited = in.get_as<std::uint16_t>();
       g.heard = in.get_as<std::uint16_t>();
@@ -225,7 +234,12 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
   s.overflow = (flags & 1) != 0;
   s.protocol_error = (flags & 2) != 0;
   Monitors& mon = s.monitors;
-  if ((flags & 4) != 0) {
+  if ((flags & 8) != 0) {
+    mon = {};
+    mon.found_batch.resize(static_cast<std::size_t>(world.object_count()));
+    for (std::uint16_t& v : mon.found_batch) v = in.get_as<std::uint16_t>();
+    mon.batches = in.get_as<std::uint16_t>();
+  } else if ((flags & 4) != 0) {
     mon.waited.resize(static_cast<std::size_t>(world.agent_count()));
     for (std::uint16_t& v : mon.waited) v = in.get_as<std::uint16_t>();
     mon.reached.resize(mon.waited.size());

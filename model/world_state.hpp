@@ -26,6 +26,7 @@ struct AgentState {
   std::uint16_t heard = 0;    ///< blocked messages heard in this detection round.
   ObjectId best = no_object;  ///< Highest-priority object named in this round.
   std::uint8_t detect = 0;    ///< DetectFlag bits.
+  std::uint8_t slack = 0;     ///< `travel-slack`: extra time units taken on the current leg.
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
 };
 
@@ -68,6 +69,8 @@ struct Monitors {
   /// the last time unit, and the units since it last fell or was 0, capped at 2MTT.
   std::vector<std::uint16_t> w_size, w_steady;
   [[nodiscard]] bool on() const { return !waited.empty(); }
+  /// found_batch and batches are kept: with the monitors, or for `feasible-l=found-together`.
+  [[nodiscard]] bool tracks_batches() const { return !found_batch.empty(); }
   friend bool operator==(const Monitors&, const Monitors&) = default;
 };
 

@@ -27,9 +27,8 @@ HelpChoice first_in_order(std::span<const ConcurrentObject> sequence,
   return {{}, rule};
 }
 
-}  // namespace
-
-HelpChoice Feasible::select_help(const LocalView& me, std::span<const HelpRequest> requests) {
+/// select-help over L as given: the requests the reading keeps.
+HelpChoice select_in(const LocalView& me, std::span<const HelpRequest> requests) {
   if (requests.empty()) return {{}, "no request"};
   std::vector<ConcurrentObject> found;
   for (const HelpRequest& r : requests)
@@ -64,6 +63,30 @@ HelpChoice Feasible::select_help(const LocalView& me, std::span<const HelpReques
                   [&](const ConcurrentObject& c) { return c.finder == me.self; });
   if (!mine_unsatisfied) return {{}, "own object satisfiable: keeps waiting"};
   return first_in_order(fs.sequence, requests, me.self, "sorted sequence (own unsatisfied)");
+}
+
+}  // namespace
+
+HelpChoice Feasible::select_help(const LocalView& me, std::span<const HelpRequest> requests) {
+  if (me.readings.feasible_l == FeasibleL::Held) return select_in(me, requests);
+  // `feasible-l=found-together`: the paper's L_t, the objects found in one time unit t
+  // (Lin & Hsu §4.3), still waiting. A waiting finder's t is its own object's unit; another
+  // agent's, the earliest unit among the waiting objects it holds helps for.
+  const bool in_g = me.phase == Phase::Waiting && me.finder;
+  int t = in_g ? me.object_batch : 0;
+  if (!in_g)
+    for (const HelpRequest& r : requests)
+      if (r.object_waiting && r.batch > 0 && (t == 0 || r.batch < t)) t = r.batch;
+  std::vector<HelpRequest> in_l;
+  std::vector<std::uint16_t> index;
+  for (std::size_t i = 0; i < requests.size(); ++i)
+    if (requests[i].object_waiting && requests[i].batch == t) {
+      in_l.push_back(requests[i]);
+      index.push_back(static_cast<std::uint16_t>(i));
+    }
+  HelpChoice choice = select_in(me, in_l);
+  for (std::uint16_t& k : choice.allowed) k = index[k];
+  return choice;
 }
 
 }  // namespace sortcheck::model

@@ -15,8 +15,13 @@ struct Priority {
   static constexpr DeadlockHandling handling = DeadlockHandling::Prevention;
 
   /// Lin & Hsu §4.2: "An agent in (I-)WAITING state also can offer help if it is not the
-  /// agent having found the highest priority object"; select_help decides which.
-  static bool when_help(const LocalView& me) { return Base::when_help(me) || is_waiting(me.phase); }
+  /// agent having found the highest priority object"; select_help decides which. Under
+  /// `priority-leave=finder-only` the sentence is read as speaking of finders alone.
+  static bool when_help(const LocalView& me) {
+    if (Base::when_help(me)) return true;
+    return is_waiting(me.phase) &&
+           (me.readings.priority_leave == PriorityLeave::AnyWaiting || me.finder);
+  }
 
   /// Lin & Hsu §4.2: "An agent selects the agent having found the highest priority object."
   /// A waiting agent counts the object it waits at among those it knows of, so it leaves

@@ -15,6 +15,7 @@
 #include "model/geometry.hpp"
 #include "model/message.hpp"
 #include "model/phase.hpp"
+#include "model/readings.hpp"
 
 namespace sortcheck::model {
 
@@ -41,6 +42,10 @@ struct LocalView {
   bool finder = false;               ///< It found `object`.
   int object_agents = 0;             ///< n of `object`, 0 if none.
   ObjectPriority object_priority{};  ///< Of `object`, if any.
+  /// Sync, `feasible-l=found-together`: the time unit `object` was found in, among the units
+  /// with a large find (1, 2, ...); 0 if not known.
+  int object_batch = 0;
+  Readings readings{};  ///< The reading of the paper's open rules the agent follows.
 };
 
 /// A queued *help* as the helper sees it: who asked, for what, and how far away it is.
@@ -51,6 +56,10 @@ struct HelpRequest {
   int agents = 0;    ///< n_i of the object.
   int distance = 0;  ///< From the helper's position to the object.
   ObjectPriority priority{};
+  int batch = 0;  ///< As LocalView::object_batch, for this request's object.
+  /// The object still waits for its group. A fact of the world, not of the agent's
+  /// knowledge: only an oracle reading (`feasible-l=found-together`) reads it.
+  bool object_waiting = true;
 };
 
 /// A *will-help* as the requester sees it.

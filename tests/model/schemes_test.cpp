@@ -13,7 +13,7 @@ namespace {
                                          DetectionMode detection = DetectionMode::Timeout) {
   return ObjectSortingModel(
       World(cli::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name + ".toml")),
-      *find_strategy(strategy), {.semantics = Semantics::Sync, .detection = detection});
+      *find_strategy(strategy), {.semantics = Semantics::Sync, .readings = {.detection = detection}});
 }
 
 /// One sync time unit, every tie resolved the first way.
@@ -103,7 +103,7 @@ TEST(Detection, NotBlockedKeepsTheProberWaiting) {
   // Async, so that r2 stays busy sweeping while r1 waits at o1 (n=2) and probes.
   const ObjectSortingModel m(World(cli::parse_scenario(three_columns, "test.toml")),
                              *find_strategy("detection"),
-                             {.semantics = Semantics::Async, .detection = DetectionMode::Probe});
+                             {.semantics = Semantics::Async, .readings = {.detection = DetectionMode::Probe}});
   WorldState s = initial(m);
   s = take(m, s, step(0));
   s = take(m, s, step(0));  // r1 finds o1 and waits.

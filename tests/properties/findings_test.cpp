@@ -39,7 +39,7 @@ TEST(Schemes, DetectionReachesThePaperDeadlockByDesignAndBreaksIt) {
     for (const auto mode : {DetectionMode::Timeout, DetectionMode::Probe}) {
       auto scenario = cli::load_scenario(example_path(e));
       const ObjectSortingModel m(World(std::move(scenario)), *find_strategy("detection"),
-                                 {.semantics = Semantics::Sync, .detection = mode});
+                                 {.semantics = Semantics::Sync, .readings = {.detection = mode}});
       const auto reached = check(m, "deadlock");
       EXPECT_EQ(reached.verdict, Verdict::Violated) << e;
       const auto broken = check(m, "safety,stuck");

@@ -1,0 +1,148 @@
+#include "model/readings.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <charconv>
+
+namespace sortcheck::model {
+
+namespace {
+
+const std::vector<VariantInfo>& catalogue() {
+  static const std::vector<VariantInfo> variants{
+      {.key = "detection",
+       .values = {"timeout", "probe"},
+       .applies = "--strategy detection",
+       .passage = "§4.1, Theorem 1: \"When any agent stays in WAITING or I-WAITING state for "
+                  "2(N-1)MTT, the system is deadlocked\"; and the improved scheme with is-blocked",
+       .meaning = "timeout: declare after 2(N-1)MTT units in (I-)WAITING; probe: an is-blocked "
+                  "broadcast every 2MTT, declare when one drew no not-blocked"},
+      {.key = "priority-leave",
+       .values = {"any-waiting", "finder-only"},
+       .applies = "--strategy priority",
+       .passage = "§4.2: \"An agent in (I-)WAITING state also can offer help if it is not the "
+                  "agent having found the highest priority object.\"",
+       .meaning = "any-waiting: every waiting agent may leave for a higher-priority object; "
+                  "finder-only: only a waiting finder may (helpers keep waiting)"},
+      {.key = "stale-help",
+       .values = {"keep", "expire"},
+       .applies = "every strategy set",
+       .passage = "§3 strategy 1: \"otherwise the message is queued for later processing\"",
+       .meaning = "keep: a queued help is answered even when its object no longer needs help "
+                  "(the answer is rejected); expire: an oracle reading, an agent drops a queued "
+                  "help once its object is carried or delivered or its finder has accepted all "
+                  "the partners it needs (no message of the protocol tells the agent so)"},
+      {.key = "module-order",
+       .values = {"communication-first", "search-first"},
+       .applies = "--semantics sync",
+       .passage = "§5: \"At each time step, each agent executes its search, motion and "
+                  "communication modules.\"",
+       .meaning = "communication-first: a unit's deliveries come before the agents' steps; "
+                  "search-first: carries and steps first, then the unit's deliveries, so an "
+                  "agent acts on a message one step later"},
+      {.key = "feasible-l",
+       .values = {"held", "found-together"},
+       .applies = "--strategy feasible, --semantics sync",
+       .passage = "§4.3: \"L_t = {o_i | ... o_i was found by r_j at time t}\", the set the "
+                  "feasible sequence is sought in",
+       .meaning = "held: L is every help the agent holds (plus its own object); "
+                  "found-together: only the helps of objects found in the same time unit "
+                  "(the earliest such unit among the objects it holds helps for that still "
+                  "wait), and only those still waiting: an oracle of the sync clock"},
+      {.key = "travel-slack",
+       .values = {"0", "1..8"},
+       .applies = "--semantics sync",
+       .passage = "§4.1: \"Let MTT be the maximum travel time between any two locations\"; "
+                  "the model makes every leg take exactly its Manhattan distance",
+       .meaning = "J: each leg an agent travels alone (HELPING, RETURNING) may take up to J "
+                  "extra time units, every choice explored, so sync covers a range of timings"},
+  };
+  return variants;
+}
+
+template <class E>
+struct Named {
+  std::string_view name;
+  E value;
+};
+
+template <class E, std::size_t K>
+std::string set_enum(E& field, std::string_view key, std::string_view value,
+                     const Named<E> (&names)[K]) {
+  for (const auto& n : names)
+    if (n.name == value) {
+      field = n.value;
+      return "";
+    }
+  std::vector<std::string_view> all;
+  for (const auto& n : names) all.push_back(n.name);
+  return fmt::format("variant {}: unknown value '{}' (expected {})", key, value,
+                     fmt::join(all, "|"));
+}
+
+constexpr Named<DetectionMode> detection_names[] = {{"timeout", DetectionMode::Timeout},
+                                                    {"probe", DetectionMode::Probe}};
+constexpr Named<PriorityLeave> priority_leave_names[] = {
+    {"any-waiting", PriorityLeave::AnyWaiting}, {"finder-only", PriorityLeave::FinderOnly}};
+constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
+                                                 {"expire", StaleHelp::Expire}};
+constexpr Named<ModuleOrder> module_order_names[] = {
+    {"communication-first", ModuleOrder::CommunicationFirst},
+    {"search-first", ModuleOrder::SearchFirst}};
+constexpr Named<FeasibleL> feasible_l_names[] = {{"held", FeasibleL::Held},
+                                                 {"found-together", FeasibleL::FoundTogether}};
+
+template <class E, std::size_t K>
+std::string_view name_of(E value, const Named<E> (&names)[K]) {
+  for (const auto& n : names)
+    if (n.value == value) return n.name;
+  return "?";
+}
+
+}  // namespace
+
+std::span<const VariantInfo> variant_catalogue() { return catalogue(); }
+
+std::string set_variant(Readings& r, std::string_view key, std::string_view value) {
+  if (key == "detection") return set_enum(r.detection, key, value, detection_names);
+  if (key == "priority-leave") return set_enum(r.priority_leave, key, value, priority_leave_names);
+  if (key == "stale-help") return set_enum(r.stale_help, key, value, stale_help_names);
+  if (key == "module-order") return set_enum(r.module_order, key, value, module_order_names);
+  if (key == "feasible-l") return set_enum(r.feasible_l, key, value, feasible_l_names);
+  if (key == "travel-slack") {
+    int j = -1;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), j);
+    if (ec != std::errc{} || end != value.data() + value.size() || j < 0 || j > max_travel_slack)
+      return fmt::format("variant travel-slack: '{}' is not a number of time units 0..{}", value,
+                         max_travel_slack);
+    r.travel_slack = static_cast<std::uint8_t>(j);
+    return "";
+  }
+  std::vector<std::string_view> keys;
+  for (const VariantInfo& v : catalogue()) keys.push_back(v.key);
+  return fmt::format("unknown variant '{}' (expected {}; see 'sortcheck variants')", key,
+                     fmt::join(keys, "|"));
+}
+
+std::string variant_value(const Readings& r, std::string_view key) {
+  if (key == "detection") return std::string(name_of(r.detection, detection_names));
+  if (key == "priority-leave") return std::string(name_of(r.priority_leave, priority_leave_names));
+  if (key == "stale-help") return std::string(name_of(r.stale_help, stale_help_names));
+  if (key == "module-order") return std::string(name_of(r.module_order, module_order_names));
+  if (key == "feasible-l") return std::string(name_of(r.feasible_l, feasible_l_names));
+  if (key == "travel-slack") return std::to_string(r.travel_slack);
+  return "";
+}
+
+std::vector<std::string> non_default_readings(const Readings& r) {
+  const Readings defaults;
+  std::vector<std::string> out;
+  for (const VariantInfo& v : catalogue())
+    if (const std::string value = variant_value(r, v.key); value != variant_value(defaults, v.key))
+      out.push_back(fmt::format("{}={}", v.key, value));
+  return out;
+}
+
+}  // namespace sortcheck::model
