@@ -67,7 +67,10 @@ struct Cell {
       const auto& sel = selections[c];
       const model::ObjectSortingModel m(
           world, *model::find_strategy(cell.strategy),
-          {.semantics = semantics, .latency = family.latency, .monitors = sel.needs_monitors()});
+          {.semantics = semantics,
+           .latency = family.latency,
+           .readings = scenarios[i].readings,
+           .monitors = sel.needs_monitors()});
       const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
                                       {.max_states = family.max_states});
       ++cell.checked;

@@ -286,3 +286,42 @@ TEST(CheckCommand, MemoryLimitHoldsInTheTerminationPhase) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CheckCommand, VariantsAreListedAndNamedInTheSummary) {
+  const auto list = run({"variants"});
+  EXPECT_EQ(list.exit, 0);
+  for (const char* key : {"detection", "priority-leave", "stale-help", "module-order",
+                          "feasible-l", "travel-slack"})
+    EXPECT_TRUE(contains(list.out, std::string(key) + ": ")) << key;
+  const auto plain = run({"check", example("paper-section4.toml"), "--quiet"});
+  EXPECT_TRUE(contains(plain.out, "readings: defaults\n")) << plain.out;
+  const auto r = run({"check", example("paper-section4.toml"), "--strategy", "priority",
+                      "--variant", "priority-leave=finder-only", "--variant", "travel-slack=1",
+                      "--property", "safety,stuck", "--quiet", "--json"});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  const auto j = last_line_json(r.out);
+  EXPECT_EQ(j["readings"]["priority-leave"], "finder-only");
+  EXPECT_EQ(j["readings"]["travel-slack"], "1");
+  EXPECT_EQ(j["readings"]["stale-help"], "keep");
+}
+
+TEST(CheckCommand, BadVariantsExitTwoNamingThem) {
+  const auto key = run({"check", example("paper-section4.toml"), "--variant", "colour=red", "--quiet"});
+  EXPECT_EQ(key.exit, 2);
+  EXPECT_TRUE(contains(key.err, "unknown variant 'colour'")) << key.err;
+  const auto value =
+      run({"check", example("paper-section4.toml"), "--variant", "stale-help=never", "--quiet"});
+  EXPECT_EQ(value.exit, 2);
+  EXPECT_TRUE(contains(value.err, "unknown value 'never' (expected keep|expire)")) << value.err;
+  const auto shape = run({"check", example("paper-section4.toml"), "--variant", "stale-help", "--quiet"});
+  EXPECT_EQ(shape.exit, 2);
+  EXPECT_TRUE(contains(shape.err, "expected KEY=VALUE")) << shape.err;
+  const auto async = run({"check", example("paper-section4.toml"), "--semantics", "async",
+                          "--variant", "travel-slack=1", "--quiet"});
+  EXPECT_EQ(async.exit, 2);
+  EXPECT_TRUE(contains(async.err, "travel-slack applies to --semantics sync")) << async.err;
+}
+
+}  // namespace

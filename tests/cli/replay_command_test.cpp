@@ -144,3 +144,23 @@ TEST(ReplayCommand, DetectionTraceReplaysInItsMode) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ReplayCommand, TraceReplaysUnderItsReading) {
+  // search-first changes the run: replayed under the defaults, the states would differ.
+  const auto file = temp_dir() / "trace-reading.json";
+  const auto r = run({"check", example("paper-section4.toml"), "--variant",
+                      "module-order=search-first", "--property", "deadlock", "--quiet", "--trace",
+                      (temp_dir() / "trace-reading.txt").string(), "--trace-json", file.string()});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  json t = json::parse(read_text(file));
+  EXPECT_EQ(t["readings"]["module-order"], "search-first");
+  EXPECT_EQ(replay(t.dump()).exit, 0);
+  t["readings"]["module-order"] = "communication-first";
+  EXPECT_EQ(replay(t.dump()).exit, 1);  // Another reading: the recorded states do not follow.
+  t["readings"]["module-order"] = "whenever";
+  EXPECT_EQ(replay(t.dump()).exit, 2);
+}
+
+}  // namespace

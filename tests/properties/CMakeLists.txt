@@ -5,6 +5,7 @@ add_executable(properties_tests
   findings_test.cpp
   reduction_audit_test.cpp
   parallel_test.cpp
+  readings_test.cpp
 )
 target_include_directories(properties_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(properties_tests PRIVATE sortcheck_cli GTest::gtest_main)

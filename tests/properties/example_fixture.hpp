@@ -23,8 +23,9 @@ using model::Semantics;
                                                       int latency = 1, int inbox_capacity = 0) {
   auto scenario = cli::load_scenario(example_path(name));
   if (inbox_capacity > 0) scenario.inbox_capacity = inbox_capacity;
+  const model::Readings readings = scenario.readings;
   return ObjectSortingModel(model::World(std::move(scenario)), strategy,
-                            {.semantics = semantics, .latency = latency});
+                            {.semantics = semantics, .latency = latency, .readings = readings});
 }
 
 [[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m,

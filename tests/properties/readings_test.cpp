@@ -1,0 +1,208 @@
+/// The readings of the paper's open rules (model/readings.hpp): each variant changes a
+/// verdict or a trace on a scenario where the rule matters, and its default is the model's
+/// original reading (the pinned counts of pinned_counts_test.cpp run under the defaults).
+
+#include <gtest/gtest.h>
+
+#include "tests/properties/example_fixture.hpp"
+
+namespace sortcheck::testing {
+namespace {
+
+using checker::Verdict;
+
+/// Five 1x3 columns, three objects needing 4 agents each (issue 8): r5 still holds the help
+/// of an object already delivered when it decides.
+constexpr const char* five_columns = R"(
+name = "five-columns"
+[area]
+width = 5
+height = 3
+[[agent]]
+subarea = [0, 0, 0, 2]
+[[agent]]
+subarea = [1, 0, 1, 2]
+[[agent]]
+subarea = [2, 0, 2, 2]
+[[agent]]
+subarea = [3, 0, 3, 2]
+[[agent]]
+subarea = [4, 0, 4, 2]
+[[object]]
+at = [3, 0]
+to = [2, 2]
+agents = 4
+[[object]]
+at = [4, 0]
+to = [2, 2]
+agents = 4
+[[object]]
+at = [2, 1]
+to = [2, 2]
+agents = 4
+)";
+
+/// The §4 layout with o1 at (2,0) and o2 at (1,1), both n = 3 (the 4x2 family's scenario
+/// 203): r2's and r3's helpers are waiting agents that must leave.
+constexpr const char* crossed_quadrants = R"(
+name = "crossed-quadrants"
+[area]
+width = 4
+height = 2
+[[agent]]
+subarea = [0, 0, 1, 0]
+[[agent]]
+subarea = [2, 0, 3, 0]
+[[agent]]
+subarea = [0, 1, 1, 1]
+[[agent]]
+subarea = [2, 1, 3, 1]
+[[object]]
+at = [2, 0]
+to = [0, 1]
+agents = 3
+[[object]]
+at = [1, 1]
+to = [0, 1]
+agents = 3
+)";
+
+[[nodiscard]] model::Readings reading(std::initializer_list<const char*> variants) {
+  model::Readings r;
+  for (const std::string kv : variants) {
+    const auto eq = kv.find('=');
+    EXPECT_EQ(model::set_variant(r, kv.substr(0, eq), kv.substr(eq + 1)), "") << kv;
+  }
+  return r;
+}
+
+[[nodiscard]] ObjectSortingModel model_of(const char* toml, const char* strategy,
+                                          const model::Readings& readings) {
+  return ObjectSortingModel(model::World(cli::parse_scenario(toml, "test")),
+                            *model::find_strategy(strategy),
+                            {.semantics = Semantics::Sync, .readings = readings});
+}
+
+/// The §4 example under sync; `monitors` for the timed claims.
+[[nodiscard]] ObjectSortingModel section4(const char* strategy, const model::Readings& readings,
+                                          bool monitors = false) {
+  auto scenario = cli::load_scenario(example_path("paper-section4"));
+  return ObjectSortingModel(
+      model::World(std::move(scenario)), *model::find_strategy(strategy),
+      {.semantics = Semantics::Sync, .readings = readings, .monitors = monitors});
+}
+
+TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
+  const model::Readings defaults;
+  std::vector<std::string> keys;
+  for (const auto& v : model::variant_catalogue()) {
+    keys.emplace_back(v.key);
+    ASSERT_GE(v.values.size(), 2u) << v.key;
+    EXPECT_EQ(model::variant_value(defaults, v.key), v.values.front()) << v.key;
+    EXPECT_FALSE(v.passage.empty()) << v.key;
+    EXPECT_FALSE(v.applies.empty()) << v.key;
+  }
+  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "priority-leave", "stale-help",
+                                            "module-order", "feasible-l", "travel-slack"}));
+  EXPECT_TRUE(model::non_default_readings(defaults).empty());
+}
+
+TEST(Readings, UnknownKeysAndValuesAreNamed) {
+  model::Readings r;
+  EXPECT_NE(model::set_variant(r, "colour", "red").find("unknown variant 'colour'"),
+            std::string::npos);
+  EXPECT_NE(model::set_variant(r, "stale-help", "never").find("unknown value 'never'"),
+            std::string::npos);
+  EXPECT_NE(model::set_variant(r, "travel-slack", "9").find("0..8"), std::string::npos);
+  EXPECT_NE(model::set_variant(r, "travel-slack", "1x").find("not a number"), std::string::npos);
+  EXPECT_EQ(r, model::Readings{});  // A refused value changes nothing.
+  EXPECT_EQ(model::set_variant(r, "travel-slack", "2"), "");
+  EXPECT_EQ(model::non_default_readings(r), std::vector<std::string>{"travel-slack=2"});
+}
+
+TEST(Readings, ScenarioFilesCarryTheirReading) {
+  const std::string toml = std::string(crossed_quadrants) + "[variants]\npriority-leave = \"finder-only\"\ntravel-slack = 1\n";
+  const auto s = cli::parse_scenario(toml, "test");
+  EXPECT_EQ(s.readings, reading({"priority-leave=finder-only", "travel-slack=1"}));
+  // Written back, the file keeps it.
+  EXPECT_EQ(cli::parse_scenario(cli::scenario_toml(s, ""), "again").readings, s.readings);
+  EXPECT_THROW((void)cli::parse_scenario(std::string(crossed_quadrants) +
+                                             "[variants]\nstale-help = \"sometimes\"\n",
+                                         "test"),
+               cli::ScenarioError);
+}
+
+TEST(Readings, PriorityLeaveFinderOnlyGetsStuckWhereAnyWaitingAgentMayLeave) {
+  // Lin & Hsu §4.2: "An agent in (I-)WAITING state also can offer help if it is not the
+  // agent having found the highest priority object."
+  const auto any = check(model_of(crossed_quadrants, "priority", {}), "safety,stuck");
+  EXPECT_EQ(any.verdict, Verdict::Holds);
+  EXPECT_EQ(any.stats.states, 41u);
+  const auto finders =
+      check(model_of(crossed_quadrants, "priority", reading({"priority-leave=finder-only"})),
+            "safety,stuck");
+  EXPECT_EQ(finders.verdict, Verdict::Violated);
+  EXPECT_EQ(finders.property, "stuck");
+  EXPECT_EQ(finders.stats.states, 16u);
+}
+
+TEST(Readings, StaleHelpIsWhatMakesFeasibleStuckOnFiveColumns) {
+  const auto keep = check(model_of(five_columns, "feasible", {}), "safety,stuck,termination");
+  EXPECT_EQ(keep.verdict, Verdict::Violated);
+  EXPECT_EQ(keep.property, "stuck");
+  const auto expire = check(model_of(five_columns, "feasible", reading({"stale-help=expire"})),
+                            "safety,stuck,termination");
+  EXPECT_EQ(expire.verdict, Verdict::Holds);
+  EXPECT_EQ(expire.stats.states, 165u);
+}
+
+TEST(Readings, FeasibleOnTheObjectsFoundTogetherIsNotStuckOnFiveColumns) {
+  // Lin & Hsu §4.3 works on L_t, the objects found at time t.
+  const auto lt = check(model_of(five_columns, "feasible", reading({"feasible-l=found-together"})),
+                        "safety,stuck,termination");
+  EXPECT_EQ(lt.verdict, Verdict::Holds);
+  EXPECT_EQ(lt.stats.states, 165u);
+  // Async has no common clock: the reading is refused there.
+  EXPECT_THROW(ObjectSortingModel(model::World(cli::parse_scenario(five_columns, "test")),
+                                  *model::find_strategy("feasible"),
+                                  {.semantics = Semantics::Async,
+                                   .readings = reading({"feasible-l=found-together"})}),
+               std::invalid_argument);
+}
+
+TEST(Readings, SearchFirstDelaysEveryAnswerByAStep) {
+  // Lin & Hsu §5: "each agent executes its search, motion and communication modules".
+  const auto first = check(section4("base", {}), "safety,deadlock");
+  const auto last = check(section4("base", reading({"module-order=search-first"})), "safety,deadlock");
+  ASSERT_EQ(first.verdict, Verdict::Violated);
+  ASSERT_EQ(last.verdict, Verdict::Violated);  // The §4 deadlock either way, found later.
+  EXPECT_EQ(first.path.size() + 2, last.path.size());
+  EXPECT_EQ(first.stats.states, 7u);
+  EXPECT_EQ(last.stats.states, 9u);
+}
+
+TEST(Readings, TravelSlackBreaksLemma1UnderDetection) {
+  // Lemma 1's 2MTT assumes legs of at most their distance; one more unit per leg is enough.
+  const auto exact = check(section4("detection", {}, true), "lemma1");
+  EXPECT_EQ(exact.verdict, Verdict::Holds);
+  EXPECT_EQ(exact.stats.states, 82u);
+  const auto slack = check(section4("detection", reading({"travel-slack=1"}), true), "lemma1");
+  EXPECT_EQ(slack.verdict, Verdict::Violated);
+  EXPECT_EQ(slack.stats.states, 172u);
+  EXPECT_THROW(ObjectSortingModel(model::World(cli::load_scenario(example_path("paper-section4"))),
+                                  *model::find_strategy("detection"),
+                                  {.semantics = Semantics::Async,
+                                   .readings = reading({"travel-slack=1"})}),
+               std::invalid_argument);
+}
+
+TEST(Readings, DetectionProbeIsAReadingToo) {
+  const auto probe = check(section4("detection", reading({"detection=probe"})), "safety,stuck");
+  const auto timeout = check(section4("detection", {}), "safety,stuck");
+  EXPECT_EQ(probe.verdict, Verdict::Holds);
+  EXPECT_EQ(timeout.verdict, Verdict::Holds);
+  EXPECT_NE(probe.stats.states, timeout.stats.states);
+}
+
+}  // namespace
+}  // namespace sortcheck::testing
