@@ -19,7 +19,8 @@ struct CheckRequest {
   std::string detection = "timeout";  ///< `detection` set: timeout|probe (Lin & Hsu §4.1).
   /// KEY=VALUE readings (model/readings.hpp), applied over the scenario's [variants].
   std::vector<std::string> variants;
-  std::string properties = "safety,deadlock,stuck";
+  /// A permanent deadlock (stuck) by default; the paper's configuration is `deadlock`.
+  std::string properties = "safety,stuck";
   std::string search = "bfs";
   /// Worker threads; 0 = all cores. 1 by default: on this 2-core machine the parallel
   /// search does not yet pay (docs/cli-extensions.md).

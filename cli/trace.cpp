@@ -89,6 +89,27 @@ void step_block(std::string& out, const model::WorldState& before, const model::
 
 }  // namespace
 
+std::string deadlock_persistence(const Model& m, const model::WorldState& s) {
+  // The paper's configuration (every agent waiting, nothing in flight) need not last: under
+  // the schemes a waiting agent may still act. Say which, and by what rule.
+  std::vector<std::pair<model::Action, model::WorldState>> next;
+  m.successors(s, next);
+  std::erase_if(next, [&](const auto& n) { return n.second == s; });
+  if (next.empty()) return "the deadlock is permanent: no agent can act (stuck)\n";
+  std::string out = "the deadlock is transient: the state still moves on; next, any of:\n";
+  model::StepLog log;
+  for (const auto& [a, t] : next) {
+    (void)m.next_state_logged(s, a, log);
+    std::vector<std::string> notes;
+    for (std::size_t g = 0; g < log.agents.size(); ++g)
+      for (const std::string& n : log.agents[g].notes)
+        notes.push_back(fmt::format("{} {}", model::agent_name(static_cast<AgentId>(g)), n));
+    out += fmt::format("  {}{}\n", model::action_text(m, s, a),
+                       notes.empty() ? "" : fmt::format(" ({})", fmt::join(notes, "; ")));
+  }
+  return out;
+}
+
 std::string wait_for_summary(const Model& m, const model::WorldState& s) {
   std::string out;
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
@@ -182,6 +203,7 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   if (!header.detail.empty()) out += header.detail + "\n";
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;
+  if (header.property == "deadlock") out += deadlock_persistence(m, path.states.back());
   out += fmt::format("messages sent: {}\n", messages_text(sent));
   return out;
 }

@@ -55,6 +55,10 @@ using MessageCounts = std::array<std::uint64_t, model::message_kind_count>;
 /// "timeout" or "probe".
 [[nodiscard]] std::string_view detection_name(model::DetectionMode mode);
 
+/// For a state in the paper's deadlock configuration: whether it is permanent (stuck) or
+/// transient, and then each action that still moves it on, with the rule behind it.
+[[nodiscard]] std::string deadlock_persistence(const Model& m, const model::WorldState& s);
+
 /// The wait-for summary of a state: each waiting agent, its object, the group it has and
 /// needs, and the queued messages it cannot act on.
 [[nodiscard]] std::string wait_for_summary(const Model& m, const model::WorldState& s);

@@ -60,12 +60,20 @@ bool Engine::wait(AgentId a) {
     // Theorem 1: waiting 2(N-1)MTT time units means deadlock.
     const int limit = 2 * (n - 1) * world_.mtt();
     if (me.waited < limit) ++me.waited;
+    note(a, "communication",
+         [&] { return fmt::format("detection: waited {} of {} time units", me.waited, limit); });
     if (me.waited >= limit) declare_deadlock(a);
     return true;
   }
   // The improved scheme: is-blocked every 2MTT; a period without not-blocked is deadlock.
   const int period = std::max(1, 2 * world_.mtt());
-  if (++me.waited < period) return true;
+  if (++me.waited < period) {
+    note(a, "communication", [&] {
+      return fmt::format("detection: waited {} of {} time units to the next probe", me.waited,
+                         period);
+    });
+    return true;
+  }
   me.waited = 0;
   if ((me.detect & kProbing) != 0 && (me.detect & kAnswered) == 0) {
     declare_deadlock(a);

@@ -108,10 +108,30 @@ TEST(CheckCommand, SingleLargeHoldsWithExitZero) {
 }
 
 TEST(CheckCommand, PaperSection4DeadlocksWithExitOne) {
+  // The default properties are safety,stuck: base's §4 deadlock is permanent.
   const auto r = run({"check", example("paper-section4.toml"), "--quiet"});
   EXPECT_EQ(r.exit, 1) << r.err;
   EXPECT_TRUE(contains(r.out, "result: violated\n")) << r.out;
-  EXPECT_TRUE(contains(r.out, "property: deadlock\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "property: stuck\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "checked: safety,stuck\n")) << r.out;
+  // The paper's configuration on request, said to be permanent.
+  const auto d = run({"check", example("paper-section4.toml"), "--property", "deadlock", "--quiet"});
+  EXPECT_EQ(d.exit, 1) << d.err;
+  EXPECT_TRUE(contains(d.out, "the deadlock is permanent: no agent can act (stuck)\n")) << d.out;
+}
+
+TEST(CheckCommand, DetectionReachesThePapersDeadlockAndMovesOn) {
+  // Under detection the configuration is reached by design and broken: the default check
+  // passes, and `deadlock` says which agent acts next, by which rule.
+  for (const auto& file : sortcheck::cli::testing::example_files()) {
+    const auto r = run({"check", file.string(), "--strategy", "detection", "--quiet"});
+    EXPECT_EQ(r.exit, 0) << file << r.out << r.err;
+  }
+  const auto d = run({"check", example("paper-section4.toml"), "--strategy", "detection",
+                      "--property", "deadlock", "--quiet"});
+  EXPECT_EQ(d.exit, 1) << d.err;
+  EXPECT_TRUE(contains(d.out, "the deadlock is transient")) << d.out;
+  EXPECT_TRUE(contains(d.out, "r1 communication: detection: waited 5 of 24 time units")) << d.out;
 }
 
 TEST(CheckCommand, MaxStatesBoundGivesIncompleteWithExitThree) {
@@ -136,7 +156,7 @@ TEST(CheckCommand, JsonSummaryIsOneObjectOnTheLastLine) {
                           "depth", "seconds", "states_per_second", "peak_memory_mb"})
     EXPECT_TRUE(summary.contains(key)) << key;
   EXPECT_EQ(summary["result"], "violated");
-  EXPECT_EQ(summary["property"], "deadlock");
+  EXPECT_EQ(summary["property"], "stuck");
   EXPECT_EQ(summary["strategy"], "base");
   EXPECT_EQ(summary["semantics"], "sync");
   EXPECT_GT(summary["states"].get<long>(), 0);

@@ -30,7 +30,7 @@ using sortcheck::cli::testing::write_text;
       // One thread: the corruptions edit a fixed run (ChangedChoice needs a step with
       // choices); the parallel search may report another shortest counterexample.
       run({"check", example("paper-section4.toml"), "--semantics", semantics, "--threads", "1",
-           "--quiet", "--trace", (temp_dir() / "trace.txt").string(), "--trace-json",
+           "--property", "safety,deadlock,stuck", "--quiet", "--trace", (temp_dir() / "trace.txt").string(), "--trace-json",
            file.string()});
   EXPECT_EQ(r.exit, 1) << r.err;
   return traces[semantics] = json::parse(read_text(file));
