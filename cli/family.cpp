@@ -100,6 +100,23 @@ Family load_family(const std::string& path) {
       f.semantics = *v;
     } else if (k == "latency") {
       f.latency = static_cast<int>(integer(path, node, "family.latency", 1, 255));
+    } else if (k == "variants") {
+      // The readings axis: "defaults", or KEY=VALUE words over the layout's [variants].
+      for (const std::string& label : strings(path, node, "family.variants")) {
+        Family::Reading r{.label = label, .readings = f.layout.readings};
+        std::istringstream words(label);
+        for (std::string kv; words >> kv;) {
+          if (kv == "defaults") continue;
+          const auto eq = kv.find('=');
+          if (eq == std::string::npos)
+            fail(path, node, fmt::format("family.variants: '{}' is not KEY=VALUE", kv));
+          if (const std::string error =
+                  model::set_variant(r.readings, kv.substr(0, eq), kv.substr(eq + 1));
+              !error.empty())
+            fail(path, node, "family.variants: " + error);
+        }
+        f.readings.push_back(std::move(r));
+      }
     } else if (k == "max_states") {
       f.max_states =
           static_cast<std::uint64_t>(integer(path, node, "family.max_states", 1, 1L << 40));
@@ -107,7 +124,7 @@ Family load_family(const std::string& path) {
       throw ScenarioError(path, static_cast<long>(key.source().begin.line),
                           fmt::format("unknown key '{}' in [family] (allowed: objects, "
                                       "agents_needed, to, strategies, properties, semantics, "
-                                      "latency, max_states)",
+                                      "latency, max_states, variants)",
                                       k));
     }
   }
@@ -122,6 +139,7 @@ Family load_family(const std::string& path) {
   if (f.strategies.empty())
     for (const auto& s : model::AllStrategySets::tables) f.strategies.emplace_back(s.name);
   if (f.properties.empty()) f.properties = {"safety", "deadlock", "stuck"};
+  if (f.readings.empty()) f.readings.push_back({.label = "", .readings = f.layout.readings});
   return f;
 }
 

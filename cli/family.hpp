@@ -21,6 +21,14 @@ struct Family {
   std::string semantics = "sync";
   int latency = 1;
   std::uint64_t max_states = 100'000;  ///< Per check; reaching it makes the cell incomplete.
+  /// The readings axis (`variants = [...]`): each a label ("defaults" or space-separated
+  /// KEY=VALUE) and the reading it gives over the layout's [variants]. One, the layout's
+  /// own, when the family lists none.
+  struct Reading {
+    std::string label;
+    model::Readings readings;
+  };
+  std::vector<Reading> readings;
 };
 
 /// Loads a family file. Throws ScenarioError ("FILE:LINE: message").

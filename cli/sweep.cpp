@@ -1,6 +1,7 @@
 #include "cli/sweep.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <filesystem>
@@ -26,6 +27,7 @@ using checker::Verdict;
 /// One cell of the matrix: a strategy set and a property group over the whole family.
 struct Cell {
   std::string strategy, property;
+  std::size_t reading = 0;  ///< Index into Family::readings.
   std::size_t checked = 0, failing = 0, incomplete = 0;
   std::uint64_t states = 0;
   double seconds = 0;
@@ -41,6 +43,30 @@ struct Cell {
   return total >= 60 ? fmt::format("{}m{:02}s", total / 60, total % 60) : fmt::format("{}s", total);
 }
 
+/// For each strategy and claim, the readings under which it holds on the whole family.
+template <class Label>
+[[nodiscard]] std::string claims_by_reading(const Family& family, const std::vector<Cell>& cells,
+                                            Label label) {
+  std::string out = "claims by reading:\n";
+  for (const auto& s : family.strategies)
+    for (const auto& p : family.properties) {
+      std::vector<std::string> holds, fails, open;
+      for (const Cell& c : cells) {
+        if (c.strategy != s || c.property != p) continue;
+        auto& into = c.verdict() == Verdict::Holds       ? holds
+                     : c.verdict() == Verdict::Violated ? fails
+                                                        : open;
+        into.push_back(label(c));
+      }
+      out += fmt::format("- {} {}: holds under {}", s, p,
+                         holds.empty() ? std::string("none") : fmt::format("{}", fmt::join(holds, "; ")));
+      if (!fails.empty()) out += fmt::format("; violated under {}", fmt::join(fails, "; "));
+      if (!open.empty()) out += fmt::format("; incomplete under {}", fmt::join(open, "; "));
+      out += "\n";
+    }
+  return out;
+}
+
 [[nodiscard]] int sweep(const SweepRequest& req, std::ostream& out, std::ostream& err) {
   const Family family = load_family(req.family);
   const auto scenarios = scenarios_of(family);
@@ -49,13 +75,14 @@ struct Cell {
   std::vector<Cell> cells;
   std::vector<properties::Selection> selections;
   for (const auto& s : family.strategies)
-    for (const auto& p : family.properties) {
-      cells.push_back({.strategy = s, .property = p});
-      selections.push_back(properties::select(p));
-      if (semantics == model::Semantics::Async && !selections.back().sync_only().empty())
-        throw std::invalid_argument(
-            fmt::format("{}: property {} does not apply under async", req.family, p));
-    }
+    for (const auto& p : family.properties)
+      for (std::size_t r = 0; r < family.readings.size(); ++r) {
+        cells.push_back({.strategy = s, .property = p, .reading = r});
+        selections.push_back(properties::select(p));
+        if (semantics == model::Semantics::Async && !selections.back().sync_only().empty())
+          throw std::invalid_argument(
+              fmt::format("{}: property {} does not apply under async", req.family, p));
+      }
   const std::size_t total = scenarios.size() * cells.size();
   const auto start = Clock::now();
   auto last = start;
@@ -69,7 +96,7 @@ struct Cell {
           world, *model::find_strategy(cell.strategy),
           {.semantics = semantics,
            .latency = family.latency,
-           .readings = scenarios[i].readings,
+           .readings = family.readings[cell.reading].readings,
            .monitors = sel.needs_monitors()});
       const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
                                       {.max_states = family.max_states});
@@ -92,13 +119,16 @@ struct Cell {
       ++done;
     }
   }
+  const bool axis = family.readings.size() > 1;  // A readings axis: one more column.
   // The smallest failing scenario of every failing cell, as a file `check` reproduces.
   for (Cell& cell : cells) {
     if (!cell.smallest) continue;
     std::filesystem::create_directories(req.out_dir);
-    const model::Scenario& s = scenarios[*cell.smallest];
+    model::Scenario s = scenarios[*cell.smallest];
+    s.readings = family.readings[cell.reading].readings;  // The file keeps its reading.
     cell.file = (std::filesystem::path(req.out_dir) /
-                 fmt::format("{}.{}.{}.toml", family.name, cell.strategy, cell.property))
+                 fmt::format("{}.{}.{}{}.toml", family.name, cell.strategy, cell.property,
+                             axis ? fmt::format(".r{}", cell.reading + 1) : ""))
                     .string();
     const std::string cmd = fmt::format(
         "sortcheck check {} --strategy {} --semantics {}{} --property {}", cell.file, cell.strategy,
@@ -119,18 +149,25 @@ struct Cell {
       family.name, scenarios.size(), fmt::join(family.object_counts, " or "), family.need_min,
       family.need_max, model::cell_name(family.to), family.semantics,
       family.latency > 1 ? fmt::format(" latency {}", family.latency) : "", total, duration(secs));
-  table +=
-      "| strategy | property | result | scenarios | failing | incomplete | states | seconds | "
-      "smallest failing |\n";
-  table += "|---|---|---|---|---|---|---|---|---|\n";
+  table += fmt::format(
+      "| strategy | property | {}result | scenarios | failing | incomplete | states | seconds | "
+      "smallest failing |\n",
+      axis ? "reading | " : "");
+  table += axis ? "|---|---|---|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|---|---|---|\n";
+  auto label = [&](const Cell& c) {
+    const std::string& l = family.readings[c.reading].label;
+    return l.empty() ? std::string("defaults") : l;
+  };
   for (const Cell& c : cells) {
     violated = violated || c.verdict() == Verdict::Violated;
     incomplete = incomplete || c.verdict() == Verdict::Incomplete;
-    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", c.strategy,
-                         c.property, checker::verdict_name(c.verdict()), c.checked, c.failing,
-                         c.incomplete, c.states, c.seconds, c.file.empty() ? "-" : c.file);
+    table += fmt::format("| {} | {} | {}{} | {} | {} | {} | {} | {:.2f} | {} |\n", c.strategy,
+                         c.property, axis ? label(c) + " | " : "",
+                         checker::verdict_name(c.verdict()), c.checked, c.failing, c.incomplete,
+                         c.states, c.seconds, c.file.empty() ? "-" : c.file);
     rows.push_back(
         {{"strategy", c.strategy},
+         {"reading", label(c)},
          {"property", c.property},
          {"result", checker::verdict_name(c.verdict())},
          {"scenarios", c.checked},
@@ -150,7 +187,9 @@ struct Cell {
                .dump()
         << "\n";
   } else {
-    out << table << "\nresult: " << result << "\n";
+    out << table;
+    if (axis) out << "\n" << claims_by_reading(family, cells, label);
+    out << "\nresult: " << result << "\n";
   }
   return violated ? exit_violated : incomplete ? exit_incomplete : exit_holds;
 }

@@ -119,3 +119,48 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& p) { return p.param.name; });
 
 }  // namespace
+
+namespace {
+
+TEST(SweepCommand, AReadingsAxisSaysUnderWhichReadingsEachClaimHolds) {
+  const auto family = temp_dir() / "readings-axis.toml";
+  write_text(family, R"(name = "crossed"
+[area]
+width = 4
+height = 2
+[[agent]]
+subarea = [0, 0, 1, 0]
+[[agent]]
+subarea = [2, 0, 3, 0]
+[[agent]]
+subarea = [0, 1, 1, 1]
+[[agent]]
+subarea = [2, 1, 3, 1]
+[family]
+objects = [2]
+agents_needed = [3, 3]
+to = [0, 1]
+strategies = ["priority"]
+properties = ["stuck"]
+variants = ["defaults", "priority-leave=finder-only"]
+)");
+  const auto out_dir = temp_dir() / "sweep-readings";
+  const auto r = run({"sweep", family.string(), "--out", out_dir.string(), "--quiet"});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.out.find("- priority stuck: holds under defaults; violated under "
+                       "priority-leave=finder-only\n"),
+            std::string::npos)
+      << r.out;
+  // The smallest failing scenario keeps its reading: checked again, it fails the same way.
+  const auto file = out_dir / "crossed.priority.stuck.r2.toml";
+  ASSERT_TRUE(std::filesystem::exists(file)) << r.out;
+  const auto again = run({"check", file.string(), "--strategy", "priority", "--quiet"});
+  EXPECT_EQ(again.exit, 1) << again.out;
+  const auto json_run = run({"sweep", family.string(), "--out", out_dir.string(), "--quiet", "--json"});
+  const json m = json::parse(json_run.out);
+  EXPECT_EQ(m["cells"][1]["reading"], "priority-leave=finder-only");
+  EXPECT_EQ(m["cells"][0]["failing"], 0);
+  EXPECT_GT(m["cells"][1]["failing"], 0);
+}
+
+}  // namespace
