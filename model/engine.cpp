@@ -109,7 +109,28 @@ LocalView local_view(const World& world, const Readings& readings, const WorldSt
   return v;
 }
 
-LocalView Engine::view_of(AgentId a) const { return local_view(world_, readings_, s_, a); }
+LocalView Engine::view_of(AgentId a) const {
+  LocalView v = local_view(world_, readings_, s_, a);
+  if (readings_.sorted_sequence == SortedSequence::Kept && s_.monitors.tracks_batches()) {
+    found_.clear();
+    for (int o = 0; o < world_.object_count(); ++o)
+      if (s_.monitors.found_batch[o] > 0) found_.push_back(request_for(a, static_cast<ObjectId>(o)));
+    v.found_large = found_;
+  }
+  return v;
+}
+
+HelpRequest Engine::request_for(AgentId a, ObjectId o) const {
+  const ObjectSpec& spec = world_.object(o);
+  return {.requester = world_.finder(o),
+          .object = o,
+          .at = spec.at,
+          .agents = spec.agents,
+          .distance = distance(s_.agents[a].pos, spec.at),
+          .priority = object_priority(spec.at, spec.to),
+          .batch = s_.monitors.tracks_batches() ? s_.monitors.found_batch[o] : 0,
+          .object_waiting = s_.objects[o].status == ObjectStatus::Waiting};
+}
 
 // ---- communication module --------------------------------------------------------------
 
@@ -275,18 +296,7 @@ bool Engine::offer_help(AgentId a) {
   // scheme's rules for a waiting finder decide (docs/model.md "Leaving a group").
   if (me.own != no_object && !is_waiting(me.phase)) return false;
   std::vector<HelpRequest> requests;
-  for (auto it = first; it != last; ++it) {
-    const ObjectSpec& o = world_.object(it->object);
-    requests.push_back(
-        {.requester = world_.finder(it->object),
-         .object = it->object,
-         .at = o.at,
-         .agents = o.agents,
-         .distance = distance(me.pos, o.at),
-         .priority = object_priority(o.at, o.to),
-         .batch = s_.monitors.tracks_batches() ? s_.monitors.found_batch[it->object] : 0,
-         .object_waiting = s_.objects[it->object].status == ObjectStatus::Waiting});
-  }
+  for (auto it = first; it != last; ++it) requests.push_back(request_for(a, it->object));
   const HelpChoice choice = strategies_.select_help(view_of(a), requests);
   if (choice.allowed.empty()) return false;  // Declined for now; the requests stay queued.
   const std::size_t pick =

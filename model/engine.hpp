@@ -65,6 +65,8 @@ class Engine {
   [[nodiscard]] bool knows_all_sub_fin(AgentId a) const;
   void set_sub_fin(AgentId a, AgentId finished);
   [[nodiscard]] LocalView view_of(AgentId a) const;
+  /// Object `o`'s help request as agent `a` sees it.
+  [[nodiscard]] HelpRequest request_for(AgentId a, ObjectId o) const;
 
   bool offer_help(AgentId a);
   /// `stale-help=expire`: drops the helps `a` holds for objects that need no more agents.
@@ -104,6 +106,7 @@ class Engine {
   bool buffer_ = false;
   std::vector<Envelope> outbox_;
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.
+  mutable std::vector<HelpRequest> found_;  ///< Backs LocalView::found_large (view_of).
 };
 
 /// An object's priority (Lin & Hsu §4.2) from its scenario facts.

@@ -83,6 +83,10 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
     throw std::invalid_argument(
         "variant feasible-l=found-together applies to --semantics sync: without a common clock "
         "\"found at the same time\" has no meaning");
+  if (r.sorted_sequence == SortedSequence::Kept && r.feasible_l != FeasibleL::FoundTogether)
+    throw std::invalid_argument(
+        "variant sorted-sequence=kept keeps the sequence of L_t: it needs "
+        "feasible-l=found-together");
   if (r.travel_slack > max_travel_slack)
     throw std::invalid_argument(
         fmt::format("variant travel-slack must be at most {}", max_travel_slack));

@@ -51,6 +51,14 @@ const std::vector<VariantInfo>& catalogue() {
                   "found-together: only the helps of objects found in the same time unit "
                   "(the earliest such unit among the objects it holds helps for that still "
                   "wait), and only those still waiting: an oracle of the sync clock"},
+      {.key = "sorted-sequence",
+       .values = {"recompute", "kept"},
+       .applies = "--strategy feasible with feasible-l=found-together",
+       .passage = "§4.3: \"The sorted sequence is kept by all agents till all objects in L are "
+                  "moved\"",
+       .meaning = "recompute: each decision sorts and judges the requests still waiting; kept: "
+                  "every decision judges the whole L_t, objects already moved included, until "
+                  "every object of L_t is moved (an oracle: the agents know L_t's objects)"},
       {.key = "travel-slack",
        .values = {"0", "1..8"},
        .applies = "--semantics sync",
@@ -91,6 +99,8 @@ constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
 constexpr Named<ModuleOrder> module_order_names[] = {
     {"communication-first", ModuleOrder::CommunicationFirst},
     {"search-first", ModuleOrder::SearchFirst}};
+constexpr Named<SortedSequence> sorted_sequence_names[] = {
+    {"recompute", SortedSequence::Recompute}, {"kept", SortedSequence::Kept}};
 constexpr Named<FeasibleL> feasible_l_names[] = {{"held", FeasibleL::Held},
                                                  {"found-together", FeasibleL::FoundTogether}};
 
@@ -111,6 +121,8 @@ std::string set_variant(Readings& r, std::string_view key, std::string_view valu
   if (key == "stale-help") return set_enum(r.stale_help, key, value, stale_help_names);
   if (key == "module-order") return set_enum(r.module_order, key, value, module_order_names);
   if (key == "feasible-l") return set_enum(r.feasible_l, key, value, feasible_l_names);
+  if (key == "sorted-sequence")
+    return set_enum(r.sorted_sequence, key, value, sorted_sequence_names);
   if (key == "travel-slack") {
     int j = -1;
     const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), j);
@@ -132,6 +144,8 @@ std::string variant_value(const Readings& r, std::string_view key) {
   if (key == "stale-help") return std::string(name_of(r.stale_help, stale_help_names));
   if (key == "module-order") return std::string(name_of(r.module_order, module_order_names));
   if (key == "feasible-l") return std::string(name_of(r.feasible_l, feasible_l_names));
+  if (key == "sorted-sequence")
+    return std::string(name_of(r.sorted_sequence, sorted_sequence_names));
   if (key == "travel-slack") return std::to_string(r.travel_slack);
   return "";
 }

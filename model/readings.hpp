@@ -26,6 +26,8 @@ enum class StaleHelp : std::uint8_t { Keep, Expire };
 enum class ModuleOrder : std::uint8_t { CommunicationFirst, SearchFirst };
 /// `feasible-l`: which help requests make up feasible's L (§4.3).
 enum class FeasibleL : std::uint8_t { Held, FoundTogether };
+/// `sorted-sequence`: whether feasible sorts L anew at each decision or keeps L_t's (§4.3).
+enum class SortedSequence : std::uint8_t { Recompute, Kept };
 
 struct Readings {
   DetectionMode detection = DetectionMode::Timeout;
@@ -33,6 +35,7 @@ struct Readings {
   StaleHelp stale_help = StaleHelp::Keep;
   ModuleOrder module_order = ModuleOrder::CommunicationFirst;
   FeasibleL feasible_l = FeasibleL::Held;
+  SortedSequence sorted_sequence = SortedSequence::Recompute;
   std::uint8_t travel_slack = 0;  ///< Extra time units a travel leg may take (sync).
   friend constexpr bool operator==(const Readings&, const Readings&) = default;
 };

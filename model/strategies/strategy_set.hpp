@@ -32,6 +32,20 @@ struct ObjectPriority {
   return {distance(at, to), at.x, at.y};
 }
 
+/// A queued *help* as the helper sees it: who asked, for what, and how far away it is.
+struct HelpRequest {
+  AgentId requester = 0;
+  ObjectId object = 0;
+  Cell at{};
+  int agents = 0;    ///< n_i of the object.
+  int distance = 0;  ///< From the helper's position to the object.
+  ObjectPriority priority{};
+  int batch = 0;  ///< As LocalView::object_batch, for this request's object.
+  /// The object still waits for its group. A fact of the world, not of the agent's
+  /// knowledge: only an oracle reading (`feasible-l=found-together`) reads it.
+  bool object_waiting = true;
+};
+
 /// What an agent knows of itself when a strategy decides for it.
 struct LocalView {
   AgentId self = 0;
@@ -46,20 +60,9 @@ struct LocalView {
   /// with a large find (1, 2, ...); 0 if not known.
   int object_batch = 0;
   Readings readings{};  ///< The reading of the paper's open rules the agent follows.
-};
-
-/// A queued *help* as the helper sees it: who asked, for what, and how far away it is.
-struct HelpRequest {
-  AgentId requester = 0;
-  ObjectId object = 0;
-  Cell at{};
-  int agents = 0;    ///< n_i of the object.
-  int distance = 0;  ///< From the helper's position to the object.
-  ObjectPriority priority{};
-  int batch = 0;  ///< As LocalView::object_batch, for this request's object.
-  /// The object still waits for its group. A fact of the world, not of the agent's
-  /// knowledge: only an oracle reading (`feasible-l=found-together`) reads it.
-  bool object_waiting = true;
+  /// `sorted-sequence=kept`: every large object found so far, as the requests its finder
+  /// sent (an oracle: the paper's agents all keep L's sequence); empty otherwise.
+  std::span<const HelpRequest> found_large{};
 };
 
 /// A *will-help* as the requester sees it.

@@ -313,7 +313,7 @@ TEST(CheckCommand, VariantsAreListedAndNamedInTheSummary) {
   const auto list = run({"variants"});
   EXPECT_EQ(list.exit, 0);
   for (const char* key : {"detection", "priority-leave", "stale-help", "module-order",
-                          "feasible-l", "travel-slack"})
+                          "feasible-l", "sorted-sequence", "travel-slack"})
     EXPECT_TRUE(contains(list.out, std::string(key) + ": ")) << key;
   const auto plain = run({"check", example("paper-section4.toml"), "--quiet"});
   EXPECT_TRUE(contains(plain.out, "readings: defaults\n")) << plain.out;

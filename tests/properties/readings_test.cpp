@@ -103,7 +103,8 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
   EXPECT_EQ(keys, (std::vector<std::string>{"detection", "priority-leave", "stale-help",
-                                            "module-order", "feasible-l", "travel-slack"}));
+                                            "module-order", "feasible-l", "sorted-sequence",
+                                            "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
 
@@ -167,6 +168,22 @@ TEST(Readings, FeasibleOnTheObjectsFoundTogetherIsNotStuckOnFiveColumns) {
                                   *model::find_strategy("feasible"),
                                   {.semantics = Semantics::Async,
                                    .readings = reading({"feasible-l=found-together"})}),
+               std::invalid_argument);
+}
+
+TEST(Readings, AKeptSequenceIsWorkedInItsOrder) {
+  // Lin & Hsu §4.3: "The sorted sequence is kept by all agents till all objects in L are
+  // moved". Kept, the agents follow one order: fewer interleavings of who helps whom.
+  const auto lt = reading({"feasible-l=found-together"});
+  const auto kept = reading({"feasible-l=found-together", "sorted-sequence=kept"});
+  const auto resorted = check(model_of(five_columns, "feasible", lt), "safety,stuck,termination");
+  const auto one_order = check(model_of(five_columns, "feasible", kept), "safety,stuck,termination");
+  EXPECT_EQ(resorted.verdict, Verdict::Holds);
+  EXPECT_EQ(one_order.verdict, Verdict::Holds);
+  EXPECT_EQ(resorted.stats.states, 165u);
+  EXPECT_EQ(one_order.stats.states, 47u);
+  // A kept sequence is L_t's: without found-together there is none to keep.
+  EXPECT_THROW(model_of(five_columns, "feasible", reading({"sorted-sequence=kept"})),
                std::invalid_argument);
 }
 
