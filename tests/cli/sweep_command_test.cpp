@@ -124,26 +124,18 @@ namespace {
 
 TEST(SweepCommand, AReadingsAxisSaysUnderWhichReadingsEachClaimHolds) {
   const auto family = temp_dir() / "readings-axis.toml";
-  write_text(family, R"(name = "crossed"
-[area]
-width = 4
-height = 2
-[[agent]]
-subarea = [0, 0, 1, 0]
-[[agent]]
-subarea = [2, 0, 3, 0]
-[[agent]]
-subarea = [0, 1, 1, 1]
-[[agent]]
-subarea = [2, 1, 3, 1]
-[family]
+  // The 4x2 family's layout, two objects needing 3 agents each, under two readings.
+  std::string text = read_text(example("families/quadrants-4x2.toml"));
+  text = text.substr(0, text.find("[family]")) + R"([family]
 objects = [2]
 agents_needed = [3, 3]
 to = [0, 1]
 strategies = ["priority"]
 properties = ["stuck"]
 variants = ["defaults", "priority-leave=finder-only"]
-)");
+)";
+  write_text(family, text);
+
   const auto out_dir = temp_dir() / "sweep-readings";
   const auto r = run({"sweep", family.string(), "--out", out_dir.string(), "--quiet"});
   ASSERT_EQ(r.exit, 1) << r.err;
@@ -152,7 +144,7 @@ variants = ["defaults", "priority-leave=finder-only"]
             std::string::npos)
       << r.out;
   // The smallest failing scenario keeps its reading: checked again, it fails the same way.
-  const auto file = out_dir / "crossed.priority.stuck.r2.toml";
+  const auto file = out_dir / "quadrants-4x2.priority.stuck.r2.toml";
   ASSERT_TRUE(std::filesystem::exists(file)) << r.out;
   const auto again = run({"check", file.string(), "--strategy", "priority", "--quiet"});
   EXPECT_EQ(again.exit, 1) << again.out;

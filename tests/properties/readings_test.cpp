@@ -42,30 +42,6 @@ to = [2, 2]
 agents = 4
 )";
 
-/// The §4 layout with o1 at (2,0) and o2 at (1,1), both n = 3 (the 4x2 family's scenario
-/// 203): r2's and r3's helpers are waiting agents that must leave.
-constexpr const char* crossed_quadrants = R"(
-name = "crossed-quadrants"
-[area]
-width = 4
-height = 2
-[[agent]]
-subarea = [0, 0, 1, 0]
-[[agent]]
-subarea = [2, 0, 3, 0]
-[[agent]]
-subarea = [0, 1, 1, 1]
-[[agent]]
-subarea = [2, 1, 3, 1]
-[[object]]
-at = [2, 0]
-to = [0, 1]
-agents = 3
-[[object]]
-at = [1, 1]
-to = [0, 1]
-agents = 3
-)";
 
 [[nodiscard]] model::Readings reading(std::initializer_list<const char*> variants) {
   model::Readings r;
@@ -76,11 +52,22 @@ agents = 3
   return r;
 }
 
+[[nodiscard]] ObjectSortingModel model_of(const model::Scenario& scenario, const char* strategy,
+                                          const model::Readings& readings) {
+  return ObjectSortingModel(model::World(scenario), *model::find_strategy(strategy),
+                            {.semantics = Semantics::Sync, .readings = readings});
+}
 [[nodiscard]] ObjectSortingModel model_of(const char* toml, const char* strategy,
                                           const model::Readings& readings) {
-  return ObjectSortingModel(model::World(cli::parse_scenario(toml, "test")),
-                            *model::find_strategy(strategy),
-                            {.semantics = Semantics::Sync, .readings = readings});
+  return model_of(cli::parse_scenario(toml, "test"), strategy, readings);
+}
+
+/// The §4 layout with o1 at (2,0) and o2 at (1,1), both n = 3 (the 4x2 family's scenario
+/// 203): the helpers of r2 and r3 are waiting agents that must leave.
+[[nodiscard]] model::Scenario crossed_quadrants() {
+  auto s = cli::load_scenario(example_path("paper-section4"));
+  s.objects = {{.at = {2, 0}, .to = {0, 1}, .agents = 3}, {.at = {1, 1}, .to = {0, 1}, .agents = 3}};
+  return s;
 }
 
 /// The §4 example under sync; `monitors` for the timed claims.
@@ -122,12 +109,13 @@ TEST(Readings, UnknownKeysAndValuesAreNamed) {
 }
 
 TEST(Readings, ScenarioFilesCarryTheirReading) {
-  const std::string toml = std::string(crossed_quadrants) + "[variants]\npriority-leave = \"finder-only\"\ntravel-slack = 1\n";
+  const std::string toml =
+      std::string(five_columns) + "[variants]\npriority-leave = \"finder-only\"\ntravel-slack = 1\n";
   const auto s = cli::parse_scenario(toml, "test");
   EXPECT_EQ(s.readings, reading({"priority-leave=finder-only", "travel-slack=1"}));
   // Written back, the file keeps it.
   EXPECT_EQ(cli::parse_scenario(cli::scenario_toml(s, ""), "again").readings, s.readings);
-  EXPECT_THROW((void)cli::parse_scenario(std::string(crossed_quadrants) +
+  EXPECT_THROW((void)cli::parse_scenario(std::string(five_columns) +
                                              "[variants]\nstale-help = \"sometimes\"\n",
                                          "test"),
                cli::ScenarioError);
@@ -136,11 +124,11 @@ TEST(Readings, ScenarioFilesCarryTheirReading) {
 TEST(Readings, PriorityLeaveFinderOnlyGetsStuckWhereAnyWaitingAgentMayLeave) {
   // Lin & Hsu §4.2: "An agent in (I-)WAITING state also can offer help if it is not the
   // agent having found the highest priority object."
-  const auto any = check(model_of(crossed_quadrants, "priority", {}), "safety,stuck");
+  const auto any = check(model_of(crossed_quadrants(), "priority", {}), "safety,stuck");
   EXPECT_EQ(any.verdict, Verdict::Holds);
   EXPECT_EQ(any.stats.states, 41u);
   const auto finders =
-      check(model_of(crossed_quadrants, "priority", reading({"priority-leave=finder-only"})),
+      check(model_of(crossed_quadrants(), "priority", reading({"priority-leave=finder-only"})),
             "safety,stuck");
   EXPECT_EQ(finders.verdict, Verdict::Violated);
   EXPECT_EQ(finders.property, "stuck");
