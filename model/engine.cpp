@@ -499,7 +499,7 @@ bool Engine::may_step(const World& world, const StrategyTable& strategies,
       break;
     case Phase::Waiting:
     case Phase::IWaiting:
-      if (s.monitors.on() && s.monitors.waited[a] < 2 * (world.agent_count() - 1) * world.mtt())
+      if (s.monitors.on() && s.monitors.waited[a] < world.deadlock_timeout())
         return true;  // count_waiting.
       if (strategies.handling == DeadlockHandling::Detection && (me.detect & kDetected) == 0)
         return true;  // wait.

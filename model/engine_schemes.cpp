@@ -37,8 +37,8 @@ void Engine::leave_group(AgentId a) {
 bool Engine::count_waiting(AgentId a) {
   if (!s_.monitors.on()) return false;
   // Theorem 1's threshold: beyond it the count changes no verdict.
-  const int cap = 2 * (world_.agent_count() - 1) * world_.mtt();
-  std::uint16_t& waited = s_.monitors.waited[a];
+  const std::uint32_t cap = world_.deadlock_timeout();
+  std::uint32_t& waited = s_.monitors.waited[a];
   if (waited >= cap) return false;
   if (++waited == cap) s_.monitors.reached[a] = 1;
   return true;
@@ -55,10 +55,9 @@ void Engine::clear_detection(AgentId a) {
 bool Engine::wait(AgentId a) {
   AgentState& me = s_.agents[a];
   if ((me.detect & kDetected) != 0) return false;  // Awaits the others' blocked messages.
-  const int n = world_.agent_count();
   if (readings_.detection == DetectionMode::Timeout) {
     // Theorem 1: waiting 2(N-1)MTT time units means deadlock.
-    const int limit = 2 * (n - 1) * world_.mtt();
+    const std::uint32_t limit = world_.deadlock_timeout();
     if (me.waited < limit) ++me.waited;
     note(a, "communication",
          [&] { return fmt::format("detection: waited {} of {} time units", me.waited, limit); });
@@ -66,7 +65,7 @@ bool Engine::wait(AgentId a) {
     return true;
   }
   // The improved scheme: is-blocked every 2MTT; a period without not-blocked is deadlock.
-  const int period = std::max(1, 2 * world_.mtt());
+  const auto period = static_cast<std::uint32_t>(std::max(1, 2 * world_.mtt()));
   if (++me.waited < period) {
     note(a, "communication", [&] {
       return fmt::format("detection: waited {} of {} time units to the next probe", me.waited,

@@ -298,7 +298,7 @@ void ObjectSortingModel::update_monitors(State& s) const {
     if (is_waiting(a.phase)) waited_on[a.object] = true;
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     if (waited_on[o]) ++w[mon.found_batch[o] - 1];
-  const int cap = 2 * world_.mtt();  // Lemma 1's 2MTT: beyond it no verdict changes.
+  const auto cap = static_cast<std::uint32_t>(2 * world_.mtt());  // Lemma 1's 2MTT: beyond it no verdict changes.
   for (std::size_t b = 0; b < w.size(); ++b) {
     if (w[b] == 0 || mon.w_size[b] == 0 || w[b] < mon.w_size[b])
       mon.w_steady[b] = 0;  // Empty, just become non-empty, or fell: the count starts again.

@@ -49,6 +49,10 @@ class World {
   [[nodiscard]] ObjectId object_at(Cell c) const { return object_at_[c.y * scenario_.width + c.x]; }
   /// Maximum travel time between two cells: (W-1)+(H-1) (Lin & Hsu §4.1).
   [[nodiscard]] int mtt() const { return scenario_.width - 1 + scenario_.height - 1; }
+  /// Theorem 1's 2(N-1)MTT (Lin & Hsu §4.1): at most 2 * 10^9 within the loader's bounds.
+  [[nodiscard]] std::uint32_t deadlock_timeout() const {
+    return 2u * static_cast<std::uint32_t>(agent_count() - 1) * static_cast<std::uint32_t>(mtt());
+  }
   /// Bound on the messages in flight to one agent.
   [[nodiscard]] int inbox_capacity() const { return capacity_; }
   /// 64-bit words per agent in the sub-fin bit sets.

@@ -124,7 +124,7 @@ void write_world_state(const World& world, const WorldState& s, Writer& w, std::
     w.put(mon.batches);
   }
   if (mon.on()) {
-    for (const std::uint16_t v : mon.waited) w.put(v);
+    for (const std::uint32_t v : mon.waited) w.put(v);
     for (const std::uint8_t v : mon.reached) w.put(v);
     for (const std::uint16_t v : mon.found_batch) w.put(v);
     w.put(mon.batches);
@@ -191,7 +191,7 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     g.own = (extras & 1) != 0 ? in.get_as<ObjectId>() : no_object;
     g.slack = (extras & 4) != 0 ? in.get_as<std::uint8_t>() : 0;
     if ((extras & 2) != 0) {
-      g.waited = in.get_as<std::uint16_t>();
+      g.waited = in.get_as<std::uint32_t>();
       g.heard = in.get_as<std::uint16_t>();
       g.best = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
       g.detect = in.get_as<std::uint8_t>();
@@ -241,7 +241,7 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     mon.batches = in.get_as<std::uint16_t>();
   } else if ((flags & 4) != 0) {
     mon.waited.resize(static_cast<std::size_t>(world.agent_count()));
-    for (std::uint16_t& v : mon.waited) v = in.get_as<std::uint16_t>();
+    for (std::uint32_t& v : mon.waited) v = in.get_as<std::uint32_t>();
     mon.reached.resize(mon.waited.size());
     for (std::uint8_t& v : mon.reached) v = in.get_as<std::uint8_t>();
     mon.found_batch.resize(static_cast<std::size_t>(world.object_count()));
@@ -251,7 +251,7 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     mon.w_steady.resize(mon.batches);
     for (std::uint16_t b = 0; b < mon.batches; ++b) {
       mon.w_size[b] = in.get_as<std::uint16_t>();
-      mon.w_steady[b] = in.get_as<std::uint16_t>();
+      mon.w_steady[b] = in.get_as<std::uint32_t>();
     }
   } else {
     mon = {};

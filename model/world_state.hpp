@@ -22,7 +22,10 @@ struct AgentState {
   /// goes back to it once free (docs/model.md "Leaving a group").
   ObjectId own = no_object;
   // Deadlock detection (Lin & Hsu §4.1), `detection` set only; all zero otherwise.
-  std::uint16_t waited = 0;   ///< Time units in (I-)WAITING (since the last probe, for probe).
+  /// Time units in (I-)WAITING (since the last probe, for probe). 32 bits: the timeout
+  /// 2(N-1)MTT reaches 2 * 10^9 within the loader's bounds, and a wrapped count would turn
+  /// a long wait into a cycle.
+  std::uint32_t waited = 0;
   std::uint16_t heard = 0;    ///< blocked messages heard in this detection round.
   ObjectId best = no_object;  ///< Highest-priority object named in this round.
   std::uint8_t detect = 0;    ///< DetectFlag bits.
@@ -58,7 +61,7 @@ struct HeldHelp {
 /// one of them is checked (ModelOptions::monitors); empty otherwise, so it costs nothing.
 /// Bounded: every counter saturates at the claim's threshold. docs/model.md "Timed claims".
 struct Monitors {
-  std::vector<std::uint16_t> waited;  ///< Per agent: time units in (I-)WAITING, capped.
+  std::vector<std::uint32_t> waited;  ///< Per agent: time units in (I-)WAITING, capped.
   /// Per agent: 1 if `waited` reached Theorem 1's 2(N-1)MTT in the last action, the moment
   /// the theorem speaks of (and detection acts on).
   std::vector<std::uint8_t> reached;
@@ -67,7 +70,8 @@ struct Monitors {
   std::uint16_t batches = 0;               ///< Time units so far in which a large object was found.
   /// Per batch b (the objects found in one time unit, the paper's L_t): |W_b| at the end of
   /// the last time unit, and the units since it last fell or was 0, capped at 2MTT.
-  std::vector<std::uint16_t> w_size, w_steady;
+  std::vector<std::uint16_t> w_size;
+  std::vector<std::uint32_t> w_steady;  ///< Capped at 2MTT, which may pass 2^16.
   [[nodiscard]] bool on() const { return !waited.empty(); }
   /// found_batch and batches are kept: with the monitors, or for `feasible-l=found-together`.
   [[nodiscard]] bool tracks_batches() const { return !found_batch.empty(); }

@@ -38,7 +38,7 @@ bool lemma1(const ObjectSortingModel& m, const WorldState& s) {
   assert(s.monitors.on());
   const auto& mon = s.monitors;
   for (std::size_t b = 0; b < mon.w_size.size(); ++b)
-    if (mon.w_size[b] > 0 && mon.w_steady[b] >= 2 * m.world().mtt()) return all_blocked(s);
+    if (mon.w_size[b] > 0 && mon.w_steady[b] >= static_cast<std::uint32_t>(2 * m.world().mtt())) return all_blocked(s);
   return true;
 }
 

@@ -236,3 +236,52 @@ TEST(Feasible, WithoutASequenceFAndTheUnsatisfiedFinderTakeTheSortedOrder) {
 
 }  // namespace
 }  // namespace sortcheck::testing
+
+namespace sortcheck::testing {
+namespace {
+
+TEST(Detection, ATimeoutBeyondSixteenBitsIsReachedNotWrapped) {
+  // Two agents halving a 40000 x 1 line find their objects (n = 2) at once: a deadlock that
+  // detection declares after 2(N-1)MTT = 79,998 units of waiting. A 16-bit count wrapped
+  // at 65,535 and made the wait a cycle (a wrong `termination` verdict).
+  constexpr const char* line = R"(
+name = "long-line"
+[area]
+width = 40000
+height = 1
+[[agent]]
+subarea = [0, 0, 19999, 0]
+[[agent]]
+subarea = [20000, 0, 39999, 0]
+[[object]]
+at = [1, 0]
+to = [0, 0]
+agents = 2
+[[object]]
+at = [20001, 0]
+to = [0, 0]
+agents = 2
+)";
+  const ObjectSortingModel m(World(cli::parse_scenario(line, "long-line")),
+                             *find_strategy("detection"), {.semantics = Semantics::Sync});
+  ASSERT_EQ(m.world().deadlock_timeout(), 79'998u);
+  std::vector<WorldState> init;
+  m.init_states(init);
+  WorldState s = init.front();
+  std::uint32_t last = 0;
+  bool monotone = true;
+  const int ticks = tick_until(
+      m, s,
+      [&](const WorldState& x) {
+        monotone = monotone && x.agents[0].waited >= last;
+        last = x.agents[0].waited;
+        return (x.agents[0].detect & kDetected) != 0;
+      },
+      100'000);
+  EXPECT_TRUE(monotone);
+  EXPECT_EQ(ticks, 80'000);  // A sweep step, the find, then 79,998 units of waiting.
+  EXPECT_EQ(s.agents[0].waited, 79'998u);
+}
+
+}  // namespace
+}  // namespace sortcheck::testing
