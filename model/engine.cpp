@@ -172,10 +172,12 @@ void Engine::receive(const Envelope& e) {
       if (me.phase != Phase::Finish) hold_help(e.to, e.object);
       break;
     case MessageKind::Accept:
+      if (is_waiting(me.phase) && me.offered == e.object) return accepted_keeping_place(e.to, e.object);
       if (!is_reply(me.phase) || me.object != e.object) return unexpected(e);
       enter(e.to, me.phase == Phase::IReply ? Phase::IHelping : Phase::Helping);
       break;
     case MessageKind::Reject:
+      if (is_waiting(me.phase) && me.offered == e.object) return rejected_keeping_place(e.to);
       if (!is_reply(me.phase) || me.object != e.object) return unexpected(e);
       enter(e.to, me.phase == Phase::SReply   ? Phase::Searching
                   : me.phase == Phase::RReply ? Phase::Returning
@@ -290,7 +292,7 @@ bool Engine::offer_help(AgentId a) {
   while (last != s_.held.end() && last->agent == a) ++last;
   // Figure 1: will-help goes out only from a state that awaits no reply, so each agent has
   // at most one offer open (docs/model.md "Capacity"; docs/reduction.md relies on it).
-  if (is_reply(me.phase)) return false;
+  if (is_reply(me.phase) || me.offered != no_object) return false;
   if (first == last || !strategies_.when_help(view_of(a))) return false;
   // A finder that left its object goes back to it before it helps anyone else: there the
   // scheme's rules for a waiting finder decide (docs/model.md "Leaving a group").
@@ -316,9 +318,53 @@ bool Engine::offer_help(AgentId a) {
     });
   }
   const bool from_waiting = is_waiting(me.phase);
+  if (from_waiting && readings_.leave == Leave::WhenAccepted) {
+    offer_keeping_place(a, chosen.requester, chosen.object);
+    return true;
+  }
   if (from_waiting) leave_group(a);
   send_will_help(a, chosen.requester, chosen.object, from_waiting);
   return true;
+}
+
+void Engine::offer_keeping_place(AgentId a, AgentId requester, ObjectId o) {
+  // `leave=when-accepted`: the offer goes out, the agent stays in its group until answered.
+  AgentState& me = s_.agents[a];
+  drop_help(a, o);
+  me.offered = o;
+  note(a, "communication", [&] {
+    return fmt::format("keeps its place at {} until {} answers", object_name(me.object),
+                       agent_name(requester));
+  });
+  send({.to = requester,
+        .from = a,
+        .kind = MessageKind::WillHelp,
+        .object = o,
+        .pos = me.pos,
+        .waiting = true});
+}
+
+void Engine::accepted_keeping_place(AgentId a, ObjectId o) {
+  AgentState& me = s_.agents[a];
+  const bool i_state = me.phase == Phase::IWaiting;
+  me.offered = no_object;
+  leave_group(a);
+  me.object = o;
+  enter(a, i_state ? Phase::IHelping : Phase::Helping);
+}
+
+void Engine::rejected_keeping_place(AgentId a) {
+  AgentState& me = s_.agents[a];
+  me.offered = no_object;
+  // Its group may have filled while the answer was out: it moves now.
+  const ObjectId o = me.object;
+  int group = 0;
+  for (const AgentState& b : s_.agents)
+    if (is_waiting(b.phase) && b.object == o) {
+      if (b.offered != no_object) return;
+      ++group;
+    }
+  if (group >= world_.object(o).agents) move_group(o);
 }
 
 void Engine::send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
@@ -417,23 +463,33 @@ void Engine::join_group(AgentId a, ObjectId o, bool done) {
   const ObjectSpec& spec = world_.object(o);
   me.object = o;
   int group = 1;
+  bool answer_out = false;  // `leave=when-accepted`: a member's offer holds the group.
   for (std::size_t b = 0; b < s_.agents.size(); ++b)
-    if (b != a && is_waiting(s_.agents[b].phase) && s_.agents[b].object == o) ++group;
-  if (group < spec.agents) {
+    if (b != a && is_waiting(s_.agents[b].phase) && s_.agents[b].object == o) {
+      ++group;
+      answer_out = answer_out || s_.agents[b].offered != no_object;
+    }
+  if (group < spec.agents || answer_out) {
     enter(a, with_subtask(Phase::Waiting, done));
-    note(a, "motion",
-         [&] { return fmt::format("at {}, group {} of {}", object_name(o), group, spec.agents); });
+    note(a, "motion", [&] {
+      return fmt::format("at {}, group {} of {}{}", object_name(o), group, spec.agents,
+                         answer_out ? ", held by an offer awaiting its answer" : "");
+    });
     return;
   }
-  // Group complete at the object: all of it starts moving (Lin & Hsu §3, Fig. 1).
   enter(a, with_subtask(Phase::Moving, done));
+  move_group(o);
+  note(a, "motion", [&] {
+    return fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents);
+  });
+}
+
+void Engine::move_group(ObjectId o) {
+  // Group complete at the object: all of it starts moving (Lin & Hsu §3, Fig. 1).
   for (std::size_t b = 0; b < s_.agents.size(); ++b)
     if (is_waiting(s_.agents[b].phase) && s_.agents[b].object == o)
       enter(static_cast<AgentId>(b), with_subtask(Phase::Moving, subtask_done(s_.agents[b].phase)));
   s_.objects[o].status = ObjectStatus::Carried;
-  note(a, "motion", [&] {
-    return fmt::format("at {}, group complete ({} of {})", object_name(o), group, spec.agents);
-  });
 }
 
 bool Engine::travel_back(AgentId a) {
@@ -508,7 +564,9 @@ bool Engine::may_step(const World& world, const StrategyTable& strategies,
   }
   // Otherwise only offer_help can act: a queued help, no reply awaited, no own object to go
   // back to first, and when-help agrees.
-  if (is_reply(me.phase) || (me.own != no_object && !is_waiting(me.phase))) return false;
+  if (is_reply(me.phase) || me.offered != no_object ||
+      (me.own != no_object && !is_waiting(me.phase)))
+    return false;
   const auto it = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{a, 0});
   return it != s.held.end() && it->agent == a && strategies.when_help(local_view(world, readings, s, a));
 }

@@ -69,6 +69,13 @@ class Engine {
   [[nodiscard]] HelpRequest request_for(AgentId a, ObjectId o) const;
 
   bool offer_help(AgentId a);
+  /// `leave=when-accepted`: `a` offers to help `requester` with `o` and keeps its place.
+  void offer_keeping_place(AgentId a, AgentId requester, ObjectId o);
+  /// `leave=when-accepted`: the answer to the offer of waiting agent `a`.
+  void accepted_keeping_place(AgentId a, ObjectId o);
+  void rejected_keeping_place(AgentId a);
+  /// The group waiting at `o` is complete: all of it starts moving.
+  void move_group(ObjectId o);
   /// `stale-help=expire`: drops the helps `a` holds for objects that need no more agents.
   void expire_stale_helps(AgentId a);
   /// Agent `a` leaves the group at its object to offer help elsewhere (Lin & Hsu §4.1-§4.3).

@@ -262,11 +262,16 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
   // unit's deliveries come first, so an agent acts on a message in the unit it arrives.
   const bool communication_first =
       options_.readings.module_order == ModuleOrder::CommunicationFirst;
+  // Groups complete at the start of the unit carry in it; one that completes during the
+  // unit's communication (`leave=when-accepted`: a reject releases it) waits for the next.
+  std::vector<bool> carrying(s.objects.size());
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    carrying[o] = s.objects[o].status == ObjectStatus::Carried;
   if (communication_first) communicate();
   // 2. Groups that are complete carry their objects one cell.
   std::vector<bool> acted(s.agents.size(), false);
   for (int o = 0; o < world_.object_count(); ++o) {
-    if (s.objects[o].status != ObjectStatus::Carried) continue;
+    if (!carrying[o]) continue;
     for (std::size_t a = 0; a < s.agents.size(); ++a)
       if (is_moving(s.agents[a].phase) && s.agents[a].object == o) acted[a] = true;
     engine.carry(static_cast<ObjectId>(o));

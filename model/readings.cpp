@@ -34,6 +34,15 @@ const std::vector<VariantInfo>& catalogue() {
                   "(the answer is rejected); expire: an oracle reading, an agent drops a queued "
                   "help once its object is carried or delivered or its finder has accepted all "
                   "the partners it needs (no message of the protocol tells the agent so)"},
+      {.key = "leave",
+       .values = {"immediate", "when-accepted"},
+       .applies = "--strategy priority, --strategy feasible (a waiting agent that offers help)",
+       .passage = "§4.2 \"An agent in (I-)WAITING state also can offer help\"; §4.3 \"the "
+                  "agents in G must exit WAITING\": when it exits is not said",
+       .meaning = "immediate: it leaves its group as it sends will-help and awaits the answer "
+                  "in R-REPLY; when-accepted: it keeps its place, still waiting, until the "
+                  "answer: on accept it leaves and goes HELPING, on reject it stays; its group "
+                  "does not move while the answer is out"},
       {.key = "module-order",
        .values = {"communication-first", "search-first"},
        .applies = "--semantics sync",
@@ -96,6 +105,8 @@ constexpr Named<PriorityLeave> priority_leave_names[] = {
     {"any-waiting", PriorityLeave::AnyWaiting}, {"finder-only", PriorityLeave::FinderOnly}};
 constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
                                                  {"expire", StaleHelp::Expire}};
+constexpr Named<Leave> leave_names[] = {{"immediate", Leave::Immediate},
+                                         {"when-accepted", Leave::WhenAccepted}};
 constexpr Named<ModuleOrder> module_order_names[] = {
     {"communication-first", ModuleOrder::CommunicationFirst},
     {"search-first", ModuleOrder::SearchFirst}};
@@ -119,6 +130,7 @@ std::string set_variant(Readings& r, std::string_view key, std::string_view valu
   if (key == "detection") return set_enum(r.detection, key, value, detection_names);
   if (key == "priority-leave") return set_enum(r.priority_leave, key, value, priority_leave_names);
   if (key == "stale-help") return set_enum(r.stale_help, key, value, stale_help_names);
+  if (key == "leave") return set_enum(r.leave, key, value, leave_names);
   if (key == "module-order") return set_enum(r.module_order, key, value, module_order_names);
   if (key == "feasible-l") return set_enum(r.feasible_l, key, value, feasible_l_names);
   if (key == "sorted-sequence")
@@ -142,6 +154,7 @@ std::string variant_value(const Readings& r, std::string_view key) {
   if (key == "detection") return std::string(name_of(r.detection, detection_names));
   if (key == "priority-leave") return std::string(name_of(r.priority_leave, priority_leave_names));
   if (key == "stale-help") return std::string(name_of(r.stale_help, stale_help_names));
+  if (key == "leave") return std::string(name_of(r.leave, leave_names));
   if (key == "module-order") return std::string(name_of(r.module_order, module_order_names));
   if (key == "feasible-l") return std::string(name_of(r.feasible_l, feasible_l_names));
   if (key == "sorted-sequence")

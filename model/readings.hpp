@@ -26,6 +26,8 @@ enum class StaleHelp : std::uint8_t { Keep, Expire };
 enum class ModuleOrder : std::uint8_t { CommunicationFirst, SearchFirst };
 /// `feasible-l`: which help requests make up feasible's L (§4.3).
 enum class FeasibleL : std::uint8_t { Held, FoundTogether };
+/// `leave`: when a waiting agent that offers help elsewhere gives up its place (§4.1-§4.3).
+enum class Leave : std::uint8_t { Immediate, WhenAccepted };
 /// `sorted-sequence`: whether feasible sorts L anew at each decision or keeps L_t's (§4.3).
 enum class SortedSequence : std::uint8_t { Recompute, Kept };
 
@@ -33,6 +35,7 @@ struct Readings {
   DetectionMode detection = DetectionMode::Timeout;
   PriorityLeave priority_leave = PriorityLeave::AnyWaiting;
   StaleHelp stale_help = StaleHelp::Keep;
+  Leave leave = Leave::Immediate;
   ModuleOrder module_order = ModuleOrder::CommunicationFirst;
   FeasibleL feasible_l = FeasibleL::Held;
   SortedSequence sorted_sequence = SortedSequence::Recompute;

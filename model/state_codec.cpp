@@ -75,9 +75,12 @@ void write_world_state(const World& world, const WorldState& s, Writer& w, std::
     const bool has_own = g.own != no_object;
     const bool has_detect = g.waited != 0 || g.heard != 0 || g.best != no_object || g.detect != 0;
     const bool has_slack = g.slack != 0;
-    w.put((has_own ? 1u : 0u) | (has_detect ? 2u : 0u) | (has_slack ? 4u : 0u));
+    const bool has_offered = g.offered != no_object;
+    w.put((has_own ? 1u : 0u) | (has_detect ? 2u : 0u) | (has_slack ? 4u : 0u) |
+          (has_offered ? 8u : 0u));
     if (has_own) w.put(g.own);
     if (has_slack) w.put(g.slack);
+    if (has_offered) w.put(g.offered);
     if (has_detect) {
       w.put(g.waited);
       w.put(g.heard);
@@ -140,7 +143,7 @@ void write_world_state(const World& world, const WorldState& s, Writer& w, std::
 /// word takes at most 10.
 [[nodiscard]] std::size_t encoding_bound(const WorldState& s) {
   constexpr std::size_t small_field = 5, word_field = 10;
-  return small_field * (s.agents.size() * 14 + s.objects.size() * 3 + s.held.size() +
+  return small_field * (s.agents.size() * 15 + s.objects.size() * 3 + s.held.size() +
                         s.in_flight.size() * 5 + 6 + 2 * s.monitors.waited.size() +
                         s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
          word_field * s.sub_fin.size();
@@ -190,6 +193,7 @@ void decode_world_state(const World& world, std::span<const std::uint8_t> bytes,
     const std::uint64_t extras = in.get();
     g.own = (extras & 1) != 0 ? in.get_as<ObjectId>() : no_object;
     g.slack = (extras & 4) != 0 ? in.get_as<std::uint8_t>() : 0;
+    g.offered = (extras & 8) != 0 ? in.get_as<ObjectId>() : no_object;
     if ((extras & 2) != 0) {
       g.waited = in.get_as<std::uint32_t>();
       g.heard = in.get_as<std::uint16_t>();

@@ -30,6 +30,9 @@ struct AgentState {
   ObjectId best = no_object;  ///< Highest-priority object named in this round.
   std::uint8_t detect = 0;    ///< DetectFlag bits.
   std::uint8_t slack = 0;     ///< `travel-slack`: extra time units taken on the current leg.
+  /// `leave=when-accepted`: the object a waiting agent offered to help with, its place kept
+  /// until the answer.
+  ObjectId offered = no_object;
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
 };
 

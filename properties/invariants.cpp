@@ -49,12 +49,14 @@ bool group_members_at_object(const ObjectSortingModel&, const WorldState& s) {
 bool reply_exchange_open(const ObjectSortingModel&, const WorldState& s) {
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const AgentState& a = s.agents[i];
-    if (!is_reply(a.phase)) continue;
+    // A REPLY agent's exchange, or (`leave=when-accepted`) a waiting agent's open offer.
+    if (!is_reply(a.phase) && a.offered == no_object) continue;
+    const model::ObjectId object = is_reply(a.phase) ? a.object : a.offered;
     const auto open = std::count_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
       const bool offer = e.from == i && e.kind == MessageKind::WillHelp;
       const bool answer =
           e.to == i && (e.kind == MessageKind::Accept || e.kind == MessageKind::Reject);
-      return (offer || answer) && e.object == a.object;
+      return (offer || answer) && e.object == object;
     });
     if (open != 1) return false;
   }

@@ -90,8 +90,8 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
   EXPECT_EQ(keys, (std::vector<std::string>{"detection", "priority-leave", "stale-help",
-                                            "module-order", "feasible-l", "sorted-sequence",
-                                            "travel-slack"}));
+                                            "leave", "module-order", "feasible-l",
+                                            "sorted-sequence", "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
 
@@ -173,6 +173,21 @@ TEST(Readings, AKeptSequenceIsWorkedInItsOrder) {
   // A kept sequence is L_t's: without found-together there is none to keep.
   EXPECT_THROW(model_of(five_columns, "feasible", reading({"sorted-sequence=kept"})),
                std::invalid_argument);
+}
+
+TEST(Readings, ALeaverThatKeepsItsPlaceChangesThePriorityRun) {
+  // Lin & Hsu §4.2 lets a waiting agent offer help; when it gives up its place is open.
+  auto scenario = cli::load_scenario(example_path("paper-section4"));
+  scenario.objects = {{.at = {0, 0}, .to = {0, 1}, .agents = 2},
+                      {.at = {2, 0}, .to = {0, 1}, .agents = 2},
+                      {.at = {2, 1}, .to = {0, 1}, .agents = 2}};
+  const auto now = check(model_of(scenario, "priority", {}), "safety,stuck,termination");
+  const auto later =
+      check(model_of(scenario, "priority", reading({"leave=when-accepted"})), "safety,stuck,termination");
+  EXPECT_EQ(now.verdict, Verdict::Holds);
+  EXPECT_EQ(later.verdict, Verdict::Holds);
+  EXPECT_EQ(now.stats.states, 34u);
+  EXPECT_EQ(later.stats.states, 46u);
 }
 
 TEST(Readings, SearchFirstDelaysEveryAnswerByAStep) {
