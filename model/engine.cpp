@@ -330,18 +330,22 @@ bool Engine::offer_help(AgentId a) {
 void Engine::offer_keeping_place(AgentId a, AgentId requester, ObjectId o) {
   // `leave=when-accepted`: the offer goes out, the agent stays in its group until answered.
   AgentState& me = s_.agents[a];
-  drop_help(a, o);
   me.offered = o;
   note(a, "communication", [&] {
     return fmt::format("keeps its place at {} until {} answers", object_name(me.object),
                        agent_name(requester));
   });
+  send_offer(a, requester, o, true);
+}
+
+void Engine::send_offer(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
+  drop_help(a, o);  // Answered, whether from the queue or from a deadlock resolution.
   send({.to = requester,
         .from = a,
         .kind = MessageKind::WillHelp,
         .object = o,
-        .pos = me.pos,
-        .waiting = true});
+        .pos = s_.agents[a].pos,
+        .waiting = from_waiting});
 }
 
 void Engine::accepted_keeping_place(AgentId a, ObjectId o) {
@@ -369,19 +373,13 @@ void Engine::rejected_keeping_place(AgentId a) {
 
 void Engine::send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
   AgentState& me = s_.agents[a];
-  drop_help(a, o);  // Answered, whether from the queue or from a deadlock resolution.
   // Figure 1: S-REPLY from SEARCHING, R-REPLY from RETURNING, I-REPLY from the I- states
   // and IDLE; an agent leaving WAITING takes R-REPLY, as it must go back if rejected.
   enter(a, me.phase == Phase::Searching                                 ? Phase::SReply
            : me.phase == Phase::Returning || me.phase == Phase::Waiting ? Phase::RReply
                                                                         : Phase::IReply);
   me.object = o;
-  send({.to = requester,
-        .from = a,
-        .kind = MessageKind::WillHelp,
-        .object = o,
-        .pos = me.pos,
-        .waiting = from_waiting});
+  send_offer(a, requester, o, from_waiting);
 }
 
 // ---- search module ---------------------------------------------------------------------

@@ -81,6 +81,8 @@ class Engine {
   /// Agent `a` leaves the group at its object to offer help elsewhere (Lin & Hsu §4.1-§4.3).
   void leave_group(AgentId a);
   void send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting);
+  /// The will-help itself, answering (and dropping) `a`'s queued help for `o`.
+  void send_offer(AgentId a, AgentId requester, ObjectId o, bool from_waiting);
   /// Agent `a` arrives at `o`: it waits there, or the group is complete and moves.
   void join_group(AgentId a, ObjectId o, bool done);
   /// Deadlock detection (Lin & Hsu §4.1): one time unit of waiting.
