@@ -6,6 +6,7 @@ add_library(sortcheck_cli STATIC
   replay.cpp
   family.cpp
   sweep.cpp
+  simulate.cpp
   graph_file.cpp
 )
 target_include_directories(sortcheck_cli PUBLIC ${PROJECT_SOURCE_DIR})

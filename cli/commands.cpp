@@ -21,16 +21,7 @@
 
 namespace sortcheck::cli {
 
-namespace {
-
-using model::ObjectSortingModel;
-
-/// Bad usage: reported with exit 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-[[nodiscard]] std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw UsageError(path + ": not a readable file");
   std::ifstream in(path, std::ios::binary);
@@ -46,28 +37,27 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw UsageError(path + ": cannot write");
 }
 
-[[nodiscard]] model::StrategyTable strategy_named(const std::string& name) {
-  const auto s = model::find_strategy(name);
-  if (!s)
-    throw UsageError(
-        fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
-  return *s;
+model::StrategyTable strategy_named(const std::string& name,
+                                    std::span<const model::StrategyTable> extra) {
+  if (const auto s = model::find_strategy(name)) return *s;
+  for (const auto& t : extra)
+    if (t.name == name) return t;
+  throw UsageError(
+      fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
 }
 
-[[nodiscard]] model::Semantics semantics_named(const std::string& name) {
+model::Semantics semantics_named(const std::string& name) {
   if (name == "sync") return model::Semantics::Sync;
   if (name == "async") return model::Semantics::Async;
   throw UsageError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
 }
 
-/// The reading a check runs under: the scenario's [variants], then `--detection`, then each
-/// `--variant KEY=VALUE` in order.
-[[nodiscard]] model::Readings readings_of(const model::Scenario& scenario, const CheckRequest& req,
-                                          const model::StrategyTable& strategy,
-                                          std::ostream& err) {
-  model::Readings r = scenario.readings;
-  if (req.detection != "timeout") (void)model::set_variant(r, "detection", req.detection);
-  for (const std::string& kv : req.variants) {
+model::Readings readings_for(const model::Readings& file, const std::string& detection,
+                             const std::vector<std::string>& variants,
+                             const model::StrategyTable& strategy, std::ostream& err) {
+  model::Readings r = file;
+  if (detection != "timeout") (void)model::set_variant(r, "detection", detection);
+  for (const std::string& kv : variants) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
       throw UsageError(fmt::format("--variant {}: expected KEY=VALUE (see 'sortcheck variants')", kv));
@@ -87,11 +77,14 @@ void write_file(const std::string& path, const std::string& text) {
   return r;
 }
 
-/// "defaults" or the readings that differ from them, for summaries.
-[[nodiscard]] std::string readings_text(const model::Readings& r) {
+std::string readings_text(const model::Readings& r) {
   const auto changed = model::non_default_readings(r);
   return changed.empty() ? std::string("defaults") : fmt::format("{}", fmt::join(changed, " "));
 }
+
+namespace {
+
+using model::ObjectSortingModel;
 
 /// Messages by kind along one run: the counterexample, else a shortest finishing run
 /// (Lin & Hsu §4.2-§4.3 compare schemes by the messages they send).
@@ -228,7 +221,8 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
         fmt::format("--property {}: read off the sync clock, these claims do not apply under async "
                     "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time",
                     fmt::join(selection.sync_only(), ", ")));
-  const model::Readings readings = readings_of(scenario, req, strategy, err);
+  const model::Readings readings =
+      readings_for(scenario.readings, req.detection, req.variants, strategy, err);
   const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
                              {.semantics = semantics,
                               .latency = req.latency,

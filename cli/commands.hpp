@@ -3,13 +3,39 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "model/object_sorting_model.hpp"
+#include "model/readings.hpp"
+#include "model/strategies/strategy_set.hpp"
 
 namespace sortcheck::cli {
 
 /// Exit statuses of cli.md. Anything else is a bug.
 enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_incomplete = 3 };
+
+/// Bad usage: reported with exit 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---- shared by the commands; each throws UsageError ----
+[[nodiscard]] std::string read_file(const std::string& path);
+void write_file(const std::string& path, const std::string& text);
+/// The registry's set called `name`, else one of `extra`'s.
+[[nodiscard]] model::StrategyTable strategy_named(
+    const std::string& name, std::span<const model::StrategyTable> extra = {});
+[[nodiscard]] model::Semantics semantics_named(const std::string& name);
+/// The reading a run is under: the file's [variants], then `--detection`, then each
+/// `--variant KEY=VALUE` in order; notes on `err` a reading meant for another set.
+[[nodiscard]] model::Readings readings_for(const model::Readings& file, const std::string& detection,
+                                           const std::vector<std::string>& variants,
+                                           const model::StrategyTable& strategy, std::ostream& err);
+/// "defaults" or the readings that differ from them, for summaries.
+[[nodiscard]] std::string readings_text(const model::Readings& r);
 
 struct CheckRequest {
   std::string scenario;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/simulate.hpp"
 #include "cli/sweep.hpp"
 #include "model/strategies/registry.hpp"
 
@@ -82,6 +83,47 @@ int main(int argc, char** argv) {
   bool sweep_quiet = false;
   sweep->add_flag("--quiet", sweep_quiet, "no progress line on stderr");
 
+  cli::SimulateRequest sim;
+  auto* simulate = app.add_subcommand(
+      "simulate",
+      "seeded random runs of a scenario or a random family ([generate]), checking properties "
+      "along each run");
+  simulate->add_option("input", sim.input, "scenario or random family file (TOML)")->required();
+  simulate
+      ->add_option("--strategy", sim.strategies,
+                   "strategy sets, comma list or repeated: " + model::strategy_names() + ", or all")
+      ->delimiter(',')
+      ->capture_default_str();
+  simulate->add_option("--semantics", sim.semantics, "sync|async")->capture_default_str();
+  simulate->add_option("--latency", sim.latency, "sync only: messages arrive 1..D units after sending")
+      ->capture_default_str();
+  simulate->add_option("--variant", sim.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
+      ->take_all()
+      ->allow_extra_args(false);
+  simulate->add_option("--property", sim.properties, "comma list of property groups, or all")
+      ->capture_default_str();
+  simulate->add_option("--runs", sim.runs, "runs per scenario (per point of a random family)")
+      ->capture_default_str();
+  simulate->add_option("--seed", sim.seed, "the seed every draw derives from")->capture_default_str();
+  simulate->add_option("--threads", sim.threads, "worker threads (0 = all cores); output does not depend on it")
+      ->capture_default_str();
+  simulate->add_option("--max-steps", sim.max_steps, "steps per run before it is cut (no verdict)")
+      ->capture_default_str();
+  simulate->add_option("--csv", sim.csv_file, "write one row per run here");
+  simulate->add_option("--out", sim.out_dir, "where traces of violating runs go")->capture_default_str();
+  simulate->add_flag("--json", sim.json, "print the summary as one JSON object");
+  bool sim_quiet = false;
+  simulate->add_flag("--quiet", sim_quiet, "no progress bar on stderr");
+
+  cli::GenerateRequest gen;
+  auto* generate = app.add_subcommand(
+      "generate", "draw scenarios from a random family ([generate]) as scenario files");
+  generate->add_option("input", gen.input, "random family file (TOML)")->required();
+  generate->add_option("--count", gen.count, "scenarios per point")->capture_default_str();
+  generate->add_option("--seed", gen.seed, "the seed (as simulate's: run r is simulate's run r)")
+      ->capture_default_str();
+  generate->add_option("--out", gen.out_dir, "where the scenario files go")->capture_default_str();
+
   auto* variants = app.add_subcommand(
       "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
 
@@ -99,6 +141,11 @@ int main(int argc, char** argv) {
   req.progress = !quiet;
   if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
   if (variants->parsed()) return cli::run_variants(std::cout);
+  if (simulate->parsed()) {
+    sim.progress = !sim_quiet;
+    return cli::run_simulate(sim, std::cout, std::cerr);
+  }
+  if (generate->parsed()) return cli::run_generate(gen, std::cout, std::cerr);
   if (sweep->parsed()) {
     sweep_req.progress = !sweep_quiet;
     return cli::run_sweep(sweep_req, std::cout, std::cerr);

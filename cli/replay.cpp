@@ -153,17 +153,15 @@ struct Illegal : std::runtime_error {
       hex_of(m, starts[index]))
     throw Illegal("initial: the recorded state is not the model's initial state");
   const json& steps = field(root, "steps", json::value_t::array, "trace");
-  std::vector<model::Action> legal;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const std::string where = fmt::format("step {}", i + 1);
     const model::Action a =
         parse_action(field(steps[i], "action", json::value_t::object, where), where);
-    legal.clear();
-    m.actions(path.states.back(), legal);
-    if (std::find(legal.begin(), legal.end(), a) == legal.end())
+    auto next = m.legal_successor(path.states.back(), a);
+    if (!next)
       throw Illegal(fmt::format("{}: '{}' is not a legal transition here", where,
                                 model::action_text(m, path.states.back(), a)));
-    path.states.push_back(m.next_state(path.states.back(), a));
+    path.states.push_back(std::move(*next));
     path.actions.push_back(a);
     if (field(steps[i], "state", json::value_t::string, where).get<std::string>() !=
         hex_of(m, path.states.back()))

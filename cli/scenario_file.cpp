@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "model/generator.hpp"
 #include "model/names.hpp"
 
 namespace sortcheck::cli {
@@ -73,6 +74,12 @@ class Loader {
   }
 
   [[nodiscard]] model::Scenario load(const toml::table& root);
+  [[nodiscard]] RandomFamily load_random(const toml::table& root) const;
+
+  void load_variants(const toml::table& root, model::Readings& readings) const;
+  void load_limits(const toml::table& root, int& inbox_capacity) const;
+  [[nodiscard]] std::vector<int> axis(const toml::node& n, std::string_view what, long lo,
+                                      long hi) const;
 
  private:
   void load_area(const toml::table& root, model::Scenario& s);
@@ -214,40 +221,137 @@ model::Scenario Loader::load(const toml::table& root) {
   load_agents(root, s, lines);
   check_cover(root, s, lines);
   load_objects(root, s);
-  if (const toml::node* variants = root.get("variants")) {
-    // The file's reading of the paper (model/readings.hpp): KEY = "VALUE" (or a number).
-    for (const auto& [key, node] : table_at(*this, *variants, "variants")) {
-      std::string value;
-      if (const auto text = node.value_exact<std::string>())
-        value = *text;
-      else if (const auto number = node.value_exact<int64_t>())
-        value = std::to_string(*number);
-      else
-        fail(node, fmt::format("variants.{} must be a string", key.str()));
-      if (const std::string error = model::set_variant(s.readings, key.str(), value);
-          !error.empty())
-        fail(node, error);
+  load_variants(root, s.readings);
+  load_limits(root, s.inbox_capacity);
+  return s;
+}
+
+void Loader::load_variants(const toml::table& root, model::Readings& readings) const {
+  const toml::node* variants = root.get("variants");
+  if (variants == nullptr) return;
+  // The file's reading of the paper (model/readings.hpp): KEY = "VALUE" (or a number).
+  for (const auto& [key, node] : table_at(*this, *variants, "variants")) {
+    std::string value;
+    if (const auto text = node.value_exact<std::string>())
+      value = *text;
+    else if (const auto number = node.value_exact<int64_t>())
+      value = std::to_string(*number);
+    else
+      fail(node, fmt::format("variants.{} must be a string", key.str()));
+    if (const std::string error = model::set_variant(readings, key.str(), value); !error.empty())
+      fail(node, error);
+  }
+}
+
+void Loader::load_limits(const toml::table& root, int& inbox_capacity) const {
+  const toml::node* limits = root.get("limits");
+  if (limits == nullptr) return;
+  const toml::table& t = table_at(*this, *limits, "limits");
+  only_keys(t, {"inbox"}, "[limits]");
+  if (const toml::node* inbox = t.get("inbox"))
+    inbox_capacity = static_cast<int>(integer(*inbox, "limits.inbox", 1, 1'000'000));
+}
+
+/// One integer or an array of them, each in [lo, hi].
+std::vector<int> Loader::axis(const toml::node& n, std::string_view what, long lo, long hi) const {
+  std::vector<int> out;
+  if (const toml::array* a = n.as_array()) {
+    if (a->empty()) fail(n, fmt::format("{} must not be empty", what));
+    for (const auto& item : *a) out.push_back(static_cast<int>(integer(item, what, lo, hi)));
+  } else {
+    out.push_back(static_cast<int>(integer(n, what, lo, hi)));
+  }
+  return out;
+}
+
+RandomFamily Loader::load_random(const toml::table& root) const {
+  only_keys(root, {"name", "description", "generate", "limits", "variants"}, "the random family");
+  RandomFamily f;
+  if (const toml::node* name = root.get("name")) {
+    const auto v = name->value_exact<std::string>();
+    if (!v) fail(*name, "name must be a string");
+    f.name = *v;
+  }
+  const toml::table& g = table_at(*this, required(root, "generate", "the random family"), "generate");
+  only_keys(g, {"width", "height", "agents", "objects", "agents_needed", "to"}, "[generate]");
+  model::GenerateSpec spec;
+  spec.width = static_cast<int>(integer(required(g, "width", "[generate]"), "generate.width", 1, max_cells));
+  spec.height =
+      static_cast<int>(integer(required(g, "height", "[generate]"), "generate.height", 1, max_cells));
+  if (static_cast<long>(spec.width) * spec.height > max_cells)
+    fail(g, fmt::format("the area has {} cells; at most {} are supported",
+                        static_cast<long>(spec.width) * spec.height, max_cells));
+  const auto agents = axis(required(g, "agents", "[generate]"), "generate.agents", 1, max_agents);
+  const auto objects = axis(required(g, "objects", "[generate]"), "generate.objects", 0, max_objects);
+  if (const toml::node* need = g.get("agents_needed")) {
+    const auto v = integers(*need, "generate.agents_needed", 2);
+    if (v[0] < 1 || v[0] > v[1])
+      fail(*need, "generate.agents_needed must be [lo, hi] with 1 <= lo <= hi");
+    spec.need_min = static_cast<int>(v[0]);
+    spec.need_max = static_cast<int>(std::min<long>(v[1], max_agents));
+  }
+  if (const toml::node* to = g.get("to")) {
+    const auto v = integers(*to, "generate.to", 2);
+    if (v[0] < 0 || v[1] < 0 || v[0] >= spec.width || v[1] >= spec.height)
+      fail(*to, fmt::format("generate.to ({}, {}) is outside the {} x {} area", v[0], v[1],
+                            spec.width, spec.height));
+    spec.to = model::Cell{static_cast<std::int32_t>(v[0]), static_cast<std::int32_t>(v[1])};
+  }
+  load_variants(root, spec.readings);
+  load_limits(root, spec.inbox_capacity);
+  for (const int n : agents) {
+    try {
+      (void)model::tile_area(spec.width, spec.height, n);
+    } catch (const std::invalid_argument& e) {
+      fail(required(g, "agents", "[generate]"), e.what());
+    }
+    if (spec.need_min > n)
+      fail(g, fmt::format("generate.agents_needed starts at {}, more than N = {}", spec.need_min, n));
+    for (const int m : objects) {
+      if (m > static_cast<long>(spec.width) * spec.height - (spec.to ? 1 : 0))
+        fail(required(g, "objects", "[generate]"),
+             fmt::format("{} objects do not fit on the {} x {} area", m, spec.width, spec.height));
+      model::GenerateSpec point = spec;
+      point.agents = n;
+      point.objects = m;
+      point.name = fmt::format("{}-n{}-m{}", f.name.empty() ? "random" : f.name, n, m);
+      f.points.push_back(std::move(point));
     }
   }
-  if (const toml::node* limits = root.get("limits")) {
-    const toml::table& t = table_at(*this, *limits, "limits");
-    only_keys(t, {"inbox"}, "[limits]");
-    if (const toml::node* inbox = t.get("inbox"))
-      s.inbox_capacity = static_cast<int>(integer(*inbox, "limits.inbox", 1, 1'000'000));
-  }
-  return s;
+  return f;
 }
 
 }  // namespace
 
-model::Scenario parse_scenario(std::string_view text, const std::string& origin, bool family) {
-  toml::table root;
+namespace {
+
+[[nodiscard]] toml::table parse_toml(std::string_view text, const std::string& origin) {
   try {
-    root = toml::parse(text, origin);
+    return toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
     throw ScenarioError(origin, static_cast<long>(e.source().begin.line),
                         std::string(e.description()));
   }
+}
+
+}  // namespace
+
+bool is_random_family(std::string_view text) {
+  try {
+    return toml::parse(text).contains("generate");
+  } catch (const toml::parse_error&) {
+    return false;  // parse_scenario reports it.
+  }
+}
+
+RandomFamily parse_random_family(std::string_view text, const std::string& origin) {
+  RandomFamily f = Loader(origin, false).load_random(parse_toml(text, origin));
+  if (f.name.empty()) f.name = origin;
+  return f;
+}
+
+model::Scenario parse_scenario(std::string_view text, const std::string& origin, bool family) {
+  const toml::table root = parse_toml(text, origin);
   model::Scenario s = Loader(origin, family).load(root);
   if (s.name.empty()) s.name = origin;
   return s;

@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <vector>
+
+#include "model/generator.hpp"
 #include "model/scenario.hpp"
 
 namespace sortcheck::cli {
@@ -23,6 +26,19 @@ class ScenarioError : public std::runtime_error {
 /// With `family`, the text is a family file: it may have a [family] table and no objects.
 [[nodiscard]] model::Scenario parse_scenario(std::string_view text, const std::string& origin,
                                              bool family = false);
+
+/// A random family (docs/cli-extensions.md "Random families"): a [generate] table whose
+/// `agents` and `objects` may be lists; each (N, M) is a point, agents outer.
+struct RandomFamily {
+  std::string name;
+  std::vector<model::GenerateSpec> points;
+};
+
+/// The text is a random family: it has a [generate] table.
+[[nodiscard]] bool is_random_family(std::string_view text);
+
+/// Parses and validates a random family. Throws ScenarioError.
+[[nodiscard]] RandomFamily parse_random_family(std::string_view text, const std::string& origin);
 
 /// The scenario as a TOML file that load_scenario reads back to the same scenario.
 [[nodiscard]] std::string scenario_toml(const model::Scenario& s, std::string_view description);

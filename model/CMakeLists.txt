@@ -2,6 +2,7 @@
 # search; links the checker for its concept header only.
 add_library(sortcheck_model STATIC
   scenario.cpp
+  generator.cpp
   readings.cpp
   engine.cpp
   engine_schemes.cpp

@@ -36,6 +36,7 @@ void enqueue(std::vector<Envelope>& in_flight, const Envelope& e) {
 void Engine::send(Envelope e) {
   if (queued_to(e.to) >= world_.inbox_capacity()) s_.overflow = true;  // Reported, never dropped.
   if (log_ != nullptr) log_->agents[e.from].sent.push_back(e);
+  if (tally_ != nullptr) ++(*tally_)[static_cast<std::size_t>(e.kind)];
   if (buffer_)
     outbox_.push_back(e);
   else

@@ -43,6 +43,8 @@ class Engine {
   void buffer_sends(bool buffer) { buffer_ = buffer; }
   /// Moves buffered messages into flight, keeping the canonical (to, from) order.
   void flush_outbox();
+  /// Counts every message sent from now on into `tally` (may be null: no counting).
+  void count_sends(MessageTally* tally) { tally_ = tally; }
 
  private:
   void send(Envelope e);
@@ -113,6 +115,7 @@ class Engine {
   StepLog* log_;
   const Readings& readings_;
   bool buffer_ = false;
+  MessageTally* tally_ = nullptr;
   std::vector<Envelope> outbox_;
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.
   mutable std::vector<HelpRequest> found_;  ///< Backs LocalView::found_large (view_of).

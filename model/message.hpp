@@ -1,6 +1,7 @@
 #pragma once
 /// The protocol's messages (Lin & Hsu §3) and the envelopes that carry them.
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 
@@ -25,6 +26,9 @@ enum class MessageKind : std::uint8_t {
   NotBlocked,  ///< Reply to is-blocked from an agent not in (I-)WAITING.
 };
 inline constexpr int message_kind_count = 9;
+
+/// Messages sent, by kind (MessageKind order).
+using MessageTally = std::array<std::uint64_t, message_kind_count>;
 
 [[nodiscard]] constexpr std::string_view paper_name(MessageKind k) {
   constexpr std::string_view names[] = {"help", "will-help", "accept",     "reject",     "sub-fin",

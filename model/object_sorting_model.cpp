@@ -59,10 +59,28 @@ class ReplayChooser final : public Chooser {
       throw std::invalid_argument("action's choices do not fit this state");
     return choices_[pos_++];
   }
+  /// Every recorded choice was asked for.
+  [[nodiscard]] bool consumed() const { return pos_ == choices_.size(); }
 
  private:
   const std::vector<std::uint16_t>& choices_;
   std::size_t pos_ = 0;
+};
+
+/// Draws each choice uniformly and records it, so the action replays.
+class RandomChooser final : public Chooser {
+ public:
+  RandomChooser(checker::Random& rng, std::vector<std::uint16_t>& taken)
+      : rng_(rng), taken_(taken) {}
+  std::size_t choose(std::size_t n) override {
+    const auto v = static_cast<std::uint16_t>(rng_.below(n));
+    taken_.push_back(v);
+    return v;
+  }
+
+ private:
+  checker::Random& rng_;
+  std::vector<std::uint16_t>& taken_;
 };
 
 }  // namespace
@@ -197,19 +215,73 @@ ObjectSortingModel::State ObjectSortingModel::next_state_logged(const State& s, 
   return next;
 }
 
-bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
+std::optional<ObjectSortingModel::State> ObjectSortingModel::legal_successor(
+    const State& s, const Action& a) const {
+  ThreadScratch<std::vector<Action>> base;
+  base->clear();
+  candidates(s, *base);
+  Action bare = a;
+  bare.choices.clear();
+  if (std::find(base->begin(), base->end(), bare) == base->end()) return std::nullopt;
+  // `actions(s)` lists every resolution of the choices, each choice within its range, and
+  // no no-op step: exactly the choice lists a strict replay accepts.
+  State next = s;
+  ReplayChooser chooser(a.choices);
+  try {
+    if (!apply(next, a, chooser, nullptr) || !chooser.consumed()) return std::nullopt;
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+  return next;
+}
+
+bool ObjectSortingModel::random_step(State& s, checker::Random& rng, Action& taken,
+                                     MessageTally* tally) const {
+  ThreadScratch<std::vector<Action>> base;
+  base->clear();
+  candidates(s, *base);
+  std::vector<Action>& untried = *base;
+  ThreadScratch<State> backup;
+  MessageTally sent{};
+  while (!untried.empty()) {
+    // Uniform over the enabled actions: draw among the untried, drop the no-ops.
+    const std::size_t k = untried.size() > 1 ? rng.below(untried.size()) : 0;
+    taken = untried[k];
+    untried[k] = untried.back();
+    untried.pop_back();
+    if (taken.kind == ActionKind::Step &&
+        !Engine::may_step(world_, strategies_, options_.readings, s, taken.agent))
+      continue;
+    const bool may_be_noop = taken.kind == ActionKind::Step || taken.kind == ActionKind::Carry;
+    if (may_be_noop) *backup = s;
+    RandomChooser chooser(rng, taken.choices);
+    sent.fill(0);
+    if (apply(s, taken, chooser, nullptr, &sent)) {
+      if (tally != nullptr)
+        for (std::size_t i = 0; i < sent.size(); ++i) (*tally)[i] += sent[i];
+      return true;
+    }
+    s = *backup;  // A no-op is no action; only Step and Carry can be one.
+  }
+  return false;
+}
+
+bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, StepLog* log,
+                               MessageTally* tally) const {
   std::fill(s.monitors.reached.begin(), s.monitors.reached.end(), 0);  // Of the last action only.
   Engine engine(world_, strategies_, s, chooser, log, options_.readings);
+  engine.count_sends(tally);
   switch (a.kind) {
-    case ActionKind::Tick: tick(s, chooser, log); return true;
-    case ActionKind::Deliver: deliver(s, a, chooser, log); return true;
+    case ActionKind::Tick: tick(s, chooser, log, tally); return true;
+    case ActionKind::Deliver: deliver(s, a, chooser, log, tally); return true;
     case ActionKind::Step: return engine.step(a.agent);
     case ActionKind::Carry: return engine.carry(a.agent);
   }
   return false;
 }
 
-void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, StepLog* log) const {
+void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, StepLog* log,
+                                 MessageTally* tally) const {
   const auto it = std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
     return e.to == a.agent && e.from == a.peer;
   });
@@ -217,13 +289,15 @@ void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, St
   const Envelope e = *it;
   s.in_flight.erase(it);
   Engine engine(world_, strategies_, s, chooser, log, options_.readings);
+  engine.count_sends(tally);
   if (e.kind == MessageKind::WillHelp)
     engine.receive_offers(e.to, {&e, 1});
   else
     engine.receive(e);
 }
 
-void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
+void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log,
+                              MessageTally* tally) const {
   // 1. Deliveries: a message may arrive once it has been in flight for one unit and must
   // by `latency` units; one held back holds back the later ones of its pair (FIFO).
   std::vector<Envelope> due, later;
@@ -243,6 +317,7 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log) const {
   }
   s.in_flight = std::move(later);
   Engine engine(world_, strategies_, s, chooser, log, options_.readings);
+  engine.count_sends(tally);
   engine.buffer_sends(true);  // What is sent in this unit arrives in a later one.
   auto communicate = [&] {
     for (std::size_t i = 0; i < due.size();) {

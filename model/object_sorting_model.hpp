@@ -7,12 +7,15 @@
 /// (per-pair FIFO kept). `async` interleaves message deliveries, agent steps and group
 /// moves freely, with per-pair FIFO channels.
 
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "checker/function_ref.hpp"
+#include "checker/random.hpp"
+#include "checker/simulator.hpp"
 #include "checker/transition_system.hpp"
 #include "model/action.hpp"
 #include "model/engine.hpp"
@@ -107,6 +110,16 @@ class ObjectSortingModel {
 
   /// `next_state`, recording per agent what happened, for traces.
   [[nodiscard]] State next_state_logged(const State& s, const Action& a, StepLog& log) const;
+  /// The successor of `s` by `a` if `a` is one of `actions(s)`, found without listing them
+  /// (a sync time unit of many agents has as many actions as ways to break its ties).
+  [[nodiscard]] std::optional<State> legal_successor(const State& s, const Action& a) const;
+
+  // ---- random runs (checker/simulator.hpp) ----
+  /// One random step in place: a uniform draw among the enabled actions (async), or the
+  /// time unit (sync), with every choice inside drawn uniformly. Writes the action taken to
+  /// `taken` and adds the messages it sent to `tally` (if set). False: `s` has no successor.
+  bool random_step(State& s, checker::Random& rng, Action& taken,
+                   MessageTally* tally = nullptr) const;
 
   [[nodiscard]] const World& world() const { return world_; }
   [[nodiscard]] const StrategyTable& strategies() const { return strategies_; }
@@ -114,11 +127,14 @@ class ObjectSortingModel {
 
  private:
   /// Applies `a` (its `choices` ignored: `chooser` resolves them). False if it is a no-op.
-  bool apply(State& s, const Action& a, Chooser& chooser, StepLog* log) const;
-  void tick(State& s, Chooser& chooser, StepLog* log) const;
+  /// `log` and `tally` may be null.
+  bool apply(State& s, const Action& a, Chooser& chooser, StepLog* log,
+             MessageTally* tally = nullptr) const;
+  void tick(State& s, Chooser& chooser, StepLog* log, MessageTally* tally) const;
   /// Sync: the end of a time unit, for the timed claims' monitors.
   void update_monitors(State& s) const;
-  void deliver(State& s, const Action& a, Chooser& chooser, StepLog* log) const;
+  void deliver(State& s, const Action& a, Chooser& chooser, StepLog* log,
+               MessageTally* tally) const;
   /// The actions before their choices are resolved, in canonical order.
   void candidates(const State& s, std::vector<Action>& out) const;
   /// Visits every resolution of the choices of base action `a` (none if it is a no-op).
@@ -140,5 +156,6 @@ class ObjectSortingModel {
 static_assert(checker::TransitionSystem<ObjectSortingModel>);
 static_assert(checker::HasSuccessorVisitor<ObjectSortingModel>);
 static_assert(checker::HasCodec<ObjectSortingModel>);
+static_assert(checker::HasSampling<ObjectSortingModel>);
 
 }  // namespace sortcheck::model

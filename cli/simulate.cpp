@@ -1,0 +1,529 @@
+#include "cli/simulate.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <ostream>
+#include <thread>
+
+#include "checker/simulator.hpp"
+#include "cli/commands.hpp"
+#include "cli/scenario_file.hpp"
+#include "cli/trace.hpp"
+#include "model/generator.hpp"
+#include "model/strategies/registry.hpp"
+#include "properties/catalogue.hpp"
+#include "properties/deadlock.hpp"
+
+namespace sortcheck::cli {
+
+namespace {
+
+using model::ObjectSortingModel;
+using RunResult = checker::RunResult<ObjectSortingModel>;
+
+/// The random streams of a simulation, so that any run is drawn the same way whatever the
+/// thread count, the other strategy sets or the number of runs: point p, run r owns
+/// Random(seed, p << 40 | r << 4 | k), k = 0 for its scenario, 1 + the set's index for the
+/// run of that set.
+[[nodiscard]] std::uint64_t stream(std::uint64_t point, std::uint64_t run, std::uint64_t k) {
+  return point << 40 | run << 4 | k;
+}
+constexpr std::uint64_t max_runs = std::uint64_t{1} << 36;
+
+/// The set's place in the registry, then in `extra`: its stream is 1 + that.
+[[nodiscard]] std::uint64_t set_index(std::string_view name,
+                                      std::span<const model::StrategyTable> extra) {
+  std::uint64_t i = 0;
+  for (const auto& t : model::AllStrategySets::tables) {
+    if (t.name == name) return i;
+    ++i;
+  }
+  for (const auto& t : extra) {
+    if (t.name == name) return i;
+    ++i;
+  }
+  return i;
+}
+
+/// A strategy set and its stream number.
+struct Strategy {
+  model::StrategyTable table;
+  std::uint64_t stream = 1;
+};
+
+/// What one run found: a row of the CSV.
+struct RunRecord {
+  std::uint64_t point = 0, run = 0;
+  std::size_t strategy = 0;
+  checker::RunEnd end = checker::RunEnd::Cut;
+  std::string property;
+  std::uint64_t steps = 0;
+  std::optional<std::uint64_t> first_deadlock;  ///< Step of the paper's configuration.
+  model::MessageTally messages{};
+  std::string trace;  ///< The JSON trace written for a violation.
+};
+
+/// The scenarios a simulation draws from: one scenario, or a random family's points.
+struct Source {
+  std::string text;  ///< The scenario's TOML (a fixed scenario only).
+  std::optional<model::Scenario> scenario;
+  RandomFamily family;
+  [[nodiscard]] std::size_t points() const { return scenario ? 1 : family.points.size(); }
+};
+
+[[nodiscard]] Source load_source(const std::string& path) {
+  Source src;
+  const std::string text = read_file(path);
+  if (is_random_family(text)) {
+    src.family = parse_random_family(text, path);
+    return src;
+  }
+  if (text.find("[family]") != std::string::npos)
+    throw UsageError(path +
+                     ": a [family] file is enumerated by 'sortcheck sweep'; simulate reads a "
+                     "scenario or a random family ([generate])");
+  src.scenario = parse_scenario(text, path);
+  src.text = text;
+  return src;
+}
+
+/// Everything a worker needs, fixed before the runs start.
+struct Plan {
+  const SimulateRequest& req;
+  Source source;
+  std::vector<Strategy> strategies;
+  model::Semantics semantics = model::Semantics::Sync;
+  std::vector<std::string> variants;
+  properties::Selection selection;
+  std::ostream& err;
+};
+
+[[nodiscard]] std::string csv_header() {
+  std::string h =
+      "point,run,strategy,semantics,agents,objects,width,height,outcome,property,steps,"
+      "time_units,deadlock_seen,first_deadlock";
+  for (int k = 0; k < model::message_kind_count; ++k)
+    h += fmt::format(",{}", model::paper_name(static_cast<model::MessageKind>(k)));
+  return h + ",trace\n";
+}
+
+/// The scenario of point p, run r.
+[[nodiscard]] model::Scenario scenario_of(const Plan& plan, std::uint64_t p, std::uint64_t r) {
+  if (plan.source.scenario) return *plan.source.scenario;
+  checker::Random rng(plan.req.seed, stream(p, r, 0));
+  model::Scenario s = model::generate_scenario(plan.source.family.points[p], rng);
+  s.name = fmt::format("{}-r{}", s.name, r);
+  return s;
+}
+
+/// Writes the violating run's trace (and, for a drawn scenario, the scenario) into --out.
+[[nodiscard]] std::string write_trace(const Plan& plan, const ObjectSortingModel& m,
+                                      const model::Scenario& scenario, const RunResult& run,
+                                      const RunRecord& rec) {
+  std::filesystem::create_directories(plan.req.out_dir);
+  std::string name = plan.source.scenario ? fmt::format("{}.r{}", scenario.name, rec.run) : scenario.name;
+  for (char& c : name)
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '-' && c != '.' && c != '_') c = '_';
+  const std::string stem =
+      fmt::format("{}/{}.{}", plan.req.out_dir, name, plan.strategies[rec.strategy].table.name);
+  std::string scenario_file = plan.req.input;
+  std::string text = plan.source.text;
+  if (!plan.source.scenario) {
+    text = scenario_toml(scenario, fmt::format("drawn by sortcheck simulate {} --seed {}, point {} "
+                                               "run {}",
+                                               plan.req.input, plan.req.seed, rec.point, rec.run));
+    scenario_file = stem + ".toml";
+    write_file(scenario_file, text);
+  }
+  Path path;
+  std::vector<model::WorldState> initial;
+  m.init_states(initial);
+  path.states.push_back(initial[run.initial]);
+  for (const auto& a : run.actions) {
+    auto next = m.legal_successor(path.states.back(), a);
+    if (!next) throw std::logic_error("a simulated run does not replay");
+    path.states.push_back(std::move(*next));
+    path.actions.push_back(a);
+  }
+  const auto* p = properties::find(rec.property);
+  const TraceHeader header{.scenario_file = scenario_file,
+                           .scenario_text = text,
+                           .property = rec.property,
+                           .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
+                           .search = "simulate"};
+  const std::string file = stem + ".trace.json";
+  write_file(file, json_trace(m, path, header, run.initial).dump(1) + "\n");
+  return file;
+}
+
+/// One run of one strategy set on one scenario.
+[[nodiscard]] RunRecord simulate_one(const Plan& plan, const model::Scenario& scenario,
+                                     std::uint64_t p, std::uint64_t r, std::size_t k) {
+  const Strategy& strategy = plan.strategies[k];
+  std::ostringstream notes;  // Said once, before the runs (prepare).
+  const model::Readings readings =
+      readings_for(scenario.readings, "timeout", plan.variants, strategy.table, notes);
+  const ObjectSortingModel m(model::World(scenario), strategy.table,
+                             {.semantics = plan.semantics,
+                              .latency = plan.req.latency,
+                              .readings = readings,
+                              .monitors = plan.selection.needs_monitors()});
+  RunRecord rec{.point = p, .run = r, .strategy = k};
+  checker::Random rng(plan.req.seed, stream(p, r, strategy.stream));
+  std::uint64_t seen = 0;
+  const auto run = checker::random_run(
+      m, std::span<const properties::Property>(plan.selection.properties),
+      {.max_steps = plan.req.max_steps}, rng,
+      [&](model::WorldState& s, checker::Random& g, model::Action& a) {
+        return m.random_step(s, g, a, &rec.messages);
+      },
+      [&](const model::WorldState& s) {
+        if (!rec.first_deadlock && properties::is_paper_deadlock(s)) rec.first_deadlock = seen;
+        ++seen;
+      });
+  rec.end = run.end;
+  rec.property = run.property;
+  rec.steps = run.actions.size();
+  if (run.end == checker::RunEnd::Violated) rec.trace = write_trace(plan, m, scenario, run, rec);
+  return rec;
+}
+
+[[nodiscard]] std::string csv_row(const Plan& plan, const RunRecord& rec,
+                                  const model::Scenario& scenario) {
+  std::string row = fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{}", rec.point, rec.run,
+      plan.strategies[rec.strategy].table.name, model::semantics_name(plan.semantics),
+      scenario.subareas.size(), scenario.objects.size(), scenario.width, scenario.height,
+      checker::run_end_name(rec.end), rec.property, rec.steps,
+      plan.semantics == model::Semantics::Sync ? std::to_string(rec.steps) : std::string(),
+      rec.first_deadlock ? 1 : 0,
+      rec.first_deadlock ? std::to_string(*rec.first_deadlock) : std::string());
+  for (const auto n : rec.messages) row += fmt::format(",{}", n);
+  return row + "," + rec.trace + "\n";
+}
+
+/// Mean, standard deviation and median of `xs` (not empty).
+struct Spread {
+  double mean = 0, sd = 0, median = 0;
+};
+[[nodiscard]] Spread spread(std::vector<double> xs) {
+  Spread s;
+  for (const double x : xs) s.mean += x;
+  s.mean /= static_cast<double>(xs.size());
+  for (const double x : xs) s.sd += (x - s.mean) * (x - s.mean);
+  s.sd = xs.size() > 1 ? std::sqrt(s.sd / static_cast<double>(xs.size() - 1)) : 0;
+  std::sort(xs.begin(), xs.end());
+  const std::size_t n = xs.size();
+  s.median = n % 2 == 1 ? xs[n / 2] : (xs[n / 2 - 1] + xs[n / 2]) / 2;
+  return s;
+}
+
+/// A progress bar with ETA on a terminal; nothing elsewhere.
+class ProgressBar {
+ public:
+  ProgressBar(bool on, std::uint64_t total)
+      : on_(on && isatty(STDERR_FILENO) != 0), total_(total),
+        start_(std::chrono::steady_clock::now()) {}
+  void show(std::uint64_t done) const {
+    if (!on_) return;
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done == 0 ? 0 : seconds * static_cast<double>(total_ - done) /
+                                           static_cast<double>(done);
+    const auto filled = static_cast<std::size_t>(30 * done / std::max<std::uint64_t>(total_, 1));
+    std::fprintf(stderr, "\rsimulate: [%-30s] %llu/%llu runs, %.0fs, ETA %.0fs ",
+                 std::string(filled, '=').c_str(), static_cast<unsigned long long>(done),
+                 static_cast<unsigned long long>(total_), seconds, eta);
+  }
+  void finish() const {
+    if (on_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool on_;
+  std::uint64_t total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRecord>& records,
+                   const std::vector<std::pair<int, int>>& sizes, double seconds,
+                   unsigned threads) {
+  const auto count = [&](auto pred) {
+    return std::count_if(records.begin(), records.end(), pred);
+  };
+  const auto violated = count([](const RunRecord& r) { return r.end == checker::RunEnd::Violated; });
+  const auto cut = count([](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
+  const std::string result = violated > 0 ? "violated" : cut > 0 ? "incomplete" : "no violation found";
+  nlohmann::json j = {{"result", result},
+                      {"runs", records.size()},
+                      {"points", plan.source.points()},
+                      {"seed", plan.req.seed},
+                      {"semantics", plan.req.semantics},
+                      {"checked", plan.selection.groups},
+                      {"threads", threads},
+                      {"seconds", seconds}};
+  if (!plan.selection.not_checked.empty()) j["not_checked"] = plan.selection.not_checked;
+  std::vector<std::string> lines;
+  nlohmann::json per = nlohmann::json::object();
+  for (std::size_t k = 0; k < plan.strategies.size(); ++k) {
+    const auto name = std::string(plan.strategies[k].table.name);
+    std::vector<const RunRecord*> mine;
+    for (const auto& r : records)
+      if (r.strategy == k) mine.push_back(&r);
+    const auto n_of = [&](checker::RunEnd e) {
+      return std::count_if(mine.begin(), mine.end(), [&](const RunRecord* r) { return r->end == e; });
+    };
+    std::vector<double> times;
+    model::MessageTally total{};
+    std::size_t deadlocks = 0;
+    for (const RunRecord* r : mine) {
+      if (r->end == checker::RunEnd::Finished) times.push_back(static_cast<double>(r->steps));
+      if (r->first_deadlock) ++deadlocks;
+      for (std::size_t m = 0; m < total.size(); ++m) total[m] += r->messages[m];
+    }
+    nlohmann::json s = {{"runs", mine.size()},
+                        {"finished", n_of(checker::RunEnd::Finished)},
+                        {"stuck", n_of(checker::RunEnd::Stuck)},
+                        {"violated", n_of(checker::RunEnd::Violated)},
+                        {"cut", n_of(checker::RunEnd::Cut)},
+                        {"deadlock_seen", deadlocks}};
+    std::string line = fmt::format(
+        "strategy {}: {} runs, {} finished, {} stuck, {} violated, {} cut; paper's deadlock in {}",
+        name, mine.size(), n_of(checker::RunEnd::Finished), n_of(checker::RunEnd::Stuck),
+        n_of(checker::RunEnd::Violated), n_of(checker::RunEnd::Cut), deadlocks);
+    const std::string unit = plan.semantics == model::Semantics::Sync ? "time units" : "steps";
+    if (!times.empty()) {
+      const Spread t = spread(times);
+      s["finish"] = {{"unit", unit}, {"mean", t.mean}, {"sd", t.sd}, {"median", t.median}};
+      line += fmt::format("; {} to finish: mean {:.1f}, sd {:.1f}, median {:.1f}", unit, t.mean,
+                          t.sd, t.median);
+    }
+    nlohmann::json msg = nlohmann::json::object();
+    for (std::size_t m = 0; m < total.size(); ++m)
+      msg[std::string(model::paper_name(static_cast<model::MessageKind>(m)))] =
+          mine.empty() ? 0.0 : static_cast<double>(total[m]) / static_cast<double>(mine.size());
+    s["messages_per_run"] = msg;
+    per[name] = s;
+    lines.push_back(line);
+  }
+  j["strategies"] = per;
+  if (plan.req.json) {
+    out << j.dump() << "\n";
+    return;
+  }
+  out << fmt::format("result: {}\n", result);
+  out << fmt::format("checked: {}\n", fmt::join(plan.selection.groups, ","));
+  if (!plan.selection.not_checked.empty())
+    out << fmt::format("not checked: {}\n", fmt::join(plan.selection.not_checked, ","));
+  out << fmt::format("semantics: {}\n", plan.req.semantics);
+  if (plan.semantics == model::Semantics::Sync && plan.req.latency > 1)
+    out << fmt::format("latency: {}\n", plan.req.latency);
+  out << fmt::format("readings: {}\n", plan.variants.empty() ? "the file's"
+                                                             : fmt::format("the file's, then {}",
+                                                                           fmt::join(plan.variants, " ")));
+  if (plan.source.scenario) {
+    out << fmt::format("scenario: {}\n", plan.source.scenario->name);
+  } else {
+    std::vector<std::string> pts;
+    for (const auto& [n, m] : sizes) pts.push_back(fmt::format("N={} M={}", n, m));
+    out << fmt::format("random family: {} ({} points: {})\n", plan.source.family.name, sizes.size(),
+                       fmt::join(pts, ", "));
+  }
+  out << fmt::format("runs: {} ({} per point and strategy set), seed {}\n", records.size(),
+                     plan.req.runs, plan.req.seed);
+  for (const auto& l : lines) out << l << "\n";
+  out << fmt::format("threads: {}\nseconds: {:.3f}\n", threads, seconds);
+  if (violated > 0)
+    out << fmt::format("traces: {} (replay each with 'sortcheck replay')\n", plan.req.out_dir);
+  out << "note: random runs show violations; finding none is evidence, not proof\n";
+}
+
+[[nodiscard]] int simulate(const SimulateRequest& req, std::ostream& out, std::ostream& err,
+                           std::span<const model::StrategyTable> extra) {
+  Plan plan{.req = req, .source = load_source(req.input), .err = err};
+  plan.semantics = semantics_named(req.semantics);
+  if (req.latency < 1 || req.latency > 255) throw UsageError("--latency must be between 1 and 255");
+  if (plan.semantics == model::Semantics::Async && req.latency != 1)
+    throw UsageError("--latency applies to --semantics sync only");
+  if (req.runs < 1 || req.runs >= max_runs)
+    throw UsageError(fmt::format("--runs must be between 1 and {}", max_runs - 1));
+  // Each strategy set keeps its stream whatever else is selected (registry order, then extra).
+  std::vector<std::string> names;
+  for (const auto& item : req.strategies) {
+    for (std::size_t start = 0; start <= item.size();) {
+      const std::size_t comma = std::min(item.find(',', start), item.size());
+      names.push_back(item.substr(start, comma - start));
+      start = comma + 1;
+    }
+  }
+  if (std::find(names.begin(), names.end(), "all") != names.end()) {
+    names.clear();
+    for (const auto& t : model::AllStrategySets::tables) names.emplace_back(t.name);
+  }
+  for (const auto& name : names) {
+    const model::StrategyTable t = strategy_named(name, extra);
+    const std::uint64_t index = set_index(t.name, extra);
+    if (std::any_of(plan.strategies.begin(), plan.strategies.end(),
+                    [&](const Strategy& s) { return s.table.name == t.name; }))
+      throw UsageError(fmt::format("--strategy {} is named twice", name));
+    if (index + 1 >= 16) throw UsageError("too many strategy sets for one simulation");
+    plan.strategies.push_back({t, index + 1});
+  }
+  plan.variants = req.variants;
+  plan.selection = properties::select(req.properties);
+  if (std::find(plan.selection.groups.begin(), plan.selection.groups.end(), "termination") !=
+      plan.selection.groups.end()) {
+    err << "note: termination is a claim about every run; a random run cannot show it, not checked\n";
+    plan.selection.drop({"termination"});
+  }
+  if (plan.semantics == model::Semantics::Async && !plan.selection.sync_only().empty()) {
+    if (!plan.selection.all)
+      throw UsageError(fmt::format("--property {}: read off the sync clock, these claims do not "
+                                   "apply under async",
+                                   fmt::join(plan.selection.sync_only(), ", ")));
+    plan.selection.drop(plan.selection.sync_only());
+  }
+  // Every point's first scenario builds a model per set: bad readings and scenarios fail
+  // here, once, with exit 2, not inside a worker.
+  std::vector<std::pair<int, int>> sizes;
+  for (std::size_t p = 0; p < plan.source.points(); ++p) {
+    const model::Scenario s = scenario_of(plan, p, 0);
+    sizes.emplace_back(static_cast<int>(s.subareas.size()), static_cast<int>(s.objects.size()));
+    for (const Strategy& strategy : plan.strategies) {
+      std::ostringstream repeated;  // Each note is said for the first point only.
+      const auto readings = readings_for(s.readings, "timeout", plan.variants, strategy.table,
+                                         p == 0 ? err : repeated);
+      (void)ObjectSortingModel(model::World(s), strategy.table,
+                               {.semantics = plan.semantics,
+                                .latency = req.latency,
+                                .readings = readings,
+                                .monitors = plan.selection.needs_monitors()});
+    }
+  }
+
+  const std::uint64_t cases = plan.source.points() * req.runs;
+  const unsigned threads = static_cast<unsigned>(std::min<std::uint64_t>(
+      req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency()), cases));
+  std::vector<std::vector<RunRecord>> by_case(cases);
+  std::vector<std::string> rows(cases);
+  std::atomic<std::uint64_t> next{0}, done{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto start = std::chrono::steady_clock::now();
+  auto work = [&] {
+    for (std::uint64_t c; (c = next.fetch_add(1)) < cases;) {
+      try {
+        const std::uint64_t p = c / req.runs, r = c % req.runs;
+        const model::Scenario scenario = scenario_of(plan, p, r);
+        for (std::size_t k = 0; k < plan.strategies.size(); ++k) {
+          by_case[c].push_back(simulate_one(plan, scenario, p, r, k));
+          rows[c] += csv_row(plan, by_case[c].back(), scenario);
+        }
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = cases;
+      }
+      done.fetch_add(1);
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    const ProgressBar bar(req.progress, cases);
+    std::jthread ticker([&](const std::stop_token& stop) {
+      while (!stop.stop_requested() && done.load() < cases) {
+        bar.show(done.load());
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    });
+    work();
+    pool.clear();
+    ticker.request_stop();
+    ticker.join();
+    bar.show(done.load());
+    bar.finish();
+  }
+  if (failure) std::rethrow_exception(failure);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::vector<RunRecord> records;
+  for (auto& c : by_case)
+    for (auto& r : c) records.push_back(std::move(r));
+  if (!req.csv_file.empty()) {
+    std::string csv = csv_header();
+    for (const auto& r : rows) csv += r;
+    write_file(req.csv_file, csv);
+  }
+  print_summary(out, plan, records, sizes, seconds, threads);
+  const bool violated = std::any_of(records.begin(), records.end(), [](const RunRecord& r) {
+    return r.end == checker::RunEnd::Violated;
+  });
+  const bool cut = std::any_of(records.begin(), records.end(),
+                               [](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
+  return violated ? exit_violated : cut ? exit_incomplete : exit_holds;
+}
+
+[[nodiscard]] int generate(const GenerateRequest& req, std::ostream& out) {
+  const std::string text = read_file(req.input);
+  if (!is_random_family(text))
+    throw UsageError(req.input + ": not a random family (it needs a [generate] table)");
+  const RandomFamily family = parse_random_family(text, req.input);
+  if (req.count < 1 || req.count >= max_runs)
+    throw UsageError(fmt::format("--count must be between 1 and {}", max_runs - 1));
+  std::filesystem::create_directories(req.out_dir);
+  for (std::size_t p = 0; p < family.points.size(); ++p)
+    for (std::uint64_t r = 0; r < req.count; ++r) {
+      checker::Random rng(req.seed, stream(p, r, 0));
+      model::Scenario s = model::generate_scenario(family.points[p], rng);
+      s.name = fmt::format("{}-r{}", s.name, r);
+      const std::string file = fmt::format("{}/{}.toml", req.out_dir, s.name);
+      write_file(file, scenario_toml(s, fmt::format("drawn by sortcheck generate {} --seed {}: "
+                                                    "point {} run {}, as simulate draws it",
+                                                    req.input, req.seed, p, r)));
+      out << file << "\n";
+    }
+  return exit_holds;
+}
+
+/// Runs `body`, turning bad input into exit 2 with a message.
+template <class Body>
+[[nodiscard]] int guarded(const std::string& input, std::ostream& err, Body&& body) {
+  try {
+    return body();
+  } catch (const ScenarioError& e) {
+    err << "sortcheck: " << e.what() << "\n";
+  } catch (const UsageError& e) {
+    err << "sortcheck: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    err << "sortcheck: " << input << ": " << e.what() << "\n";
+  } catch (const std::filesystem::filesystem_error& e) {
+    err << "sortcheck: " << e.what() << "\n";
+  }
+  return exit_usage;
+}
+
+}  // namespace
+
+int run_simulate(const SimulateRequest& request, std::ostream& out, std::ostream& err,
+                 std::span<const model::StrategyTable> extra) {
+  return guarded(request.input, err, [&] { return simulate(request, out, err, extra); });
+}
+
+int run_generate(const GenerateRequest& request, std::ostream& out, std::ostream& err) {
+  return guarded(request.input, err, [&] { return generate(request, out); });
+}
+
+}  // namespace sortcheck::cli
