@@ -12,13 +12,16 @@ using model::no_object;
 using model::ObjectStatus;
 
 bool group_complete_to_move(const ObjectSortingModel& m, const WorldState& s) {
-  for (std::size_t o = 0; o < s.objects.size(); ++o) {
-    if (s.objects[o].status != ObjectStatus::Carried) continue;
-    const auto carriers = std::count_if(s.agents.begin(), s.agents.end(), [&](const AgentState& a) {
-      return is_moving(a.phase) && a.object == o && a.pos == s.objects[o].pos;
-    });
-    if (carriers != m.world().object(static_cast<model::ObjectId>(o)).agents) return false;
-  }
+  // One pass over the agents, not one per object: random runs check this every step.
+  thread_local std::vector<int> carriers;
+  carriers.assign(s.objects.size(), 0);
+  for (const AgentState& a : s.agents)
+    if (is_moving(a.phase) && a.object < s.objects.size() && a.pos == s.objects[a.object].pos)
+      ++carriers[a.object];
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    if (s.objects[o].status == ObjectStatus::Carried &&
+        carriers[o] != m.world().object(static_cast<model::ObjectId>(o)).agents)
+      return false;
   return true;
 }
 
@@ -47,19 +50,26 @@ bool group_members_at_object(const ObjectSortingModel&, const WorldState& s) {
 }
 
 bool reply_exchange_open(const ObjectSortingModel&, const WorldState& s) {
-  for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    const AgentState& a = s.agents[i];
-    // A REPLY agent's exchange, or (`leave=when-accepted`) a waiting agent's open offer.
-    if (!is_reply(a.phase) && a.offered == no_object) continue;
-    const model::ObjectId object = is_reply(a.phase) ? a.object : a.offered;
-    const auto open = std::count_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
-      const bool offer = e.from == i && e.kind == MessageKind::WillHelp;
-      const bool answer =
-          e.to == i && (e.kind == MessageKind::Accept || e.kind == MessageKind::Reject);
-      return (offer || answer) && e.object == object;
-    });
-    if (open != 1) return false;
+  // A REPLY agent's exchange, or (`leave=when-accepted`) a waiting agent's open offer.
+  const auto open_exchange = [&](std::size_t i) {
+    return is_reply(s.agents[i].phase) || s.agents[i].offered != no_object;
+  };
+  const auto object_of = [&](std::size_t i) {
+    return is_reply(s.agents[i].phase) ? s.agents[i].object : s.agents[i].offered;
+  };
+  // Per agent, its exchange's messages in flight (its offer, or the answer to it): one
+  // pass over the channels, as random runs check this every step.
+  thread_local std::vector<int> open;
+  open.assign(s.agents.size(), 0);
+  for (const Envelope& e : s.in_flight) {
+    if (e.kind == MessageKind::WillHelp && open_exchange(e.from) && e.object == object_of(e.from))
+      ++open[e.from];
+    else if ((e.kind == MessageKind::Accept || e.kind == MessageKind::Reject) &&
+             open_exchange(e.to) && e.object == object_of(e.to))
+      ++open[e.to];
   }
+  for (std::size_t i = 0; i < s.agents.size(); ++i)
+    if (open_exchange(i) && open[i] != 1) return false;
   return true;
 }
 
