@@ -69,6 +69,8 @@ struct CheckRequest {
 /// `sortcheck variants`: every variant with its values (default first), where it applies,
 /// the passage it reads and what each value means.
 [[nodiscard]] int run_variants(std::ostream& out);
-[[nodiscard]] int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err);
+/// `extra` adds strategy sets to the registry's, by name (tests replay sets broken on purpose).
+[[nodiscard]] int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err,
+                             std::span<const model::StrategyTable> extra = {});
 
 }  // namespace sortcheck::cli

@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   simulate->add_option("--csv", sim.csv_file, "write one row per run here");
   simulate->add_option("--out", sim.out_dir, "where traces of violating runs go")->capture_default_str();
+  simulate->add_option("--max-traces", sim.max_traces,
+                       "traces written: those of the first violating runs in (point, run, set) order")
+      ->capture_default_str();
   simulate->add_flag("--json", sim.json, "print the summary as one JSON object");
   bool sim_quiet = false;
   simulate->add_flag("--quiet", sim_quiet, "no progress bar on stderr");

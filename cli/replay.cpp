@@ -73,7 +73,8 @@ struct Illegal : std::runtime_error {
   return out;
 }
 
-[[nodiscard]] int replay(const std::string& file, std::ostream& out) {
+[[nodiscard]] int replay(const std::string& file, std::ostream& out,
+                         std::span<const model::StrategyTable> extra) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Malformed("cannot open the trace file");
   json root;
@@ -102,7 +103,9 @@ struct Illegal : std::runtime_error {
   sc.inbox_capacity = static_cast<int>(capacity);
   const auto strategy_name =
       field(root, "strategy", json::value_t::string, "trace").get<std::string>();
-  const auto strategy = model::find_strategy(strategy_name);
+  auto strategy = model::find_strategy(strategy_name);
+  for (const auto& t : extra)
+    if (!strategy && t.name == strategy_name) strategy = t;
   if (!strategy) throw Malformed(fmt::format("trace: unknown strategy '{}'", strategy_name));
   const auto semantics =
       field(root, "semantics", json::value_t::string, "trace").get<std::string>();
@@ -190,9 +193,10 @@ struct Illegal : std::runtime_error {
 
 }  // namespace
 
-int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err) {
+int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err,
+               std::span<const model::StrategyTable> extra) {
   try {
-    return replay(trace_json, out);
+    return replay(trace_json, out, extra);
   } catch (const Illegal& e) {
     err << fmt::format("sortcheck: {}: replay failed: {}\n", trace_json, e.what());
     return exit_violated;

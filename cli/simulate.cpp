@@ -71,7 +71,7 @@ struct RunRecord {
   std::uint64_t steps = 0;
   std::optional<std::uint64_t> first_deadlock;  ///< Step of the paper's configuration.
   model::MessageTally messages{};
-  std::string trace;  ///< The JSON trace written for a violation.
+  std::string trace;  ///< The JSON trace written for a violation ("" if none was).
 };
 
 /// The scenarios a simulation draws from: one scenario, or a random family's points.
@@ -106,6 +106,7 @@ struct Plan {
   model::Semantics semantics = model::Semantics::Sync;
   std::vector<std::string> variants;
   properties::Selection selection;
+  model::Readings readings;  ///< The first scenario's under the first set: the summary's.
   std::ostream& err;
 };
 
@@ -143,7 +144,7 @@ struct Plan {
     text = scenario_toml(scenario, fmt::format("drawn by sortcheck simulate {} --seed {}, point {} "
                                                "run {}",
                                                plan.req.input, plan.req.seed, rec.point, rec.run));
-    scenario_file = stem + ".toml";
+    scenario_file = fmt::format("{}/{}.toml", plan.req.out_dir, name);
     write_file(scenario_file, text);
   }
   Path path;
@@ -167,22 +168,30 @@ struct Plan {
   return file;
 }
 
-/// One run of one strategy set on one scenario.
-[[nodiscard]] RunRecord simulate_one(const Plan& plan, const model::Scenario& scenario,
-                                     std::uint64_t p, std::uint64_t r, std::size_t k) {
-  const Strategy& strategy = plan.strategies[k];
-  std::ostringstream notes;  // Said once, before the runs (prepare).
-  const model::Readings readings =
-      readings_for(scenario.readings, "timeout", plan.variants, strategy.table, notes);
-  const ObjectSortingModel m(model::World(scenario), strategy.table,
-                             {.semantics = plan.semantics,
-                              .latency = plan.req.latency,
-                              .readings = readings,
-                              .monitors = plan.selection.needs_monitors()});
-  RunRecord rec{.point = p, .run = r, .strategy = k};
-  checker::Random rng(plan.req.seed, stream(p, r, strategy.stream));
+/// The model of one strategy set on one scenario. Notes on the reading were said once,
+/// before the runs started.
+[[nodiscard]] ObjectSortingModel model_of(const Plan& plan, const model::Scenario& scenario,
+                                          const model::StrategyTable& strategy,
+                                          std::ostream* notes = nullptr) {
+  std::ostringstream quiet;
+  const model::Readings readings = readings_for(scenario.readings, "timeout", plan.variants,
+                                                strategy, notes != nullptr ? *notes : quiet);
+  return ObjectSortingModel(model::World(scenario), strategy,
+                            {.semantics = plan.semantics,
+                             .latency = plan.req.latency,
+                             .readings = readings,
+                             .monitors = plan.selection.needs_monitors()});
+}
+
+/// Run r of point p under set k, on `m`, recorded into `rec`. Drawn from its own stream,
+/// so running it again gives the same run (traces are written that way).
+[[nodiscard]] RunResult run_of(const Plan& plan, const ObjectSortingModel& m, RunRecord& rec) {
+  rec.messages.fill(0);
+  rec.first_deadlock.reset();
+  checker::Random rng(plan.req.seed,
+                      stream(rec.point, rec.run, plan.strategies[rec.strategy].stream));
   std::uint64_t seen = 0;
-  const auto run = checker::random_run(
+  auto run = checker::random_run(
       m, std::span<const properties::Property>(plan.selection.properties),
       {.max_steps = plan.req.max_steps}, rng,
       [&](model::WorldState& s, checker::Random& g, model::Action& a) {
@@ -195,7 +204,14 @@ struct Plan {
   rec.end = run.end;
   rec.property = run.property;
   rec.steps = run.actions.size();
-  if (run.end == checker::RunEnd::Violated) rec.trace = write_trace(plan, m, scenario, run, rec);
+  return run;
+}
+
+/// One run of one strategy set on one scenario.
+[[nodiscard]] RunRecord simulate_one(const Plan& plan, const model::Scenario& scenario,
+                                     std::uint64_t p, std::uint64_t r, std::size_t k) {
+  RunRecord rec{.point = p, .run = r, .strategy = k};
+  (void)run_of(plan, model_of(plan, scenario, plan.strategies[k].table), rec);
   return rec;
 }
 
@@ -270,6 +286,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
                       {"points", plan.source.points()},
                       {"seed", plan.req.seed},
                       {"semantics", plan.req.semantics},
+                      {"readings", readings_json(plan.readings)},
                       {"checked", plan.selection.groups},
                       {"threads", threads},
                       {"seconds", seconds}};
@@ -329,9 +346,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   out << fmt::format("semantics: {}\n", plan.req.semantics);
   if (plan.semantics == model::Semantics::Sync && plan.req.latency > 1)
     out << fmt::format("latency: {}\n", plan.req.latency);
-  out << fmt::format("readings: {}\n", plan.variants.empty() ? "the file's"
-                                                             : fmt::format("the file's, then {}",
-                                                                           fmt::join(plan.variants, " ")));
+  out << fmt::format("readings: {}\n", readings_text(plan.readings));
   if (plan.source.scenario) {
     out << fmt::format("scenario: {}\n", plan.source.scenario->name);
   } else {
@@ -345,7 +360,11 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   for (const auto& l : lines) out << l << "\n";
   out << fmt::format("threads: {}\nseconds: {:.3f}\n", threads, seconds);
   if (violated > 0)
-    out << fmt::format("traces: {} (replay each with 'sortcheck replay')\n", plan.req.out_dir);
+    out << fmt::format("traces: {} of {} violating runs in {} (replay each with 'sortcheck "
+                       "replay'; --max-traces sets how many)\n",
+                       std::min<std::uint64_t>(static_cast<std::uint64_t>(violated),
+                                               plan.req.max_traces),
+                       violated, plan.req.out_dir);
   out << "note: random runs show violations; finding none is evidence, not proof\n";
 }
 
@@ -401,14 +420,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     const model::Scenario s = scenario_of(plan, p, 0);
     sizes.emplace_back(static_cast<int>(s.subareas.size()), static_cast<int>(s.objects.size()));
     for (const Strategy& strategy : plan.strategies) {
-      std::ostringstream repeated;  // Each note is said for the first point only.
-      const auto readings = readings_for(s.readings, "timeout", plan.variants, strategy.table,
-                                         p == 0 ? err : repeated);
-      (void)ObjectSortingModel(model::World(s), strategy.table,
-                               {.semantics = plan.semantics,
-                                .latency = req.latency,
-                                .readings = readings,
-                                .monitors = plan.selection.needs_monitors()});
+      const auto m = model_of(plan, s, strategy.table, p == 0 ? &err : nullptr);
+      if (p == 0 && &strategy == &plan.strategies.front()) plan.readings = m.options().readings;
     }
   }
 
@@ -416,7 +429,6 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   const unsigned threads = static_cast<unsigned>(std::min<std::uint64_t>(
       req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency()), cases));
   std::vector<std::vector<RunRecord>> by_case(cases);
-  std::vector<std::string> rows(cases);
   std::atomic<std::uint64_t> next{0}, done{0};
   std::mutex failure_mutex;
   std::exception_ptr failure;
@@ -426,10 +438,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
       try {
         const std::uint64_t p = c / req.runs, r = c % req.runs;
         const model::Scenario scenario = scenario_of(plan, p, r);
-        for (std::size_t k = 0; k < plan.strategies.size(); ++k) {
+        for (std::size_t k = 0; k < plan.strategies.size(); ++k)
           by_case[c].push_back(simulate_one(plan, scenario, p, r, k));
-          rows[c] += csv_row(plan, by_case[c].back(), scenario);
-        }
       } catch (...) {
         const std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -459,14 +469,32 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // Traces of the first --max-traces violating runs, in (point, run, set) order: the same
+  // files at any thread count. Then the CSV, which names them.
+  std::uint64_t traces = 0;
+  std::string csv = csv_header();
+  for (std::uint64_t c = 0; c < cases; ++c) {
+    std::optional<model::Scenario> scenario;
+    for (RunRecord& rec : by_case[c]) {
+      const bool violated = rec.end == checker::RunEnd::Violated;
+      if ((violated || !req.csv_file.empty()) && !scenario)
+        scenario = scenario_of(plan, rec.point, rec.run);
+      if (violated && traces < req.max_traces) {
+        const auto m = model_of(plan, *scenario, plan.strategies[rec.strategy].table);
+        RunRecord again = rec;
+        const RunResult run = run_of(plan, m, again);
+        if (again.steps != rec.steps || again.property != rec.property)
+          throw std::logic_error("a simulated run did not repeat from its seed");
+        rec.trace = write_trace(plan, m, *scenario, run, rec);
+        ++traces;
+      }
+      if (!req.csv_file.empty()) csv += csv_row(plan, rec, *scenario);
+    }
+  }
+  if (!req.csv_file.empty()) write_file(req.csv_file, csv);
   std::vector<RunRecord> records;
   for (auto& c : by_case)
     for (auto& r : c) records.push_back(std::move(r));
-  if (!req.csv_file.empty()) {
-    std::string csv = csv_header();
-    for (const auto& r : rows) csv += r;
-    write_file(req.csv_file, csv);
-  }
   print_summary(out, plan, records, sizes, seconds, threads);
   const bool violated = std::any_of(records.begin(), records.end(), [](const RunRecord& r) {
     return r.end == checker::RunEnd::Violated;

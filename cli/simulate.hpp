@@ -26,6 +26,7 @@ struct SimulateRequest {
   std::uint64_t max_steps = 1'000'000;  ///< Per run; a run cut there has no verdict.
   std::string csv_file;                 ///< "" = none; else one row per run.
   std::string out_dir = "simulate-out"; ///< Traces of violating runs (and their scenarios).
+  std::uint64_t max_traces = 10;        ///< Traces written: the first violating runs.
   bool json = false;
   bool progress = true;
 };

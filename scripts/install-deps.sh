@@ -12,6 +12,7 @@ packages=(
   libcli11-dev
   nlohmann-json3-dev
   libbenchmark-dev
+  gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
 )
 
 missing=()

@@ -5,6 +5,7 @@ add_executable(cli_tests
   check_command_test.cpp
   replay_command_test.cpp
   sweep_command_test.cpp
+  simulate_command_test.cpp
 )
 target_link_libraries(cli_tests PRIVATE sortcheck_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE

@@ -3,6 +3,7 @@ add_executable(model_tests
   model_test.cpp
   feasible_sequence_test.cpp
   schemes_test.cpp
+  simulation_test.cpp
 )
 target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(model_tests PRIVATE sortcheck_cli GTest::gtest_main)

@@ -1,0 +1,236 @@
+/// `sortcheck simulate` and `sortcheck generate`: the same seed gives the same CSV at any
+/// thread count, a strategy set broken on purpose is caught on a scenario far too large to
+/// explore and its trace replays, violations and bounds give check's exit statuses, and
+/// bad input exits 2 naming the problem.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "binary.hpp"
+#include "cli/commands.hpp"
+#include "cli/simulate.hpp"
+#include "model/strategies/base.hpp"
+
+namespace {
+
+using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::read_text;
+using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::temp_dir;
+using sortcheck::cli::testing::write_text;
+namespace model = sortcheck::model;
+
+/// A random family at the paper's scale but for M: 30 agents, 60 objects, n_i in 1..3.
+constexpr const char* thirty_agents = R"(
+name = "thirty"
+[generate]
+width = 100
+height = 100
+agents = 30
+objects = [40, 60]
+agents_needed = [1, 3]
+)";
+
+[[nodiscard]] std::string family_file(const std::string& name, const std::string& text) {
+  const auto path = temp_dir() / name;
+  write_text(path, text);
+  return path.string();
+}
+
+TEST(SimulateCommand, TheSameSeedGivesTheSameCsvAtAnyThreadCount) {
+  const std::string family = family_file("thirty.toml", thirty_agents);
+  std::string csv[2];
+  for (int t = 0; t < 2; ++t) {
+    const auto file = temp_dir() / fmt::format("threads{}.csv", t + 1);
+    const auto r = run({"simulate", family, "--runs", "6", "--seed", "11", "--strategy",
+                        "detection,priority", "--threads", std::to_string(t + 1), "--csv",
+                        file.string(), "--quiet"});
+    ASSERT_EQ(r.exit, 0) << r.err << r.out;
+    EXPECT_NE(r.out.find("result: no violation found"), std::string::npos) << r.out;
+    csv[t] = read_text(file);
+  }
+  EXPECT_EQ(csv[0], csv[1]);
+  // A header and a row per (point, run, set): 2 points x 6 runs x 2 sets.
+  EXPECT_EQ(std::count(csv[0].begin(), csv[0].end(), '\n'), 1 + 2 * 6 * 2);
+  EXPECT_EQ(csv[0].rfind("point,run,strategy,semantics,agents,objects,", 0), 0u);
+  // Another seed draws other runs.
+  const auto other = temp_dir() / "seed12.csv";
+  ASSERT_EQ(run({"simulate", family, "--runs", "6", "--seed", "12", "--strategy",
+                 "detection,priority", "--csv", other.string(), "--quiet"})
+                .exit,
+            0);
+  EXPECT_NE(read_text(other), csv[0]);
+}
+
+TEST(SimulateCommand, ASetsRunsDoNotDependOnWhichOtherSetsRun) {
+  const std::string family = family_file("thirty-alone.toml", thirty_agents);
+  const auto both = temp_dir() / "both.csv", alone = temp_dir() / "alone.csv";
+  ASSERT_EQ(run({"simulate", family, "--runs", "3", "--strategy", "base,priority", "--csv",
+                 both.string(), "--quiet"}).exit, 0);
+  ASSERT_EQ(run({"simulate", family, "--runs", "3", "--strategy", "priority", "--csv",
+                 alone.string(), "--quiet"}).exit, 0);
+  std::istringstream lines(read_text(both));
+  std::string line, priority_rows;
+  while (std::getline(lines, line))
+    if (line.find(",priority,") != std::string::npos) priority_rows += line + "\n";
+  const std::string text = read_text(alone);
+  EXPECT_EQ(text.substr(text.find('\n') + 1), priority_rows);
+}
+
+// A test-only set: select-partner takes every offer, however many slots are left. The
+// checker must catch it (Lin & Hsu §3, strategy 3: exactly n_i - 1 partners).
+struct TakesEveryOffer : model::Base {
+  static constexpr std::string_view name = "takes-every-offer";
+  static constexpr std::string_view summary = "broken on purpose: accepts every will-help";
+  static model::PartnerChoice select_partners(const model::LocalView&,
+                                              std::span<const model::Offer> offers, int) {
+    std::vector<std::uint16_t> all;
+    for (std::size_t i = 0; i < offers.size(); ++i) all.push_back(static_cast<std::uint16_t>(i));
+    return {{all}, "every offer"};
+  }
+};
+
+TEST(SimulateCommand, CatchesABrokenSetOnAScenarioTooLargeToExploreAndTheTraceReplays) {
+  const std::string family = family_file("thirty-broken.toml", thirty_agents);
+  const auto out_dir = temp_dir() / "broken-traces";
+  const model::StrategyTable broken[] = {model::table_of<TakesEveryOffer>()};
+  sortcheck::cli::SimulateRequest req{.input = family,
+                                      .strategies = {"takes-every-offer"},
+                                      .runs = 2,
+                                      .seed = 5,
+                                      .threads = 2,
+                                      .out_dir = out_dir.string(),
+                                      .json = true,
+                                      .progress = false};
+  std::ostringstream out, err;
+  ASSERT_EQ(sortcheck::cli::run_simulate(req, out, err, broken), 1) << err.str() << out.str();
+  const auto summary = nlohmann::json::parse(out.str());
+  EXPECT_EQ(summary["result"], "violated");
+  EXPECT_GT(summary["strategies"]["takes-every-offer"]["violated"].get<int>(), 0);
+  // Each violating run left a trace and the scenario it was drawn on.
+  std::vector<std::filesystem::path> traces;
+  for (const auto& f : std::filesystem::directory_iterator(out_dir))
+    if (f.path().string().ends_with(".trace.json")) traces.push_back(f.path());
+  ASSERT_FALSE(traces.empty());
+  for (const auto& trace : traces) {
+    auto scenario = trace.string();
+    scenario.replace(scenario.size() - std::string(".takes-every-offer.trace.json").size(),
+                     std::string::npos, ".toml");
+    EXPECT_TRUE(std::filesystem::exists(scenario)) << scenario;
+    std::ostringstream replayed, replay_err;
+    ASSERT_EQ(sortcheck::cli::run_replay(trace.string(), replayed, replay_err, broken), 0)
+        << replay_err.str();
+    EXPECT_NE(replayed.str().find("safety_groups_within_need"), std::string::npos);
+    EXPECT_EQ(replayed.str().find("does not violate"), std::string::npos);
+  }
+  // The same runs under the set it breaks: nothing to report.
+  req.strategies = {"base"};
+  req.json = false;
+  std::ostringstream fine, fine_err;
+  EXPECT_EQ(sortcheck::cli::run_simulate(req, fine, fine_err), 0) << fine.str() << fine_err.str();
+}
+
+TEST(SimulateCommand, TheSectionFourDeadlockIsAViolationWithAReplayableTrace) {
+  const auto out_dir = temp_dir() / "section4-traces";
+  const auto r = run({"simulate", example("paper-section4.toml"), "--runs", "3", "--out",
+                      out_dir.string(), "--quiet"});
+  ASSERT_EQ(r.exit, 1) << r.err << r.out;
+  EXPECT_NE(r.out.find("strategy base: 3 runs, 0 finished, 0 stuck, 3 violated"), std::string::npos)
+      << r.out;
+  const auto trace = out_dir / "paper-section4.r0.base.trace.json";
+  ASSERT_TRUE(std::filesystem::exists(trace));
+  const auto replayed = run({"replay", trace.string()});
+  EXPECT_EQ(replayed.exit, 0) << replayed.err;
+  EXPECT_NE(replayed.out.find("stuck"), std::string::npos);
+  // Priority avoids it (Lin & Hsu §4.2): no violation in these runs.
+  EXPECT_EQ(run({"simulate", example("paper-section4.toml"), "--runs", "20", "--strategy",
+                 "priority", "--semantics", "async", "--quiet"})
+                .exit,
+            0);
+}
+
+TEST(SimulateCommand, ARunCutByTheStepBoundIsIncomplete) {
+  const auto r = run({"simulate", example("feasible-3-2.toml"), "--runs", "2", "--strategy",
+                      "priority", "--max-steps", "2", "--quiet"});
+  EXPECT_EQ(r.exit, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("result: incomplete"), std::string::npos);
+  EXPECT_NE(r.out.find("2 cut"), std::string::npos);
+}
+
+TEST(SimulateCommand, TerminationIsNotClaimedFromRandomRuns) {
+  const auto r = run({"simulate", example("feasible-3-2.toml"), "--runs", "2", "--strategy",
+                      "priority", "--property", "safety,termination", "--quiet"});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  EXPECT_NE(r.err.find("termination"), std::string::npos);
+  EXPECT_NE(r.out.find("not checked: termination"), std::string::npos);
+}
+
+TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
+  const std::string good = family_file("good.toml", thirty_agents);
+  const std::string bad_key = family_file("bad-key.toml", "[generate]\nwidth = 10\nheight = 10\n"
+                                                          "agents = 4\nobjects = 3\nspeed = 2\n");
+  const std::string no_tiling =
+      family_file("no-tiling.toml", "[generate]\nwidth = 2\nheight = 2\nagents = 5\nobjects = 1\n");
+  const std::string too_many =
+      family_file("too-many.toml", "[generate]\nwidth = 2\nheight = 2\nagents = 2\nobjects = 9\n");
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"simulate", bad_key}, "bad-key.toml:6: unknown key 'speed'"},
+      {{"simulate", no_tiling}, "cannot tile"},
+      {{"simulate", too_many}, "do not fit"},
+      {{"simulate", good, "--strategy", "nosuch"}, "unknown strategy 'nosuch'"},
+      {{"simulate", good, "--strategy", "base,base"}, "named twice"},
+      {{"simulate", good, "--runs", "0"}, "--runs"},
+      {{"simulate", good, "--semantics", "async", "--property", "fact1"}, "fact1"},
+      {{"simulate", good, "--variant", "nosuch=1"}, "nosuch"},
+      {{"simulate", example("families/quadrants-4x2.toml")}, "sweep"},
+      {{"simulate", "/nonexistent.toml"}, "not a readable file"},
+      {{"generate", example("paper-section4.toml")}, "not a random family"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run(c.args);
+    EXPECT_EQ(r.exit, 2) << c.args[1] << " " << r.out;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
+}
+
+TEST(GenerateCommand, WritesTheScenariosSimulateDrawsAndCheckReadsThem) {
+  const std::string family = family_file(
+      "small.toml", "name = \"small\"\n[generate]\nwidth = 4\nheight = 2\nagents = 4\n"
+                    "objects = 3\nagents_needed = [2, 4]\n");
+  const auto dir = temp_dir() / "generated";
+  const auto r = run({"generate", family, "--count", "3", "--seed", "1", "--out", dir.string()});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  for (int i = 0; i < 3; ++i) {
+    const auto file = dir / fmt::format("small-n4-m3-r{}.toml", i);
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    // Small enough to check exhaustively: a generated case is an ordinary scenario.
+    const auto checked = run({"check", file.string(), "--property", "safety", "--quiet"});
+    EXPECT_EQ(checked.exit, 0) << checked.out << checked.err;
+  }
+  // Run r of simulate is drawn on the scenario generate wrote as r.
+  const auto trace_dir = temp_dir() / "small-traces";
+  // Seed 1 deadlocks two of the three (pinned), so two scenarios are written beside traces.
+  const auto sim = run({"simulate", family, "--runs", "3", "--seed", "1", "--strategy", "base",
+                        "--property", "deadlock", "--out", trace_dir.string(), "--quiet"});
+  ASSERT_EQ(sim.exit, 1) << sim.out << sim.err;
+  int compared = 0;
+  for (const auto& f : std::filesystem::directory_iterator(trace_dir))
+    if (f.path().extension() == ".toml") {
+      const std::string drawn = read_text(f.path());
+      const std::string written = read_text(dir / f.path().filename());
+      EXPECT_EQ(drawn.substr(drawn.find("[area]")), written.substr(written.find("[area]")));
+      ++compared;
+    }
+  EXPECT_EQ(compared, 2);
+}
+
+}  // namespace
