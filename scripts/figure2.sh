@@ -118,6 +118,23 @@ tables() {
   echo "on this machine. Time is in time units (sync); a case runs under each strategy set."
   echo
   tables "$data/figure2.csv" "$data/figure2.dat" "examples/random/figure2.toml (n_i uniform in 1..3)"
+  echo "Least-squares line through Figure 2's means (detection), per N: is time linear in M?"
+  echo
+  echo "| N | time units per object | intercept | R^2 |"
+  echo "|---|---|---|---|"
+  awk 'NF == 6 {
+         n = $1; c[n]++; sx[n] += $2; sy[n] += $3
+         sxx[n] += $2 * $2; sxy[n] += $2 * $3; syy[n] += $3 * $3
+       }
+       END {
+         for (n = 10; n <= 1000; n++) if (n in c) {
+           k = c[n]; d = k * sxx[n] - sx[n] ^ 2
+           b = (k * sxy[n] - sx[n] * sy[n]) / d; a = (sy[n] - b * sx[n]) / k
+           r = (k * sxy[n] - sx[n] * sy[n]) / sqrt(d * (k * syy[n] - sy[n] ^ 2))
+           printf "| %d | %.2f | %.0f | %.4f |\n", n, b, a, r * r
+         }
+       }' "$data/figure2.dat"
+  echo
   tables "$data/deadlocks.csv" "" "examples/random/deadlocks.toml (n_i uniform in 1..10)"
 } >"$data/tables.md"
 
