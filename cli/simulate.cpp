@@ -445,15 +445,16 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
         if (!failure) failure = std::current_exception();
         next = cases;
       }
-      done.fetch_add(1);
+      done.fetch_add(plan.strategies.size());
     }
   };
   {
     std::vector<std::jthread> pool;
     for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    const ProgressBar bar(req.progress, cases);
+    const std::uint64_t runs = cases * plan.strategies.size();
+    const ProgressBar bar(req.progress, runs);
     std::jthread ticker([&](const std::stop_token& stop) {
-      while (!stop.stop_requested() && done.load() < cases) {
+      while (!stop.stop_requested() && done.load() < runs) {
         bar.show(done.load());
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
