@@ -6,6 +6,7 @@
 #
 #   scripts/figure2.sh                 # 100 runs per point, seed 1 (the committed figure)
 #   RUNS=20 SEED=7 scripts/figure2.sh  # smaller or other draws
+#   REUSE=1 scripts/figure2.sh         # redraw the figure and tables from the last runs
 #
 # Needs gnuplot (scripts/install-deps.sh installs it).
 set -euo pipefail
@@ -33,10 +34,13 @@ simulate() {
   fi
 }
 start=$(date +%s%N)
-simulate examples/random/figure2.toml figure2 detection,priority
-simulate examples/random/deadlocks.toml deadlocks base,detection,priority
-ms=$((($(date +%s%N) - start) / 1000000))
-seconds=$((ms / 1000)).$(printf "%03d" $((ms % 1000)))
+if [[ -z ${REUSE:-} ]]; then
+  simulate examples/random/figure2.toml figure2 detection,priority
+  simulate examples/random/deadlocks.toml deadlocks base,detection,priority
+  ms=$((($(date +%s%N) - start) / 1000000))
+  echo "$((ms / 1000)).$(printf "%03d" $((ms % 1000)))" >"$data/seconds"
+fi
+seconds=$(cat "$data/seconds" 2>/dev/null || echo "?")
 
 # Per family: a case is one drawn scenario (point, run); a deadlock case is one where the
 # paper's deadlock configuration occurred in some set's run of it. Figure 2 leaves out the
@@ -49,7 +53,8 @@ tables() {
     {
       key = $1 "," $2
       n[$1] = $5; m[$1] = $6
-      if ($13 == 1) dl[key] = 1
+      if ($13 == 1) { dl[key] = 1; per[$1 "," $3]++ }
+      if (!($3 in seen_set)) { seen_set[$3] = 1; sets[++nsets] = $3 }
       if ($9 != "finished") unfinished[key "," $3] = 1
       t[key "," $3] = $12
       cases[key] = $1
@@ -97,13 +102,18 @@ tables() {
         }
       }
       printf "### %s\n\n", title
-      printf "Deadlock cases per (N, M), out of %d cases per point:\n\n", runs
+      legend = ""
+      for (i = 1; i <= nsets; i++) legend = legend (i > 1 ? " / " : "") sets[i]
+      printf "Deadlock cases per (N, M), out of %d cases per point; in brackets, the runs that\n", runs
+      printf "reached the paper'"'"'s deadlock configuration under %s:\n\n", legend
       header = "| N \\ M |"; rule = "|---|"
       for (p = 0; p <= last && n[p] == n[0]; p++) { header = header " " m[p] " |"; rule = rule "---|" }
       print header; print rule
       for (p = 0; p <= last; p++) {
         if (p == 0 || n[p] != n[p - 1]) { if (p > 0) printf "\n"; printf "| %d |", n[p] }
-        printf " %d |", deadlocks[p] + 0
+        cell = ""
+        for (i = 1; i <= nsets; i++) cell = cell (i > 1 ? "/" : "") (per[p "," sets[i]] + 0)
+        printf " %d (%s) |", deadlocks[p] + 0, cell
       }
       printf "\n\nDetection against priority on the same cases (share faster, and by how much on average when faster):\n\n"
       printf "| cases | count | detection faster | priority faster | tie |\n|---|---|---|---|---|\n"
