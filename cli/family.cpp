@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <set>
 #include <sstream>
 
 #include "cli/scenario_file.hpp"
@@ -40,6 +44,78 @@ namespace {
   }
   return out;
 }
+
+/// Every cell but the destination, in the order scenarios are listed: row by row.
+[[nodiscard]] std::vector<model::Cell> free_cells(const Family& f) {
+  std::vector<model::Cell> free;
+  for (int y = 0; y < f.layout.height; ++y)
+    for (int x = 0; x < f.layout.width; ++x)
+      if (model::Cell{x, y} != f.to) free.push_back({x, y});
+  return free;
+}
+
+/// The family's scenario with objects on free[at[i]], each needing need[i] agents.
+[[nodiscard]] model::Scenario scenario(const Family& f, const std::vector<model::Cell>& free,
+                                       const std::vector<std::size_t>& at,
+                                       const std::vector<int>& need, std::string name) {
+  model::Scenario s = f.layout;
+  for (std::size_t i = 0; i < at.size(); ++i) s.objects.push_back({free[at[i]], f.to, need[i]});
+  s.name = std::move(name);
+  return s;
+}
+
+[[nodiscard]] std::vector<int> distinct_counts(const Family& f) {
+  std::vector<int> counts = f.object_counts;
+  std::sort(counts.begin(), counts.end());
+  counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+  return counts;
+}
+
+/// Counting saturates: none stands for "more than 2^64 - 1".
+constexpr std::uint64_t no_more = std::numeric_limits<std::uint64_t>::max();
+
+[[nodiscard]] std::optional<std::uint64_t> times(std::optional<std::uint64_t> a, std::uint64_t b) {
+  if (!a || (b != 0 && *a > no_more / b)) return std::nullopt;
+  return *a * b;
+}
+
+[[nodiscard]] std::optional<std::uint64_t> plus(std::optional<std::uint64_t> a,
+                                                std::optional<std::uint64_t> b) {
+  if (!a || !b || *a > no_more - *b) return std::nullopt;
+  return *a + *b;
+}
+
+/// The family's scenarios with k objects among `cells` free cells: C(cells, k) * R^k.
+[[nodiscard]] std::optional<std::uint64_t> scenarios_with(const Family& f, std::uint64_t cells,
+                                                          int k) {
+  // C(cells, i + 1) = C(cells, i) * (cells - i) / (i + 1), divided before multiplying
+  // so that it overflows only when the result does: (i + 1) / gcd divides (cells - i).
+  std::optional<std::uint64_t> n = 1;
+  for (std::uint64_t i = 0; n && i < static_cast<std::uint64_t>(k); ++i) {
+    const std::uint64_t g = std::gcd(*n, i + 1);
+    n = times(*n / g, (cells - i) / ((i + 1) / g));
+  }
+  for (int i = 0; i < k; ++i) n = times(n, static_cast<std::uint64_t>(f.need_max - f.need_min + 1));
+  return n;
+}
+
+/// A uniform integer in [0, n), n > 0: 64-bit words below 2^64 mod n are redrawn, the rest
+/// taken mod n, so that every value comes from as many words. Written out rather than
+/// std::uniform_int_distribution, whose mapping differs between standard libraries.
+[[nodiscard]] std::uint64_t uniform(std::mt19937_64& rng, std::uint64_t n) {
+  const std::uint64_t threshold = (std::uint64_t{0} - n) % n;  // 2^64 mod n
+  for (;;)
+    if (const std::uint64_t word = rng(); word >= threshold) return word % n;
+}
+
+/// A drawn scenario as a set of placements, ordered as scenarios_of lists the family:
+/// fewer objects, then the lower total of n_i, then the cells, then the n_i.
+struct Placement {
+  int objects = 0, total = 0;
+  std::vector<std::size_t> cells;  ///< Indices into free_cells, ascending.
+  std::vector<int> need;           ///< need[i] for cells[i].
+  friend auto operator<=>(const Placement&, const Placement&) = default;
+};
 
 }  // namespace
 
@@ -120,11 +196,23 @@ Family load_family(const std::string& path) {
     } else if (k == "max_states") {
       f.max_states =
           static_cast<std::uint64_t>(integer(path, node, "family.max_states", 1, 1L << 40));
+    } else if (k == "time_limit") {
+      const auto v = node.value<double>();
+      if (!v || !(*v >= 0 && *v <= max_time_limit))
+        fail(path, node,
+             fmt::format("family.time_limit must be between 0 and {} seconds", max_time_limit));
+      f.time_limit = *v;
+    } else if (k == "sample") {
+      f.sample = static_cast<std::uint64_t>(
+          integer(path, node, "family.sample", 1, static_cast<long>(max_sample)));
+    } else if (k == "seed") {
+      f.seed = static_cast<std::uint64_t>(
+          integer(path, node, "family.seed", 0, static_cast<long>(max_seed)));
     } else {
       throw ScenarioError(path, static_cast<long>(key.source().begin.line),
                           fmt::format("unknown key '{}' in [family] (allowed: objects, "
                                       "agents_needed, to, strategies, properties, semantics, "
-                                      "latency, max_states, variants)",
+                                      "latency, max_states, time_limit, sample, seed, variants)",
                                       k));
     }
   }
@@ -144,10 +232,7 @@ Family load_family(const std::string& path) {
 }
 
 std::vector<model::Scenario> scenarios_of(const Family& f) {
-  std::vector<model::Cell> free;
-  for (int y = 0; y < f.layout.height; ++y)
-    for (int x = 0; x < f.layout.width; ++x)
-      if (model::Cell{x, y} != f.to) free.push_back({x, y});
+  const std::vector<model::Cell> free = free_cells(f);
   struct Keyed {
     int objects, total;
     std::size_t order;
@@ -159,20 +244,15 @@ std::vector<model::Scenario> scenarios_of(const Family& f) {
     std::vector<bool> pick(free.size(), false);
     std::fill(pick.begin(), pick.begin() + k, true);
     do {
-      std::vector<model::Cell> at;
+      std::vector<std::size_t> at;
       for (std::size_t i = 0; i < free.size(); ++i)
-        if (pick[i]) at.push_back(free[i]);
+        if (pick[i]) at.push_back(i);
       // ... with every n_i in range, as an odometer.
       std::vector<int> need(static_cast<std::size_t>(k), f.need_min);
       for (;;) {
-        model::Scenario s = f.layout;
-        int total = 0;
-        for (int i = 0; i < k; ++i) {
-          s.objects.push_back({at[i], f.to, need[i]});
-          total += need[i];
-        }
-        s.name = fmt::format("{}-{}", f.name, all.size() + 1);
-        all.push_back({k, total, all.size(), std::move(s)});
+        const int total = std::accumulate(need.begin(), need.end(), 0);
+        all.push_back({k, total, all.size(),
+                       scenario(f, free, at, need, fmt::format("{}-{}", f.name, all.size() + 1))});
         int i = k - 1;
         while (i >= 0 && need[i] == f.need_max) need[i--] = f.need_min;
         if (i < 0) break;
@@ -185,6 +265,53 @@ std::vector<model::Scenario> scenarios_of(const Family& f) {
   });
   std::vector<model::Scenario> out;
   for (auto& k : all) out.push_back(std::move(k.s));
+  return out;
+}
+
+std::optional<std::uint64_t> family_size(const Family& f) {
+  const std::uint64_t cells = free_cells(f).size();
+  std::optional<std::uint64_t> total = 0;
+  for (const int k : distinct_counts(f)) total = plus(total, scenarios_with(f, cells, k));
+  return total;
+}
+
+std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::uint64_t seed) {
+  if (const auto size = family_size(f); size && k >= *size)
+    throw std::logic_error("sample_of: the sample must be smaller than the family");
+  const std::vector<model::Cell> free = free_cells(f);
+  const std::vector<int> counts = distinct_counts(f);
+  // Weights: the scenarios of each count. Past 2^64 - 1 in all, a count with more than that
+  // weighs as if it had that many, each weight divided by the number of counts to fit.
+  std::vector<std::uint64_t> weight;
+  for (const int c : counts) weight.push_back(scenarios_with(f, free.size(), c).value_or(no_more));
+  if (!family_size(f))
+    for (auto& w : weight) w /= counts.size();
+  const std::uint64_t all = std::accumulate(weight.begin(), weight.end(), std::uint64_t{0});
+
+  std::mt19937_64 rng(seed);
+  std::set<Placement> drawn;  // Ordered as scenarios_of orders the family: smallest first.
+  while (drawn.size() < k) {
+    std::uint64_t r = uniform(rng, all);
+    std::size_t c = 0;
+    while (r >= weight[c]) r -= weight[c++];
+    const auto n = static_cast<std::size_t>(counts[c]);
+    Placement p{.objects = counts[c]};
+    while (p.cells.size() < n) {  // n distinct free cells, as a set: sorted.
+      const std::size_t cell = uniform(rng, free.size());
+      if (std::find(p.cells.begin(), p.cells.end(), cell) == p.cells.end()) p.cells.push_back(cell);
+    }
+    std::sort(p.cells.begin(), p.cells.end());
+    const auto range = static_cast<std::uint64_t>(f.need_max - f.need_min + 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      p.need.push_back(f.need_min + static_cast<int>(uniform(rng, range)));
+      p.total += p.need.back();
+    }
+    drawn.insert(std::move(p));  // A duplicate is not inserted, and so redrawn.
+  }
+  std::vector<model::Scenario> out;
+  for (const Placement& p : drawn)
+    out.push_back(scenario(f, free, p.cells, p.need,
+                           fmt::format("{}-seed{}-{}", f.name, seed, out.size() + 1)));
   return out;
 }
 

@@ -3,12 +3,19 @@
 /// every placement of a range of objects in it, checked by `sortcheck sweep`.
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/scenario.hpp"
 
 namespace sortcheck::cli {
+
+/// Bounds of [family] sample, seed (TOML's integers) and time_limit, shared by `sweep`'s options.
+inline constexpr std::uint64_t max_sample = 1'000'000'000;
+inline constexpr std::uint64_t max_seed = std::numeric_limits<std::int64_t>::max();
+inline constexpr double max_time_limit = 1e9;
 
 struct Family {
   std::string name;
@@ -21,6 +28,9 @@ struct Family {
   std::string semantics = "sync";
   int latency = 1;
   std::uint64_t max_states = 100'000;  ///< Per check; reaching it makes the cell incomplete.
+  double time_limit = 0;  ///< Seconds per check, 0 = none; reaching it: incomplete, as max_states.
+  std::uint64_t sample = 0;  ///< Check this many scenarios drawn at random; 0 = all of them.
+  std::uint64_t seed = 1;    ///< The draw's seed (sample_of).
   /// The readings axis (`variants = [...]`): each a label ("defaults" or space-separated
   /// KEY=VALUE) and the reading it gives over the layout's [variants]. One, the layout's
   /// own, when the family lists none.
@@ -38,5 +48,19 @@ struct Family {
 /// n_i, then placements in cell order. Objects are placed as sets of cells (never as
 /// permutations, so relabelled duplicates do not arise), each with every n_i in range.
 [[nodiscard]] std::vector<model::Scenario> scenarios_of(const Family& f);
+
+/// How many distinct scenarios the family has (a count listed twice in `objects` counts
+/// once): the sum over counts k of C(F, k) * R^k, F free cells and R values of n_i. None
+/// when that is more than 2^64 - 1.
+[[nodiscard]] std::optional<std::uint64_t> family_size(const Family& f);
+
+/// `k` distinct scenarios of the family drawn at random from `seed`, smallest first as
+/// scenarios_of orders them, without enumerating the family: each draw picks a count of
+/// objects in proportion to the scenarios it has, then that many distinct free cells and
+/// each n_i uniformly; a draw equal (as a set of placements) to an earlier one is redrawn.
+/// The same seed gives the same scenarios with every standard library: std::mt19937_64 and
+/// a rejection mapping to ranges written out here. Requires k below family_size(f).
+[[nodiscard]] std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k,
+                                                     std::uint64_t seed);
 
 }  // namespace sortcheck::cli
