@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/family.hpp"
 #include "cli/sweep.hpp"
 #include "model/strategies/registry.hpp"
 
@@ -74,11 +75,47 @@ int main(int argc, char** argv) {
 
   cli::SweepRequest sweep_req;
   auto* sweep = app.add_subcommand(
-      "sweep", "check every scenario of a family under every strategy set and property");
+      "sweep",
+      "check every scenario of a family, or a sample, under every strategy set and property");
   sweep->add_option("family", sweep_req.family, "family file (TOML)")->required();
   sweep->add_option("--out", sweep_req.out_dir, "where the smallest failing scenarios go")
       ->capture_default_str();
   sweep->add_flag("--json", sweep_req.json, "print the matrix as one JSON object");
+  sweep
+      ->add_option("--threads", sweep_req.threads,
+                   "checks run at once, each on one thread (0 = all cores)")
+      ->capture_default_str();
+  sweep
+      ->add_option("--sample", sweep_req.sample,
+                   "check this many scenarios drawn at random, not all (family sample)")
+      ->check(CLI::Range(std::uint64_t{1}, cli::max_sample));
+  sweep->add_option("--seed", sweep_req.seed, "the sample's seed (family seed, default 1)")
+      ->check(CLI::Range(std::uint64_t{0}, cli::max_seed));
+  // The family file's values, overridden.
+  sweep
+      ->add_option(
+          "--strategy", sweep_req.strategies,
+          "comma list of strategy sets, or repeat (family strategies): " + model::strategy_names())
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  sweep
+      ->add_option("--property", sweep_req.properties,
+                   "comma list of property groups, each checked on its own, or repeat "
+                   "(family properties)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  sweep->add_option("--semantics", sweep_req.semantics, "sync|async (family semantics)")
+      ->check(CLI::IsMember({"sync", "async"}));
+  sweep->add_option("--latency", sweep_req.latency, "sync only (family latency)")
+      ->check(CLI::Range(1, 255));
+  sweep
+      ->add_option("--time-limit", sweep_req.time_limit,
+                   "seconds per check, 0 = none: a check stopped is incomplete (family time_limit)")
+      ->check(CLI::Range(0.0, cli::max_time_limit));
+  sweep
+      ->add_option("--max-states", sweep_req.max_states,
+                   "states per check: a check stopped is incomplete (family max_states)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   bool sweep_quiet = false;
   sweep->add_flag("--quiet", sweep_quiet, "no progress line on stderr");
 

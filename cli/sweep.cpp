@@ -3,11 +3,17 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <thread>
 
 #include "checker/explorer.hpp"
 #include "cli/commands.hpp"
@@ -67,9 +73,164 @@ template <class Label>
   return out;
 }
 
+/// The command line's values over the family file's, checked as the file's are.
+void override_family(Family& f, const SweepRequest& req) {
+  if (!req.strategies.empty()) {
+    for (const auto& s : req.strategies)
+      if (!model::find_strategy(s))
+        throw std::invalid_argument(fmt::format("--strategy: unknown strategy '{}' (expected {})",
+                                                s, model::strategy_names()));
+    f.strategies = req.strategies;
+  }
+  if (!req.properties.empty()) {
+    for (const auto& p : req.properties) {
+      try {
+        (void)properties::select(p);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(fmt::format("--property: {}", e.what()));
+      }
+    }
+    f.properties = req.properties;
+  }
+  if (req.semantics) f.semantics = *req.semantics;
+  if (req.latency) f.latency = *req.latency;
+  if (f.semantics == "async" && f.latency != 1)
+    throw std::invalid_argument(
+        req.latency ? std::string("--latency applies to --semantics sync only")
+                    : fmt::format("--semantics async: the family's latency {} applies to sync "
+                                  "only (add --latency 1)",
+                                  f.latency));
+  if (req.max_states) f.max_states = *req.max_states;
+  if (req.time_limit) f.time_limit = *req.time_limit;
+  if (req.sample) f.sample = *req.sample;
+  if (req.seed) f.seed = *req.seed;
+}
+
+/// The scenarios a sweep checks: the whole family, or a sample of it.
+struct Plan {
+  std::vector<model::Scenario> scenarios;
+  std::optional<std::uint64_t> size;  ///< The family's; none: more than 2^64 - 1.
+  bool sampled = false;               ///< A sample: a cell that holds holds on it only.
+};
+
+[[nodiscard]] Plan plan_of(const Family& f) {
+  const auto size = family_size(f);
+  // A sample as large as the family is the family: check all of it (the output says so).
+  if (f.sample == 0 || (size && f.sample >= *size)) return {scenarios_of(f), size, false};
+  return {sample_of(f, f.sample, f.seed), size, true};
+}
+
+/// One check of the matrix: scenario i under cell c is job i * cells + c.
+struct Outcome {
+  Verdict verdict = Verdict::Holds;
+  std::uint64_t states = 0;
+  double seconds = 0;
+};
+
+/// The progress line on stderr, about once a second, from whichever worker passes by.
+class Progress {
+ public:
+  Progress(std::ostream* err, std::size_t scenarios, std::size_t checks, unsigned threads)
+      : err_(err), scenarios_(scenarios), checks_(checks), threads_(threads) {}
+
+  /// A check of scenario `scenario` (0-based) is done.
+  void done(std::size_t scenario) {
+    const std::lock_guard lock(mutex_);
+    ++done_;
+    const auto now = Clock::now();
+    if (err_ == nullptr || now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    const double secs = std::chrono::duration<double>(now - start_).count();
+    const auto done = static_cast<double>(done_), total = static_cast<double>(checks_);
+    *err_ << fmt::format(
+        "sweep: scenario {}/{}, {}/{} checks ({:.0f}%) on {} thread{}, {} elapsed, ETA {}\n",
+        scenario + 1, scenarios_, done_, checks_, 100.0 * done / total, threads_,
+        threads_ == 1 ? "" : "s", duration(secs), duration(secs / done * (total - done)));
+    err_->flush();
+  }
+
+ private:
+  std::ostream* err_;
+  std::size_t scenarios_, checks_, done_ = 0;
+  unsigned threads_;
+  Clock::time_point start_ = Clock::now(), last_ = start_;
+  std::mutex mutex_;
+};
+
+/// Runs `check(j)` for every job j on `threads` threads, each taking the next job in turn.
+/// Outcomes are kept by job, so what is made of them does not depend on the order they
+/// finish in. The first exception a check throws stops the others and is rethrown.
+template <class Check>
+[[nodiscard]] std::vector<Outcome> run_all(std::size_t jobs, unsigned threads, Check check) {
+  std::vector<Outcome> outcomes(jobs);
+  std::atomic<std::size_t> next = 0;
+  std::atomic<bool> stop = false;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    for (std::size_t j; !stop && (j = next++) < jobs;) {
+      try {
+        outcomes[j] = check(j);
+      } catch (...) {
+        const std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();  // This thread is one of them; the pool joins at the end of the block.
+  }
+  if (error) std::rethrow_exception(error);
+  return outcomes;
+}
+
+/// What the family's size is called: N, or "more than 2^64 - 1".
+[[nodiscard]] std::string size_name(const Plan& plan) {
+  return plan.size ? fmt::format("{}", *plan.size)
+                   : fmt::format("more than {}", std::numeric_limits<std::uint64_t>::max());
+}
+
+/// The text summary's line on sampling, "" when the family asked for none.
+[[nodiscard]] std::string sample_line(const Family& f, const Plan& plan) {
+  if (f.sample == 0) return "";
+  if (!plan.sampled)
+    return fmt::format(
+        "sample: {} is not below the family's {} scenarios, so all of them were "
+        "checked (seed {} not used)\n",
+        f.sample, size_name(plan), f.seed);
+  return fmt::format(
+      "sampled: {} of {} scenarios (seed {}); holds means none of them fails, "
+      "not that the family holds\n",
+      plan.scenarios.size(), size_name(plan), f.seed);
+}
+
+/// JSON `sample`: what was asked and drawn, and what a cell that holds means then.
+[[nodiscard]] nlohmann::json sample_json(const Family& f, const Plan& plan) {
+  nlohmann::json j{{"requested", f.sample},
+                   {"seed", f.seed},
+                   {"of", plan.size ? nlohmann::json(*plan.size) : nlohmann::json(nullptr)}};
+  if (!plan.size) j["of_more_than"] = std::numeric_limits<std::uint64_t>::max();
+  j["holds_means"] = plan.sampled
+                         ? fmt::format(
+                               "no counterexample among the {} sampled scenarios, not that "
+                               "the family holds",
+                               plan.scenarios.size())
+                         : std::string(
+                               "on every scenario of the family: the sample was not "
+                               "smaller than the family, so all of them were checked");
+  return j;
+}
+
 [[nodiscard]] int sweep(const SweepRequest& req, std::ostream& out, std::ostream& err) {
-  const Family family = load_family(req.family);
-  const auto scenarios = scenarios_of(family);
+  Family family = load_family(req.family);
+  override_family(family, req);
+  if (req.seed && family.sample == 0)
+    err << "note: --seed without a sample (--sample or family sample): every scenario is checked\n";
+  const Plan plan = plan_of(family);
+  const auto& scenarios = plan.scenarios;
   const auto semantics =
       family.semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async;
   std::vector<Cell> cells;
@@ -80,44 +241,39 @@ template <class Label>
         cells.push_back({.strategy = s, .property = p, .reading = r});
         selections.push_back(properties::select(p));
         if (semantics == model::Semantics::Async && !selections.back().sync_only().empty())
-          throw std::invalid_argument(
-              fmt::format("{}: property {} does not apply under async", req.family, p));
+          throw std::invalid_argument(fmt::format("{}: property {} does not apply under async",
+                                                  req.semantics ? "--semantics" : req.family, p));
       }
   const std::size_t total = scenarios.size() * cells.size();
+  const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
+      std::max<std::size_t>(total, 1),
+      req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency())));
   const auto start = Clock::now();
-  auto last = start;
-  std::size_t done = 0;
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    const model::World world(scenarios[i]);
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      Cell& cell = cells[c];
-      const auto& sel = selections[c];
-      const model::ObjectSortingModel m(
-          world, *model::find_strategy(cell.strategy),
-          {.semantics = semantics,
-           .latency = family.latency,
-           .readings = family.readings[cell.reading].readings,
-           .monitors = sel.needs_monitors()});
-      const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
-                                      {.max_states = family.max_states});
-      ++cell.checked;
-      cell.states += r.stats.states;
-      cell.seconds += r.stats.seconds;
-      if (r.verdict == Verdict::Incomplete) ++cell.incomplete;
-      if (r.verdict == Verdict::Violated && cell.failing++ == 0) cell.smallest = i;
-      const auto now = Clock::now();
-      if (req.progress && now - last >= std::chrono::seconds(1)) {
-        last = now;
-        const double secs = std::chrono::duration<double>(now - start).count();
-        err << fmt::format(
-            "sweep: scenario {}/{}, {}/{} checks ({:.0f}%), {} elapsed, ETA {}\n", i + 1,
-            scenarios.size(), done + 1, total,
-            100.0 * static_cast<double>(done + 1) / static_cast<double>(total), duration(secs),
-            duration(secs / static_cast<double>(done + 1) * static_cast<double>(total - done - 1)));
-        err.flush();
-      }
-      ++done;
-    }
+  Progress progress(req.progress ? &err : nullptr, scenarios.size(), total, threads);
+  // Each check on one thread; the checks of the matrix `threads` at a time.
+  const auto outcomes = run_all(total, threads, [&](std::size_t j) {
+    const std::size_t i = j / cells.size(), c = j % cells.size();
+    const auto& sel = selections[c];
+    const model::ObjectSortingModel m(model::World{scenarios[i]},
+                                      *model::find_strategy(cells[c].strategy),
+                                      {.semantics = semantics,
+                                       .latency = family.latency,
+                                       .readings = family.readings[cells[c].reading].readings,
+                                       .monitors = sel.needs_monitors()});
+    const auto r = checker::explore(
+        m, std::span<const properties::Property>(sel.properties),
+        {.max_states = family.max_states, .time_limit_seconds = family.time_limit});
+    progress.done(i);
+    return Outcome{r.verdict, r.stats.states, r.stats.seconds};
+  });
+  for (std::size_t j = 0; j < total; ++j) {  // In scenario order: the first failure is smallest.
+    Cell& cell = cells[j % cells.size()];
+    const Outcome& o = outcomes[j];
+    ++cell.checked;
+    cell.states += o.states;
+    cell.seconds += o.seconds;
+    if (o.verdict == Verdict::Incomplete) ++cell.incomplete;
+    if (o.verdict == Verdict::Violated && cell.failing++ == 0) cell.smallest = j / cells.size();
   }
   const bool axis = family.readings.size() > 1;  // A readings axis: one more column.
   // The smallest failing scenario of every failing cell, as a file `check` reproduces.
@@ -135,8 +291,9 @@ template <class Label>
         family.semantics, family.latency > 1 ? fmt::format(" --latency {}", family.latency) : "",
         cell.property);
     std::ofstream file(cell.file, std::ios::binary);
-    file << "# The smallest scenario of family " << family.name << " on which " << cell.property
-         << " fails under " << cell.strategy << ". Reproduce:\n#   " << cmd << "\n"
+    file << "# The smallest " << (plan.sampled ? "sampled " : "") << "scenario of family "
+         << family.name << " on which " << cell.property << " fails under " << cell.strategy
+         << ". Reproduce:\n#   " << cmd << "\n"
          << scenario_toml(s, "smallest failing scenario of " + family.name + ": " + cmd);
     if (!file) throw std::runtime_error(cell.file + ": cannot write");
   }
@@ -145,10 +302,11 @@ template <class Label>
   bool violated = false, incomplete = false;
   nlohmann::json rows = nlohmann::json::array();
   std::string table = fmt::format(
-      "family {}: {} scenarios ({} objects, n_i {}..{}, to {}), {}{}, {} checks in {}\n\n",
+      "family {}: {} scenarios ({} objects, n_i {}..{}, to {}), {}{}, {} checks in {}\n",
       family.name, scenarios.size(), fmt::join(family.object_counts, " or "), family.need_min,
       family.need_max, model::cell_name(family.to), family.semantics,
       family.latency > 1 ? fmt::format(" latency {}", family.latency) : "", total, duration(secs));
+  table += sample_line(family, plan) + "\n";
   table += fmt::format(
       "| strategy | property | {}result | scenarios | failing | incomplete | states | seconds | "
       "smallest failing |\n",
@@ -179,17 +337,19 @@ template <class Label>
   }
   const char* result = violated ? "violated" : incomplete ? "incomplete" : "holds";
   if (req.json) {
-    out << nlohmann::json{{"family", family.name},
-                          {"result", result},
-                          {"scenarios", scenarios.size()},
-                          {"seconds", secs},
-                          {"cells", rows}}
-               .dump()
-        << "\n";
+    nlohmann::json summary{
+        {"family", family.name},   {"result", result}, {"scenarios", scenarios.size()},
+        {"sampled", plan.sampled}, {"seconds", secs},  {"cells", rows}};
+    if (family.sample != 0) summary["sample"] = sample_json(family, plan);
+    out << summary.dump() << "\n";
   } else {
     out << table;
     if (axis) out << "\n" << claims_by_reading(family, cells, label);
-    out << "\nresult: " << result << "\n";
+    out << "\nresult: " << result;
+    // A counterexample in a sample is one in the family; "holds" is only about the sample.
+    if (plan.sampled && !violated)
+      out << fmt::format(" on the {} sampled scenarios only, not the family", scenarios.size());
+    out << "\n";
   }
   return violated ? exit_violated : incomplete ? exit_incomplete : exit_holds;
 }
