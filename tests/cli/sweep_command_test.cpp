@@ -4,11 +4,16 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "binary.hpp"
+#include "cli/family.hpp"
 
 namespace {
 
@@ -154,5 +159,349 @@ variants = ["defaults", "priority-leave=finder-only"]
   EXPECT_EQ(m["cells"][0]["failing"], 0);
   EXPECT_GT(m["cells"][1]["failing"], 0);
 }
+
+}  // namespace
+
+// Issue 9 item 4: sweeps that sample, run on all cores, and take the family's values
+// from the command line.
+namespace {
+
+using sortcheck::cli::Family;
+
+/// Object placements as (x, y, n_i) triples, for comparing scenarios.
+[[nodiscard]] std::vector<std::array<int, 3>> placements(const sortcheck::model::Scenario& s) {
+  std::vector<std::array<int, 3>> out;
+  for (const auto& o : s.objects) out.push_back({o.at.x, o.at.y, o.agents});
+  return out;
+}
+
+/// The matrix without its timing fields, which alone may differ between runs.
+[[nodiscard]] json untimed(json m) {
+  m.erase("seconds");
+  for (auto& c : m["cells"]) c.erase("seconds");
+  return m;
+}
+
+/// The text output without its timing: the header's "in 3s" and the seconds column.
+[[nodiscard]] std::string untimed_text(const std::string& text) {
+  std::string out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("family ")) line = line.substr(0, line.rfind(" in "));
+    if (line.starts_with("| ") && !line.starts_with("| strategy")) {
+      // | strategy | property | result | scenarios | failing | incomplete | states | seconds | ...
+      std::size_t bar = 0;
+      for (int i = 0; i < 7; ++i) bar = line.find('|', bar + 1);
+      line.erase(bar, line.find('|', bar + 1) - bar);
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+/// The 4x2 family's layout under a [family] table of `family`.
+[[nodiscard]] std::string four_by_two(const std::string& family) {
+  const std::string text = read_text(example("families/quadrants-4x2.toml"));
+  return text.substr(0, text.find("[family]")) + "[family]\n" + family;
+}
+
+TEST(SweepSample, FamilySizeCountsWhatScenariosOfLists) {
+  const Family f = sortcheck::cli::load_family(example("families/quadrants-4x2.toml"));
+  // 7 free cells: C(7,2) * 4^2 + C(7,3) * 4^3.
+  EXPECT_EQ(sortcheck::cli::family_size(f), 2576u);
+  EXPECT_EQ(sortcheck::cli::scenarios_of(f).size(), 2576u);
+  // Past 2^64 - 1: none, "more than".
+  const auto big = temp_dir() / "big-family.toml";
+  write_text(big, R"(name = "big"
+[area]
+width = 1000
+height = 1000
+[[agent]]
+subarea = [0, 0, 999, 999]
+[family]
+objects = [8]
+agents_needed = [1, 1]
+to = [0, 0]
+)");
+  EXPECT_EQ(sortcheck::cli::family_size(sortcheck::cli::load_family(big.string())), std::nullopt);
+}
+
+TEST(SweepSample, DrawsDistinctScenariosOfTheFamilySmallestFirst) {
+  const Family f = sortcheck::cli::load_family(example("families/quadrants-4x2.toml"));
+  const auto all = sortcheck::cli::scenarios_of(f);
+  const auto sample = sortcheck::cli::sample_of(f, 300, 7);
+  ASSERT_EQ(sample.size(), 300u);
+  std::size_t previous = 0;
+  for (std::size_t i = 0; i < sample.size(); ++i) {
+    // Each is a scenario of the family, at a later place in its order than the one before
+    // (so distinct, and smallest first), with the family's layout.
+    const auto at =
+        std::find_if(all.begin() + static_cast<long>(previous), all.end(),
+                     [&](const auto& s) { return placements(s) == placements(sample[i]); });
+    ASSERT_NE(at, all.end()) << "sampled scenario " << i << " out of order or not in the family";
+    previous = static_cast<std::size_t>(at - all.begin()) + 1;
+    EXPECT_EQ(sample[i].subareas, f.layout.subareas);
+  }
+  // Both object counts are drawn, in proportion: 336 of the 2576 scenarios have two objects.
+  const auto two = std::count_if(sample.begin(), sample.end(),
+                                 [](const auto& s) { return s.objects.size() == 2; });
+  EXPECT_GT(two, 10);
+  EXPECT_LT(two, 80);
+}
+
+TEST(SweepSample, TheSameSeedDrawsTheSameScenariosEverywhere) {
+  const Family f = sortcheck::cli::load_family(example("families/quadrants-4x2.toml"));
+  const auto a = sortcheck::cli::sample_of(f, 20, 42), b = sortcheck::cli::sample_of(f, 20, 42);
+  const auto c = sortcheck::cli::sample_of(f, 20, 43);
+  std::vector<std::vector<std::array<int, 3>>> pa, pb, pc;
+  for (std::size_t i = 0; i < 20; ++i) {
+    pa.push_back(placements(a[i]));
+    pb.push_back(placements(b[i]));
+    pc.push_back(placements(c[i]));
+  }
+  EXPECT_EQ(pa, pb);
+  EXPECT_NE(pa, pc);
+  // Pinned: std::mt19937_64 and the written-out mapping give these on every standard
+  // library; a change here changes what every seed means.
+  std::string drawn;
+  for (const auto& s : sortcheck::cli::sample_of(f, 3, 1)) {
+    for (const auto& [x, y, n] : placements(s)) drawn += fmt::format("({},{})n{} ", x, y, n);
+    drawn += "| ";
+  }
+  EXPECT_EQ(drawn, "(0,0)n3 (3,1)n4 | (2,0)n1 (1,1)n2 (2,1)n1 | (0,0)n4 (2,0)n2 (2,1)n4 | ");
+}
+
+TEST(SweepSample, ASampledSweepRepeatsAndIsTheSameOnAnyThreadCount) {
+  const auto out = temp_dir() / "sweep-sampled";
+  const std::vector<std::string> args{"sweep",      example("families/quadrants-4x2.toml"),
+                                      "--sample",   "60",
+                                      "--seed",     "7",
+                                      "--strategy", "base,priority",
+                                      "--property", "deadlock",
+                                      "--property", "stuck",
+                                      "--out",      out.string(),
+                                      "--quiet"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> all = args;
+    all.insert(all.end(), more.begin(), more.end());
+    return run(all);
+  };
+  const auto file = out / "quadrants-4x2.base.deadlock.toml";
+  const auto one = with({"--threads", "1", "--json"});
+  ASSERT_EQ(one.exit, 1) << one.err;  // base deadlocks somewhere in this sample.
+  const std::string written = read_text(file);
+  const auto again = with({"--threads", "1", "--json"});
+  const auto two = with({"--threads", "2", "--json"});
+  EXPECT_EQ(again.exit, 1);
+  EXPECT_EQ(two.exit, 1);
+  EXPECT_EQ(untimed(json::parse(one.out)), untimed(json::parse(again.out)));
+  EXPECT_EQ(untimed(json::parse(one.out)), untimed(json::parse(two.out)));
+  EXPECT_EQ(read_text(file), written);  // The file --threads 2 wrote, the same.
+  const auto text_one = with({"--threads", "1"}), text_two = with({"--threads", "2"});
+  EXPECT_EQ(untimed_text(text_one.out), untimed_text(text_two.out));
+  EXPECT_EQ(text_one.exit, text_two.exit);
+
+  const json m = json::parse(one.out);
+  EXPECT_EQ(m["sampled"], true);
+  EXPECT_EQ(m["scenarios"], 60);
+  EXPECT_EQ(m["sample"]["requested"], 60);
+  EXPECT_EQ(m["sample"]["of"], 2576);
+  EXPECT_EQ(m["sample"]["seed"], 7);
+  EXPECT_EQ(m["cells"].size(), 4u);
+  for (const auto& c : m["cells"]) EXPECT_EQ(c["scenarios"], 60) << c;
+  EXPECT_NE(text_one.out.find("sampled: 60 of 2576 scenarios (seed 7); holds means none of "
+                              "them fails, not that the family holds\n"),
+            std::string::npos)
+      << text_one.out;
+  // Another seed, another sample.
+  auto other = args;
+  other[5] = "8";  // --seed 8
+  other.push_back("--json");
+  EXPECT_NE(untimed(json::parse(run(other).out)), untimed(json::parse(one.out)));
+}
+
+TEST(SweepSample, TheWholeFamilyOnAnyThreadCount) {
+  const auto out = temp_dir() / "sweep-threads";
+  auto sweep = [&](const char* threads) {
+    return run({"sweep", data_file("columns-family.toml"), "--out", out.string(), "--json",
+                "--quiet", "--threads", threads});
+  };
+  const auto one = sweep("1");
+  const std::string written = read_text(out / "columns.base.deadlock.toml");
+  const auto two = sweep("2"), all = sweep("0");
+  EXPECT_EQ(one.exit, 1);
+  EXPECT_EQ(two.exit, 1);
+  EXPECT_EQ(untimed(json::parse(one.out)), untimed(json::parse(two.out)));
+  EXPECT_EQ(untimed(json::parse(one.out)), untimed(json::parse(all.out)));
+  EXPECT_EQ(json::parse(one.out)["sampled"], false);
+  EXPECT_EQ(read_text(out / "columns.base.deadlock.toml"), written);
+}
+
+TEST(SweepSample, ASampleNotSmallerThanTheFamilyChecksAllOfIt) {
+  // 18 scenarios (see the first test above).
+  const auto r = run({"sweep", data_file("columns-family.toml"), "--sample", "18", "--out",
+                      (temp_dir() / "sweep-fallback").string(), "--quiet"});
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.out.find("family columns: 18 scenarios"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sample: 18 is not below the family's 18 scenarios, so all of them were "
+                       "checked (seed 1 not used)\n"),
+            std::string::npos)
+      << r.out;
+  const auto j = run({"sweep", data_file("columns-family.toml"), "--sample", "5000", "--out",
+                      (temp_dir() / "sweep-fallback").string(), "--quiet", "--json"});
+  const json m = json::parse(j.out);
+  EXPECT_EQ(m["sampled"], false);
+  EXPECT_EQ(m["scenarios"], 18);
+  EXPECT_EQ(m["sample"]["requested"], 5000);
+  EXPECT_EQ(m["sample"]["of"], 18);
+  EXPECT_EQ(cell(m, "base", "deadlock")["scenarios"], 18);
+}
+
+TEST(SweepSample, ASampleFindsAViolationAndAHoldingSampleSaysItIsOnlyTheSample) {
+  // 84 scenarios, 34 of them deadlock under base (two objects needing 3 or 4 agents each).
+  const auto family = temp_dir() / "two-large.toml";
+  write_text(family, four_by_two("objects = [2]\nagents_needed = [3, 4]\nto = [0, 1]\n"
+                                 "strategies = [\"base\"]\nproperties = [\"deadlock\"]\n"));
+  const auto out = temp_dir() / "sweep-two-large";
+  const auto all = run({"sweep", family.string(), "--out", out.string(), "--quiet", "--json"});
+  EXPECT_EQ(json::parse(all.out)["cells"][0]["failing"], 34);
+
+  // Seed 4: 4 of the 5 sampled scenarios deadlock; the smallest is written and reproduces.
+  const auto found = run({"sweep", family.string(), "--sample", "5", "--seed", "4", "--out",
+                          out.string(), "--quiet", "--json"});
+  ASSERT_EQ(found.exit, 1) << found.err;
+  const json m = json::parse(found.out);
+  EXPECT_EQ(m["result"], "violated");
+  EXPECT_EQ(m["cells"][0]["failing"], 4);
+  const std::string file = m["cells"][0]["smallest_failing"];
+  EXPECT_NE(read_text(file).find("# The smallest sampled scenario of family"), std::string::npos);
+  EXPECT_EQ(run({"check", file, "--strategy", "base", "--property", "deadlock", "--quiet"}).exit,
+            1);
+
+  // Seed 8: none of its 5 deadlocks, and the output does not claim the family.
+  const auto lucky = run(
+      {"sweep", family.string(), "--sample", "5", "--seed", "8", "--out", out.string(), "--quiet"});
+  EXPECT_EQ(lucky.exit, 0) << lucky.err;
+  EXPECT_NE(lucky.out.find("\nresult: holds on the 5 sampled scenarios only, not the family\n"),
+            std::string::npos)
+      << lucky.out;
+  const json l = json::parse(run({"sweep", family.string(), "--sample", "5", "--seed", "8", "--out",
+                                  out.string(), "--quiet", "--json"})
+                                 .out);
+  EXPECT_EQ(l["result"], "holds");
+  EXPECT_EQ(l["sampled"], true);
+  EXPECT_EQ(l["sample"]["holds_means"],
+            "no counterexample among the 5 sampled scenarios, not that the family holds");
+
+  // The same from the family file's own keys; the command line overrides them.
+  const auto keyed = temp_dir() / "two-large-sampled.toml";
+  write_text(keyed, read_text(family) + "sample = 5\nseed = 4\n");
+  const auto from_file = run({"sweep", keyed.string(), "--out", out.string(), "--quiet", "--json"});
+  EXPECT_EQ(untimed(json::parse(from_file.out)), untimed(m));
+  const auto overridden =
+      run({"sweep", keyed.string(), "--seed", "8", "--out", out.string(), "--quiet", "--json"});
+  EXPECT_EQ(untimed(json::parse(overridden.out)), untimed(l));
+}
+
+TEST(SweepOverrides, TheCommandLineChoosesTheCells) {
+  const auto out = temp_dir() / "sweep-overrides";
+  const auto r = run({"sweep", example("families/quadrants-4x2.toml"), "--strategy", "base",
+                      "--property", "deadlock", "--out", out.string(), "--quiet", "--json"});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  const json m = json::parse(r.out);
+  ASSERT_EQ(m["cells"].size(), 1u);
+  EXPECT_EQ(m["cells"][0]["strategy"], "base");
+  EXPECT_EQ(m["cells"][0]["property"], "deadlock");
+  EXPECT_EQ(m["cells"][0]["failing"], 426);  // As the whole matrix's cell.
+}
+
+TEST(SweepOverrides, SemanticsLatencyAndBoundsTakeEffect) {
+  const auto out = temp_dir() / "sweep-bounds";
+  const std::string family = data_file("columns-family.toml");
+  // Latency 2: the failing file's reproduction says so.
+  const auto slow = run({"sweep", family, "--latency", "2", "--strategy", "base", "--property",
+                         "deadlock", "--out", out.string(), "--quiet", "--json"});
+  ASSERT_EQ(slow.exit, 1) << slow.err;
+  EXPECT_NE(read_text(json::parse(slow.out)["cells"][0]["smallest_failing"].get<std::string>())
+                .find("--latency 2"),
+            std::string::npos);
+  // Async: the written file's reproduction says so.
+  const auto async = run({"sweep", family, "--semantics", "async", "--strategy", "base",
+                          "--property", "deadlock", "--out", out.string(), "--quiet", "--json"});
+  ASSERT_EQ(async.exit, 1) << async.err;
+  EXPECT_NE(read_text(json::parse(async.out)["cells"][0]["smallest_failing"].get<std::string>())
+                .find("--semantics async"),
+            std::string::npos);
+  // A bound every check reaches: each is incomplete, so is the sweep (exit 3).
+  for (const std::vector<std::string>& bound :
+       {std::vector<std::string>{"--max-states", "1"}, {"--time-limit", "0.000000001"}}) {
+    std::vector<std::string> args{"sweep",  family,  "--strategy", "priority", "--property",
+                                  "safety", "--out", out.string(), "--quiet",  "--json"};
+    args.insert(args.end(), bound.begin(), bound.end());
+    const auto r = run(args);
+    EXPECT_EQ(r.exit, 3) << bound[0] << r.err;
+    EXPECT_EQ(json::parse(r.out)["cells"][0]["incomplete"], 18) << bound[0];
+  }
+}
+
+struct BadOverride {
+  std::string name;
+  std::vector<std::string> args;
+  std::string message;
+};
+
+void PrintTo(const BadOverride& b, std::ostream* os) { *os << b.name; }
+
+class SweepBadOverride : public ::testing::TestWithParam<BadOverride> {};
+
+TEST_P(SweepBadOverride, ExitsTwoNamingTheOption) {
+  std::vector<std::string> args{"sweep", data_file("columns-family.toml"), "--quiet", "--out",
+                                (temp_dir() / "sweep-bad").string()};
+  args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
+  const auto r = run(args);
+  EXPECT_EQ(r.exit, 2) << r.out;
+  EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, SweepBadOverride,
+    ::testing::Values(BadOverride{"UnknownStrategy",
+                                  {"--strategy", "base,nearest"},
+                                  "--strategy: unknown strategy 'nearest'"},
+                      BadOverride{"UnknownProperty",
+                                  {"--property", "bogus"},
+                                  "--property: unknown property 'bogus'"},
+                      BadOverride{"UnknownSemantics", {"--semantics", "lockstep"}, "--semantics"},
+                      BadOverride{"LatencyZero", {"--latency", "0"}, "--latency"},
+                      BadOverride{"LatencyUnderAsync",
+                                  {"--semantics", "async", "--latency", "2"},
+                                  "--latency applies to --semantics sync only"},
+                      BadOverride{"TimedClaimUnderAsync",
+                                  {"--semantics", "async", "--property", "fact1"},
+                                  "--semantics: property fact1 does not apply under async"},
+                      BadOverride{"MaxStatesZero", {"--max-states", "0"}, "--max-states"},
+                      BadOverride{"NegativeTimeLimit", {"--time-limit", "-1"}, "--time-limit"},
+                      BadOverride{"SampleZero", {"--sample", "0"}, "--sample"},
+                      BadOverride{"NegativeSeed", {"--sample", "3", "--seed", "-1"}, "--seed"},
+                      BadOverride{"NegativeThreads", {"--threads", "-1"}, "--threads"}),
+    [](const auto& p) { return p.param.name; });
+
+INSTANTIATE_TEST_SUITE_P(
+    SampleKeys, SweepBadFamily,
+    ::testing::Values(
+        BadFamily{
+            "SampleZero",
+            layout() + "[family]\nobjects = [1]\nagents_needed = [1, 2]\nto = [1, 0]\nsample = 0\n",
+            18},
+        BadFamily{
+            "NegativeSeed",
+            layout() + "[family]\nobjects = [1]\nagents_needed = [1, 2]\nto = [1, 0]\nseed = -1\n",
+            18},
+        BadFamily{"TimeLimitNotANumber",
+                  layout() + "[family]\nobjects = [1]\nagents_needed = [1, 2]\nto = [1, 0]\n"
+                             "time_limit = \"long\"\n",
+                  18}),
+    [](const auto& p) { return p.param.name; });
 
 }  // namespace
