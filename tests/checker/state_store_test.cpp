@@ -1,5 +1,6 @@
 #include "checker/state_store.hpp"
 
+#include "checker/chunked_array.hpp"
 #include "checker/tree_store.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,16 @@ std::vector<std::uint8_t> key(std::uint32_t i, std::size_t len) {
   std::vector<std::uint8_t> k(len, 0xAB);
   for (std::size_t b = 0; b < 4 && b < len; ++b) k[b] = static_cast<std::uint8_t>(i >> (8 * b));
   return k;
+}
+
+TEST(ChunkedArray, SmallWhileSmallAndEveryValueKeptAcrossBlocks) {
+  ChunkedArray<std::uint64_t, 10> a;  // Blocks of 1024 values; the first starts at 512.
+  a.push_back(7);
+  EXPECT_LT(a.memory_bytes(), 512 * sizeof(std::uint64_t) + 64);
+  for (std::uint64_t i = 1; i < 5000; ++i) a.push_back(7 + 3 * i);
+  ASSERT_EQ(a.size(), 5000u);
+  for (std::uint64_t i = 0; i < 5000; ++i) ASSERT_EQ(a[i], 7 + 3 * i) << i;
+  EXPECT_LE(a.memory_bytes(), 5 * 1024 * sizeof(std::uint64_t) + 64 * sizeof(void*));
 }
 
 TEST(StateStore, StoresFullStatesWithDenseIdsAndParents) {
