@@ -336,13 +336,20 @@ namespace {
 
 }  // namespace
 
-bool is_random_family(std::string_view text) {
+namespace {
+
+[[nodiscard]] bool has_table(std::string_view text, std::string_view key) {
   try {
-    return toml::parse(text).contains("generate");
+    return toml::parse(text).contains(key);
   } catch (const toml::parse_error&) {
-    return false;  // parse_scenario reports it.
+    return false;  // The loader reports it, with its line.
   }
 }
+
+}  // namespace
+
+bool is_random_family(std::string_view text) { return has_table(text, "generate"); }
+bool is_enumerated_family(std::string_view text) { return has_table(text, "family"); }
 
 RandomFamily parse_random_family(std::string_view text, const std::string& origin) {
   RandomFamily f = Loader(origin, false).load_random(parse_toml(text, origin));

@@ -36,6 +36,8 @@ struct RandomFamily {
 
 /// The text is a random family: it has a [generate] table.
 [[nodiscard]] bool is_random_family(std::string_view text);
+/// The text is a family that `sweep` enumerates: it has a [family] table.
+[[nodiscard]] bool is_enumerated_family(std::string_view text);
 
 /// Parses and validates a random family. Throws ScenarioError.
 [[nodiscard]] RandomFamily parse_random_family(std::string_view text, const std::string& origin);

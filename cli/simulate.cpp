@@ -89,7 +89,7 @@ struct Source {
     src.family = parse_random_family(text, path);
     return src;
   }
-  if (text.find("[family]") != std::string::npos)
+  if (is_enumerated_family(text))
     throw UsageError(path +
                      ": a [family] file is enumerated by 'sortcheck sweep'; simulate reads a "
                      "scenario or a random family ([generate])");
@@ -107,7 +107,6 @@ struct Plan {
   std::vector<std::string> variants;
   properties::Selection selection;
   model::Readings readings;  ///< The first scenario's under the first set: the summary's.
-  std::ostream& err;
 };
 
 [[nodiscard]] std::string csv_header() {
@@ -119,13 +118,19 @@ struct Plan {
   return h + ",trace\n";
 }
 
+/// The scenario a random family draws for point p, run r: `simulate`'s and `generate`'s.
+[[nodiscard]] model::Scenario drawn(const RandomFamily& family, std::uint64_t seed,
+                                    std::uint64_t p, std::uint64_t r) {
+  checker::Random rng(seed, stream(p, r, 0));
+  model::Scenario s = model::generate_scenario(family.points[p], rng);
+  s.name = fmt::format("{}-r{}", s.name, r);
+  return s;
+}
+
 /// The scenario of point p, run r.
 [[nodiscard]] model::Scenario scenario_of(const Plan& plan, std::uint64_t p, std::uint64_t r) {
   if (plan.source.scenario) return *plan.source.scenario;
-  checker::Random rng(plan.req.seed, stream(p, r, 0));
-  model::Scenario s = model::generate_scenario(plan.source.family.points[p], rng);
-  s.name = fmt::format("{}-r{}", s.name, r);
-  return s;
+  return drawn(plan.source.family, plan.req.seed, p, r);
 }
 
 /// Writes the violating run's trace (and, for a drawn scenario, the scenario) into --out.
@@ -370,7 +375,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
 
 [[nodiscard]] int simulate(const SimulateRequest& req, std::ostream& out, std::ostream& err,
                            std::span<const model::StrategyTable> extra) {
-  Plan plan{.req = req, .source = load_source(req.input), .err = err};
+  Plan plan{.req = req, .source = load_source(req.input)};
   plan.semantics = semantics_named(req.semantics);
   if (req.latency < 1 || req.latency > 255) throw UsageError("--latency must be between 1 and 255");
   if (plan.semantics == model::Semantics::Async && req.latency != 1)
@@ -515,9 +520,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   std::filesystem::create_directories(req.out_dir);
   for (std::size_t p = 0; p < family.points.size(); ++p)
     for (std::uint64_t r = 0; r < req.count; ++r) {
-      checker::Random rng(req.seed, stream(p, r, 0));
-      model::Scenario s = model::generate_scenario(family.points[p], rng);
-      s.name = fmt::format("{}-r{}", s.name, r);
+      const model::Scenario s = drawn(family, req.seed, p, r);
       const std::string file = fmt::format("{}/{}.toml", req.out_dir, s.name);
       write_file(file, scenario_toml(s, fmt::format("drawn by sortcheck generate {} --seed {}: "
                                                     "point {} run {}, as simulate draws it",

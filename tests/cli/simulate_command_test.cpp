@@ -137,9 +137,13 @@ TEST(SimulateCommand, CatchesABrokenSetOnAScenarioTooLargeToExploreAndTheTraceRe
 
 TEST(SimulateCommand, TheSectionFourDeadlockIsAViolationWithAReplayableTrace) {
   const auto out_dir = temp_dir() / "section4-traces";
+  const auto csv = temp_dir() / "section4.csv";
   const auto r = run({"simulate", example("paper-section4.toml"), "--runs", "3", "--out",
-                      out_dir.string(), "--quiet"});
+                      out_dir.string(), "--csv", csv.string(), "--quiet"});
   ASSERT_EQ(r.exit, 1) << r.err << r.out;
+  // Each run reaches the paper's configuration after the 6 time units of §4 and stays.
+  const std::string rows = read_text(csv);
+  EXPECT_NE(rows.find("0,0,base,sync,4,2,4,2,violated,stuck,6,6,1,6,"), std::string::npos) << rows;
   EXPECT_NE(r.out.find("strategy base: 3 runs, 0 finished, 0 stuck, 3 violated"), std::string::npos)
       << r.out;
   const auto trace = out_dir / "paper-section4.r0.base.trace.json";
