@@ -131,8 +131,11 @@ int main(int argc, char** argv) {
                    "strategy sets, comma list or repeated: " + model::strategy_names() + ", or all")
       ->delimiter(',')
       ->capture_default_str();
-  simulate->add_option("--semantics", sim.semantics, "sync|async")->capture_default_str();
+  simulate->add_option("--semantics", sim.semantics, "sync|async")
+      ->check(CLI::IsMember({"sync", "async"}))
+      ->capture_default_str();
   simulate->add_option("--latency", sim.latency, "sync only: messages arrive 1..D units after sending")
+      ->check(CLI::Range(1, 255))
       ->capture_default_str();
   simulate->add_option("--variant", sim.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
       ->take_all()
