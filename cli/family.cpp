@@ -8,10 +8,10 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
-#include <random>
 #include <set>
 #include <sstream>
 
+#include "checker/random.hpp"
 #include "cli/scenario_file.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -97,15 +97,6 @@ constexpr std::uint64_t no_more = std::numeric_limits<std::uint64_t>::max();
   }
   for (int i = 0; i < k; ++i) n = times(n, static_cast<std::uint64_t>(f.need_max - f.need_min + 1));
   return n;
-}
-
-/// A uniform integer in [0, n), n > 0: 64-bit words below 2^64 mod n are redrawn, the rest
-/// taken mod n, so that every value comes from as many words. Written out rather than
-/// std::uniform_int_distribution, whose mapping differs between standard libraries.
-[[nodiscard]] std::uint64_t uniform(std::mt19937_64& rng, std::uint64_t n) {
-  const std::uint64_t threshold = (std::uint64_t{0} - n) % n;  // 2^64 mod n
-  for (;;)
-    if (const std::uint64_t word = rng(); word >= threshold) return word % n;
 }
 
 /// A drawn scenario as a set of placements, ordered as scenarios_of lists the family:
@@ -288,22 +279,22 @@ std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::ui
     for (auto& w : weight) w /= counts.size();
   const std::uint64_t all = std::accumulate(weight.begin(), weight.end(), std::uint64_t{0});
 
-  std::mt19937_64 rng(seed);
+  checker::Random rng(seed);  // Fixed by the seed with every standard library.
   std::set<Placement> drawn;  // Ordered as scenarios_of orders the family: smallest first.
   while (drawn.size() < k) {
-    std::uint64_t r = uniform(rng, all);
+    std::uint64_t r = rng.below(all);
     std::size_t c = 0;
     while (r >= weight[c]) r -= weight[c++];
     const auto n = static_cast<std::size_t>(counts[c]);
     Placement p{.objects = counts[c]};
     while (p.cells.size() < n) {  // n distinct free cells, as a set: sorted.
-      const std::size_t cell = uniform(rng, free.size());
+      const std::size_t cell = rng.below(free.size());
       if (std::find(p.cells.begin(), p.cells.end(), cell) == p.cells.end()) p.cells.push_back(cell);
     }
     std::sort(p.cells.begin(), p.cells.end());
     const auto range = static_cast<std::uint64_t>(f.need_max - f.need_min + 1);
     for (std::size_t i = 0; i < n; ++i) {
-      p.need.push_back(f.need_min + static_cast<int>(uniform(rng, range)));
+      p.need.push_back(f.need_min + static_cast<int>(rng.below(range)));
       p.total += p.need.back();
     }
     drawn.insert(std::move(p));  // A duplicate is not inserted, and so redrawn.

@@ -58,8 +58,8 @@ struct Family {
 /// scenarios_of orders them, without enumerating the family: each draw picks a count of
 /// objects in proportion to the scenarios it has, then that many distinct free cells and
 /// each n_i uniformly; a draw equal (as a set of placements) to an earlier one is redrawn.
-/// The same seed gives the same scenarios with every standard library: std::mt19937_64 and
-/// a rejection mapping to ranges written out here. Requires k below family_size(f).
+/// The same seed gives the same scenarios with every standard library: checker::Random
+/// (std::mt19937_64 and its own unbiased mapping). Requires k below family_size(f).
 [[nodiscard]] std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k,
                                                      std::uint64_t seed);
 

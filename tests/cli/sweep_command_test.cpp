@@ -261,14 +261,14 @@ TEST(SweepSample, TheSameSeedDrawsTheSameScenariosEverywhere) {
   }
   EXPECT_EQ(pa, pb);
   EXPECT_NE(pa, pc);
-  // Pinned: std::mt19937_64 and the written-out mapping give these on every standard
-  // library; a change here changes what every seed means.
+  // Pinned: checker::Random (std::mt19937_64 and its own mapping) gives these on every
+  // standard library; a change here changes what every seed means.
   std::string drawn;
   for (const auto& s : sortcheck::cli::sample_of(f, 3, 1)) {
     for (const auto& [x, y, n] : placements(s)) drawn += fmt::format("({},{})n{} ", x, y, n);
     drawn += "| ";
   }
-  EXPECT_EQ(drawn, "(0,0)n3 (3,1)n4 | (2,0)n1 (1,1)n2 (2,1)n1 | (0,0)n4 (2,0)n2 (2,1)n4 | ");
+  EXPECT_EQ(drawn, "(0,0)n4 (2,0)n2 (3,0)n1 | (0,0)n4 (3,0)n1 (1,1)n2 | (2,0)n2 (3,0)n2 (2,1)n3 | ");
 }
 
 TEST(SweepSample, ASampledSweepRepeatsAndIsTheSameOnAnyThreadCount) {
@@ -378,14 +378,14 @@ TEST(SweepSample, ASampleFindsAViolationAndAHoldingSampleSaysItIsOnlyTheSample) 
   EXPECT_EQ(run({"check", file, "--strategy", "base", "--property", "deadlock", "--quiet"}).exit,
             1);
 
-  // Seed 8: none of its 5 deadlocks, and the output does not claim the family.
+  // Seed 18: none of its 5 deadlocks, and the output does not claim the family.
   const auto lucky = run(
-      {"sweep", family.string(), "--sample", "5", "--seed", "8", "--out", out.string(), "--quiet"});
+      {"sweep", family.string(), "--sample", "5", "--seed", "18", "--out", out.string(), "--quiet"});
   EXPECT_EQ(lucky.exit, 0) << lucky.err;
   EXPECT_NE(lucky.out.find("\nresult: holds on the 5 sampled scenarios only, not the family\n"),
             std::string::npos)
       << lucky.out;
-  const json l = json::parse(run({"sweep", family.string(), "--sample", "5", "--seed", "8", "--out",
+  const json l = json::parse(run({"sweep", family.string(), "--sample", "5", "--seed", "18", "--out",
                                   out.string(), "--quiet", "--json"})
                                  .out);
   EXPECT_EQ(l["result"], "holds");
@@ -399,7 +399,7 @@ TEST(SweepSample, ASampleFindsAViolationAndAHoldingSampleSaysItIsOnlyTheSample) 
   const auto from_file = run({"sweep", keyed.string(), "--out", out.string(), "--quiet", "--json"});
   EXPECT_EQ(untimed(json::parse(from_file.out)), untimed(m));
   const auto overridden =
-      run({"sweep", keyed.string(), "--seed", "8", "--out", out.string(), "--quiet", "--json"});
+      run({"sweep", keyed.string(), "--seed", "18", "--out", out.string(), "--quiet", "--json"});
   EXPECT_EQ(untimed(json::parse(overridden.out)), untimed(l));
 }
 
