@@ -20,4 +20,5 @@ target_link_libraries(sortcheck_cli PUBLIC
 
 add_executable(sortcheck main.cpp)
 target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)
+target_compile_definitions(sortcheck PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
 set_target_properties(sortcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

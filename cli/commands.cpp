@@ -91,6 +91,7 @@ using model::ObjectSortingModel;
 struct RunMessages {
   std::string run;  ///< "counterexample", "shortest finishing run", or "" for none.
   MessageCounts counts{};
+  std::size_t steps = 0;  ///< The run's actions.
 };
 
 /// Which reduction ran, and what the audit found.
@@ -137,6 +138,7 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       counts[std::string(model::paper_name(static_cast<model::MessageKind>(k)))] =
           messages.counts[k];
     j["messages"] = counts;
+    j["run"] = {{"kind", messages.run}, {"steps", messages.steps}};
   }
   if (json) {
     out << j.dump() << "\n";
@@ -317,16 +319,22 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     }
   }
   if (req.witness && result.verdict == checker::Verdict::Holds && run) {
-    const TraceHeader header{.scenario_file = req.scenario, .search = req.search};
+    const TraceHeader header{
+        .scenario_file = req.scenario, .scenario_text = text, .search = req.search};
     const std::string trace = readable_trace(m, *run, header) + "\n";
     if (req.trace_file.empty())
       out << trace;
     else
       write_file(req.trace_file, trace);
+    // The witness replays like a counterexample: it names no property.
+    if (!req.trace_json_file.empty())
+      write_file(req.trace_json_file,
+                 json_trace(m, *run, header, result.end_path.front()).dump(1) + "\n");
   }
   RunMessages messages;
   if (run)
-    messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run)};
+    messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run),
+                run->actions.size()};
   print_summary(out, result, req, m.options().readings, selection, messages, reduction, req.json);
   if (reduction.audit == "disagrees") return exit_violated;
   switch (result.verdict) {
@@ -335,6 +343,69 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     case checker::Verdict::Incomplete: return exit_incomplete;
   }
   return exit_incomplete;
+}
+
+/// `--strategy all`: every set on the same scenario, reading and properties, as one table
+/// (Lin & Hsu §5 compare the schemes: "none of the two sets of strategies is better for
+/// all cases"). Each row is that set's own `check --json` summary.
+[[nodiscard]] int compare(const CheckRequest& req, std::ostream& out, std::ostream& err) {
+  if (!req.trace_file.empty() || !req.trace_json_file.empty() || !req.graph_file.empty() ||
+      req.witness)
+    throw UsageError(
+        "--strategy all prints one comparison table; name one set for its trace, graph or "
+        "witness");
+  nlohmann::json rows = nlohmann::json::array();
+  int status = exit_holds;
+  for (const auto& t : model::AllStrategySets::tables) {
+    CheckRequest one = req;
+    one.strategy = std::string(t.name);
+    one.json = true;
+    if (t.handling != model::DeadlockHandling::Detection) one.detection = "timeout";
+    std::ostringstream summary;
+    const int code = check(one, summary, err);
+    std::string text = summary.str();
+    text.pop_back();  // The summary is the last line.
+    rows.push_back(nlohmann::json::parse(text.substr(text.rfind('\n') + 1)));
+    if (code == exit_violated || (code == exit_incomplete && status == exit_holds)) status = code;
+  }
+  const auto verdict = [&](int code) {
+    return code == exit_violated ? "violated" : code == exit_incomplete ? "incomplete" : "holds";
+  };
+  if (req.json) {
+    out << nlohmann::json{{"result", verdict(status)}, {"comparison", rows}}.dump() << "\n";
+    return status;
+  }
+  std::string kinds;
+  for (int k = 0; k < model::message_kind_count; ++k)
+    kinds += fmt::format(" {} |", model::paper_name(static_cast<model::MessageKind>(k)));
+  out << fmt::format("| strategy | result | property | states | transitions | run | steps |{}\n",
+                     kinds);
+  out << "|---|---|---|---|---|---|---|";
+  for (int k = 0; k < model::message_kind_count; ++k) out << "---|";
+  out << "\n";
+  for (const auto& r : rows) {
+    const bool has_run = r.contains("run");
+    std::string counts;
+    for (int k = 0; k < model::message_kind_count; ++k) {
+      const std::string kind(model::paper_name(static_cast<model::MessageKind>(k)));
+      counts += has_run ? fmt::format(" {} |", r["messages"][kind].get<std::uint64_t>()) : " - |";
+    }
+    out << fmt::format("| {} | {} | {} | {} | {} | {} | {} |{}\n", r["strategy"].get<std::string>(),
+                       r["result"].get<std::string>(),
+                       r["property"].is_null() ? "-" : r["property"].get<std::string>(),
+                       r["states"].get<std::uint64_t>(), r["transitions"].get<std::uint64_t>(),
+                       has_run ? r["run"]["kind"].get<std::string>() : "-",
+                       has_run ? std::to_string(r["run"]["steps"].get<std::size_t>()) : "-",
+                       counts);
+  }
+  model::Readings readings;  // The first set's, as its summary gives it.
+  for (const auto& [key, value] : rows[0]["readings"].items())
+    (void)model::set_variant(readings, key, value.get<std::string>());
+  out << fmt::format("result: {}\nchecked: {}\nsemantics: {}\nreadings: {}\n", verdict(status),
+                     fmt::join(rows[0]["checked"].get<std::vector<std::string>>(), ","),
+                     req.semantics, readings_text(readings));
+  out << "run: the counterexample, else a shortest finishing run; steps and messages along it\n";
+  return status;
 }
 
 }  // namespace
@@ -353,6 +424,7 @@ int run_variants(std::ostream& out) {
 
 int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err) {
   try {
+    if (request.strategy == "all") return compare(request, out, err);
     return check(request, out, err);
   } catch (const ScenarioError& e) {
     err << "sortcheck: " << e.what() << "\n";

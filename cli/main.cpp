@@ -14,12 +14,21 @@ int main(int argc, char** argv) {
   CLI::App app{
       "sortcheck: an explicit-state model checker for Lin & Hsu's object-sorting protocol"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "sortcheck " SORTCHECK_VERSION);
+  const std::string exit_status =
+      "Exit status: 0 every checked property holds (simulate: no run violated one); 1 a property "
+      "is violated, the trace is printed; 2 bad usage or an invalid file, the message names the "
+      "file and line; 3 a bound stopped the search first (incomplete, never holds).";
+  app.footer(exit_status);
 
   cli::CheckRequest req;
   auto* check =
       app.add_subcommand("check", "explore a scenario's reachable states and check properties");
   check->add_option("scenario", req.scenario, "scenario file (TOML)")->required();
-  check->add_option("--strategy", req.strategy, "strategy set: " + model::strategy_names())
+  check
+      ->add_option("--strategy", req.strategy,
+                   "strategy set: " + model::strategy_names() +
+                       ", or all (one table comparing every set)")
       ->capture_default_str();
   check->add_option("--semantics", req.semantics, "sync|async")->capture_default_str();
   check
@@ -52,10 +61,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "por"}));
   check->add_flag("--audit", req.audit,
                   "also run the unreduced search and compare verdicts (exit 1 if they differ)");
-  check->add_option("--max-states", req.max_states, "stop after this many states: incomplete");
-  check->add_option("--time-limit", req.time_limit, "stop after this many seconds: incomplete");
+  check->add_option("--max-states", req.max_states, "stop after this many states: incomplete")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  check->add_option("--time-limit", req.time_limit, "stop after this many seconds: incomplete")
+      ->check(CLI::PositiveNumber);
   check->add_option("--memory-limit", req.memory_limit_mb,
-                    "stop at this resident memory (MB): incomplete");
+                    "stop at this resident memory (MB): incomplete")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
   check->add_option("--inbox-capacity", req.inbox_capacity,
                     "messages in flight to one agent (default: scenario's)");
   check->add_option("--trace", req.trace_file,
@@ -170,11 +182,14 @@ int main(int argc, char** argv) {
   auto* variants = app.add_subcommand(
       "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
 
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) sub->footer(exit_status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "sortcheck: " << e.what() << "\n"

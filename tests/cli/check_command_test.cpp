@@ -345,3 +345,54 @@ TEST(CheckCommand, BadVariantsExitTwoNamingThem) {
 }
 
 }  // namespace
+
+TEST(CheckCommand, StrategyAllComparesEverySetInOneTable) {
+  const auto r = run({"check", example("paper-section4.toml"), "--strategy", "all", "--quiet"});
+  EXPECT_EQ(r.exit, 1) << r.err;  // base deadlocks (Lin & Hsu §4).
+  EXPECT_TRUE(contains(r.out, "| strategy | result | property | states | transitions | run | steps |"));
+  EXPECT_TRUE(contains(r.out, "| base | violated | stuck | 7 | 7 | counterexample | 6 |")) << r.out;
+  EXPECT_TRUE(contains(r.out, "| priority | holds | - | 32 | 33 | shortest finishing run | 20 |"));
+  EXPECT_TRUE(contains(r.out, "\nresult: violated\n"));
+  const auto j = run({"check", example("paper-section4.toml"), "--strategy", "all", "--json",
+                      "--quiet"});
+  const auto summary = nlohmann::json::parse(j.out);
+  ASSERT_EQ(summary["comparison"].size(), 4u);
+  EXPECT_EQ(summary["comparison"][3]["strategy"], "feasible");
+  EXPECT_EQ(summary["result"], "violated");
+  // A single-scenario comparison that holds everywhere exits 0.
+  EXPECT_EQ(run({"check", example("single-large.toml"), "--strategy", "all", "--quiet"}).exit, 0);
+  // One table has no single trace.
+  const auto traced = run({"check", example("paper-section4.toml"), "--strategy", "all", "--trace",
+                           (temp_dir() / "all.trace").string()});
+  EXPECT_EQ(traced.exit, 2);
+  EXPECT_TRUE(contains(traced.err, "--strategy all prints one comparison table"));
+}
+
+TEST(CheckCommand, VersionHelpAndBoundsThatMeanNothing) {
+  const auto v = run({"--version"});
+  EXPECT_EQ(v.exit, 0);
+  EXPECT_TRUE(contains(v.out, "sortcheck 0.")) << v.out;
+  const auto h = run({"check", "--help"});
+  EXPECT_EQ(h.exit, 0);
+  EXPECT_TRUE(contains(h.out, "Exit status: 0 every checked property holds"));
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"--max-states", "0"}, {"--time-limit", "-1"}, {"--time-limit", "0"},
+           {"--memory-limit", "0"}}) {
+    std::vector<std::string> args{"check", example("paper-section4.toml")};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const auto r = run(args);
+    EXPECT_EQ(r.exit, 2) << bad[0] << " " << bad[1];
+    EXPECT_TRUE(contains(r.err, bad[0])) << r.err;
+  }
+}
+
+TEST(CheckCommand, AWitnessIsWrittenAsJsonAndReplays) {
+  const auto json = temp_dir() / "witness.json";
+  const auto r = run({"check", example("paper-section4.toml"), "--strategy", "priority", "--witness",
+                      "--trace-json", json.string(), "--quiet"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(json));
+  const auto replayed = run({"replay", json.string()});
+  EXPECT_EQ(replayed.exit, 0) << replayed.err;
+  EXPECT_TRUE(contains(replayed.out, "replay: ok, 20 steps"));
+}
