@@ -8,6 +8,7 @@ add_library(sortcheck_cli STATIC
   sweep.cpp
   simulate.cpp
   graph_file.cpp
+  msc.cpp
 )
 target_include_directories(sortcheck_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside

@@ -14,6 +14,7 @@
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "cli/graph_file.hpp"
+#include "cli/msc.hpp"
 #include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
 #include "model/strategies/registry.hpp"
@@ -331,6 +332,17 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
       write_file(req.trace_json_file,
                  json_trace(m, *run, header, result.end_path.front()).dump(1) + "\n");
   }
+  if (!req.msc_file.empty()) {
+    if (run)
+      write_file(req.msc_file,
+                 msc_svg(m, *run,
+                         fmt::format("{}: {} under {}, {}", m.world().scenario().name,
+                                     violated ? "counterexample to " + result.property
+                                              : std::string("a shortest finishing run"),
+                                     req.strategy, req.semantics)));
+    else
+      err << "note: --msc: no run to draw (no counterexample and no finishing run)\n";
+  }
   RunMessages messages;
   if (run)
     messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run),
@@ -350,10 +362,10 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
 /// all cases"). Each row is that set's own `check --json` summary.
 [[nodiscard]] int compare(const CheckRequest& req, std::ostream& out, std::ostream& err) {
   if (!req.trace_file.empty() || !req.trace_json_file.empty() || !req.graph_file.empty() ||
-      req.witness)
+      !req.msc_file.empty() || req.witness)
     throw UsageError(
-        "--strategy all prints one comparison table; name one set for its trace, graph or "
-        "witness");
+        "--strategy all prints one comparison table; name one set for its trace, graph, chart "
+        "or witness");
   nlohmann::json rows = nlohmann::json::array();
   int status = exit_holds;
   for (const auto& t : model::AllStrategySets::tables) {

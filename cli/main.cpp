@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
                     "write the counterexample as JSON for replay");
   check->add_option("--graph", req.graph_file,
                     "write the explored state graph as Graphviz DOT (up to 5000 states)");
+  check->add_option("--msc", req.msc_file,
+                    "write the counterexample (else a shortest finishing run) as a "
+                    "message-sequence chart, SVG");
   check->add_flag("--witness", req.witness,
                   "when the result holds, print a shortest run that finishes the task");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <boost/property_tree/ptree.hpp>
+#include <boost/property_tree/xml_parser.hpp>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -395,4 +398,38 @@ TEST(CheckCommand, AWitnessIsWrittenAsJsonAndReplays) {
   const auto replayed = run({"replay", json.string()});
   EXPECT_EQ(replayed.exit, 0) << replayed.err;
   EXPECT_TRUE(contains(replayed.out, "replay: ok, 20 steps"));
+}
+
+/// Counts the `<line>` elements of class `cls` anywhere under `tree`.
+[[nodiscard]] int count_lines(const boost::property_tree::ptree& tree, const std::string& cls) {
+  int n = 0;
+  for (const auto& [name, child] : tree) {
+    if (name == "line" && child.get<std::string>("<xmlattr>.class", "") == cls) ++n;
+    n += count_lines(child, cls);
+  }
+  return n;
+}
+
+TEST(CheckCommand, TheMessageSequenceChartHasALifelinePerAgentAndAnArrowPerMessage) {
+  const auto svg = temp_dir() / "section4.svg";
+  const auto r = run({"check", example("paper-section4.toml"), "--msc", svg.string(), "--quiet"});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  boost::property_tree::ptree doc;
+  ASSERT_NO_THROW(boost::property_tree::read_xml(svg.string(), doc));  // Well-formed XML.
+  EXPECT_EQ(count_lines(doc, "lifeline"), 4);
+  // The trace's own count: "messages sent: help 6, will-help 2, accept 2, ..., sub-fin 6, busy 4".
+  EXPECT_TRUE(contains(r.out, "messages sent: help 6, will-help 2, accept 2, reject 0, sub-fin 6, "
+                              "busy 4,"));
+  EXPECT_EQ(count_lines(doc, "message"), 6 + 2 + 2 + 6 + 4);
+  EXPECT_TRUE(contains(sortcheck::cli::testing::read_text(svg), "deadlock: every agent waits"));
+  // A run that holds draws its shortest finishing run.
+  const auto fine = temp_dir() / "priority.svg";
+  ASSERT_EQ(run({"check", example("paper-section4.toml"), "--strategy", "priority", "--msc",
+                 fine.string(), "--quiet"})
+                .exit,
+            0);
+  boost::property_tree::ptree finished;
+  ASSERT_NO_THROW(boost::property_tree::read_xml(fine.string(), finished));
+  EXPECT_EQ(count_lines(finished, "lifeline"), 4);
+  EXPECT_GT(count_lines(finished, "message"), 20);
 }
