@@ -40,6 +40,8 @@ using RunResult = checker::RunResult<ObjectSortingModel>;
   return point << 40 | run << 4 | k;
 }
 constexpr std::uint64_t max_runs = std::uint64_t{1} << 36;
+/// A trace whose steps would list more agents and objects than this is written compact.
+constexpr std::size_t full_trace_entries = 2'000'000;
 
 /// The set's place in the registry, then in `extra`: its stream is 1 + that.
 [[nodiscard]] std::uint64_t set_index(std::string_view name,
@@ -169,7 +171,10 @@ struct Plan {
                            .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
                            .search = "simulate"};
   const std::string file = stem + ".trace.json";
-  write_file(file, json_trace(m, path, header, run.initial).dump(1) + "\n");
+  // Every agent and object at every step, unless that would pass a few million entries.
+  const bool full = (scenario.subareas.size() + scenario.objects.size()) * path.actions.size() <=
+                    full_trace_entries;
+  write_file(file, json_trace(m, path, header, run.initial, full).dump(1) + "\n");
   return file;
 }
 

@@ -215,36 +215,118 @@ nlohmann::json readings_json(const model::Readings& r) {
   return j;
 }
 
+namespace {
+
+[[nodiscard]] nlohmann::json cell_json(model::Cell c) { return {c.x, c.y}; }
+
+[[nodiscard]] nlohmann::json envelope_json(const model::Envelope& e) {
+  nlohmann::json j = {{"from", model::agent_name(e.from)},
+                      {"to", model::agent_name(e.to)},
+                      {"kind", std::string(model::paper_name(e.kind))}};
+  if (e.object != model::no_object) j["object"] = model::object_name(e.object);
+  if (e.kind == model::MessageKind::WillHelp) {
+    j["pos"] = cell_json(e.pos);
+    j["waiting"] = e.waiting;
+  }
+  return j;
+}
+
+[[nodiscard]] nlohmann::json envelopes_json(const std::vector<model::Envelope>& es) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& e : es) out.push_back(envelope_json(e));
+  return out;
+}
+
+/// What a state is, as data: every agent, every object, the messages in flight and the
+/// helps each agent holds (docs/trace.schema.json).
+void state_fields(const Model& m, const model::WorldState& s, bool full, nlohmann::json& j) {
+  constexpr std::string_view status[] = {"unfound", "waiting", "carried", "delivered"};
+  nlohmann::json agents = nlohmann::json::array(), objects = nlohmann::json::array();
+  for (std::size_t a = 0; a < s.agents.size(); ++a) {
+    const auto& agent = s.agents[a];
+    agents.push_back(
+        {{"id", model::agent_name(static_cast<model::AgentId>(a))},
+         {"phase", std::string(model::paper_name(agent.phase))},
+         {"cell", cell_json(agent.pos)},
+         {"object", agent.object == model::no_object ? nlohmann::json(nullptr)
+                                                     : nlohmann::json(model::object_name(agent.object))}});
+  }
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    objects.push_back({{"id", model::object_name(static_cast<model::ObjectId>(o))},
+                       {"status", std::string(status[static_cast<int>(s.objects[o].status)])},
+                       {"cell", cell_json(s.objects[o].pos)},
+                       {"needs", m.world().object(static_cast<model::ObjectId>(o)).agents}});
+  nlohmann::json held = nlohmann::json::array();
+  for (const auto& h : s.held)
+    held.push_back({{"agent", model::agent_name(h.agent)}, {"help", model::object_name(h.object)}});
+  if (full) {
+    j["agents"] = agents;
+    j["objects"] = objects;
+  }
+  j["in_flight"] = envelopes_json(s.in_flight);
+  j["queued"] = held;
+}
+
+}  // namespace
+
 nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
-                          std::uint32_t initial_index) {
+                          std::uint32_t initial_index, bool full) {
+  const bool sync = m.options().semantics == model::Semantics::Sync;
   nlohmann::json steps = nlohmann::json::array();
   std::vector<std::uint8_t> bytes;
+  model::StepLog log;
   for (std::size_t i = 0; i < path.actions.size(); ++i) {
     const auto& a = path.actions[i];
     bytes.clear();
     m.encode(path.states[i + 1], bytes);
-    steps.push_back({{"action",
-                      {{"kind", model::kind_name(a.kind)},
-                       {"agent", a.agent},
-                       {"peer", a.peer},
-                       {"choices", a.choices}}},
-                     {"text", model::action_text(m, path.states[i], a)},
-                     {"state", hex(bytes)}});
+    (void)m.next_state_logged(path.states[i], a, log);
+    nlohmann::json sent = nlohmann::json::array(), received = nlohmann::json::array(),
+                   decisions = nlohmann::json::array();
+    for (std::size_t agent = 0; agent < log.agents.size(); ++agent) {
+      for (const auto& e : log.agents[agent].sent) sent.push_back(envelope_json(e));
+      for (const auto& e : log.agents[agent].received) received.push_back(envelope_json(e));
+      for (const auto& note : log.agents[agent].notes)
+        decisions.push_back({{"agent", model::agent_name(static_cast<model::AgentId>(agent))},
+                             {"module", log.agents[agent].module},
+                             {"note", note}});
+    }
+    nlohmann::json step = {
+        {"action",
+         {{"kind", model::kind_name(a.kind)},
+          {"agent", a.agent},
+          {"peer", a.peer},
+          {"choices", a.choices}}},
+        {"text", model::action_text(m, path.states[i], a)},
+        // Sync: the time unit the step ends; async: the step's number.
+        {"time", i + 1},
+        {"actor", a.kind == model::ActionKind::Tick    ? nlohmann::json("all")
+                  : a.kind == model::ActionKind::Carry ? nlohmann::json(model::object_name(a.agent))
+                                                       : nlohmann::json(model::agent_name(a.agent))},
+        {"sent", sent},
+        {"received", received},
+        {"decisions", decisions},
+        {"state", hex(bytes)}};
+    state_fields(m, path.states[i + 1], full, step);
+    steps.push_back(std::move(step));
   }
   bytes.clear();
   m.encode(path.states.front(), bytes);
+  nlohmann::json initial = {{"index", initial_index}, {"state", hex(bytes)}};
+  state_fields(m, path.states.front(), true, initial);
   return {{"format", "sortcheck-trace"},
           {"version", trace_version},
           {"scenario", {{"file", header.scenario_file}, {"toml", header.scenario_text}}},
           {"strategy", m.strategies().name},
           {"semantics", model::semantics_name(m.options().semantics)},
+          {"time", sync ? "time units" : "steps"},
+          {"detail", full ? "full" : "compact"},
           {"latency", m.options().latency},
           {"detection", detection_name(m.options().readings.detection)},
           {"readings", readings_json(m.options().readings)},
           {"monitors", m.options().monitors},
           {"inbox_capacity", m.world().inbox_capacity()},
           {"property", header.property},
-          {"initial", {{"index", initial_index}, {"state", hex(bytes)}}},
+          {"initial", initial},
           {"steps", steps}};
 }
 

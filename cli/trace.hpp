@@ -37,10 +37,12 @@ struct TraceHeader {
 /// (model/state_codec.hpp); version 1 traces no longer replay.
 inline constexpr int trace_version = 2;
 
-/// The JSON trace: header, scenario text, and per step the action and the resulting
-/// state's encoding (hex), which `replay` checks.
+/// The JSON trace (docs/schemas/trace.schema.json): header, scenario text, and per step the
+/// action, who acted, the messages sent and received, the decisions, the state as data and
+/// its encoding (hex), which `replay` checks. `full = false` leaves each step's agents and
+/// objects out (the initial state keeps them): for long runs of many agents.
 [[nodiscard]] nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
-                                        std::uint32_t initial_index);
+                                        std::uint32_t initial_index, bool full = true);
 
 /// Messages sent along `path`, by kind (MessageKind order).
 using MessageCounts = std::array<std::uint64_t, model::message_kind_count>;

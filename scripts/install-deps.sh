@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev
   libbenchmark-dev
   gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
+  python3-jsonschema   # tests/cli/trace_schema_test.py validates the JSON traces
 )
 
 missing=()

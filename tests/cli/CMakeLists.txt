@@ -14,3 +14,11 @@ target_compile_definitions(cli_tests PRIVATE
   SORTCHECK_BINARY="$<TARGET_FILE:sortcheck>")
 add_dependencies(cli_tests sortcheck)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
+
+# The JSON traces against their schema, with Debian's python3 and python3-jsonschema
+# (scripts/install-deps.sh): docs/schemas/trace.schema.json.
+find_program(SORTCHECK_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME TraceSchema.EveryKindOfTraceValidatesAndReplays
+  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/trace_schema_test.py
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
+set_tests_properties(TraceSchema.EveryKindOfTraceValidatesAndReplays PROPERTIES LABELS cli)
