@@ -71,7 +71,10 @@ struct CheckRequest {
 /// the passage it reads and what each value means.
 [[nodiscard]] int run_variants(std::ostream& out);
 /// `extra` adds strategy sets to the registry's, by name (tests replay sets broken on purpose).
+/// `under`, if set, replays the trace's schedule under that strategy set instead and says
+/// where it diverges and whether the violation survives (exit 0 only if it does).
 [[nodiscard]] int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err,
-                             std::span<const model::StrategyTable> extra = {});
+                             std::span<const model::StrategyTable> extra = {},
+                             const std::string& under = "");
 
 }  // namespace sortcheck::cli

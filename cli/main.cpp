@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
   std::string trace_json;
   auto* replay = app.add_subcommand("replay", "re-execute a JSON trace, checking every step");
   replay->add_option("trace", trace_json, "trace written by check --trace-json")->required();
+  std::string replay_under;
+  replay->add_option("--strategy", replay_under,
+                     "replay the schedule under this strategy set instead: where it diverges, "
+                     "and whether the violation survives");
 
   cli::SweepRequest sweep_req;
   auto* sweep = app.add_subcommand(
@@ -211,5 +215,5 @@ int main(int argc, char** argv) {
     sweep_req.progress = !sweep_quiet;
     return cli::run_sweep(sweep_req, std::cout, std::cerr);
   }
-  return cli::run_replay(trace_json, std::cout, std::cerr);
+  return cli::run_replay(trace_json, std::cout, std::cerr, {}, replay_under);
 }

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,6 +21,10 @@ using nlohmann::json;
 
 /// The trace file is not a usable trace (exit 2).
 struct Malformed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+/// A bad request, not a bad file (exit 2).
+struct Unusable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 /// The trace is well-formed but a step is not a legal transition (exit 1).
@@ -73,8 +78,26 @@ struct Illegal : std::runtime_error {
   return out;
 }
 
+/// Whether the recorded property fails on `s`: an `Always` one by its predicate, `stuck` when
+/// `s` is unfinished and its only successors are itself. Empty when one state cannot tell.
+[[nodiscard]] std::optional<bool> violates(const Model& m, const std::string& property,
+                                           const model::WorldState& s) {
+  const auto* p = properties::find(property);
+  if (p == nullptr) return std::nullopt;
+  if (p->expectation == checker::Expectation::Always) return !p->holds(m, s);
+  if (property == "stuck") {
+    bool moves = false;
+    m.for_each_successor(s, [&](const model::Action&, const model::WorldState& next) {
+      moves = moves || !(next == s);
+    });
+    return !moves && !m.is_valid_end(s);
+  }
+  return std::nullopt;
+}
+
 [[nodiscard]] int replay(const std::string& file, std::ostream& out,
-                         std::span<const model::StrategyTable> extra) {
+                         std::span<const model::StrategyTable> extra,
+                         const std::string& under) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Malformed("cannot open the trace file");
   json root;
@@ -135,6 +158,18 @@ struct Illegal : std::runtime_error {
   if (readings.detection != (detection == "probe" ? model::DetectionMode::Probe
                                                   : model::DetectionMode::Timeout))
     throw Malformed("trace: detection and readings.detection differ");
+  // --strategy X: the same schedule under another set (Lin & Hsu §4: does the scheme
+  // remove this counterexample?).
+  if (!under.empty()) {
+    std::optional<model::StrategyTable> other = model::find_strategy(under);
+    for (const auto& t : extra)
+      if (!other && t.name == under) other = t;
+    if (!other) throw Unusable(fmt::format("--strategy: unknown strategy '{}'", under));
+    if (readings.detection != model::DetectionMode::Timeout &&
+        other->handling != model::DeadlockHandling::Detection)
+      readings.detection = model::DetectionMode::Timeout;  // Detection's reading only.
+    strategy = other;
+  }
   const bool monitors = root.contains("monitors") &&
                         field(root, "monitors", json::value_t::boolean, "trace").get<bool>();
   const Model m(
@@ -156,50 +191,72 @@ struct Illegal : std::runtime_error {
       hex_of(m, starts[index]))
     throw Illegal("initial: the recorded state is not the model's initial state");
   const json& steps = field(root, "steps", json::value_t::array, "trace");
+  std::optional<std::size_t> diverges, differs;  // Under another set: where it parts.
+  std::string diverging_action;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const std::string where = fmt::format("step {}", i + 1);
     const model::Action a =
         parse_action(field(steps[i], "action", json::value_t::object, where), where);
     auto next = m.legal_successor(path.states.back(), a);
+    if (!next && !under.empty()) {
+      diverges = i + 1;
+      diverging_action = model::action_text(m, path.states.back(), a);
+      break;
+    }
     if (!next)
       throw Illegal(fmt::format("{}: '{}' is not a legal transition here", where,
                                 model::action_text(m, path.states.back(), a)));
     path.states.push_back(std::move(*next));
     path.actions.push_back(a);
     if (field(steps[i], "state", json::value_t::string, where).get<std::string>() !=
-        hex_of(m, path.states.back()))
-      throw Illegal(where + ": the recorded state differs from the model's successor");
+        hex_of(m, path.states.back())) {
+      if (under.empty()) throw Illegal(where + ": the recorded state differs from the model's successor");
+      if (!differs) differs = i + 1;
+    }
   }
   const std::string property = root.contains("property") && root["property"].is_string()
                                    ? root["property"].get<std::string>()
                                    : std::string();
-  std::string cite;
-  bool still_violated = true;
-  if (const auto* p = properties::find(property)) {
-    cite = p->cite;
-    if (p->expectation == checker::Expectation::Always)
-      still_violated = !p->holds(m, path.states.back());
-  }
+  const auto* p = properties::find(property);
+  const std::optional<bool> still = violates(m, property, path.states.back());
   out << readable_trace(m, path,
                         {.scenario_file = scenario_file,
                          .scenario_text = text,
                          .property = property,
-                         .property_cite = cite,
+                         .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
                          .search = ""});
+  if (!under.empty()) {
+    out << fmt::format("replay under {}: the schedule recorded under {}", under, strategy_name);
+    if (diverges)
+      out << fmt::format(" diverges at step {}: '{}' is not enabled under {}; {} steps replayed\n",
+                         *diverges, diverging_action, under, path.actions.size());
+    else
+      out << fmt::format(" replays, all {} steps{}\n", path.actions.size(),
+                         differs ? fmt::format(", its states differing from step {} on", *differs)
+                                 : std::string(", through the same states"));
+    if (!property.empty() && still)
+      out << fmt::format("replay under {}: the final state {} {}\n", under,
+                         *still ? "still violates" : "does not violate", property);
+    return !diverges && still.value_or(false) ? exit_holds : exit_violated;
+  }
   out << fmt::format("replay: ok, {} steps, every one a legal transition\n", path.actions.size());
-  if (!still_violated) out << fmt::format("note: the final state does not violate {}\n", property);
+  // cli.md: a run that does not show what the file claims is exit 1.
+  if (!property.empty() && still && !*still)
+    throw Illegal(fmt::format("the final state does not violate {}, as the file claims", property));
   return exit_holds;
 }
 
 }  // namespace
 
 int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err,
-               std::span<const model::StrategyTable> extra) {
+               std::span<const model::StrategyTable> extra, const std::string& under) {
   try {
-    return replay(trace_json, out, extra);
+    return replay(trace_json, out, extra, under);
   } catch (const Illegal& e) {
     err << fmt::format("sortcheck: {}: replay failed: {}\n", trace_json, e.what());
     return exit_violated;
+  } catch (const Unusable& e) {
+    err << fmt::format("sortcheck: {}\n", e.what());
   } catch (const Malformed& e) {
     err << fmt::format("sortcheck: {}: malformed trace: {}\n", trace_json, e.what());
   } catch (const ScenarioError& e) {

@@ -108,6 +108,15 @@ const Corruption corruptions[] = {
     {"ZeroLatency", "sync", [](json& t) { t["latency"] = 0; }, 2},
     {"UnknownDetection", "sync", [](json& t) { t["detection"] = "sometimes"; }, 2},
     {"InvalidScenario", "sync", [](json& t) { t["scenario"]["toml"] = "colour = 1\n"; }, 2},
+    // The run replays but does not show what the file claims (cli.md: exit 1).
+    {"ClaimsAViolationItDoesNotShow", "sync", [](json& t) { t["property"] = "safety_channel_bound"; },
+     1},
+    {"ClaimsStuckOfAMovingState", "async",
+     [](json& t) {
+       t["property"] = "stuck";
+       t["steps"].erase(t["steps"].size() - 1);  // One step short of the deadlock.
+     },
+     1},
 };
 
 void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
@@ -164,3 +173,25 @@ TEST(ReplayCommand, TraceReplaysUnderItsReading) {
 }
 
 }  // namespace
+
+TEST(ReplayCommand, UnderAnotherStrategyTheScheduleSaysWhetherTheViolationSurvives) {
+  const auto file = temp_dir() / "section4-base.json";
+  write_text(file, trace("sync").dump(1));
+  const auto same = run({"replay", file.string(), "--strategy", "base"});
+  EXPECT_EQ(same.exit, 0) << same.err;
+  EXPECT_NE(same.out.find("replays, all 6 steps, through the same states"), std::string::npos);
+  EXPECT_NE(same.out.find("the final state still violates deadlock"), std::string::npos);
+  // Lin & Hsu §4.2: priority's select-help sends both helpers to o1; no deadlock at the end.
+  const auto priority = run({"replay", file.string(), "--strategy", "priority"});
+  EXPECT_EQ(priority.exit, 1);
+  EXPECT_NE(priority.out.find("its states differing from step 3 on"), std::string::npos)
+      << priority.out;
+  EXPECT_NE(priority.out.find("the final state does not violate deadlock"), std::string::npos);
+  // Under async the schedule names single agents' steps, which another set may not take.
+  const auto async_file = temp_dir() / "section4-async.json";
+  write_text(async_file, trace("async").dump(1));
+  const auto diverged = run({"replay", async_file.string(), "--strategy", "priority"});
+  EXPECT_EQ(diverged.exit, 1);
+  EXPECT_NE(diverged.out.find("diverges at step"), std::string::npos) << diverged.out;
+  EXPECT_EQ(run({"replay", file.string(), "--strategy", "nosuch"}).exit, 2);
+}
