@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 scenario="${1:-examples/paper-section4.toml}"
 bin="${2:-build}/sortcheck"
 shift $(( $# > 2 ? 2 : $# ))
-field() { sed -E "s/.*\"$1\":(\"([^\"]*)\"|([^,}]*)).*/\2\3/" <<<"$2"; }
+field() { jq -r ".$1 // empty" <<<"$2"; }  # One key of the summary's JSON.
 
 echo "| command | result | rule | states | depth | seconds |"
 echo "|---|---|---|---|---|---|"
@@ -19,7 +19,7 @@ for strategy in base detection priority feasible; do
       # shellcheck disable=SC2086
       json=$("$bin" check "$scenario" --strategy "$strategy" --semantics $semantics $props \
              --quiet --json "$@" | tail -n 1) || true
-      rule=$(field rule "$json"); [[ $rule == "$json" ]] && rule="-"
+      rule=$(field rule "$json"); [[ -z $rule ]] && rule="-"
       printf '| `%s` | %s | %s | %s | %s | %.2f |\n' "$cmd" "$(field result "$json")" "$rule" \
         "$(field states "$json")" "$(field depth "$json")" "$(field seconds "$json")"
     done

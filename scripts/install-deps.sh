@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev
   gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
   python3-jsonschema   # tests/cli/trace_schema_test.py validates the JSON traces
+  jq                   # scripts/update-pins.sh and findings-table.sh read the JSON summaries
 )
 
 missing=()
