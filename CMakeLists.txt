@@ -30,10 +30,34 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+include(GNUInstallDirs)
 add_subdirectory(checker)
 add_subdirectory(model)
 add_subdirectory(properties)
 add_subdirectory(cli)
+
+# `cmake --install`: the binary, the libraries, every header under include/sortcheck/, the
+# two entry headers <sortcheck/api.hpp> and <sortcheck/testing.hpp>, and a CMake package
+# (find_package(sortcheck CONFIG)). docs/api.md.
+include(CMakePackageConfigHelpers)
+install(TARGETS sortcheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS sortcheck_checker sortcheck_model sortcheck_properties sortcheck_cli
+  EXPORT sortcheckTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(dir checker model properties cli)
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sortcheck/${dir}
+    FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(FILES cli/api.hpp cli/testing.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sortcheck)
+install(EXPORT sortcheckTargets NAMESPACE sortcheck::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sortcheck)
+configure_package_config_file(cmake/sortcheckConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sortcheck)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sortcheck)
 
 if(SORTCHECK_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   find_package(GTest REQUIRED)

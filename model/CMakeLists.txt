@@ -14,5 +14,7 @@ add_library(sortcheck_model STATIC
   strategies/feasible_sequence.cpp
   strategies/feasible.cpp
 )
-target_include_directories(sortcheck_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(sortcheck_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sortcheck> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(sortcheck_model PROPERTIES EXPORT_NAME model)
 target_link_libraries(sortcheck_model PUBLIC sortcheck_checker fmt::fmt)

@@ -1,0 +1,55 @@
+#include "cli/api.hpp"
+
+#include <fmt/format.h>
+
+#include <span>
+#include <stdexcept>
+
+#include "checker/explorer.hpp"
+#include "cli/scenario_file.hpp"
+#include "cli/trace.hpp"
+#include "properties/catalogue.hpp"
+
+namespace sortcheck {
+
+model::Scenario load_scenario(const std::string& path) { return cli::load_scenario(path); }
+
+Report check(const Check& c) {
+  const auto selection = properties::select(c.properties);
+  model::Scenario scenario = c.scenario;
+  const model::ObjectSortingModel m(model::World(std::move(scenario)), c.strategy,
+                                    {.semantics = c.semantics,
+                                     .latency = c.latency,
+                                     .readings = c.readings,
+                                     .monitors = selection.needs_monitors()});
+  const auto result = checker::explore(
+      m, std::span<const properties::Property>(selection.properties),
+      {.max_states = c.max_states, .time_limit_seconds = c.time_limit_seconds, .threads = 1});
+  Report r{.verdict = result.verdict,
+           .property = result.property,
+           .states = result.stats.states,
+           .transitions = result.stats.transitions};
+  const bool violated = result.verdict == Verdict::Violated;
+  if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
+    std::string why;
+    r.run = checker::replay_indices(m, indices, &why);
+    if (!r.run) throw std::logic_error("explored run does not replay: " + why);
+    const auto* p = properties::find(result.property);
+    r.trace = cli::readable_trace(m, *r.run,
+                                  {.scenario_file = c.scenario.name,
+                                   .property = result.property,
+                                   .property_cite = p != nullptr ? std::string(p->cite) : "",
+                                   .search = "bfs",
+                                   .cycle_start = result.cycle_start,
+                                   .detail = result.detail});
+  }
+  r.summary = fmt::format("{} under {}: {}{}, {} states", c.scenario.name, c.strategy.name,
+                          checker::verdict_name(result.verdict),
+                          result.property.empty() ? "" : " (" + result.property + ")",
+                          result.stats.states);
+  if (result.verdict == Verdict::Incomplete)
+    r.summary += fmt::format(", stopped by {}", result.incomplete_reason);
+  return r;
+}
+
+}  // namespace sortcheck

@@ -1,0 +1,57 @@
+#pragma once
+/// sortcheck as a library: check a scenario under a strategy set of your own, from C++.
+///
+///     #include <sortcheck/api.hpp>
+///     sortcheck::Check c{.scenario = sortcheck::load_scenario("my.toml"),
+///                        .strategy = sortcheck::model::table_of<MySet>()};
+///     const sortcheck::Report r = sortcheck::check(c);
+///     if (r.verdict != sortcheck::Verdict::Holds) std::cout << r.trace;
+///
+/// A strategy set is any type satisfying model::StrategySet (model/strategies/
+/// strategy_set.hpp); `table_of<S>()` erases it, so no registry is edited. docs/api.md.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "checker/options.hpp"
+#include "checker/path.hpp"
+#include "model/object_sorting_model.hpp"
+#include "model/scenario.hpp"
+#include "model/strategies/strategy_set.hpp"
+
+namespace sortcheck {
+
+using checker::Verdict;
+
+/// One check: what the command line's `check` takes, as values.
+struct Check {
+  model::Scenario scenario;
+  model::StrategyTable strategy;
+  model::Semantics semantics = model::Semantics::Sync;
+  int latency = 1;            ///< sync only.
+  model::Readings readings{};  ///< Over the scenario's own [variants] it replaces.
+  std::string properties = "safety,stuck";  ///< As `--property`.
+  std::uint64_t max_states = 0;             ///< 0: none. Reaching it is Incomplete.
+  double time_limit_seconds = 0;            ///< 0: none.
+};
+
+/// What it found.
+struct Report {
+  Verdict verdict = Verdict::Holds;
+  std::string property;  ///< The violated property, if any.
+  std::uint64_t states = 0, transitions = 0;
+  /// The counterexample, else a shortest finishing run (if one was found).
+  std::optional<checker::Path<model::ObjectSortingModel>> run;
+  std::string trace;  ///< The readable trace of `run` (cli.md), "" if there is none.
+  std::string summary;  ///< One line: verdict, property, states.
+};
+
+/// Loads a scenario file (cli.md "Scenario files"). Throws cli::ScenarioError.
+[[nodiscard]] model::Scenario load_scenario(const std::string& path);
+
+/// Explores every reachable state (no reduction: the verdict is the plain search's).
+/// Throws std::invalid_argument for a property list or options the model refuses.
+[[nodiscard]] Report check(const Check& c);
+
+}  // namespace sortcheck
