@@ -9,6 +9,7 @@ add_library(sortcheck_cli STATIC
   simulate.cpp
   graph_file.cpp
   msc.cpp
+  html_view.cpp
   api.cpp
 )
 target_include_directories(sortcheck_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -14,6 +14,7 @@
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "cli/graph_file.hpp"
+#include "cli/html_view.hpp"
 #include "cli/msc.hpp"
 #include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
@@ -332,16 +333,28 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
       write_file(req.trace_json_file,
                  json_trace(m, *run, header, result.end_path.front()).dump(1) + "\n");
   }
-  if (!req.msc_file.empty()) {
-    if (run)
-      write_file(req.msc_file,
-                 msc_svg(m, *run,
-                         fmt::format("{}: {} under {}, {}", m.world().scenario().name,
-                                     violated ? "counterexample to " + result.property
-                                              : std::string("a shortest finishing run"),
-                                     req.strategy, req.semantics)));
-    else
-      err << "note: --msc: no run to draw (no counterexample and no finishing run)\n";
+  if (!req.msc_file.empty() || !req.html_file.empty()) {
+    if (!run) {
+      err << "note: --msc, --html: no run to draw (no counterexample and no finishing run)\n";
+    } else {
+      const std::string title = fmt::format(
+          "{}: {} under {}, {}", m.world().scenario().name,
+          violated ? "counterexample to " + result.property : std::string("a shortest finishing run"),
+          req.strategy, req.semantics);
+      const std::string chart = msc_svg(m, *run, title);
+      if (!req.msc_file.empty()) write_file(req.msc_file, chart);
+      if (!req.html_file.empty()) {
+        const auto* p = properties::find(result.property);
+        const TraceHeader header{.scenario_file = req.scenario,
+                                 .scenario_text = text,
+                                 .property = violated ? result.property : std::string(),
+                                 .property_cite = violated && p != nullptr ? std::string(p->cite) : "",
+                                 .search = req.search};
+        const auto& indices = violated ? result.path : result.end_path;
+        write_file(req.html_file,
+                   html_view(m, json_trace(m, *run, header, indices.front()), chart, title));
+      }
+    }
   }
   RunMessages messages;
   if (run)
@@ -362,7 +375,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
 /// all cases"). Each row is that set's own `check --json` summary.
 [[nodiscard]] int compare(const CheckRequest& req, std::ostream& out, std::ostream& err) {
   if (!req.trace_file.empty() || !req.trace_json_file.empty() || !req.graph_file.empty() ||
-      !req.msc_file.empty() || req.witness)
+      !req.msc_file.empty() || !req.html_file.empty() || req.witness)
     throw UsageError(
         "--strategy all prints one comparison table; name one set for its trace, graph, chart "
         "or witness");

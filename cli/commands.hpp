@@ -61,6 +61,7 @@ struct CheckRequest {
   std::string trace_json_file;
   std::string graph_file;  ///< "" = none; else the explored graph as DOT (small spaces).
   std::string msc_file;    ///< "" = none; else the reported run as a message-sequence chart.
+  std::string html_file;   ///< "" = none; else the reported run in a self-contained viewer.
   bool json = false;
   bool witness = false;  ///< On holds, print a shortest run that finishes the task.
   bool progress = true;

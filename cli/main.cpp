@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
   check->add_option("--msc", req.msc_file,
                     "write the counterexample (else a shortest finishing run) as a "
                     "message-sequence chart, SVG");
+  check->add_option("--html", req.html_file,
+                    "write the counterexample (else a shortest finishing run) as a self-contained "
+                    "HTML viewer: the chart and a step slider over the area");
   check->add_flag("--witness", req.witness,
                   "when the result holds, print a shortest run that finishes the task");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");

@@ -15,6 +15,7 @@ packages=(
   gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
   python3-jsonschema   # tests/cli/trace_schema_test.py validates the JSON traces
   jq                   # scripts/update-pins.sh and findings-table.sh read the JSON summaries
+  chromium             # tests/cli/html_view_test.py renders the HTML viewer headless
 )
 
 missing=()

@@ -22,3 +22,10 @@ add_test(NAME TraceSchema.EveryKindOfTraceValidatesAndReplays
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/trace_schema_test.py
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
 set_tests_properties(TraceSchema.EveryKindOfTraceValidatesAndReplays PROPERTIES LABELS cli)
+
+# The HTML viewer in a real browser: headless Chromium (scripts/install-deps.sh).
+add_test(NAME HtmlView.RendersEveryStepInChromiumWithoutScriptErrors
+  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_view_test.py
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
+set_tests_properties(HtmlView.RendersEveryStepInChromiumWithoutScriptErrors PROPERTIES
+  LABELS cli TIMEOUT 600)
