@@ -311,8 +311,18 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
                  json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
   }
   if (!req.graph_file.empty()) {
-    if (graph.total_states > max_graph_states) {
-      err << fmt::format("note: --graph: {} states, more than the {} drawn; no graph written\n",
+    if (graph.total_states > max_graph_states && run) {
+      err << fmt::format(
+          "note: --graph: {} states, more than the {} drawn; the {} and the states one action "
+          "from it are drawn instead\n",
+          graph.total_states, max_graph_states,
+          violated ? "counterexample" : "shortest finishing run");
+      std::ostringstream dot;
+      write_path_dot(m, *run, dot);
+      write_file(req.graph_file, dot.str());
+    } else if (graph.total_states > max_graph_states) {
+      err << fmt::format("note: --graph: {} states, more than the {} drawn, and no run to draw; "
+                         "no graph written\n",
                          graph.total_states, max_graph_states);
     } else {
       std::ostringstream dot;

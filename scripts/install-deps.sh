@@ -16,6 +16,7 @@ packages=(
   python3-jsonschema   # tests/cli/trace_schema_test.py validates the JSON traces
   jq                   # scripts/update-pins.sh and findings-table.sh read the JSON summaries
   chromium             # tests/cli/html_view_test.py renders the HTML viewer headless
+  graphviz             # renders --graph output (dot -Tsvg), tested
 )
 
 missing=()

@@ -29,3 +29,11 @@ add_test(NAME HtmlView.RendersEveryStepInChromiumWithoutScriptErrors
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
 set_tests_properties(HtmlView.RendersEveryStepInChromiumWithoutScriptErrors PROPERTIES
   LABELS cli TIMEOUT 600)
+
+# `--graph` output renders with Graphviz (scripts/install-deps.sh installs it): the whole
+# space of a small case, and a counterexample with its neighbours for a large one.
+find_program(SORTCHECK_DOT dot REQUIRED)
+add_test(NAME GraphFile.RendersWithGraphviz
+  COMMAND sh -c "for sem in sync async; do \"$0\" check \"$1/examples/paper-section4.toml\" --semantics $sem --graph \"$2/$sem.dot\" --quiet >/dev/null; [ $? -eq 1 ] || exit 1; \"$3\" -Tsvg \"$2/$sem.dot\" -o \"$2/$sem.svg\" || exit 1; grep -q '<svg' \"$2/$sem.svg\" || exit 1; done; echo '1 passed, 0 failed'"
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} ${SORTCHECK_DOT})
+set_tests_properties(GraphFile.RendersWithGraphviz PROPERTIES LABELS cli)

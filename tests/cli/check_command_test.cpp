@@ -234,12 +234,19 @@ TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
   EXPECT_TRUE(contains(dot, "6[label=")) << dot;  // The 7 states of the §4 run, 0..6.
   EXPECT_FALSE(contains(dot, "7[label=")) << dot;
   EXPECT_TRUE(contains(dot, "color=red")) << dot;  // The counterexample.
+  EXPECT_TRUE(contains(dot, "->1 [label=\"tick\",color=red")) << dot;  // Arcs name their action.
+  EXPECT_TRUE(contains(dot, "in flight: help o1 r1->r2")) << dot;  // Nodes, their messages.
+  // Too large to draw: the run found (here a shortest finishing run) and its neighbours.
   const auto big = temp_dir() / "big.dot";
   const auto async = run({"check", example("single-large.toml"), "--semantics", "async",
                           "--reduce", "none", "--graph", big.string(), "--quiet"});
   EXPECT_EQ(async.exit, 0) << async.err;
-  EXPECT_TRUE(contains(async.err, "no graph written")) << async.err;
-  EXPECT_FALSE(std::filesystem::exists(big));
+  EXPECT_TRUE(contains(async.err, "the shortest finishing run and the states one action from it"))
+      << async.err;
+  const std::string path = sortcheck::cli::testing::read_text(big);
+  EXPECT_TRUE(contains(path, "color=red"));
+  EXPECT_TRUE(contains(path, "color=gray"));
+  EXPECT_TRUE(contains(path, "[label=\"step r1\""));
 }
 
 TEST(CheckCommand, ReductionIsNamedRefusedWhereItCannotHoldAndAudited) {
