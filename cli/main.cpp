@@ -25,19 +25,26 @@ int main(int argc, char** argv) {
   auto* check =
       app.add_subcommand("check", "explore a scenario's reachable states and check properties");
   check->add_option("scenario", req.scenario, "scenario file (TOML)")->required();
+  std::vector<std::string> strategy_choices{"all"};
+  for (const auto& s : model::AllStrategySets::tables) strategy_choices.emplace_back(s.name);
   check
       ->add_option("--strategy", req.strategy,
                    "strategy set: " + model::strategy_names() +
                        ", or all (one table comparing every set)")
+      ->check(CLI::IsMember(strategy_choices))
       ->capture_default_str();
-  check->add_option("--semantics", req.semantics, "sync|async")->capture_default_str();
+  check->add_option("--semantics", req.semantics, "sync|async")
+      ->check(CLI::IsMember({"sync", "async"}))
+      ->capture_default_str();
   check
       ->add_option("--latency", req.latency,
                    "sync only: messages arrive 1..D time units after sending")
+      ->check(CLI::Range(1, 255))
       ->capture_default_str();
   check
       ->add_option("--detection", req.detection,
                    "--strategy detection only: timeout (2(N-1)MTT) or probe (is-blocked)")
+      ->check(CLI::IsMember({"timeout", "probe"}))
       ->capture_default_str();
   check
       ->add_option("--variant", req.variants,
@@ -51,6 +58,7 @@ int main(int argc, char** argv) {
           "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
       ->capture_default_str();
   check->add_option("--search", req.search, "bfs|dfs (bfs gives shortest counterexamples)")
+      ->check(CLI::IsMember({"bfs", "dfs"}))
       ->capture_default_str();
   check->add_option("--threads", req.threads, "worker threads (0 = all cores)")
       ->capture_default_str();
@@ -69,7 +77,8 @@ int main(int argc, char** argv) {
                     "stop at this resident memory (MB): incomplete")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
   check->add_option("--inbox-capacity", req.inbox_capacity,
-                    "messages in flight to one agent (default: scenario's)");
+                    "messages in flight to one agent (default: scenario's)")
+      ->check(CLI::Range(1, 1'000'000));
   check->add_option("--trace", req.trace_file,
                     "write the readable counterexample here (default stdout)");
   check->add_option("--trace-json", req.trace_json_file,

@@ -185,7 +185,7 @@ TEST(CheckCommand, EveryStrategySetIsSelectable) {
 TEST(CheckCommand, UnknownStrategyExitsTwoListingTheSets) {
   const auto r = run({"check", example("single-large.toml"), "--strategy", "nearest", "--quiet"});
   EXPECT_EQ(r.exit, 2);
-  EXPECT_TRUE(contains(r.err, "base|detection|priority|feasible")) << r.err;
+  EXPECT_TRUE(contains(r.err, "nearest not in {all,base,detection,priority,feasible}")) << r.err;
 }
 
 TEST(CheckCommand, DetectionModeIsForTheDetectionSetOnly) {
