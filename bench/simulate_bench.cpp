@@ -30,13 +30,13 @@ void BM_SimulateRun(benchmark::State& state) {
     // A new scenario every iteration, drawn outside the timed part.
     state.PauseTiming();
     checker::Random draw(1, 2 * run);
-    const model::ObjectSortingModel m(model::World(model::generate_scenario(spec, draw)),
-                                      strategy);
+    const model::ObjectSortingModel m(model::World(model::generate_scenario(spec, draw)), strategy);
     checker::Random rng(1, 2 * run + 1);
     state.ResumeTiming();
     const auto result = checker::random_run(
         m, std::span<const properties::Property>(selection.properties), {.max_steps = 1'000'000},
-        rng, [&](model::WorldState& s, checker::Random& g, model::Action& a) {
+        rng,
+        [&](model::WorldState& s, checker::Random& g, model::Action& a) {
           return m.random_step(s, g, a);
         },
         [](const model::WorldState&) {});
@@ -49,8 +49,8 @@ void BM_SimulateRun(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(units) / static_cast<double>(run));
   state.counters["finished_share"] =
       benchmark::Counter(static_cast<double>(finished) / static_cast<double>(run));
-  state.counters["agent_steps_per_second"] = benchmark::Counter(
-      static_cast<double>(units) * agents, benchmark::Counter::kIsRate);
+  state.counters["agent_steps_per_second"] =
+      benchmark::Counter(static_cast<double>(units) * agents, benchmark::Counter::kIsRate);
 }
 
 // The paper's largest case (N = 50, M = 200) under the two schemes it compares (§5), and a

@@ -17,8 +17,7 @@ class Random {
   explicit Random(std::uint64_t seed) : engine_(seed) {}
   /// The stream of run `index` of a simulation seeded with `seed`: independent of how the
   /// runs are split over threads.
-  Random(std::uint64_t seed, std::uint64_t index)
-      : engine_(seeded(seed, index)) {}
+  Random(std::uint64_t seed, std::uint64_t index) : engine_(seeded(seed, index)) {}
 
   /// Uniform in [0, n); n > 0.
   [[nodiscard]] std::uint64_t below(std::uint64_t n) {

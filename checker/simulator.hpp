@@ -45,7 +45,7 @@ enum class RunEnd {
 template <TransitionSystem M>
 struct RunResult {
   RunEnd end = RunEnd::Cut;
-  std::string property;  ///< The violated property's name (Violated only).
+  std::string property;       ///< The violated property's name (Violated only).
   std::uint32_t initial = 0;  ///< Index of the initial state in `init_states`.
   /// The run's actions from that state, each with its choices: `replay_indices`-free
   /// replay by `next_state`.

@@ -35,7 +35,7 @@ Report check(const Check& c) {
     r.run = checker::replay_indices(m, indices, &why);
     if (!r.run) throw std::logic_error("explored run does not replay: " + why);
     const auto* p = properties::find(result.property);
-    r.trace = cli::readable_trace(m, *r.run,
+    r.trace = cli::readable_trace(m, cli::record(m, *r.run),
                                   {.scenario_file = c.scenario.name,
                                    .property = result.property,
                                    .property_cite = p != nullptr ? std::string(p->cite) : "",
@@ -43,10 +43,10 @@ Report check(const Check& c) {
                                    .cycle_start = result.cycle_start,
                                    .detail = result.detail});
   }
-  r.summary = fmt::format("{} under {}: {}{}, {} states", c.scenario.name, c.strategy.name,
-                          checker::verdict_name(result.verdict),
-                          result.property.empty() ? "" : " (" + result.property + ")",
-                          result.stats.states);
+  r.summary =
+      fmt::format("{} under {}: {}{}, {} states", c.scenario.name, c.strategy.name,
+                  checker::verdict_name(result.verdict),
+                  result.property.empty() ? "" : " (" + result.property + ")", result.stats.states);
   if (result.verdict == Verdict::Incomplete)
     r.summary += fmt::format(", stopped by {}", result.incomplete_reason);
   return r;

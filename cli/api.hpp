@@ -29,8 +29,8 @@ struct Check {
   model::Scenario scenario;
   model::StrategyTable strategy;
   model::Semantics semantics = model::Semantics::Sync;
-  int latency = 1;            ///< sync only.
-  model::Readings readings{};  ///< Over the scenario's own [variants] it replaces.
+  int latency = 1;                          ///< sync only.
+  model::Readings readings{};               ///< Over the scenario's own [variants] it replaces.
   std::string properties = "safety,stuck";  ///< As `--property`.
   std::uint64_t max_states = 0;             ///< 0: none. Reaching it is Incomplete.
   double time_limit_seconds = 0;            ///< 0: none.
@@ -43,7 +43,7 @@ struct Report {
   std::uint64_t states = 0, transitions = 0;
   /// The counterexample, else a shortest finishing run (if one was found).
   std::optional<checker::Path<model::ObjectSortingModel>> run;
-  std::string trace;  ///< The readable trace of `run` (cli.md), "" if there is none.
+  std::string trace;    ///< The readable trace of `run` (cli.md), "" if there is none.
   std::string summary;  ///< One line: verdict, property, states.
 };
 

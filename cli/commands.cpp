@@ -62,14 +62,16 @@ model::Readings readings_for(const model::Readings& file, const std::string& det
   for (const std::string& kv : variants) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw UsageError(fmt::format("--variant {}: expected KEY=VALUE (see 'sortcheck variants')", kv));
+      throw UsageError(
+          fmt::format("--variant {}: expected KEY=VALUE (see 'sortcheck variants')", kv));
     if (const std::string error = model::set_variant(r, kv.substr(0, eq), kv.substr(eq + 1));
         !error.empty())
       throw UsageError("--variant " + kv + ": " + error);
   }
   if (r.detection != model::DetectionMode::Timeout &&
       strategy.handling != model::DeadlockHandling::Detection)
-    throw UsageError("--detection applies to --strategy detection only (as does variant detection)");
+    throw UsageError(
+        "--detection applies to --strategy detection only (as does variant detection)");
   // A reading of another strategy set's rule changes nothing here: say so.
   const model::Readings defaults;
   if (r.priority_leave != defaults.priority_leave && strategy.name != "priority")
@@ -187,9 +189,9 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
   options.graph = nullptr;
   const auto full =
       checker::explore(m, std::span<const properties::Property>(selection.properties), options);
-  report.audit_detail = fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
-                                    full.property.empty() ? "" : " (" + full.property + ")",
-                                    full.stats.states);
+  report.audit_detail =
+      fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
+                  full.property.empty() ? "" : " (" + full.property + ")", full.stats.states);
   if (full.verdict == checker::Verdict::Incomplete ||
       reduced.verdict == checker::Verdict::Incomplete)
     report.audit = "inconclusive";
@@ -279,14 +281,16 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
 
   // The reported run, rebuilt once: the counterexample, else a shortest finishing run.
   const bool violated = result.verdict == checker::Verdict::Violated;
-  std::optional<Path> run;
+  // Executed once with logs; every output below reads it.
+  std::optional<RecordedRun> run;
   if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
     std::string why;
-    run = checker::replay_indices(m, indices, &why);
-    if (!run) throw std::logic_error("explored run does not replay: " + why);
+    auto path = checker::replay_indices(m, indices, &why);
+    if (!path) throw std::logic_error("explored run does not replay: " + why);
+    run = record(m, std::move(*path));
   }
   if (violated) {
-    const Path* path = &*run;
+    const Path* path = &run->path;
     const TraceHeader header{.scenario_file = req.scenario,
                              .scenario_text = text,
                              .property = result.property,
@@ -300,7 +304,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
           p.holds(m, path->states.back()))
         throw std::logic_error("replayed counterexample does not violate " + result.property);
     const std::string trace =
-        readable_trace(m, *path, header) +
+        readable_trace(m, *run, header) +
         fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/"));
     if (req.trace_file.empty())
       out << trace;
@@ -308,7 +312,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
       write_file(req.trace_file, trace);
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file,
-                 json_trace(m, *path, header, result.path.front()).dump(1) + "\n");
+                 json_trace(m, *run, header, result.path.front()).dump(1) + "\n");
   }
   if (!req.graph_file.empty()) {
     if (graph.total_states > max_graph_states && run) {
@@ -318,15 +322,16 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
           graph.total_states, max_graph_states,
           violated ? "counterexample" : "shortest finishing run");
       std::ostringstream dot;
-      write_path_dot(m, *run, dot);
+      write_path_dot(m, run->path, dot);
       write_file(req.graph_file, dot.str());
     } else if (graph.total_states > max_graph_states) {
-      err << fmt::format("note: --graph: {} states, more than the {} drawn, and no run to draw; "
-                         "no graph written\n",
-                         graph.total_states, max_graph_states);
+      err << fmt::format(
+          "note: --graph: {} states, more than the {} drawn, and no run to draw; "
+          "no graph written\n",
+          graph.total_states, max_graph_states);
     } else {
       std::ostringstream dot;
-      write_dot(m, graph, violated ? &*run : nullptr, dot);
+      write_dot(m, graph, violated ? &run->path : nullptr, dot);
       write_file(req.graph_file, dot.str());
     }
   }
@@ -347,19 +352,20 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     if (!run) {
       err << "note: --msc, --html: no run to draw (no counterexample and no finishing run)\n";
     } else {
-      const std::string title = fmt::format(
-          "{}: {} under {}, {}", m.world().scenario().name,
-          violated ? "counterexample to " + result.property : std::string("a shortest finishing run"),
-          req.strategy, req.semantics);
+      const std::string title = fmt::format("{}: {} under {}, {}", m.world().scenario().name,
+                                            violated ? "counterexample to " + result.property
+                                                     : std::string("a shortest finishing run"),
+                                            req.strategy, req.semantics);
       const std::string chart = msc_svg(m, *run, title);
       if (!req.msc_file.empty()) write_file(req.msc_file, chart);
       if (!req.html_file.empty()) {
         const auto* p = properties::find(result.property);
-        const TraceHeader header{.scenario_file = req.scenario,
-                                 .scenario_text = text,
-                                 .property = violated ? result.property : std::string(),
-                                 .property_cite = violated && p != nullptr ? std::string(p->cite) : "",
-                                 .search = req.search};
+        const TraceHeader header{
+            .scenario_file = req.scenario,
+            .scenario_text = text,
+            .property = violated ? result.property : std::string(),
+            .property_cite = violated && p != nullptr ? std::string(p->cite) : "",
+            .search = req.search};
         const auto& indices = violated ? result.path : result.end_path;
         write_file(req.html_file,
                    html_view(m, json_trace(m, *run, header, indices.front()), chart, title));
@@ -368,8 +374,8 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
   }
   RunMessages messages;
   if (run)
-    messages = {violated ? "counterexample" : "shortest finishing run", count_messages(m, *run),
-                run->actions.size()};
+    messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
+                run->path.actions.size()};
   print_summary(out, result, req, m.options().readings, selection, messages, reduction, req.json);
   if (reduction.audit == "disagrees") return exit_violated;
   switch (result.verdict) {

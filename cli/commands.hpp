@@ -26,12 +26,13 @@ struct UsageError : std::runtime_error {
 [[nodiscard]] std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& text);
 /// The registry's set called `name`, else one of `extra`'s.
-[[nodiscard]] model::StrategyTable strategy_named(
-    const std::string& name, std::span<const model::StrategyTable> extra = {});
+[[nodiscard]] model::StrategyTable strategy_named(const std::string& name,
+                                                  std::span<const model::StrategyTable> extra = {});
 [[nodiscard]] model::Semantics semantics_named(const std::string& name);
 /// The reading a run is under: the file's [variants], then `--detection`, then each
 /// `--variant KEY=VALUE` in order; notes on `err` a reading meant for another set.
-[[nodiscard]] model::Readings readings_for(const model::Readings& file, const std::string& detection,
+[[nodiscard]] model::Readings readings_for(const model::Readings& file,
+                                           const std::string& detection,
                                            const std::vector<std::string>& variants,
                                            const model::StrategyTable& strategy, std::ostream& err);
 /// "defaults" or the readings that differ from them, for summaries.
@@ -51,8 +52,8 @@ struct CheckRequest {
   /// Worker threads; 0 = all cores. 1 by default: on this 2-core machine the parallel
   /// search does not yet pay (docs/cli-extensions.md).
   unsigned threads = 1;
-  std::string reduce;    ///< none|por; "" = por where it preserves every selected property.
-  bool audit = false;    ///< Also run unreduced and compare verdicts.
+  std::string reduce;  ///< none|por; "" = por where it preserves every selected property.
+  bool audit = false;  ///< Also run unreduced and compare verdicts.
   std::uint64_t max_states = 0;
   double time_limit = 0;
   std::uint64_t memory_limit_mb = 0;

@@ -24,8 +24,10 @@ using Bytes = std::vector<std::uint8_t>;
 [[nodiscard]] std::string dot_escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
-    if (c == '"') out += "\\\"";
-    else out += c;
+    if (c == '"')
+      out += "\\\"";
+    else
+      out += c;
   }
   return out;
 }
@@ -51,7 +53,8 @@ using Bytes = std::vector<std::uint8_t>;
     label += fmt::format("o{} {}\\n", o + 1, status[static_cast<int>(s.objects[o].status)]);
   for (const auto& e : s.in_flight) label += "in flight: " + envelope_text(e) + "\\n";
   for (const auto& h : s.held)
-    label += fmt::format("{} holds help {}\\n", model::agent_name(h.agent), model::object_name(h.object));
+    label += fmt::format("{} holds help {}\\n", model::agent_name(h.agent),
+                         model::object_name(h.object));
   if (label.ends_with("\\n")) label.resize(label.size() - 2);
   return dot_escaped(label);
 }
@@ -70,8 +73,8 @@ using Digraph =
     boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, Arc>;
 
 /// The label of the arc from `from` to `to`: the actions that lead there ("; " between them).
-[[nodiscard]] std::string arc_label(const model::ObjectSortingModel& m, const model::WorldState& from,
-                                    const model::WorldState& to) {
+[[nodiscard]] std::string arc_label(const model::ObjectSortingModel& m,
+                                    const model::WorldState& from, const model::WorldState& to) {
   std::string label;
   m.for_each_successor(from, [&](const model::Action& a, const model::WorldState& next) {
     if (next == to) label += (label.empty() ? "" : "; ") + model::action_text(m, from, a);
@@ -88,7 +91,8 @@ void write(const model::ObjectSortingModel& m, const Digraph& g,
       out, g,
       [&](std::ostream& os, std::size_t v) {
         std::string attrs = fmt::format("label=\"{}\"", label_of(states[v]));
-        if (std::find(starts.begin(), starts.end(), states[v]) != starts.end()) attrs += ",shape=box";
+        if (std::find(starts.begin(), starts.end(), states[v]) != starts.end())
+          attrs += ",shape=box";
         if (m.is_valid_end(states[v])) attrs += ",peripheries=2";
         if (on_path.count(bytes_of(m, states[v])) != 0) attrs += ",color=red,fontcolor=red";
         if (faint.count(v) != 0) attrs += ",color=gray,fontcolor=gray";
@@ -113,8 +117,8 @@ void write_dot(const model::ObjectSortingModel& m, const checker::Graph& graph,
     for (std::size_t i = 0; i < counterexample->states.size(); ++i) {
       on_path.insert(bytes_of(m, counterexample->states[i]));
       if (i > 0)
-        path_arcs.insert({bytes_of(m, counterexample->states[i - 1]),
-                          bytes_of(m, counterexample->states[i])});
+        path_arcs.insert(
+            {bytes_of(m, counterexample->states[i - 1]), bytes_of(m, counterexample->states[i])});
     }
   for (const auto& arc : graph.arcs)
     boost::add_edge(arc.from, arc.to,

@@ -28,9 +28,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> strategy_choices{"all"};
   for (const auto& s : model::AllStrategySets::tables) strategy_choices.emplace_back(s.name);
   check
-      ->add_option("--strategy", req.strategy,
-                   "strategy set: " + model::strategy_names() +
-                       ", or all (one table comparing every set)")
+      ->add_option(
+          "--strategy", req.strategy,
+          "strategy set: " + model::strategy_names() + ", or all (one table comparing every set)")
       ->check(CLI::IsMember(strategy_choices))
       ->capture_default_str();
   check->add_option("--semantics", req.semantics, "sync|async")
@@ -73,11 +73,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   check->add_option("--time-limit", req.time_limit, "stop after this many seconds: incomplete")
       ->check(CLI::PositiveNumber);
-  check->add_option("--memory-limit", req.memory_limit_mb,
-                    "stop at this resident memory (MB): incomplete")
+  check
+      ->add_option("--memory-limit", req.memory_limit_mb,
+                   "stop at this resident memory (MB): incomplete")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
-  check->add_option("--inbox-capacity", req.inbox_capacity,
-                    "messages in flight to one agent (default: scenario's)")
+  check
+      ->add_option("--inbox-capacity", req.inbox_capacity,
+                   "messages in flight to one agent (default: scenario's)")
       ->check(CLI::Range(1, 1'000'000));
   check->add_option("--trace", req.trace_file,
                     "write the readable counterexample here (default stdout)");
@@ -165,25 +167,32 @@ int main(int argc, char** argv) {
   simulate->add_option("--semantics", sim.semantics, "sync|async")
       ->check(CLI::IsMember({"sync", "async"}))
       ->capture_default_str();
-  simulate->add_option("--latency", sim.latency, "sync only: messages arrive 1..D units after sending")
+  simulate
+      ->add_option("--latency", sim.latency, "sync only: messages arrive 1..D units after sending")
       ->check(CLI::Range(1, 255))
       ->capture_default_str();
-  simulate->add_option("--variant", sim.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
+  simulate
+      ->add_option("--variant", sim.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
       ->take_all()
       ->allow_extra_args(false);
   simulate->add_option("--property", sim.properties, "comma list of property groups, or all")
       ->capture_default_str();
   simulate->add_option("--runs", sim.runs, "runs per scenario (per point of a random family)")
       ->capture_default_str();
-  simulate->add_option("--seed", sim.seed, "the seed every draw derives from")->capture_default_str();
-  simulate->add_option("--threads", sim.threads, "worker threads (0 = all cores); output does not depend on it")
+  simulate->add_option("--seed", sim.seed, "the seed every draw derives from")
+      ->capture_default_str();
+  simulate
+      ->add_option("--threads", sim.threads,
+                   "worker threads (0 = all cores); output does not depend on it")
       ->capture_default_str();
   simulate->add_option("--max-steps", sim.max_steps, "steps per run before it is cut (no verdict)")
       ->capture_default_str();
   simulate->add_option("--csv", sim.csv_file, "write one row per run here");
-  simulate->add_option("--out", sim.out_dir, "where traces of violating runs go")->capture_default_str();
-  simulate->add_option("--max-traces", sim.max_traces,
-                       "traces written: those of the first violating runs in (point, run, set) order")
+  simulate->add_option("--out", sim.out_dir, "where traces of violating runs go")
+      ->capture_default_str();
+  simulate
+      ->add_option("--max-traces", sim.max_traces,
+                   "traces written: those of the first violating runs in (point, run, set) order")
       ->capture_default_str();
   simulate->add_flag("--json", sim.json, "print the summary as one JSON object");
   bool sim_quiet = false;
@@ -201,7 +210,8 @@ int main(int argc, char** argv) {
   auto* variants = app.add_subcommand(
       "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
 
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) sub->footer(exit_status);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    sub->footer(exit_status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

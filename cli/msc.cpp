@@ -43,16 +43,16 @@ struct Arrow {
 
 }  // namespace
 
-std::string msc_svg(const Model& m, const Path& path, const std::string& title) {
+std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& title) {
+  const Path& path = run.path;
   const int agents = m.world().agent_count();
   const std::size_t steps = path.actions.size();
   // Replay with logs: who sent what in which step, and who received what.
   std::vector<Arrow> arrows;
   std::map<std::pair<model::AgentId, model::AgentId>, std::vector<std::size_t>> pending;
   std::vector<std::vector<std::pair<int, std::string>>> entered(steps + 1);  // (agent, phase)
-  model::StepLog log;
   for (std::size_t i = 0; i < steps; ++i) {
-    (void)m.next_state_logged(path.states[i], path.actions[i], log);
+    const model::StepLog& log = run.logs[i];
     // Deliveries first: a message is received after it was sent, never in the same step.
     for (std::size_t a = 0; a < log.agents.size(); ++a)
       for (const auto& e : log.agents[a].received) {
@@ -104,10 +104,10 @@ std::string msc_svg(const Model& m, const Path& path, const std::string& title) 
     const int x1 = x_of(arrow.e.from), x2 = x_of(arrow.e.to);
     const int y1 = y_of(arrow.sent) - row / 3;
     const int y2 = arrow.delivered != 0 ? y_of(arrow.delivered) - row / 3 : bottom;
-    const std::string label =
-        arrow.e.object == model::no_object
-            ? std::string(model::paper_name(arrow.e.kind))
-            : fmt::format("{} {}", model::paper_name(arrow.e.kind), model::object_name(arrow.e.object));
+    const std::string label = arrow.e.object == model::no_object
+                                  ? std::string(model::paper_name(arrow.e.kind))
+                                  : fmt::format("{} {}", model::paper_name(arrow.e.kind),
+                                                model::object_name(arrow.e.object));
     svg += fmt::format(
         "<g><title>{} -&gt; {}: {}{}</title><line class=\"message\" x1=\"{}\" y1=\"{}\" "
         "x2=\"{}\" y2=\"{}\" stroke=\"#333\" marker-end=\"url(#head)\"{}/></g>\n",
@@ -131,9 +131,10 @@ std::string msc_svg(const Model& m, const Path& path, const std::string& title) 
   // The end: a deadlock's waiting agents, each with the object it waits at.
   const auto& last = path.states.back();
   if (properties::is_paper_deadlock(last)) {
-    svg += fmt::format("<text x=\"10\" y=\"{}\" fill=\"#b00\" font-weight=\"bold\">deadlock: "
-                       "every agent waits, nothing in flight</text>\n",
-                       bottom + 40);
+    svg += fmt::format(
+        "<text x=\"10\" y=\"{}\" fill=\"#b00\" font-weight=\"bold\">deadlock: "
+        "every agent waits, nothing in flight</text>\n",
+        bottom + 40);
     for (int a = 0; a < agents; ++a)
       svg += fmt::format(
           "<rect class=\"waiting\" x=\"{}\" y=\"{}\" width=\"80\" height=\"18\" fill=\"none\" "

@@ -12,6 +12,6 @@ namespace sortcheck::cli {
 
 /// The chart of `path`, a self-contained SVG document. Lifelines are `<line class="lifeline">`
 /// and messages `<line class="message">`, so a reader (or a test) can count them.
-[[nodiscard]] std::string msc_svg(const Model& m, const Path& path, const std::string& title);
+[[nodiscard]] std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& title);
 
 }  // namespace sortcheck::cli

@@ -96,8 +96,7 @@ struct Illegal : std::runtime_error {
 }
 
 [[nodiscard]] int replay(const std::string& file, std::ostream& out,
-                         std::span<const model::StrategyTable> extra,
-                         const std::string& under) {
+                         std::span<const model::StrategyTable> extra, const std::string& under) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Malformed("cannot open the trace file");
   json root;
@@ -111,10 +110,10 @@ struct Illegal : std::runtime_error {
   if (const auto version =
           field(root, "version", json::value_t::number_integer, "trace").get<long long>();
       version != trace_version)
-    throw Malformed(version == 1 ? "a trace of version 1, whose states are encoded as this "
-                                   "version no longer does: write it again with check"
-                                 : fmt::format("not a sortcheck trace of version {}",
-                                               trace_version));
+    throw Malformed(version == 1
+                        ? "a trace of version 1, whose states are encoded as this "
+                          "version no longer does: write it again with check"
+                        : fmt::format("not a sortcheck trace of version {}", trace_version));
   const json& scenario = field(root, "scenario", json::value_t::object, "trace");
   const auto scenario_file =
       field(scenario, "file", json::value_t::string, "scenario").get<std::string>();
@@ -150,13 +149,14 @@ struct Illegal : std::runtime_error {
   if (root.contains("readings"))
     for (const auto& [key, value] :
          field(root, "readings", json::value_t::object, "trace").items()) {
-      if (!value.is_string()) throw Malformed(fmt::format("trace: readings.{} must be a string", key));
+      if (!value.is_string())
+        throw Malformed(fmt::format("trace: readings.{} must be a string", key));
       if (const std::string error = model::set_variant(readings, key, value.get<std::string>());
           !error.empty())
         throw Malformed("trace: readings: " + error);
     }
-  if (readings.detection != (detection == "probe" ? model::DetectionMode::Probe
-                                                  : model::DetectionMode::Timeout))
+  if (readings.detection !=
+      (detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout))
     throw Malformed("trace: detection and readings.detection differ");
   // --strategy X: the same schedule under another set (Lin & Hsu §4: does the scheme
   // remove this counterexample?).
@@ -210,7 +210,8 @@ struct Illegal : std::runtime_error {
     path.actions.push_back(a);
     if (field(steps[i], "state", json::value_t::string, where).get<std::string>() !=
         hex_of(m, path.states.back())) {
-      if (under.empty()) throw Illegal(where + ": the recorded state differs from the model's successor");
+      if (under.empty())
+        throw Illegal(where + ": the recorded state differs from the model's successor");
       if (!differs) differs = i + 1;
     }
   }
@@ -219,7 +220,7 @@ struct Illegal : std::runtime_error {
                                    : std::string();
   const auto* p = properties::find(property);
   const std::optional<bool> still = violates(m, property, path.states.back());
-  out << readable_trace(m, path,
+  out << readable_trace(m, record(m, path),
                         {.scenario_file = scenario_file,
                          .scenario_text = text,
                          .property = property,

@@ -272,17 +272,20 @@ RandomFamily Loader::load_random(const toml::table& root) const {
     if (!v) fail(*name, "name must be a string");
     f.name = *v;
   }
-  const toml::table& g = table_at(*this, required(root, "generate", "the random family"), "generate");
+  const toml::table& g =
+      table_at(*this, required(root, "generate", "the random family"), "generate");
   only_keys(g, {"width", "height", "agents", "objects", "agents_needed", "to"}, "[generate]");
   model::GenerateSpec spec;
-  spec.width = static_cast<int>(integer(required(g, "width", "[generate]"), "generate.width", 1, max_cells));
-  spec.height =
-      static_cast<int>(integer(required(g, "height", "[generate]"), "generate.height", 1, max_cells));
+  spec.width =
+      static_cast<int>(integer(required(g, "width", "[generate]"), "generate.width", 1, max_cells));
+  spec.height = static_cast<int>(
+      integer(required(g, "height", "[generate]"), "generate.height", 1, max_cells));
   if (static_cast<long>(spec.width) * spec.height > max_cells)
     fail(g, fmt::format("the area has {} cells; at most {} are supported",
                         static_cast<long>(spec.width) * spec.height, max_cells));
   const auto agents = axis(required(g, "agents", "[generate]"), "generate.agents", 1, max_agents);
-  const auto objects = axis(required(g, "objects", "[generate]"), "generate.objects", 0, max_objects);
+  const auto objects =
+      axis(required(g, "objects", "[generate]"), "generate.objects", 0, max_objects);
   if (const toml::node* need = g.get("agents_needed")) {
     const auto v = integers(*need, "generate.agents_needed", 2);
     if (v[0] < 1 || v[0] > v[1])
@@ -306,7 +309,8 @@ RandomFamily Loader::load_random(const toml::table& root) const {
       fail(required(g, "agents", "[generate]"), e.what());
     }
     if (spec.need_min > n)
-      fail(g, fmt::format("generate.agents_needed starts at {}, more than N = {}", spec.need_min, n));
+      fail(g,
+           fmt::format("generate.agents_needed starts at {}, more than N = {}", spec.need_min, n));
     for (const int m : objects) {
       if (m > static_cast<long>(spec.width) * spec.height - (spec.to ? 1 : 0))
         fail(required(g, "objects", "[generate]"),

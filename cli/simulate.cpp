@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <ostream>
+#include <sstream>
 #include <thread>
 
 #include "checker/simulator.hpp"
@@ -121,8 +121,8 @@ struct Plan {
 }
 
 /// The scenario a random family draws for point p, run r: `simulate`'s and `generate`'s.
-[[nodiscard]] model::Scenario drawn(const RandomFamily& family, std::uint64_t seed,
-                                    std::uint64_t p, std::uint64_t r) {
+[[nodiscard]] model::Scenario drawn(const RandomFamily& family, std::uint64_t seed, std::uint64_t p,
+                                    std::uint64_t r) {
   checker::Random rng(seed, stream(p, r, 0));
   model::Scenario s = model::generate_scenario(family.points[p], rng);
   s.name = fmt::format("{}-r{}", s.name, r);
@@ -140,9 +140,11 @@ struct Plan {
                                       const model::Scenario& scenario, const RunResult& run,
                                       const RunRecord& rec) {
   std::filesystem::create_directories(plan.req.out_dir);
-  std::string name = plan.source.scenario ? fmt::format("{}.r{}", scenario.name, rec.run) : scenario.name;
+  std::string name =
+      plan.source.scenario ? fmt::format("{}.r{}", scenario.name, rec.run) : scenario.name;
   for (char& c : name)
-    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '-' && c != '.' && c != '_') c = '_';
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0 && c != '-' && c != '.' && c != '_')
+      c = '_';
   const std::string stem =
       fmt::format("{}/{}.{}", plan.req.out_dir, name, plan.strategies[rec.strategy].table.name);
   std::string scenario_file = plan.req.input;
@@ -174,7 +176,8 @@ struct Plan {
   // Every agent and object at every step, unless that would pass a few million entries.
   const bool full = (scenario.subareas.size() + scenario.objects.size()) * path.actions.size() <=
                     full_trace_entries;
-  write_file(file, json_trace(m, path, header, run.initial, full).dump(1) + "\n");
+  const nlohmann::json trace = json_trace(m, record(m, std::move(path)), header, run.initial, full);
+  write_file(file, trace.dump(1) + "\n");
   return file;
 }
 
@@ -259,14 +262,15 @@ struct Spread {
 class ProgressBar {
  public:
   ProgressBar(bool on, std::uint64_t total)
-      : on_(on && isatty(STDERR_FILENO) != 0), total_(total),
+      : on_(on && isatty(STDERR_FILENO) != 0),
+        total_(total),
         start_(std::chrono::steady_clock::now()) {}
   void show(std::uint64_t done) const {
     if (!on_) return;
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = done == 0 ? 0 : seconds * static_cast<double>(total_ - done) /
-                                           static_cast<double>(done);
+    const double eta =
+        done == 0 ? 0 : seconds * static_cast<double>(total_ - done) / static_cast<double>(done);
     const auto filled = static_cast<std::size_t>(30 * done / std::max<std::uint64_t>(total_, 1));
     std::fprintf(stderr, "\rsimulate: [%-30s] %llu/%llu runs, %.0fs, ETA %.0fs ",
                  std::string(filled, '=').c_str(), static_cast<unsigned long long>(done),
@@ -285,12 +289,13 @@ class ProgressBar {
 void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRecord>& records,
                    const std::vector<std::pair<int, int>>& sizes, double seconds,
                    unsigned threads) {
-  const auto count = [&](auto pred) {
-    return std::count_if(records.begin(), records.end(), pred);
-  };
-  const auto violated = count([](const RunRecord& r) { return r.end == checker::RunEnd::Violated; });
+  const auto count = [&](auto pred) { return std::count_if(records.begin(), records.end(), pred); };
+  const auto violated =
+      count([](const RunRecord& r) { return r.end == checker::RunEnd::Violated; });
   const auto cut = count([](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
-  const std::string result = violated > 0 ? "violated" : cut > 0 ? "incomplete" : "no violation found";
+  const std::string result = violated > 0 ? "violated"
+                             : cut > 0    ? "incomplete"
+                                          : "no violation found";
   nlohmann::json j = {{"result", result},
                       {"runs", records.size()},
                       {"points", plan.source.points()},
@@ -309,7 +314,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     for (const auto& r : records)
       if (r.strategy == k) mine.push_back(&r);
     const auto n_of = [&](checker::RunEnd e) {
-      return std::count_if(mine.begin(), mine.end(), [&](const RunRecord* r) { return r->end == e; });
+      return std::count_if(mine.begin(), mine.end(),
+                           [&](const RunRecord* r) { return r->end == e; });
     };
     std::vector<double> times;
     model::MessageTally total{};
@@ -370,11 +376,11 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   for (const auto& l : lines) out << l << "\n";
   out << fmt::format("threads: {}\nseconds: {:.3f}\n", threads, seconds);
   if (violated > 0)
-    out << fmt::format("traces: {} of {} violating runs in {} (replay each with 'sortcheck "
-                       "replay'; --max-traces sets how many)\n",
-                       std::min<std::uint64_t>(static_cast<std::uint64_t>(violated),
-                                               plan.req.max_traces),
-                       violated, plan.req.out_dir);
+    out << fmt::format(
+        "traces: {} of {} violating runs in {} (replay each with 'sortcheck "
+        "replay'; --max-traces sets how many)\n",
+        std::min<std::uint64_t>(static_cast<std::uint64_t>(violated), plan.req.max_traces),
+        violated, plan.req.out_dir);
   out << "note: random runs show violations; finding none is evidence, not proof\n";
 }
 
@@ -413,14 +419,16 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   plan.selection = properties::select(req.properties);
   if (std::find(plan.selection.groups.begin(), plan.selection.groups.end(), "termination") !=
       plan.selection.groups.end()) {
-    err << "note: termination is a claim about every run; a random run cannot show it, not checked\n";
+    err << "note: termination is a claim about every run; a random run cannot show it, not "
+           "checked\n";
     plan.selection.drop({"termination"});
   }
   if (plan.semantics == model::Semantics::Async && !plan.selection.sync_only().empty()) {
     if (!plan.selection.all)
-      throw UsageError(fmt::format("--property {}: read off the sync clock, these claims do not "
-                                   "apply under async",
-                                   fmt::join(plan.selection.sync_only(), ", ")));
+      throw UsageError(
+          fmt::format("--property {}: read off the sync clock, these claims do not "
+                      "apply under async",
+                      fmt::join(plan.selection.sync_only(), ", ")));
     plan.selection.drop(plan.selection.sync_only());
   }
   // Every point's first scenario builds a model per set: bad readings and scenarios fail

@@ -20,13 +20,13 @@ struct SimulateRequest {
   int latency = 1;
   std::vector<std::string> variants;  ///< KEY=VALUE, over the file's [variants].
   std::string properties = "safety,stuck";
-  std::uint64_t runs = 100;   ///< Per point of the family (per scenario).
+  std::uint64_t runs = 100;  ///< Per point of the family (per scenario).
   std::uint64_t seed = 1;
-  unsigned threads = 0;       ///< 0 = all cores. The output does not depend on it.
-  std::uint64_t max_steps = 1'000'000;  ///< Per run; a run cut there has no verdict.
-  std::string csv_file;                 ///< "" = none; else one row per run.
-  std::string out_dir = "simulate-out"; ///< Traces of violating runs (and their scenarios).
-  std::uint64_t max_traces = 10;        ///< Traces written: the first violating runs.
+  unsigned threads = 0;                  ///< 0 = all cores. The output does not depend on it.
+  std::uint64_t max_steps = 1'000'000;   ///< Per run; a run cut there has no verdict.
+  std::string csv_file;                  ///< "" = none; else one row per run.
+  std::string out_dir = "simulate-out";  ///< Traces of violating runs (and their scenarios).
+  std::uint64_t max_traces = 10;         ///< Traces written: the first violating runs.
   bool json = false;
   bool progress = true;
 };
@@ -45,6 +45,7 @@ struct GenerateRequest {
   std::uint64_t seed = 1;
   std::string out_dir = "generated";
 };
-[[nodiscard]] int run_generate(const GenerateRequest& request, std::ostream& out, std::ostream& err);
+[[nodiscard]] int run_generate(const GenerateRequest& request, std::ostream& out,
+                               std::ostream& err);
 
 }  // namespace sortcheck::cli

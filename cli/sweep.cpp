@@ -59,13 +59,14 @@ template <class Label>
       std::vector<std::string> holds, fails, open;
       for (const Cell& c : cells) {
         if (c.strategy != s || c.property != p) continue;
-        auto& into = c.verdict() == Verdict::Holds       ? holds
+        auto& into = c.verdict() == Verdict::Holds      ? holds
                      : c.verdict() == Verdict::Violated ? fails
                                                         : open;
         into.push_back(label(c));
       }
-      out += fmt::format("- {} {}: holds under {}", s, p,
-                         holds.empty() ? std::string("none") : fmt::format("{}", fmt::join(holds, "; ")));
+      out += fmt::format(
+          "- {} {}: holds under {}", s, p,
+          holds.empty() ? std::string("none") : fmt::format("{}", fmt::join(holds, "; ")));
       if (!fails.empty()) out += fmt::format("; violated under {}", fmt::join(fails, "; "));
       if (!open.empty()) out += fmt::format("; incomplete under {}", fmt::join(open, "; "));
       out += "\n";
@@ -311,7 +312,8 @@ template <class Check>
       "| strategy | property | {}result | scenarios | failing | incomplete | states | seconds | "
       "smallest failing |\n",
       axis ? "reading | " : "");
-  table += axis ? "|---|---|---|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|---|---|---|\n";
+  table += axis ? "|---|---|---|---|---|---|---|---|---|---|\n"
+                : "|---|---|---|---|---|---|---|---|---|\n";
   auto label = [&](const Cell& c) {
     const std::string& l = family.readings[c.reading].label;
     return l.empty() ? std::string("defaults") : l;

@@ -25,13 +25,14 @@ namespace sortcheck::testing {
 
 /// Success if `property` (a group, e.g. "stuck", or a rule's name) is the one violated.
 [[nodiscard]] inline ::testing::AssertionResult violates(const Check& c,
-                                                        const std::string& property) {
+                                                         const std::string& property) {
   const Report r = check(c);
   if (r.verdict == Verdict::Violated &&
       (r.property == property || r.property.rfind(property + "_", 0) == 0))
     return ::testing::AssertionSuccess() << r.summary;
-  return ::testing::AssertionFailure() << "expected " << property << " violated; " << r.summary
-                                       << "\n" << r.trace;
+  return ::testing::AssertionFailure()
+         << "expected " << property << " violated; " << r.summary << "\n"
+         << r.trace;
 }
 
 }  // namespace sortcheck::testing

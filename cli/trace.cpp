@@ -133,14 +133,19 @@ std::string wait_for_summary(const Model& m, const model::WorldState& s) {
   return out;
 }
 
-MessageCounts count_messages(const Model& m, const Path& path) {
+RecordedRun record(const Model& m, Path path) {
+  RecordedRun run{.path = std::move(path), .logs = {}};
+  run.logs.resize(run.path.actions.size());
+  for (std::size_t i = 0; i < run.path.actions.size(); ++i)
+    (void)m.next_state_logged(run.path.states[i], run.path.actions[i], run.logs[i]);
+  return run;
+}
+
+MessageCounts count_messages(const RecordedRun& run) {
   MessageCounts counts{};
-  model::StepLog log;
-  for (std::size_t i = 0; i < path.actions.size(); ++i) {
-    (void)m.next_state_logged(path.states[i], path.actions[i], log);
+  for (const auto& log : run.logs)
     for (const auto& agent : log.agents)
       for (const auto& e : agent.sent) ++counts[static_cast<std::size_t>(e.kind)];
-  }
   return counts;
 }
 
@@ -156,7 +161,8 @@ std::string_view detection_name(model::DetectionMode mode) {
   return mode == model::DetectionMode::Probe ? "probe" : "timeout";
 }
 
-std::string readable_trace(const Model& m, const Path& path, const TraceHeader& header) {
+std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHeader& header) {
+  const Path& path = run.path;
   const bool sync = m.options().semantics == model::Semantics::Sync;
   const bool witness = header.property.empty();
   std::string out = witness ? std::string("shortest run to the finished task")
@@ -175,12 +181,11 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   out += fmt::format("initial state{}\n", sync ? " (t=0)" : "");
   full_state(out, m, path.states.front());
   std::vector<int> local_time(static_cast<std::size_t>(m.world().agent_count()), 0);
-  model::StepLog log;
-  MessageCounts sent{};
   for (std::size_t i = 0; i < path.actions.size(); ++i) {
     const auto& a = path.actions[i];
     const auto& before = path.states[i];
-    const auto after = m.next_state_logged(before, a, log);
+    const auto& after = path.states[i + 1];
+    const model::StepLog& log = run.logs[i];
     std::string when;
     if (sync) {
       when = fmt::format("t={}->{}", i, i + 1);
@@ -193,8 +198,6 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
     out += fmt::format("\nstep {}{}{}: {}\n", i + 1, when.empty() ? "" : "  ", when,
                        model::action_text(m, before, a));
     step_block(out, before, after, log);
-    for (const auto& agent : log.agents)
-      for (const auto& e : agent.sent) ++sent[static_cast<std::size_t>(e.kind)];
   }
   out +=
       fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
@@ -204,7 +207,7 @@ std::string readable_trace(const Model& m, const Path& path, const TraceHeader& 
   const std::string waits = wait_for_summary(m, path.states.back());
   if (!waits.empty()) out += "wait-for:\n" + waits;
   if (header.property == "deadlock") out += deadlock_persistence(m, path.states.back());
-  out += fmt::format("messages sent: {}\n", messages_text(sent));
+  out += fmt::format("messages sent: {}\n", messages_text(count_messages(run)));
   return out;
 }
 
@@ -244,12 +247,12 @@ void state_fields(const Model& m, const model::WorldState& s, bool full, nlohman
   nlohmann::json agents = nlohmann::json::array(), objects = nlohmann::json::array();
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     const auto& agent = s.agents[a];
-    agents.push_back(
-        {{"id", model::agent_name(static_cast<model::AgentId>(a))},
-         {"phase", std::string(model::paper_name(agent.phase))},
-         {"cell", cell_json(agent.pos)},
-         {"object", agent.object == model::no_object ? nlohmann::json(nullptr)
-                                                     : nlohmann::json(model::object_name(agent.object))}});
+    agents.push_back({{"id", model::agent_name(static_cast<model::AgentId>(a))},
+                      {"phase", std::string(model::paper_name(agent.phase))},
+                      {"cell", cell_json(agent.pos)},
+                      {"object", agent.object == model::no_object
+                                     ? nlohmann::json(nullptr)
+                                     : nlohmann::json(model::object_name(agent.object))}});
   }
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     objects.push_back({{"id", model::object_name(static_cast<model::ObjectId>(o))},
@@ -269,17 +272,17 @@ void state_fields(const Model& m, const model::WorldState& s, bool full, nlohman
 
 }  // namespace
 
-nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
+nlohmann::json json_trace(const Model& m, const RecordedRun& run, const TraceHeader& header,
                           std::uint32_t initial_index, bool full) {
+  const Path& path = run.path;
   const bool sync = m.options().semantics == model::Semantics::Sync;
   nlohmann::json steps = nlohmann::json::array();
   std::vector<std::uint8_t> bytes;
-  model::StepLog log;
   for (std::size_t i = 0; i < path.actions.size(); ++i) {
     const auto& a = path.actions[i];
+    const model::StepLog& log = run.logs[i];
     bytes.clear();
     m.encode(path.states[i + 1], bytes);
-    (void)m.next_state_logged(path.states[i], a, log);
     nlohmann::json sent = nlohmann::json::array(), received = nlohmann::json::array(),
                    decisions = nlohmann::json::array();
     for (std::size_t agent = 0; agent < log.agents.size(); ++agent) {
@@ -290,22 +293,22 @@ nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& h
                              {"module", log.agents[agent].module},
                              {"note", note}});
     }
-    nlohmann::json step = {
-        {"action",
-         {{"kind", model::kind_name(a.kind)},
-          {"agent", a.agent},
-          {"peer", a.peer},
-          {"choices", a.choices}}},
-        {"text", model::action_text(m, path.states[i], a)},
-        // Sync: the time unit the step ends; async: the step's number.
-        {"time", i + 1},
-        {"actor", a.kind == model::ActionKind::Tick    ? nlohmann::json("all")
-                  : a.kind == model::ActionKind::Carry ? nlohmann::json(model::object_name(a.agent))
-                                                       : nlohmann::json(model::agent_name(a.agent))},
-        {"sent", sent},
-        {"received", received},
-        {"decisions", decisions},
-        {"state", hex(bytes)}};
+    nlohmann::json step = {{"action",
+                            {{"kind", model::kind_name(a.kind)},
+                             {"agent", a.agent},
+                             {"peer", a.peer},
+                             {"choices", a.choices}}},
+                           {"text", model::action_text(m, path.states[i], a)},
+                           // Sync: the time unit the step ends; async: the step's number.
+                           {"time", i + 1},
+                           {"actor", a.kind == model::ActionKind::Tick ? nlohmann::json("all")
+                                     : a.kind == model::ActionKind::Carry
+                                         ? nlohmann::json(model::object_name(a.agent))
+                                         : nlohmann::json(model::agent_name(a.agent))},
+                           {"sent", sent},
+                           {"received", received},
+                           {"decisions", decisions},
+                           {"state", hex(bytes)}};
     state_fields(m, path.states[i + 1], full, step);
     steps.push_back(std::move(step));
   }

@@ -27,10 +27,20 @@ struct TraceHeader {
   std::string detail;                      ///< How a whole-graph property failed.
 };
 
+/// A run as every output reads it, executed once: its path and, per step, what happened in
+/// it (who acted, in which module, the states entered, messages in and out, decisions).
+struct RecordedRun {
+  Path path;
+  std::vector<model::StepLog> logs;  ///< logs[i] is step i + 1's.
+};
+
+/// Re-executes `path` once with logs.
+[[nodiscard]] RecordedRun record(const Model& m, Path path);
+
 /// The readable trace: the initial state in full, one block per step in the paper's
 /// vocabulary, then the final state, the failing property and, for a deadlock, the
 /// wait-for summary.
-[[nodiscard]] std::string readable_trace(const Model& m, const Path& path,
+[[nodiscard]] std::string readable_trace(const Model& m, const RecordedRun& run,
                                          const TraceHeader& header);
 
 /// The JSON trace format's version. 2: states encoded in one part per agent
@@ -41,12 +51,13 @@ inline constexpr int trace_version = 2;
 /// action, who acted, the messages sent and received, the decisions, the state as data and
 /// its encoding (hex), which `replay` checks. `full = false` leaves each step's agents and
 /// objects out (the initial state keeps them): for long runs of many agents.
-[[nodiscard]] nlohmann::json json_trace(const Model& m, const Path& path, const TraceHeader& header,
-                                        std::uint32_t initial_index, bool full = true);
+[[nodiscard]] nlohmann::json json_trace(const Model& m, const RecordedRun& run,
+                                        const TraceHeader& header, std::uint32_t initial_index,
+                                        bool full = true);
 
 /// Messages sent along `path`, by kind (MessageKind order).
 using MessageCounts = std::array<std::uint64_t, model::message_kind_count>;
-[[nodiscard]] MessageCounts count_messages(const Model& m, const Path& path);
+[[nodiscard]] MessageCounts count_messages(const RecordedRun& run);
 
 /// "help 2, will-help 2, ..." with every kind, zeros included, so runs compare line by line.
 [[nodiscard]] std::string messages_text(const MessageCounts& counts);

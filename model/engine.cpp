@@ -92,8 +92,7 @@ void Engine::set_sub_fin(AgentId a, AgentId finished) {
   s_.sub_fin[a * world_.sub_fin_words() + finished / 64] |= std::uint64_t{1} << (finished % 64);
 }
 
-LocalView local_view(const World& world, const Readings& readings, const WorldState& s,
-                     AgentId a) {
+LocalView local_view(const World& world, const Readings& readings, const WorldState& s, AgentId a) {
   const AgentState& me = s.agents[a];
   LocalView v{.self = a,
               .phase = me.phase,
@@ -115,7 +114,8 @@ LocalView Engine::view_of(AgentId a) const {
   if (readings_.sorted_sequence == SortedSequence::Kept && s_.monitors.tracks_batches()) {
     found_.clear();
     for (int o = 0; o < world_.object_count(); ++o)
-      if (s_.monitors.found_batch[o] > 0) found_.push_back(request_for(a, static_cast<ObjectId>(o)));
+      if (s_.monitors.found_batch[o] > 0)
+        found_.push_back(request_for(a, static_cast<ObjectId>(o)));
     v.found_large = found_;
   }
   return v;
@@ -173,7 +173,8 @@ void Engine::receive(const Envelope& e) {
       if (me.phase != Phase::Finish) hold_help(e.to, e.object);
       break;
     case MessageKind::Accept:
-      if (is_waiting(me.phase) && me.offered == e.object) return accepted_keeping_place(e.to, e.object);
+      if (is_waiting(me.phase) && me.offered == e.object)
+        return accepted_keeping_place(e.to, e.object);
       if (!is_reply(me.phase) || me.object != e.object) return unexpected(e);
       enter(e.to, me.phase == Phase::IReply ? Phase::IHelping : Phase::Helping);
       break;
@@ -537,8 +538,8 @@ bool Engine::carry(ObjectId o) {
 
 // ---- one agent's time unit -------------------------------------------------------------
 
-bool Engine::may_step(const World& world, const StrategyTable& strategies,
-                      const Readings& readings, const WorldState& s, AgentId a) {
+bool Engine::may_step(const World& world, const StrategyTable& strategies, const Readings& readings,
+                      const WorldState& s, AgentId a) {
   // `step` without its effects, up to select-help: the conditions under which it acts.
   const AgentState& me = s.agents[a];
   switch (me.phase) {
@@ -567,7 +568,8 @@ bool Engine::may_step(const World& world, const StrategyTable& strategies,
       (me.own != no_object && !is_waiting(me.phase)))
     return false;
   const auto it = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{a, 0});
-  return it != s.held.end() && it->agent == a && strategies.when_help(local_view(world, readings, s, a));
+  return it != s.held.end() && it->agent == a &&
+         strategies.when_help(local_view(world, readings, s, a));
 }
 
 bool Engine::step(AgentId a) {

@@ -1,11 +1,11 @@
 #include "model/generator.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace sortcheck::model {
 
@@ -35,8 +35,8 @@ std::vector<Rect> tile_area(int width, int height, int agents) {
     const int r = agents / c;
     if (c > width || r > height) continue;
     // How far a subarea is from square, as a ratio of its sides.
-    const double skew = std::abs(std::log((static_cast<double>(width) / c) /
-                                          (static_cast<double>(height) / r)));
+    const double skew =
+        std::abs(std::log((static_cast<double>(width) / c) / (static_cast<double>(height) / r)));
     if (best_c == 0 || skew < best) {
       best_c = c;
       best = skew;
@@ -63,15 +63,15 @@ Scenario generate_scenario(const GenerateSpec& spec, checker::Random& rng) {
   const int cells = spec.width * spec.height;
   const int free_cells = cells - (spec.to ? 1 : 0);
   if (spec.objects < 0 || spec.objects > free_cells)
-    throw std::invalid_argument(fmt::format("{} objects do not fit on the {} free cells",
-                                            spec.objects, free_cells));
+    throw std::invalid_argument(
+        fmt::format("{} objects do not fit on the {} free cells", spec.objects, free_cells));
   if (cells < 2 && !spec.to && spec.objects > 0)
     throw std::invalid_argument("an object needs a destination other than its own cell");
   const int need_max = std::min(spec.need_max, spec.agents);
   if (spec.need_min < 1 || spec.need_min > need_max)
-    throw std::invalid_argument(fmt::format(
-        "agents_needed [{}, {}] leaves no n_i between 1 and N = {}", spec.need_min, spec.need_max,
-        spec.agents));
+    throw std::invalid_argument(
+        fmt::format("agents_needed [{}, {}] leaves no n_i between 1 and N = {}", spec.need_min,
+                    spec.need_max, spec.agents));
   // Distinct cells, uniform: the first M of a partial Fisher-Yates shuffle.
   std::vector<int> order(static_cast<std::size_t>(cells));
   std::iota(order.begin(), order.end(), 0);
@@ -92,8 +92,7 @@ Scenario generate_scenario(const GenerateSpec& spec, checker::Random& rng) {
       if (d >= at) ++d;
       to = {d % spec.width, d / spec.width};
     }
-    s.objects.push_back(
-        {cell, to, static_cast<int>(rng.between(spec.need_min, need_max))});
+    s.objects.push_back({cell, to, static_cast<int>(rng.between(spec.need_min, need_max))});
   }
   return s;
 }

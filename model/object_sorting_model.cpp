@@ -1,10 +1,10 @@
 #include "model/object_sorting_model.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "model/engine.hpp"
 #include "model/state_codec.hpp"
@@ -165,7 +165,8 @@ void ObjectSortingModel::for_each_successor(const State& s, SuccessorVisitor vis
 }
 
 void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisitor visit) const {
-  if (a.kind == ActionKind::Step && !Engine::may_step(world_, strategies_, options_.readings, s, a.agent)) {
+  if (a.kind == ActionKind::Step &&
+      !Engine::may_step(world_, strategies_, options_.readings, s, a.agent)) {
 #ifndef NDEBUG
     OdometerChooser probe_chooser;
     State probe = s;
@@ -296,8 +297,7 @@ void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, St
     engine.receive(e);
 }
 
-void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log,
-                              MessageTally* tally) const {
+void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log, MessageTally* tally) const {
   // 1. Deliveries: a message may arrive once it has been in flight for one unit and must
   // by `latency` units; one held back holds back the later ones of its pair (FIFO).
   std::vector<Envelope> due, later;
@@ -378,7 +378,8 @@ void ObjectSortingModel::update_monitors(State& s) const {
     if (is_waiting(a.phase)) waited_on[a.object] = true;
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     if (waited_on[o]) ++w[mon.found_batch[o] - 1];
-  const auto cap = static_cast<std::uint32_t>(2 * world_.mtt());  // Lemma 1's 2MTT: beyond it no verdict changes.
+  const auto cap = static_cast<std::uint32_t>(
+      2 * world_.mtt());  // Lemma 1's 2MTT: beyond it no verdict changes.
   for (std::size_t b = 0; b < w.size(); ++b) {
     if (w[b] == 0 || mon.w_size[b] == 0 || w[b] < mon.w_size[b])
       mon.w_steady[b] = 0;  // Empty, just become non-empty, or fell: the count starts again.

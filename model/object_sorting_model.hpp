@@ -61,7 +61,7 @@ inline constexpr std::uint32_t reduction_safe_reads =
 
 struct ModelOptions {
   Semantics semantics = Semantics::Sync;
-  int latency = 1;  ///< sync only: messages arrive 1..latency time units after sending.
+  int latency = 1;    ///< sync only: messages arrive 1..latency time units after sending.
   Readings readings;  ///< The open rules of the paper (model/readings.hpp).
   /// Keep the history the timed claims need (WorldState::monitors). Adds states.
   bool monitors = false;

@@ -1,13 +1,13 @@
 #include "checker/state_store.hpp"
 
-#include "checker/chunked_array.hpp"
-#include "checker/tree_store.hpp"
-
 #include <gtest/gtest.h>
 
 #include <map>
 #include <string>
 #include <vector>
+
+#include "checker/chunked_array.hpp"
+#include "checker/tree_store.hpp"
 
 namespace sortcheck::checker {
 namespace {
@@ -89,7 +89,8 @@ TEST(TreeStore, StoresEveryCombinationOfSharedPartsExactly) {
       const Parted p = state(i);
       state_bytes += p.bytes.size();
       const auto [id, fresh] = store.insert(p.bytes, p.ends, {i == 0 ? no_state : i - 1, i % 5});
-      const auto [it, first] = expected.try_emplace(std::string(p.bytes.begin(), p.bytes.end()), static_cast<StateId>(expected.size()));
+      const auto [it, first] = expected.try_emplace(std::string(p.bytes.begin(), p.bytes.end()),
+                                                    static_cast<StateId>(expected.size()));
       ASSERT_EQ(fresh, first) << parts << " parts, state " << i;
       ASSERT_EQ(id, it->second);
     }

@@ -6,7 +6,6 @@
 
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -118,7 +117,8 @@ TEST(CheckCommand, PaperSection4DeadlocksWithExitOne) {
   EXPECT_TRUE(contains(r.out, "property: stuck\n")) << r.out;
   EXPECT_TRUE(contains(r.out, "checked: safety,stuck\n")) << r.out;
   // The paper's configuration on request, said to be permanent.
-  const auto d = run({"check", example("paper-section4.toml"), "--property", "deadlock", "--quiet"});
+  const auto d =
+      run({"check", example("paper-section4.toml"), "--property", "deadlock", "--quiet"});
   EXPECT_EQ(d.exit, 1) << d.err;
   EXPECT_TRUE(contains(d.out, "the deadlock is permanent: no agent can act (stuck)\n")) << d.out;
 }
@@ -233,13 +233,13 @@ TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
   EXPECT_TRUE(contains(dot, "digraph")) << dot;
   EXPECT_TRUE(contains(dot, "6[label=")) << dot;  // The 7 states of the §4 run, 0..6.
   EXPECT_FALSE(contains(dot, "7[label=")) << dot;
-  EXPECT_TRUE(contains(dot, "color=red")) << dot;  // The counterexample.
+  EXPECT_TRUE(contains(dot, "color=red")) << dot;                      // The counterexample.
   EXPECT_TRUE(contains(dot, "->1 [label=\"tick\",color=red")) << dot;  // Arcs name their action.
-  EXPECT_TRUE(contains(dot, "in flight: help o1 r1->r2")) << dot;  // Nodes, their messages.
+  EXPECT_TRUE(contains(dot, "in flight: help o1 r1->r2")) << dot;      // Nodes, their messages.
   // Too large to draw: the run found (here a shortest finishing run) and its neighbours.
   const auto big = temp_dir() / "big.dot";
-  const auto async = run({"check", example("single-large.toml"), "--semantics", "async",
-                          "--reduce", "none", "--graph", big.string(), "--quiet"});
+  const auto async = run({"check", example("single-large.toml"), "--semantics", "async", "--reduce",
+                          "none", "--graph", big.string(), "--quiet"});
   EXPECT_EQ(async.exit, 0) << async.err;
   EXPECT_TRUE(contains(async.err, "the shortest finishing run and the states one action from it"))
       << async.err;
@@ -251,13 +251,13 @@ TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
 
 TEST(CheckCommand, ReductionIsNamedRefusedWhereItCannotHoldAndAudited) {
   // Async: por by default, named in the summary; --audit agrees with the unreduced search.
-  const auto por = run({"check", example("single-large.toml"), "--semantics", "async",
-                        "--audit", "--json", "--quiet"});
+  const auto por = run({"check", example("single-large.toml"), "--semantics", "async", "--audit",
+                        "--json", "--quiet"});
   EXPECT_EQ(por.exit, 0) << por.err;
   EXPECT_TRUE(contains(por.out, R"("reduction":"por")")) << por.out;
   EXPECT_TRUE(contains(por.out, R"("result":"agrees")")) << por.out;
-  const auto none = run({"check", example("single-large.toml"), "--semantics", "async",
-                         "--reduce", "none", "--quiet"});
+  const auto none = run({"check", example("single-large.toml"), "--semantics", "async", "--reduce",
+                         "none", "--quiet"});
   EXPECT_TRUE(contains(none.out, "reduction: none")) << none.out;
   // Sync has nothing to reduce; timed claims are not preserved: both refused, exit 2.
   const auto sync = run({"check", example("paper-section4.toml"), "--reduce", "por", "--quiet"});
@@ -276,10 +276,10 @@ TEST(CheckCommand, ReductionIsNamedRefusedWhereItCannotHoldAndAudited) {
 
 TEST(CheckCommand, ThreadsAreReportedAndGiveTheSameCounts) {
   for (const char* reduce : {"none", "por"}) {
-    const auto one = run({"check", example("single-large.toml"), "--semantics", "async",
-                          "--reduce", reduce, "--threads", "1", "--json", "--quiet"});
-    const auto two = run({"check", example("single-large.toml"), "--semantics", "async",
-                          "--reduce", reduce, "--threads", "2", "--json", "--quiet"});
+    const auto one = run({"check", example("single-large.toml"), "--semantics", "async", "--reduce",
+                          reduce, "--threads", "1", "--json", "--quiet"});
+    const auto two = run({"check", example("single-large.toml"), "--semantics", "async", "--reduce",
+                          reduce, "--threads", "2", "--json", "--quiet"});
     EXPECT_EQ(one.exit, 0) << one.err;
     EXPECT_EQ(two.exit, 0) << two.err;
     EXPECT_EQ(last_line_json(one.out)["threads"], 1);
@@ -293,8 +293,8 @@ TEST(CheckCommand, ThreadsAreReportedAndGiveTheSameCounts) {
   EXPECT_EQ(deadlock.exit, 1) << deadlock.err;
   EXPECT_TRUE(contains(deadlock.out, "replay: ok")) << deadlock.out;
   // DFS explores on one thread, and says so when more were asked.
-  const auto dfs = run({"check", example("small-objects.toml"), "--search", "dfs", "--threads",
-                        "2", "--json", "--quiet"});
+  const auto dfs = run({"check", example("small-objects.toml"), "--search", "dfs", "--threads", "2",
+                        "--json", "--quiet"});
   EXPECT_EQ(last_line_json(dfs.out)["threads"], 1);
   EXPECT_TRUE(contains(dfs.err, "one thread")) << dfs.err;
 }
@@ -303,9 +303,9 @@ TEST(CheckCommand, MemoryLimitHoldsInTheTerminationPhase) {
   // The search itself fits in 40 MB (about 24 MB); with the graph analysis on top it would
   // not (about 30 MB peak unbounded, estimated higher): the whole space is explored, then
   // the run stops before the analysis, incomplete, never holds.
-  const auto r = run({"check", example("single-large.toml"), "--semantics", "async", "--strategy",
-                      "detection", "--property", "termination", "--memory-limit", "40",
-                      "--json", "--quiet"});
+  const auto r =
+      run({"check", example("single-large.toml"), "--semantics", "async", "--strategy", "detection",
+           "--property", "termination", "--memory-limit", "40", "--json", "--quiet"});
   EXPECT_EQ(r.exit, 3) << r.out << r.err;
   const auto j = last_line_json(r.out);
   EXPECT_EQ(j["bound"], "memory-limit");
@@ -338,14 +338,16 @@ TEST(CheckCommand, VariantsAreListedAndNamedInTheSummary) {
 }
 
 TEST(CheckCommand, BadVariantsExitTwoNamingThem) {
-  const auto key = run({"check", example("paper-section4.toml"), "--variant", "colour=red", "--quiet"});
+  const auto key =
+      run({"check", example("paper-section4.toml"), "--variant", "colour=red", "--quiet"});
   EXPECT_EQ(key.exit, 2);
   EXPECT_TRUE(contains(key.err, "unknown variant 'colour'")) << key.err;
   const auto value =
       run({"check", example("paper-section4.toml"), "--variant", "stale-help=never", "--quiet"});
   EXPECT_EQ(value.exit, 2);
   EXPECT_TRUE(contains(value.err, "unknown value 'never' (expected keep|expire)")) << value.err;
-  const auto shape = run({"check", example("paper-section4.toml"), "--variant", "stale-help", "--quiet"});
+  const auto shape =
+      run({"check", example("paper-section4.toml"), "--variant", "stale-help", "--quiet"});
   EXPECT_EQ(shape.exit, 2);
   EXPECT_TRUE(contains(shape.err, "expected KEY=VALUE")) << shape.err;
   const auto async = run({"check", example("paper-section4.toml"), "--semantics", "async",
@@ -359,12 +361,13 @@ TEST(CheckCommand, BadVariantsExitTwoNamingThem) {
 TEST(CheckCommand, StrategyAllComparesEverySetInOneTable) {
   const auto r = run({"check", example("paper-section4.toml"), "--strategy", "all", "--quiet"});
   EXPECT_EQ(r.exit, 1) << r.err;  // base deadlocks (Lin & Hsu §4).
-  EXPECT_TRUE(contains(r.out, "| strategy | result | property | states | transitions | run | steps |"));
+  EXPECT_TRUE(
+      contains(r.out, "| strategy | result | property | states | transitions | run | steps |"));
   EXPECT_TRUE(contains(r.out, "| base | violated | stuck | 7 | 7 | counterexample | 6 |")) << r.out;
   EXPECT_TRUE(contains(r.out, "| priority | holds | - | 32 | 33 | shortest finishing run | 20 |"));
   EXPECT_TRUE(contains(r.out, "\nresult: violated\n"));
-  const auto j = run({"check", example("paper-section4.toml"), "--strategy", "all", "--json",
-                      "--quiet"});
+  const auto j =
+      run({"check", example("paper-section4.toml"), "--strategy", "all", "--json", "--quiet"});
   const auto summary = nlohmann::json::parse(j.out);
   ASSERT_EQ(summary["comparison"].size(), 4u);
   EXPECT_EQ(summary["comparison"][3]["strategy"], "feasible");
@@ -385,9 +388,10 @@ TEST(CheckCommand, VersionHelpAndBoundsThatMeanNothing) {
   const auto h = run({"check", "--help"});
   EXPECT_EQ(h.exit, 0);
   EXPECT_TRUE(contains(h.out, "Exit status: 0 every checked property holds"));
-  for (const auto& bad : std::vector<std::vector<std::string>>{
-           {"--max-states", "0"}, {"--time-limit", "-1"}, {"--time-limit", "0"},
-           {"--memory-limit", "0"}}) {
+  for (const auto& bad : std::vector<std::vector<std::string>>{{"--max-states", "0"},
+                                                               {"--time-limit", "-1"},
+                                                               {"--time-limit", "0"},
+                                                               {"--memory-limit", "0"}}) {
     std::vector<std::string> args{"check", example("paper-section4.toml")};
     args.insert(args.end(), bad.begin(), bad.end());
     const auto r = run(args);
@@ -398,8 +402,8 @@ TEST(CheckCommand, VersionHelpAndBoundsThatMeanNothing) {
 
 TEST(CheckCommand, AWitnessIsWrittenAsJsonAndReplays) {
   const auto json = temp_dir() / "witness.json";
-  const auto r = run({"check", example("paper-section4.toml"), "--strategy", "priority", "--witness",
-                      "--trace-json", json.string(), "--quiet"});
+  const auto r = run({"check", example("paper-section4.toml"), "--strategy", "priority",
+                      "--witness", "--trace-json", json.string(), "--quiet"});
   ASSERT_EQ(r.exit, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(json));
   const auto replayed = run({"replay", json.string()});
@@ -425,8 +429,9 @@ TEST(CheckCommand, TheMessageSequenceChartHasALifelinePerAgentAndAnArrowPerMessa
   ASSERT_NO_THROW(boost::property_tree::read_xml(svg.string(), doc));  // Well-formed XML.
   EXPECT_EQ(count_lines(doc, "lifeline"), 4);
   // The trace's own count: "messages sent: help 6, will-help 2, accept 2, ..., sub-fin 6, busy 4".
-  EXPECT_TRUE(contains(r.out, "messages sent: help 6, will-help 2, accept 2, reject 0, sub-fin 6, "
-                              "busy 4,"));
+  EXPECT_TRUE(contains(r.out,
+                       "messages sent: help 6, will-help 2, accept 2, reject 0, sub-fin 6, "
+                       "busy 4,"));
   EXPECT_EQ(count_lines(doc, "message"), 6 + 2 + 2 + 6 + 4);
   EXPECT_TRUE(contains(sortcheck::cli::testing::read_text(svg), "deadlock: every agent waits"));
   // A run that holds draws its shortest finishing run.

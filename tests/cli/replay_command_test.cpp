@@ -30,8 +30,8 @@ using sortcheck::cli::testing::write_text;
       // One thread: the corruptions edit a fixed run (ChangedChoice needs a step with
       // choices); the parallel search may report another shortest counterexample.
       run({"check", example("paper-section4.toml"), "--semantics", semantics, "--threads", "1",
-           "--property", "safety,deadlock,stuck", "--quiet", "--trace", (temp_dir() / "trace.txt").string(), "--trace-json",
-           file.string()});
+           "--property", "safety,deadlock,stuck", "--quiet", "--trace",
+           (temp_dir() / "trace.txt").string(), "--trace-json", file.string()});
   EXPECT_EQ(r.exit, 1) << r.err;
   return traces[semantics] = json::parse(read_text(file));
 }
@@ -109,8 +109,8 @@ const Corruption corruptions[] = {
     {"UnknownDetection", "sync", [](json& t) { t["detection"] = "sometimes"; }, 2},
     {"InvalidScenario", "sync", [](json& t) { t["scenario"]["toml"] = "colour = 1\n"; }, 2},
     // The run replays but does not show what the file claims (cli.md: exit 1).
-    {"ClaimsAViolationItDoesNotShow", "sync", [](json& t) { t["property"] = "safety_channel_bound"; },
-     1},
+    {"ClaimsAViolationItDoesNotShow", "sync",
+     [](json& t) { t["property"] = "safety_channel_bound"; }, 1},
     {"ClaimsStuckOfAMovingState", "async",
      [](json& t) {
        t["property"] = "stuck";

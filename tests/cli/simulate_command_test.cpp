@@ -47,9 +47,9 @@ TEST(SimulateCommand, TheSameSeedGivesTheSameCsvAtAnyThreadCount) {
   std::string csv[2];
   for (int t = 0; t < 2; ++t) {
     const auto file = temp_dir() / fmt::format("threads{}.csv", t + 1);
-    const auto r = run({"simulate", family, "--runs", "6", "--seed", "11", "--strategy",
-                        "detection,priority", "--threads", std::to_string(t + 1), "--csv",
-                        file.string(), "--quiet"});
+    const auto r =
+        run({"simulate", family, "--runs", "6", "--seed", "11", "--strategy", "detection,priority",
+             "--threads", std::to_string(t + 1), "--csv", file.string(), "--quiet"});
     ASSERT_EQ(r.exit, 0) << r.err << r.out;
     EXPECT_NE(r.out.find("result: no violation found"), std::string::npos) << r.out;
     csv[t] = read_text(file);
@@ -71,9 +71,13 @@ TEST(SimulateCommand, ASetsRunsDoNotDependOnWhichOtherSetsRun) {
   const std::string family = family_file("thirty-alone.toml", thirty_agents);
   const auto both = temp_dir() / "both.csv", alone = temp_dir() / "alone.csv";
   ASSERT_EQ(run({"simulate", family, "--runs", "3", "--strategy", "base,priority", "--csv",
-                 both.string(), "--quiet"}).exit, 0);
+                 both.string(), "--quiet"})
+                .exit,
+            0);
   ASSERT_EQ(run({"simulate", family, "--runs", "3", "--strategy", "priority", "--csv",
-                 alone.string(), "--quiet"}).exit, 0);
+                 alone.string(), "--quiet"})
+                .exit,
+            0);
   std::istringstream lines(read_text(both));
   std::string line, priority_rows;
   while (std::getline(lines, line))
@@ -176,8 +180,9 @@ TEST(SimulateCommand, TerminationIsNotClaimedFromRandomRuns) {
 
 TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
   const std::string good = family_file("good.toml", thirty_agents);
-  const std::string bad_key = family_file("bad-key.toml", "[generate]\nwidth = 10\nheight = 10\n"
-                                                          "agents = 4\nobjects = 3\nspeed = 2\n");
+  const std::string bad_key = family_file("bad-key.toml",
+                                          "[generate]\nwidth = 10\nheight = 10\n"
+                                          "agents = 4\nobjects = 3\nspeed = 2\n");
   const std::string no_tiling =
       family_file("no-tiling.toml", "[generate]\nwidth = 2\nheight = 2\nagents = 5\nobjects = 1\n");
   const std::string too_many =
@@ -207,9 +212,10 @@ TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
 }
 
 TEST(GenerateCommand, WritesTheScenariosSimulateDrawsAndCheckReadsThem) {
-  const std::string family = family_file(
-      "small.toml", "name = \"small\"\n[generate]\nwidth = 4\nheight = 2\nagents = 4\n"
-                    "objects = 3\nagents_needed = [2, 4]\n");
+  const std::string family =
+      family_file("small.toml",
+                  "name = \"small\"\n[generate]\nwidth = 4\nheight = 2\nagents = 4\n"
+                  "objects = 3\nagents_needed = [2, 4]\n");
   const auto dir = temp_dir() / "generated";
   const auto r = run({"generate", family, "--count", "3", "--seed", "1", "--out", dir.string()});
   ASSERT_EQ(r.exit, 0) << r.err;

@@ -153,7 +153,8 @@ variants = ["defaults", "priority-leave=finder-only"]
   ASSERT_TRUE(std::filesystem::exists(file)) << r.out;
   const auto again = run({"check", file.string(), "--strategy", "priority", "--quiet"});
   EXPECT_EQ(again.exit, 1) << again.out;
-  const auto json_run = run({"sweep", family.string(), "--out", out_dir.string(), "--quiet", "--json"});
+  const auto json_run =
+      run({"sweep", family.string(), "--out", out_dir.string(), "--quiet", "--json"});
   const json m = json::parse(json_run.out);
   EXPECT_EQ(m["cells"][1]["reading"], "priority-leave=finder-only");
   EXPECT_EQ(m["cells"][0]["failing"], 0);
@@ -268,7 +269,8 @@ TEST(SweepSample, TheSameSeedDrawsTheSameScenariosEverywhere) {
     for (const auto& [x, y, n] : placements(s)) drawn += fmt::format("({},{})n{} ", x, y, n);
     drawn += "| ";
   }
-  EXPECT_EQ(drawn, "(0,0)n4 (2,0)n2 (3,0)n1 | (0,0)n4 (3,0)n1 (1,1)n2 | (2,0)n2 (3,0)n2 (2,1)n3 | ");
+  EXPECT_EQ(drawn,
+            "(0,0)n4 (2,0)n2 (3,0)n1 | (0,0)n4 (3,0)n1 (1,1)n2 | (2,0)n2 (3,0)n2 (2,1)n3 | ");
 }
 
 TEST(SweepSample, ASampledSweepRepeatsAndIsTheSameOnAnyThreadCount) {
@@ -379,14 +381,14 @@ TEST(SweepSample, ASampleFindsAViolationAndAHoldingSampleSaysItIsOnlyTheSample) 
             1);
 
   // Seed 18: none of its 5 deadlocks, and the output does not claim the family.
-  const auto lucky = run(
-      {"sweep", family.string(), "--sample", "5", "--seed", "18", "--out", out.string(), "--quiet"});
+  const auto lucky = run({"sweep", family.string(), "--sample", "5", "--seed", "18", "--out",
+                          out.string(), "--quiet"});
   EXPECT_EQ(lucky.exit, 0) << lucky.err;
   EXPECT_NE(lucky.out.find("\nresult: holds on the 5 sampled scenarios only, not the family\n"),
             std::string::npos)
       << lucky.out;
-  const json l = json::parse(run({"sweep", family.string(), "--sample", "5", "--seed", "18", "--out",
-                                  out.string(), "--quiet", "--json"})
+  const json l = json::parse(run({"sweep", family.string(), "--sample", "5", "--seed", "18",
+                                  "--out", out.string(), "--quiet", "--json"})
                                  .out);
   EXPECT_EQ(l["result"], "holds");
   EXPECT_EQ(l["sampled"], true);

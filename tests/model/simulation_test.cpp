@@ -26,9 +26,10 @@ namespace {
                             {.semantics = semantics, .latency = latency});
 }
 
-[[nodiscard]] checker::RunResult<ObjectSortingModel> run_once(
-    const ObjectSortingModel& m, const properties::Selection& sel, std::uint64_t seed,
-    std::uint64_t max_steps = 100'000) {
+[[nodiscard]] checker::RunResult<ObjectSortingModel> run_once(const ObjectSortingModel& m,
+                                                              const properties::Selection& sel,
+                                                              std::uint64_t seed,
+                                                              std::uint64_t max_steps = 100'000) {
   checker::Random rng(seed, 0);
   return checker::random_run(
       m, std::span<const properties::Property>(sel.properties), {.max_steps = max_steps}, rng,
@@ -158,9 +159,9 @@ TEST(Random, DrawsAreUniformAndFixedByTheSeed) {
 }
 
 TEST(TileArea, EqualRectanglesThatCoverTheArea) {
-  for (const auto& [w, h, n] : {std::tuple{100, 100, 10}, std::tuple{100, 100, 30},
-                                std::tuple{100, 100, 7}, std::tuple{10, 7, 6},
-                                std::tuple{4, 2, 4}}) {
+  for (const auto& [w, h, n] :
+       {std::tuple{100, 100, 10}, std::tuple{100, 100, 30}, std::tuple{100, 100, 7},
+        std::tuple{10, 7, 6}, std::tuple{4, 2, 4}}) {
     const auto tiles = tile_area(w, h, n);
     ASSERT_EQ(static_cast<int>(tiles.size()), n);
     int cells = 0, smallest = w * h, largest = 0;
@@ -185,8 +186,8 @@ TEST(TileArea, EqualRectanglesThatCoverTheArea) {
 }
 
 TEST(GenerateScenario, DistinctCellsNeedsInRangeAndReproducible) {
-  const GenerateSpec spec{.width = 20, .height = 10, .agents = 5, .objects = 60, .need_min = 2,
-                          .need_max = 4};
+  const GenerateSpec spec{
+      .width = 20, .height = 10, .agents = 5, .objects = 60, .need_min = 2, .need_max = 4};
   checker::Random a(3, 0), b(3, 0), c(4, 0);
   const Scenario s = generate_scenario(spec, a);
   EXPECT_EQ(s.objects.size(), 60u);
@@ -211,8 +212,8 @@ TEST(GenerateScenario, DistinctCellsNeedsInRangeAndReproducible) {
   }
   EXPECT_NE(generate_scenario(spec, c).objects[0].at, s.objects[0].at);
   // A common destination is never an object's initial cell; n_i is capped at N.
-  GenerateSpec full{.width = 3, .height = 1, .agents = 1, .objects = 2, .need_max = 9,
-                    .to = Cell{1, 0}};
+  GenerateSpec full{
+      .width = 3, .height = 1, .agents = 1, .objects = 2, .need_max = 9, .to = Cell{1, 0}};
   checker::Random d(1);
   const Scenario f = generate_scenario(full, d);
   for (const auto& o : f.objects) {

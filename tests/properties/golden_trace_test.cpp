@@ -22,7 +22,7 @@ void expect_golden_base_sync_trace(const std::string& example) {
   const auto path = checker::replay_indices(m, r.path);
   ASSERT_TRUE(path.has_value());
   const std::string trace =
-      cli::readable_trace(m, *path,
+      cli::readable_trace(m, cli::record(m, *path),
                           {.scenario_file = "examples/" + example + ".toml",
                            .property = r.property,
                            .property_cite = std::string(properties::find(r.property)->cite),
