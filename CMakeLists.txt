@@ -31,6 +31,15 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 include(GNUInstallDirs)
+# One library per folder (style.md "The shape"): the source root on its include path while
+# building, include/sortcheck (and include) once installed, exported as sortcheck::NAME.
+function(sortcheck_library name)
+  add_library(sortcheck_${name} STATIC ${ARGN})
+  target_include_directories(sortcheck_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sortcheck>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(sortcheck_${name} PROPERTIES EXPORT_NAME ${name})
+endfunction()
 add_subdirectory(checker)
 add_subdirectory(model)
 add_subdirectory(properties)

@@ -1,5 +1,5 @@
 # The composition root: scenario files, traces, commands; and the sortcheck binary.
-add_library(sortcheck_cli STATIC
+sortcheck_library(cli
   scenario_file.cpp
   trace.cpp
   commands.cpp
@@ -12,9 +12,6 @@ add_library(sortcheck_cli STATIC
   html_view.cpp
   api.cpp
 )
-target_include_directories(sortcheck_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sortcheck> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(sortcheck_cli PROPERTIES EXPORT_NAME cli)
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
 # Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file.
 set_source_files_properties(graph_file.cpp PROPERTIES

@@ -1,6 +1,6 @@
 # The protocol: agents, messages, channels, the world, strategy sets. Knows nothing of
 # search; links the checker for its concept header only.
-add_library(sortcheck_model STATIC
+sortcheck_library(model
   scenario.cpp
   generator.cpp
   readings.cpp
@@ -14,7 +14,4 @@ add_library(sortcheck_model STATIC
   strategies/feasible_sequence.cpp
   strategies/feasible.cpp
 )
-target_include_directories(sortcheck_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sortcheck> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(sortcheck_model PROPERTIES EXPORT_NAME model)
 target_link_libraries(sortcheck_model PUBLIC sortcheck_checker fmt::fmt)
