@@ -106,20 +106,44 @@ constexpr Named<PriorityLeave> priority_leave_names[] = {
 constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
                                                  {"expire", StaleHelp::Expire}};
 constexpr Named<Leave> leave_names[] = {{"immediate", Leave::Immediate},
-                                         {"when-accepted", Leave::WhenAccepted}};
+                                        {"when-accepted", Leave::WhenAccepted}};
 constexpr Named<ModuleOrder> module_order_names[] = {
     {"communication-first", ModuleOrder::CommunicationFirst},
     {"search-first", ModuleOrder::SearchFirst}};
-constexpr Named<SortedSequence> sorted_sequence_names[] = {
-    {"recompute", SortedSequence::Recompute}, {"kept", SortedSequence::Kept}};
+constexpr Named<SortedSequence> sorted_sequence_names[] = {{"recompute", SortedSequence::Recompute},
+                                                           {"kept", SortedSequence::Kept}};
 constexpr Named<FeasibleL> feasible_l_names[] = {{"held", FeasibleL::Held},
                                                  {"found-together", FeasibleL::FoundTogether}};
 
 template <class E, std::size_t K>
-std::string_view name_of(E value, const Named<E> (&names)[K]) {
+std::string name_of(E value, const Named<E> (&names)[K]) {
   for (const auto& n : names)
-    if (n.value == value) return n.name;
+    if (n.value == value) return std::string(n.name);
   return "?";
+}
+
+/// Calls `f(field, names)` with the enum field of `r` that `key` names and that field's
+/// value names, and returns true; false if `key` names no enum variant. The one list of
+/// the enum keys, for both setting and reading them.
+template <class R, class F>
+bool with_enum_field(R& r, std::string_view key, F&& f) {
+  if (key == "detection")
+    f(r.detection, detection_names);
+  else if (key == "priority-leave")
+    f(r.priority_leave, priority_leave_names);
+  else if (key == "stale-help")
+    f(r.stale_help, stale_help_names);
+  else if (key == "leave")
+    f(r.leave, leave_names);
+  else if (key == "module-order")
+    f(r.module_order, module_order_names);
+  else if (key == "feasible-l")
+    f(r.feasible_l, feasible_l_names);
+  else if (key == "sorted-sequence")
+    f(r.sorted_sequence, sorted_sequence_names);
+  else
+    return false;
+  return true;
 }
 
 }  // namespace
@@ -127,14 +151,11 @@ std::string_view name_of(E value, const Named<E> (&names)[K]) {
 std::span<const VariantInfo> variant_catalogue() { return catalogue(); }
 
 std::string set_variant(Readings& r, std::string_view key, std::string_view value) {
-  if (key == "detection") return set_enum(r.detection, key, value, detection_names);
-  if (key == "priority-leave") return set_enum(r.priority_leave, key, value, priority_leave_names);
-  if (key == "stale-help") return set_enum(r.stale_help, key, value, stale_help_names);
-  if (key == "leave") return set_enum(r.leave, key, value, leave_names);
-  if (key == "module-order") return set_enum(r.module_order, key, value, module_order_names);
-  if (key == "feasible-l") return set_enum(r.feasible_l, key, value, feasible_l_names);
-  if (key == "sorted-sequence")
-    return set_enum(r.sorted_sequence, key, value, sorted_sequence_names);
+  std::string error;
+  if (with_enum_field(r, key, [&](auto& field, const auto& names) {
+        error = set_enum(field, key, value, names);
+      }))
+    return error;
   if (key == "travel-slack") {
     int j = -1;
     const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), j);
@@ -151,14 +172,10 @@ std::string set_variant(Readings& r, std::string_view key, std::string_view valu
 }
 
 std::string variant_value(const Readings& r, std::string_view key) {
-  if (key == "detection") return std::string(name_of(r.detection, detection_names));
-  if (key == "priority-leave") return std::string(name_of(r.priority_leave, priority_leave_names));
-  if (key == "stale-help") return std::string(name_of(r.stale_help, stale_help_names));
-  if (key == "leave") return std::string(name_of(r.leave, leave_names));
-  if (key == "module-order") return std::string(name_of(r.module_order, module_order_names));
-  if (key == "feasible-l") return std::string(name_of(r.feasible_l, feasible_l_names));
-  if (key == "sorted-sequence")
-    return std::string(name_of(r.sorted_sequence, sorted_sequence_names));
+  std::string value;
+  if (with_enum_field(r, key,
+                      [&](const auto& field, const auto& names) { value = name_of(field, names); }))
+    return value;
   if (key == "travel-slack") return std::to_string(r.travel_slack);
   return "";
 }
