@@ -94,7 +94,7 @@ using model::ObjectSortingModel;
 /// (Lin & Hsu §4.2-§4.3 compare schemes by the messages they send).
 struct RunMessages {
   std::string run;  ///< "counterexample", "shortest finishing run", or "" for none.
-  MessageCounts counts{};
+  model::MessageTally counts{};
   std::size_t steps = 0;  ///< The run's actions.
 };
 

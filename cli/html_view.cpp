@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "cli/msc.hpp"
+
 namespace sortcheck::cli {
 
 namespace {
@@ -12,21 +14,6 @@ namespace {
   for (std::size_t i = 0; i < json.size(); ++i) {
     out += json[i];
     if (json[i] == '<' && i + 1 < json.size() && json[i + 1] == '/') out += '\\';
-  }
-  return out;
-}
-
-[[nodiscard]] std::string escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
   }
   return out;
 }
@@ -136,7 +123,7 @@ std::string html_view(const Model& m, const nlohmann::json& trace, const std::st
   const nlohmann::json world = {{"width", s.width}, {"height", s.height}, {"subareas", subareas}};
   // The chart without its XML declaration, inline.
   const std::string svg = msc.substr(msc.find("<svg"));
-  return fmt::format(page, fmt::arg("title", escaped(title)), fmt::arg("msc", svg),
+  return fmt::format(page, fmt::arg("title", xml_escaped(title)), fmt::arg("msc", svg),
                      fmt::arg("trace", script_safe(trace.dump())),
                      fmt::arg("world", script_safe(world.dump())));
 }

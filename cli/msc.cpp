@@ -12,13 +12,7 @@
 
 namespace sortcheck::cli {
 
-namespace {
-
-constexpr int column = 150;  // Between lifelines.
-constexpr int row = 34;      // Per step.
-constexpr int left = 90, top = 70;
-
-[[nodiscard]] std::string escaped(std::string_view text) {
+std::string xml_escaped(std::string_view text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
@@ -31,6 +25,12 @@ constexpr int left = 90, top = 70;
   }
   return out;
 }
+
+namespace {
+
+constexpr int column = 150;  // Between lifelines.
+constexpr int row = 34;      // Per step.
+constexpr int left = 90, top = 70;
 
 [[nodiscard]] int x_of(int agent) { return left + column * agent; }
 [[nodiscard]] int y_of(std::size_t step) { return top + row * static_cast<int>(step); }
@@ -82,7 +82,7 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
       "orient=\"auto\"><path d=\"M0,0 L8,4 L0,8 z\" fill=\"#333\"/></marker></defs>\n"
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text x=\"10\" y=\"18\" font-size=\"13\" font-weight=\"bold\">{2}</text>\n",
-      width, height, escaped(title));
+      width, height, xml_escaped(title));
   // Step numbers, and a faint rule per step.
   for (std::size_t i = 1; i <= steps; ++i)
     svg += fmt::format(
@@ -97,7 +97,7 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
         "<line class=\"lifeline\" x1=\"{0}\" y1=\"{5}\" x2=\"{0}\" y2=\"{6}\" stroke=\"#999\" "
         "stroke-width=\"2\"/>\n",
         x_of(a), top - 30, model::agent_name(static_cast<model::AgentId>(a)), top - 16,
-        escaped(std::string(model::paper_name(start.phase))), top - 8, bottom);
+        xml_escaped(std::string(model::paper_name(start.phase))), top - 8, bottom);
   }
   std::vector<std::string> labelled;  // A broadcast is labelled once, at its sender.
   for (const Arrow& arrow : arrows) {
@@ -111,15 +111,16 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
     svg += fmt::format(
         "<g><title>{} -&gt; {}: {}{}</title><line class=\"message\" x1=\"{}\" y1=\"{}\" "
         "x2=\"{}\" y2=\"{}\" stroke=\"#333\" marker-end=\"url(#head)\"{}/></g>\n",
-        model::agent_name(arrow.e.from), model::agent_name(arrow.e.to), escaped(label),
+        model::agent_name(arrow.e.from), model::agent_name(arrow.e.to), xml_escaped(label),
         arrow.delivered != 0 ? "" : " (still in flight)", x1, y1, x2, y2,
         arrow.delivered != 0 ? "" : " stroke-dasharray=\"4 3\"");
     const std::string key = fmt::format("{}/{}/{}", arrow.e.from, arrow.sent, label);
     if (std::find(labelled.begin(), labelled.end(), key) != labelled.end()) continue;
     labelled.push_back(key);
     // Near the sender, on the side the message goes.
-    svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"{}\" fill=\"#036\">{}</text>\n",
-                       x1 + (x2 > x1 ? 8 : -8), y1 - 3, x2 > x1 ? "start" : "end", escaped(label));
+    svg +=
+        fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"{}\" fill=\"#036\">{}</text>\n",
+                    x1 + (x2 > x1 ? 8 : -8), y1 - 3, x2 > x1 ? "start" : "end", xml_escaped(label));
   }
   for (std::size_t i = 1; i <= steps; ++i)
     for (const auto& [a, phase] : entered[i])
@@ -127,7 +128,7 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
           "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"14\" rx=\"3\" fill=\"#ffd\" "
           "stroke=\"#cc9\"/><text class=\"state\" x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}"
           "</text>\n",
-          x_of(a) - 38, y_of(i) - 10, 76, x_of(a), y_of(i) + 1, escaped(phase));
+          x_of(a) - 38, y_of(i) - 10, 76, x_of(a), y_of(i) + 1, xml_escaped(phase));
   // The end: a deadlock's waiting agents, each with the object it waits at.
   const auto& last = path.states.back();
   if (properties::is_paper_deadlock(last)) {

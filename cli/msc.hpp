@@ -5,10 +5,14 @@
 /// a deadlock's waiting agents marked at the end.
 
 #include <string>
+#include <string_view>
 
 #include "cli/trace.hpp"
 
 namespace sortcheck::cli {
+
+/// `text` with `&`, `<`, `>` and `"` escaped, for SVG and HTML.
+[[nodiscard]] std::string xml_escaped(std::string_view text);
 
 /// The chart of `path`, a self-contained SVG document. Lifelines are `<line class="lifeline">`
 /// and messages `<line class="message">`, so a reader (or a test) can count them.

@@ -141,15 +141,15 @@ RecordedRun record(const Model& m, Path path) {
   return run;
 }
 
-MessageCounts count_messages(const RecordedRun& run) {
-  MessageCounts counts{};
+model::MessageTally count_messages(const RecordedRun& run) {
+  model::MessageTally counts{};
   for (const auto& log : run.logs)
     for (const auto& agent : log.agents)
       for (const auto& e : agent.sent) ++counts[static_cast<std::size_t>(e.kind)];
   return counts;
 }
 
-std::string messages_text(const MessageCounts& counts) {
+std::string messages_text(const model::MessageTally& counts) {
   std::string out;
   for (std::size_t k = 0; k < counts.size(); ++k)
     out += fmt::format("{}{} {}", out.empty() ? "" : ", ",

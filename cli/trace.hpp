@@ -55,12 +55,11 @@ inline constexpr int trace_version = 2;
                                         const TraceHeader& header, std::uint32_t initial_index,
                                         bool full = true);
 
-/// Messages sent along `path`, by kind (MessageKind order).
-using MessageCounts = std::array<std::uint64_t, model::message_kind_count>;
-[[nodiscard]] MessageCounts count_messages(const RecordedRun& run);
+/// Messages sent along the run, by kind.
+[[nodiscard]] model::MessageTally count_messages(const RecordedRun& run);
 
 /// "help 2, will-help 2, ..." with every kind, zeros included, so runs compare line by line.
-[[nodiscard]] std::string messages_text(const MessageCounts& counts);
+[[nodiscard]] std::string messages_text(const model::MessageTally& counts);
 
 /// Every variant's value, as a JSON object (the summary's and the trace's `readings`).
 [[nodiscard]] nlohmann::json readings_json(const model::Readings& r);
