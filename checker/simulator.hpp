@@ -82,15 +82,6 @@ template <TransitionSystem M, class Step, class Observe>
       }
     return false;
   };
-  // No successor, or every successor is `s` itself: the run can never leave it.
-  auto stuck_here = [&] {
-    std::size_t seen = 0;
-    bool leaves = false;
-    for_each_successor(m, s, [&](const typename M::Action&, const typename M::State& next) {
-      if (!leaves && ++seen <= options.stuck_probe_limit && !(next == s)) leaves = true;
-    });
-    return !leaves && seen <= options.stuck_probe_limit;
-  };
   auto at_end = [&] {
     if (m.is_valid_end(s)) {
       run.end = RunEnd::Finished;
@@ -115,7 +106,8 @@ template <TransitionSystem M, class Step, class Observe>
       at_end();
       return run;
     }
-    if (s == before && stuck_here()) {  // The draw looped: is there a way out at all?
+    // The draw looped: is there a way out at all?
+    if (s == before && only_self_loops(m, s, options.stuck_probe_limit)) {
       at_end();
       return run;
     }

@@ -8,6 +8,7 @@
 #include <concepts>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -91,6 +92,19 @@ void for_each_successor(const M& model, const typename M::State& s, Visit&& visi
     model.actions(s, actions);
     for (const auto& a : actions) visit(a, model.next_state(s, a));
   }
+}
+
+/// True if `s` can never be left: it has no successor, or every one is `s` itself. At most
+/// `limit` successors are looked at; past them the answer is false (it cannot tell).
+template <TransitionSystem M>
+[[nodiscard]] bool only_self_loops(const M& model, const typename M::State& s,
+                                   std::size_t limit = std::numeric_limits<std::size_t>::max()) {
+  std::size_t seen = 0;
+  bool leaves = false;
+  for_each_successor(model, s, [&](const typename M::Action&, const typename M::State& next) {
+    if (!leaves && (++seen > limit || !(next == s))) leaves = true;
+  });
+  return !leaves;
 }
 
 /// Encodes `s` into `out` (cleared first) with the model's codec or as raw bytes.

@@ -85,13 +85,7 @@ struct Illegal : std::runtime_error {
   const auto* p = properties::find(property);
   if (p == nullptr) return std::nullopt;
   if (p->expectation == checker::Expectation::Always) return !p->holds(m, s);
-  if (property == "stuck") {
-    bool moves = false;
-    m.for_each_successor(s, [&](const model::Action&, const model::WorldState& next) {
-      moves = moves || !(next == s);
-    });
-    return !moves && !m.is_valid_end(s);
-  }
+  if (property == "stuck") return checker::only_self_loops(m, s) && !m.is_valid_end(s);
   return std::nullopt;
 }
 
