@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -18,6 +17,7 @@
 
 #include "checker/simulator.hpp"
 #include "cli/commands.hpp"
+#include "cli/parallel.hpp"
 #include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
 #include "model/generator.hpp"
@@ -68,6 +68,8 @@ struct Strategy {
 struct RunRecord {
   std::uint64_t point = 0, run = 0;
   std::size_t strategy = 0;
+  std::size_t agents = 0, objects = 0;  ///< The scenario's N and M,
+  int width = 0, height = 0;            ///< and its area.
   checker::RunEnd end = checker::RunEnd::Cut;
   std::string property;
   std::uint64_t steps = 0;
@@ -109,6 +111,9 @@ struct Plan {
   std::vector<std::string> variants;
   properties::Selection selection;
   model::Readings readings;  ///< The first scenario's under the first set: the summary's.
+  /// A scenario file's models, one per set, built once for all its runs (random families
+  /// draw a scenario, so a model, per run).
+  std::vector<ObjectSortingModel> fixed;
 };
 
 [[nodiscard]] std::string csv_header() {
@@ -223,18 +228,25 @@ struct Plan {
 /// One run of one strategy set on one scenario.
 [[nodiscard]] RunRecord simulate_one(const Plan& plan, const model::Scenario& scenario,
                                      std::uint64_t p, std::uint64_t r, std::size_t k) {
-  RunRecord rec{.point = p, .run = r, .strategy = k};
-  (void)run_of(plan, model_of(plan, scenario, plan.strategies[k].table), rec);
+  RunRecord rec{.point = p,
+                .run = r,
+                .strategy = k,
+                .agents = scenario.subareas.size(),
+                .objects = scenario.objects.size(),
+                .width = scenario.width,
+                .height = scenario.height};
+  if (!plan.fixed.empty())
+    (void)run_of(plan, plan.fixed[k], rec);
+  else
+    (void)run_of(plan, model_of(plan, scenario, plan.strategies[k].table), rec);
   return rec;
 }
 
-[[nodiscard]] std::string csv_row(const Plan& plan, const RunRecord& rec,
-                                  const model::Scenario& scenario) {
+[[nodiscard]] std::string csv_row(const Plan& plan, const RunRecord& rec) {
   std::string row = fmt::format(
       "{},{},{},{},{},{},{},{},{},{},{},{},{},{}", rec.point, rec.run,
-      plan.strategies[rec.strategy].table.name, model::semantics_name(plan.semantics),
-      scenario.subareas.size(), scenario.objects.size(), scenario.width, scenario.height,
-      checker::run_end_name(rec.end), rec.property, rec.steps,
+      plan.strategies[rec.strategy].table.name, model::semantics_name(plan.semantics), rec.agents,
+      rec.objects, rec.width, rec.height, checker::run_end_name(rec.end), rec.property, rec.steps,
       plan.semantics == model::Semantics::Sync ? std::to_string(rec.steps) : std::string(),
       rec.first_deadlock ? 1 : 0,
       rec.first_deadlock ? std::to_string(*rec.first_deadlock) : std::string());
@@ -438,53 +450,38 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     const model::Scenario s = scenario_of(plan, p, 0);
     sizes.emplace_back(static_cast<int>(s.subareas.size()), static_cast<int>(s.objects.size()));
     for (const Strategy& strategy : plan.strategies) {
-      const auto m = model_of(plan, s, strategy.table, p == 0 ? &err : nullptr);
+      auto m = model_of(plan, s, strategy.table, p == 0 ? &err : nullptr);
       if (p == 0 && &strategy == &plan.strategies.front()) plan.readings = m.options().readings;
+      if (plan.source.scenario) plan.fixed.push_back(std::move(m));
     }
   }
 
   const std::uint64_t cases = plan.source.points() * req.runs;
-  const unsigned threads = static_cast<unsigned>(std::min<std::uint64_t>(
-      req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency()), cases));
-  std::vector<std::vector<RunRecord>> by_case(cases);
-  std::atomic<std::uint64_t> next{0}, done{0};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
+  const unsigned threads = worker_count(req.threads, cases);
+  const std::uint64_t runs = cases * plan.strategies.size();
+  std::atomic<std::uint64_t> done{0};
   const auto start = std::chrono::steady_clock::now();
-  auto work = [&] {
-    for (std::uint64_t c; (c = next.fetch_add(1)) < cases;) {
-      try {
-        const std::uint64_t p = c / req.runs, r = c % req.runs;
-        const model::Scenario scenario = scenario_of(plan, p, r);
-        for (std::size_t k = 0; k < plan.strategies.size(); ++k)
-          by_case[c].push_back(simulate_one(plan, scenario, p, r, k));
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = cases;
-      }
-      done.fetch_add(plan.strategies.size());
-    }
-  };
+  const ProgressBar bar(req.progress, runs);
+  std::vector<std::vector<RunRecord>> by_case;
   {
-    std::vector<std::jthread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    const std::uint64_t runs = cases * plan.strategies.size();
-    const ProgressBar bar(req.progress, runs);
     std::jthread ticker([&](const std::stop_token& stop) {
       while (!stop.stop_requested() && done.load() < runs) {
         bar.show(done.load());
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
     });
-    work();
-    pool.clear();
-    ticker.request_stop();
-    ticker.join();
-    bar.show(done.load());
-    bar.finish();
-  }
-  if (failure) std::rethrow_exception(failure);
+    by_case = map_jobs(cases, threads, [&](std::size_t c) {
+      const std::uint64_t p = c / req.runs, r = c % req.runs;
+      const model::Scenario scenario = scenario_of(plan, p, r);
+      std::vector<RunRecord> records;
+      for (std::size_t k = 0; k < plan.strategies.size(); ++k)
+        records.push_back(simulate_one(plan, scenario, p, r, k));
+      done.fetch_add(plan.strategies.size());
+      return records;
+    });
+  }  // The ticker stops and joins here.
+  bar.show(done.load());
+  bar.finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -495,10 +492,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   for (std::uint64_t c = 0; c < cases; ++c) {
     std::optional<model::Scenario> scenario;
     for (RunRecord& rec : by_case[c]) {
-      const bool violated = rec.end == checker::RunEnd::Violated;
-      if ((violated || !req.csv_file.empty()) && !scenario)
-        scenario = scenario_of(plan, rec.point, rec.run);
-      if (violated && traces < req.max_traces) {
+      if (rec.end == checker::RunEnd::Violated && traces < req.max_traces) {
+        if (!scenario) scenario = scenario_of(plan, rec.point, rec.run);
         const auto m = model_of(plan, *scenario, plan.strategies[rec.strategy].table);
         RunRecord again = rec;
         const RunResult run = run_of(plan, m, again);
@@ -507,7 +502,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
         rec.trace = write_trace(plan, m, *scenario, run, rec);
         ++traces;
       }
-      if (!req.csv_file.empty()) csv += csv_row(plan, rec, *scenario);
+      if (!req.csv_file.empty()) csv += csv_row(plan, rec);
     }
   }
   if (!req.csv_file.empty()) write_file(req.csv_file, csv);

@@ -4,20 +4,18 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
-#include <thread>
 
 #include "checker/explorer.hpp"
 #include "cli/commands.hpp"
 #include "cli/family.hpp"
+#include "cli/parallel.hpp"
 #include "cli/scenario_file.hpp"
 #include "model/names.hpp"
 #include "model/strategies/registry.hpp"
@@ -158,36 +156,6 @@ class Progress {
   std::mutex mutex_;
 };
 
-/// Runs `check(j)` for every job j on `threads` threads, each taking the next job in turn.
-/// Outcomes are kept by job, so what is made of them does not depend on the order they
-/// finish in. The first exception a check throws stops the others and is rethrown.
-template <class Check>
-[[nodiscard]] std::vector<Outcome> run_all(std::size_t jobs, unsigned threads, Check check) {
-  std::vector<Outcome> outcomes(jobs);
-  std::atomic<std::size_t> next = 0;
-  std::atomic<bool> stop = false;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    for (std::size_t j; !stop && (j = next++) < jobs;) {
-      try {
-        outcomes[j] = check(j);
-      } catch (...) {
-        const std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
-    }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();  // This thread is one of them; the pool joins at the end of the block.
-  }
-  if (error) std::rethrow_exception(error);
-  return outcomes;
-}
-
 /// What the family's size is called: N, or "more than 2^64 - 1".
 [[nodiscard]] std::string size_name(const Plan& plan) {
   return plan.size ? fmt::format("{}", *plan.size)
@@ -246,13 +214,11 @@ template <class Check>
                                                   req.semantics ? "--semantics" : req.family, p));
       }
   const std::size_t total = scenarios.size() * cells.size();
-  const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(
-      std::max<std::size_t>(total, 1),
-      req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency())));
+  const unsigned threads = worker_count(req.threads, total);
   const auto start = Clock::now();
   Progress progress(req.progress ? &err : nullptr, scenarios.size(), total, threads);
   // Each check on one thread; the checks of the matrix `threads` at a time.
-  const auto outcomes = run_all(total, threads, [&](std::size_t j) {
+  const auto outcomes = map_jobs(total, threads, [&](std::size_t j) {
     const std::size_t i = j / cells.size(), c = j % cells.size();
     const auto& sel = selections[c];
     const model::ObjectSortingModel m(model::World{scenarios[i]},
