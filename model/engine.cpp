@@ -364,13 +364,18 @@ void Engine::rejected_keeping_place(AgentId a) {
   me.offered = no_object;
   // Its group may have filled while the answer was out: it moves now.
   const ObjectId o = me.object;
-  int group = 0;
-  for (const AgentState& b : s_.agents)
-    if (is_waiting(b.phase) && b.object == o) {
-      if (b.offered != no_object) return;
-      ++group;
+  const WaitingGroup group = waiting_at(o);
+  if (!group.answer_out && group.size >= world_.object(o).agents) move_group(o);
+}
+
+Engine::WaitingGroup Engine::waiting_at(ObjectId o, AgentId except) const {
+  WaitingGroup group;
+  for (std::size_t b = 0; b < s_.agents.size(); ++b)
+    if (b != except && is_waiting(s_.agents[b].phase) && s_.agents[b].object == o) {
+      ++group.size;
+      group.answer_out = group.answer_out || s_.agents[b].offered != no_object;
     }
-  if (group >= world_.object(o).agents) move_group(o);
+  return group;
 }
 
 void Engine::send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
@@ -462,13 +467,9 @@ void Engine::join_group(AgentId a, ObjectId o, bool done) {
   AgentState& me = s_.agents[a];
   const ObjectSpec& spec = world_.object(o);
   me.object = o;
-  int group = 1;
-  bool answer_out = false;  // `leave=when-accepted`: a member's offer holds the group.
-  for (std::size_t b = 0; b < s_.agents.size(); ++b)
-    if (b != a && is_waiting(s_.agents[b].phase) && s_.agents[b].object == o) {
-      ++group;
-      answer_out = answer_out || s_.agents[b].offered != no_object;
-    }
+  const WaitingGroup others = waiting_at(o, a);
+  const int group = 1 + others.size;
+  const bool answer_out = others.answer_out;  // A member's offer holds the group.
   if (group < spec.agents || answer_out) {
     enter(a, with_subtask(Phase::Waiting, done));
     note(a, "motion", [&] {

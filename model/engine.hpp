@@ -78,6 +78,13 @@ class Engine {
   void rejected_keeping_place(AgentId a);
   /// The group waiting at `o` is complete: all of it starts moving.
   void move_group(ObjectId o);
+  /// The agents waiting at an object, and whether one of them keeps its place there while
+  /// an offer of its own awaits its answer (`leave=when-accepted`): then the group holds.
+  struct WaitingGroup {
+    int size = 0;
+    bool answer_out = false;
+  };
+  [[nodiscard]] WaitingGroup waiting_at(ObjectId o, AgentId except = no_agent) const;
   /// `stale-help=expire`: drops the helps `a` holds for objects that need no more agents.
   void expire_stale_helps(AgentId a);
   /// Agent `a` leaves the group at its object to offer help elsewhere (Lin & Hsu §4.1-§4.3).

@@ -12,6 +12,7 @@ namespace sortcheck::model {
 using AgentId = std::uint16_t;
 using ObjectId = std::uint16_t;
 inline constexpr ObjectId no_object = 0xFFFF;
+inline constexpr AgentId no_agent = 0xFFFF;  ///< The loader admits fewer agents.
 
 enum class MessageKind : std::uint8_t {
   Help,      ///< Broadcast by a finder of a large object: "I need help with `object`".
