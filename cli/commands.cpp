@@ -289,15 +289,18 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     if (!path) throw std::logic_error("explored run does not replay: " + why);
     run = record(m, std::move(*path));
   }
+  const auto& indices = violated ? result.path : result.end_path;
+  // One header for every output of the run; a finishing run (a witness) names no property.
+  const auto* failed = violated ? properties::find(result.property) : nullptr;
+  const TraceHeader header{.scenario_file = req.scenario,
+                           .scenario_text = text,
+                           .property = failed != nullptr ? result.property : std::string(),
+                           .property_cite = failed != nullptr ? std::string(failed->cite) : "",
+                           .search = req.search,
+                           .cycle_start = result.cycle_start,
+                           .detail = result.detail};
   if (violated) {
     const Path* path = &run->path;
-    const TraceHeader header{.scenario_file = req.scenario,
-                             .scenario_text = text,
-                             .property = result.property,
-                             .property_cite = std::string(properties::find(result.property)->cite),
-                             .search = req.search,
-                             .cycle_start = result.cycle_start,
-                             .detail = result.detail};
     // Validate before printing: the final state must violate the property.
     for (const auto& p : selection.properties)
       if (p.name == result.property && p.expectation == checker::Expectation::Always &&
@@ -311,8 +314,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     else
       write_file(req.trace_file, trace);
     if (!req.trace_json_file.empty())
-      write_file(req.trace_json_file,
-                 json_trace(m, *run, header, result.path.front()).dump(1) + "\n");
+      write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
   }
   if (!req.graph_file.empty()) {
     if (graph.total_states > max_graph_states && run) {
@@ -336,8 +338,6 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
     }
   }
   if (req.witness && result.verdict == checker::Verdict::Holds && run) {
-    const TraceHeader header{
-        .scenario_file = req.scenario, .scenario_text = text, .search = req.search};
     const std::string trace = readable_trace(m, *run, header) + "\n";
     if (req.trace_file.empty())
       out << trace;
@@ -345,8 +345,7 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
       write_file(req.trace_file, trace);
     // The witness replays like a counterexample: it names no property.
     if (!req.trace_json_file.empty())
-      write_file(req.trace_json_file,
-                 json_trace(m, *run, header, result.end_path.front()).dump(1) + "\n");
+      write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
   }
   if (!req.msc_file.empty() || !req.html_file.empty()) {
     if (!run) {
@@ -358,18 +357,9 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
                                             req.strategy, req.semantics);
       const std::string chart = msc_svg(m, *run, title);
       if (!req.msc_file.empty()) write_file(req.msc_file, chart);
-      if (!req.html_file.empty()) {
-        const auto* p = properties::find(result.property);
-        const TraceHeader header{
-            .scenario_file = req.scenario,
-            .scenario_text = text,
-            .property = violated ? result.property : std::string(),
-            .property_cite = violated && p != nullptr ? std::string(p->cite) : "",
-            .search = req.search};
-        const auto& indices = violated ? result.path : result.end_path;
+      if (!req.html_file.empty())
         write_file(req.html_file,
                    html_view(m, json_trace(m, *run, header, indices.front()), chart, title));
-      }
     }
   }
   RunMessages messages;

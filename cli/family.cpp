@@ -267,7 +267,8 @@ std::optional<std::uint64_t> family_size(const Family& f) {
 }
 
 std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::uint64_t seed) {
-  if (const auto size = family_size(f); size && k >= *size)
+  const auto size = family_size(f);
+  if (size && k >= *size)
     throw std::logic_error("sample_of: the sample must be smaller than the family");
   const std::vector<model::Cell> free = free_cells(f);
   const std::vector<int> counts = distinct_counts(f);
@@ -275,7 +276,7 @@ std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::ui
   // weighs as if it had that many, each weight divided by the number of counts to fit.
   std::vector<std::uint64_t> weight;
   for (const int c : counts) weight.push_back(scenarios_with(f, free.size(), c).value_or(no_more));
-  if (!family_size(f))
+  if (!size)
     for (auto& w : weight) w /= counts.size();
   const std::uint64_t all = std::accumulate(weight.begin(), weight.end(), std::uint64_t{0});
 
