@@ -325,10 +325,6 @@ RandomFamily Loader::load_random(const toml::table& root) const {
   return f;
 }
 
-}  // namespace
-
-namespace {
-
 [[nodiscard]] toml::table parse_toml(std::string_view text, const std::string& origin) {
   try {
     return toml::parse(text, origin);
@@ -340,20 +336,16 @@ namespace {
 
 }  // namespace
 
-namespace {
-
-[[nodiscard]] bool has_table(std::string_view text, std::string_view key) {
+FileKind file_kind(std::string_view text) {
   try {
-    return toml::parse(text).contains(key);
+    const toml::table root = toml::parse(text);
+    if (root.contains("generate")) return FileKind::RandomFamily;
+    if (root.contains("family")) return FileKind::Family;
   } catch (const toml::parse_error&) {
-    return false;  // The loader reports it, with its line.
+    // The loader reports it, with its line.
   }
+  return FileKind::Scenario;
 }
-
-}  // namespace
-
-bool is_random_family(std::string_view text) { return has_table(text, "generate"); }
-bool is_enumerated_family(std::string_view text) { return has_table(text, "family"); }
 
 RandomFamily parse_random_family(std::string_view text, const std::string& origin) {
   RandomFamily f = Loader(origin, false).load_random(parse_toml(text, origin));

@@ -33,10 +33,11 @@ struct RandomFamily {
   std::vector<model::GenerateSpec> points;
 };
 
-/// The text is a random family: it has a [generate] table.
-[[nodiscard]] bool is_random_family(std::string_view text);
-/// The text is a family that `sweep` enumerates: it has a [family] table.
-[[nodiscard]] bool is_enumerated_family(std::string_view text);
+/// Which kind of file the text is: a random family has a [generate] table, a family that
+/// `sweep` enumerates a [family] table; anything else (unparsable text too) is read as a
+/// scenario, whose loader reports what is wrong.
+enum class FileKind { Scenario, Family, RandomFamily };
+[[nodiscard]] FileKind file_kind(std::string_view text);
 
 /// Parses and validates a random family. Throws ScenarioError.
 [[nodiscard]] RandomFamily parse_random_family(std::string_view text, const std::string& origin);

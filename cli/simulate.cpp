@@ -89,11 +89,12 @@ struct Source {
 [[nodiscard]] Source load_source(const std::string& path) {
   Source src;
   const std::string text = read_file(path);
-  if (is_random_family(text)) {
+  const FileKind kind = file_kind(text);
+  if (kind == FileKind::RandomFamily) {
     src.family = parse_random_family(text, path);
     return src;
   }
-  if (is_enumerated_family(text))
+  if (kind == FileKind::Family)
     throw UsageError(path +
                      ": a [family] file is enumerated by 'sortcheck sweep'; simulate reads a "
                      "scenario or a random family ([generate])");
@@ -520,7 +521,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
 
 [[nodiscard]] int generate(const GenerateRequest& req, std::ostream& out) {
   const std::string text = read_file(req.input);
-  if (!is_random_family(text))
+  if (file_kind(text) != FileKind::RandomFamily)
     throw UsageError(req.input + ": not a random family (it needs a [generate] table)");
   const RandomFamily family = parse_random_family(text, req.input);
   if (req.count < 1 || req.count >= max_runs)
