@@ -43,6 +43,7 @@ endfunction()
 add_subdirectory(checker)
 add_subdirectory(model)
 add_subdirectory(properties)
+add_subdirectory(config)
 add_subdirectory(cli)
 
 # `cmake --install`: the binary, the libraries, every header under include/sortcheck/, the
@@ -50,9 +51,10 @@ add_subdirectory(cli)
 # (find_package(sortcheck CONFIG)). docs/api.md.
 include(CMakePackageConfigHelpers)
 install(TARGETS sortcheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS sortcheck_checker sortcheck_model sortcheck_properties sortcheck_cli
+install(TARGETS sortcheck_checker sortcheck_model sortcheck_properties sortcheck_config
+  sortcheck_cli
   EXPORT sortcheckTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(dir checker model properties cli)
+foreach(dir checker model properties config cli)
   install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sortcheck/${dir}
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()

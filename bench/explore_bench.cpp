@@ -20,7 +20,8 @@
 #include <utility>
 
 #include "checker/explorer.hpp"
-#include "cli/scenario_file.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
 #include "model/object_sorting_model.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -118,26 +119,22 @@ constexpr Case cases[] = {
      .reduce = true},
 };
 
-/// The model of `c`. Throws on a missing or invalid scenario or strategy.
-[[nodiscard]] ObjectSortingModel load_model(const Case& c) {
-  auto strategy = sortcheck::model::find_strategy(c.strategy);
-  if (!strategy) throw std::invalid_argument(std::string("no strategy ") + c.strategy);
-  auto scenario =
-      sortcheck::cli::load_scenario(std::string(SORTCHECK_SOURCE_DIR) + "/" + c.scenario);
-  return ObjectSortingModel(sortcheck::model::World(std::move(scenario)), *strategy,
-                            {.semantics = c.semantics});
-}
-
-/// A case's model and properties, loaded once.
+/// A case's configuration and model, loaded once, as `check` builds them.
 struct Loaded {
+  sortcheck::config::RunConfig config;
   ObjectSortingModel model;
-  sortcheck::properties::Selection selection;
 };
 
 /// Loads `c`, or marks the benchmark as skipped with the reason and returns nothing.
 [[nodiscard]] std::optional<Loaded> load_case(benchmark::State& state, const Case& c) {
   try {
-    return Loaded{load_model(c), sortcheck::properties::select(c.properties)};
+    auto config = sortcheck::config::configure(
+        sortcheck::config::load_scenario(std::string(SORTCHECK_SOURCE_DIR) + "/" + c.scenario),
+        {.strategy = c.strategy,
+         .semantics = sortcheck::config::semantics_name(c.semantics),
+         .properties = c.properties});
+    auto model = config.build();
+    return Loaded{std::move(config), std::move(model)};
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return std::nullopt;
@@ -174,7 +171,7 @@ void explore_case(benchmark::State& state, const Case& c) {
   auto loaded = load_case(state, c);
   if (!loaded) return;
   const ObjectSortingModel* model = &loaded->model;
-  const std::span<const sortcheck::properties::Property> properties(loaded->selection.properties);
+  const std::span<const sortcheck::properties::Property> properties(loaded->config.properties());
   const sortcheck::checker::CheckOptions options{.max_states = c.max_states, .reduce = c.reduce};
   CheckResult last;
   double states = 0, seconds = 0;
@@ -199,11 +196,11 @@ void explore_case(benchmark::State& state, const Case& c) {
     state.counters["unreduced_complete"] =
         benchmark::Counter(full.verdict == Verdict::Incomplete ? 0.0 : 1.0);
     state.counters["unreduced_states"] = benchmark::Counter(static_cast<double>(full.stats.states));
-    state.counters["state_ratio"] = benchmark::Counter(
-        static_cast<double>(last.stats.states) / static_cast<double>(full.stats.states));
-    state.counters["reduced_expansions"] = benchmark::Counter(
-        static_cast<double>(last.stats.reduced_expanded) /
-        static_cast<double>(std::max<std::uint64_t>(1, last.stats.expanded)));
+    state.counters["state_ratio"] = benchmark::Counter(static_cast<double>(last.stats.states) /
+                                                       static_cast<double>(full.stats.states));
+    state.counters["reduced_expansions"] =
+        benchmark::Counter(static_cast<double>(last.stats.reduced_expanded) /
+                           static_cast<double>(std::max<std::uint64_t>(1, last.stats.expanded)));
   }
   state.SetLabel(label_of(c, last));
 }
@@ -262,7 +259,7 @@ void explore_threads_1_vs_2(benchmark::State& state) {
   auto loaded = load_case(state, c);
   if (!loaded) return;
   const ObjectSortingModel* model = &loaded->model;
-  const std::span<const sortcheck::properties::Property> properties(loaded->selection.properties);
+  const std::span<const sortcheck::properties::Property> properties(loaded->config.properties());
   std::vector<double> ratios;
   double rate[2] = {0, 0};
   std::uint64_t states[2] = {0, 0};

@@ -5,9 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
-#include <span>
 
 #include "checker/simulator.hpp"
+#include "config/run_config.hpp"
 #include "model/generator.hpp"
 #include "model/object_sorting_model.hpp"
 #include "model/strategies/registry.hpp"
@@ -23,19 +23,21 @@ void BM_SimulateRun(benchmark::State& state) {
   const auto objects = static_cast<int>(state.range(1));
   const model::StrategyTable strategy =
       model::AllStrategySets::tables[static_cast<std::size_t>(state.range(2))];
-  const auto selection = properties::select("safety,stuck");
   const model::GenerateSpec spec{.agents = agents, .objects = objects};
+  checker::Random first(1, 0);
+  // As `simulate` runs it: one configuration, a model per drawn scenario.
+  const config::RunConfig config = config::configure(model::generate_scenario(spec, first),
+                                                     strategy, {.properties = "safety,stuck"});
   std::uint64_t run = 0, units = 0, finished = 0;
   for (auto _ : state) {
     // A new scenario every iteration, drawn outside the timed part.
     state.PauseTiming();
     checker::Random draw(1, 2 * run);
-    const model::ObjectSortingModel m(model::World(model::generate_scenario(spec, draw)), strategy);
+    const model::ObjectSortingModel m = config.build(model::generate_scenario(spec, draw));
     checker::Random rng(1, 2 * run + 1);
     state.ResumeTiming();
     const auto result = checker::random_run(
-        m, std::span<const properties::Property>(selection.properties), {.max_steps = 1'000'000},
-        rng,
+        m, config.properties(), {.max_steps = 1'000'000}, rng,
         [&](model::WorldState& s, checker::Random& g, model::Action& a) {
           return m.random_step(s, g, a);
         },

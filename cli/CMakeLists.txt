@@ -1,10 +1,8 @@
-# The composition root: scenario files, traces, commands; and the sortcheck binary.
+# The composition root: traces, pictures, commands, the C++ API; and the sortcheck binary.
 sortcheck_library(cli
-  scenario_file.cpp
   trace.cpp
   commands.cpp
   replay.cpp
-  family.cpp
   sweep.cpp
   simulate.cpp
   graph_file.cpp
@@ -17,8 +15,8 @@ sortcheck_library(cli
 set_source_files_properties(graph_file.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-stringop-overread")
 target_link_libraries(sortcheck_cli PUBLIC
-  sortcheck_properties sortcheck_model sortcheck_checker
-  fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers)
+  sortcheck_config sortcheck_properties sortcheck_model sortcheck_checker
+  fmt::fmt nlohmann_json::nlohmann_json Boost::headers)
 
 add_executable(sortcheck main.cpp)
 target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)

@@ -2,29 +2,30 @@
 
 #include <fmt/format.h>
 
-#include <span>
 #include <stdexcept>
 
 #include "checker/explorer.hpp"
-#include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
 #include "properties/catalogue.hpp"
 
 namespace sortcheck {
 
-model::Scenario load_scenario(const std::string& path) { return cli::load_scenario(path); }
+model::Scenario load_scenario(const std::string& path) { return config::load_scenario(path); }
 
 Report check(const Check& c) {
-  const auto selection = properties::select(c.properties);
   model::Scenario scenario = c.scenario;
-  const model::ObjectSortingModel m(model::World(std::move(scenario)), c.strategy,
-                                    {.semantics = c.semantics,
-                                     .latency = c.latency,
-                                     .readings = c.readings,
-                                     .monitors = selection.needs_monitors()});
-  const auto result = checker::explore(
-      m, std::span<const properties::Property>(selection.properties),
-      {.max_states = c.max_states, .time_limit_seconds = c.time_limit_seconds, .threads = 1});
+  scenario.readings = c.readings;
+  const config::RunConfig run = config::configure(std::move(scenario), c.strategy,
+                                                  {.semantics = config::semantics_name(c.semantics),
+                                                   .latency = c.latency,
+                                                   .properties = c.properties,
+                                                   .max_states = c.max_states,
+                                                   .time_limit = c.time_limit_seconds});
+  const model::ObjectSortingModel m = run.build();
+  // No reduction: the verdict is the plain search's.
+  const auto result = checker::explore(m, run.properties(), run.search);
   Report r{.verdict = result.verdict,
            .property = result.property,
            .states = result.stats.states,

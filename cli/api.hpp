@@ -47,11 +47,12 @@ struct Report {
   std::string summary;  ///< One line: verdict, property, states.
 };
 
-/// Loads a scenario file (cli.md "Scenario files"). Throws cli::ScenarioError.
+/// Loads a scenario file (cli.md "Scenario files"). Throws config::ScenarioError.
 [[nodiscard]] model::Scenario load_scenario(const std::string& path);
 
 /// Explores every reachable state (no reduction: the verdict is the plain search's).
-/// Throws std::invalid_argument for a property list or options the model refuses.
+/// Throws config::ConfigError for settings that cannot be used (an unknown property, a
+/// latency under async), std::invalid_argument for a scenario the model refuses.
 [[nodiscard]] Report check(const Check& c);
 
 }  // namespace sortcheck

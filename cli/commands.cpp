@@ -9,15 +9,14 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "cli/graph_file.hpp"
 #include "cli/html_view.hpp"
 #include "cli/msc.hpp"
-#include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
+#include "config/scenario_file.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
 
@@ -39,53 +38,6 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw UsageError(path + ": cannot write");
 }
 
-model::StrategyTable strategy_named(const std::string& name,
-                                    std::span<const model::StrategyTable> extra) {
-  if (const auto s = model::find_strategy(name)) return *s;
-  for (const auto& t : extra)
-    if (t.name == name) return t;
-  throw UsageError(
-      fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
-}
-
-model::Semantics semantics_named(const std::string& name) {
-  if (name == "sync") return model::Semantics::Sync;
-  if (name == "async") return model::Semantics::Async;
-  throw UsageError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
-}
-
-model::Readings readings_for(const model::Readings& file, const std::string& detection,
-                             const std::vector<std::string>& variants,
-                             const model::StrategyTable& strategy, std::ostream& err) {
-  model::Readings r = file;
-  if (detection != "timeout") (void)model::set_variant(r, "detection", detection);
-  for (const std::string& kv : variants) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError(
-          fmt::format("--variant {}: expected KEY=VALUE (see 'sortcheck variants')", kv));
-    if (const std::string error = model::set_variant(r, kv.substr(0, eq), kv.substr(eq + 1));
-        !error.empty())
-      throw UsageError("--variant " + kv + ": " + error);
-  }
-  if (r.detection != model::DetectionMode::Timeout &&
-      strategy.handling != model::DeadlockHandling::Detection)
-    throw UsageError(
-        "--detection applies to --strategy detection only (as does variant detection)");
-  // A reading of another strategy set's rule changes nothing here: say so.
-  const model::Readings defaults;
-  if (r.priority_leave != defaults.priority_leave && strategy.name != "priority")
-    err << "note: variant priority-leave applies to --strategy priority; no effect here\n";
-  if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
-    err << "note: variant feasible-l applies to --strategy feasible; no effect here\n";
-  return r;
-}
-
-std::string readings_text(const model::Readings& r) {
-  const auto changed = model::non_default_readings(r);
-  return changed.empty() ? std::string("defaults") : fmt::format("{}", fmt::join(changed, " "));
-}
-
 namespace {
 
 using model::ObjectSortingModel;
@@ -105,18 +57,35 @@ struct ReductionReport {
   std::string audit_detail;   ///< The unreduced search's verdict and states.
 };
 
-/// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
-void print_summary(std::ostream& out, const checker::CheckResult& r, const CheckRequest& req,
-                   const model::Readings& readings, const properties::Selection& sel,
-                   const RunMessages& messages, const ReductionReport& reduction, bool json) {
+/// What one check found: its search, the run it reports and the reduction's audit. The
+/// summary and the comparison table of `--strategy all` both read it.
+struct Outcome {
+  checker::CheckResult result;
+  RunMessages messages;
+  ReductionReport reduction;
+  [[nodiscard]] int status() const {
+    if (reduction.audit == "disagrees") return exit_violated;
+    switch (result.verdict) {
+      case checker::Verdict::Holds: return exit_holds;
+      case checker::Verdict::Violated: return exit_violated;
+      case checker::Verdict::Incomplete: return exit_incomplete;
+    }
+    return exit_incomplete;
+  }
+};
+
+/// The summary of cli.md as one JSON object.
+[[nodiscard]] nlohmann::json summary_json(const Outcome& o, const config::RunConfig& c) {
+  const auto& r = o.result;
   const auto& st = r.stats;
+  const auto& sel = c.selection;
   nlohmann::json j = {
       {"result", checker::verdict_name(r.verdict)},
       {"property", r.property.empty()
                        ? nlohmann::json(nullptr)
                        : nlohmann::json(std::string(properties::group_of(r.property)))},
-      {"strategy", req.strategy},
-      {"semantics", req.semantics},
+      {"strategy", c.strategy.name},
+      {"semantics", config::semantics_name(c.model.semantics)},
       {"states", st.states},
       {"transitions", st.transitions},
       {"depth", st.depth},
@@ -124,30 +93,38 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
       {"states_per_second", st.states_per_second()},
       {"peak_memory_mb", st.peak_memory_mb},
       {"checked", sel.groups},
-      {"reduction", reduction.name},
+      {"reduction", o.reduction.name},
       {"threads", st.threads},
   };
   if (st.reduced) j["reduced_expansions"] = {{"reduced", st.reduced_expanded}, {"of", st.expanded}};
-  if (!reduction.audit.empty())
-    j["audit"] = {{"result", reduction.audit}, {"unreduced", reduction.audit_detail}};
+  if (!o.reduction.audit.empty())
+    j["audit"] = {{"result", o.reduction.audit}, {"unreduced", o.reduction.audit_detail}};
   if (!r.property.empty()) j["rule"] = r.property;
   if (!r.detail.empty()) j["detail"] = r.detail;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
-  if (req.strategy == "detection") j["detection"] = model::variant_value(readings, "detection");
-  j["readings"] = readings_json(readings);
-  if (!messages.run.empty()) {
-    nlohmann::json counts = {{"run", messages.run}};
-    for (std::size_t k = 0; k < messages.counts.size(); ++k)
-      counts[std::string(model::paper_name(static_cast<model::MessageKind>(k)))] =
-          messages.counts[k];
+  const bool detection = c.strategy.handling == model::DeadlockHandling::Detection;
+  if (detection) j["detection"] = model::variant_value(c.model.readings, "detection");
+  j["readings"] = readings_json(c.model.readings);
+  if (const auto& m = o.messages; !m.run.empty()) {
+    nlohmann::json counts = {{"run", m.run}};
+    for (std::size_t k = 0; k < m.counts.size(); ++k)
+      counts[std::string(model::paper_name(static_cast<model::MessageKind>(k)))] = m.counts[k];
     j["messages"] = counts;
-    j["run"] = {{"kind", messages.run}, {"steps", messages.steps}};
+    j["run"] = {{"kind", m.run}, {"steps", m.steps}};
   }
+  return j;
+}
+
+/// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
+void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig& c, bool json) {
   if (json) {
-    out << j.dump() << "\n";
+    out << summary_json(o, c).dump() << "\n";
     return;
   }
+  const auto& r = o.result;
+  const auto& st = r.stats;
+  const auto& sel = c.selection;
   out << fmt::format("result: {}\n", checker::verdict_name(r.verdict));
   out << fmt::format("property: {}\n",
                      r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
@@ -158,37 +135,36 @@ void print_summary(std::ostream& out, const checker::CheckResult& r, const Check
   out << fmt::format("checked: {}\n", fmt::join(sel.groups, ","));
   if (!sel.not_checked.empty())
     out << fmt::format("not checked: {}\n", fmt::join(sel.not_checked, ","));
-  out << fmt::format("strategy: {}\nsemantics: {}\n", req.strategy, req.semantics);
-  if (req.strategy == "detection")
-    out << fmt::format("detection: {}\n", model::variant_value(readings, "detection"));
-  out << fmt::format("readings: {}\n", readings_text(readings));
-  out << fmt::format("reduction: {}\n", reduction.name);
+  out << fmt::format("strategy: {}\nsemantics: {}\n", c.strategy.name,
+                     config::semantics_name(c.model.semantics));
+  if (c.strategy.handling == model::DeadlockHandling::Detection)
+    out << fmt::format("detection: {}\n", model::variant_value(c.model.readings, "detection"));
+  out << fmt::format("readings: {}\n", config::readings_text(c.model.readings));
+  out << fmt::format("reduction: {}\n", o.reduction.name);
   if (st.reduced)
     out << fmt::format("reduced_expansions: {} of {}\n", st.reduced_expanded, st.expanded);
-  if (!reduction.audit.empty())
-    out << fmt::format("audit: {} (unreduced: {})\n", reduction.audit, reduction.audit_detail);
+  if (!o.reduction.audit.empty())
+    out << fmt::format("audit: {} (unreduced: {})\n", o.reduction.audit, o.reduction.audit_detail);
   out << fmt::format("threads: {}\n", st.threads);
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
                      st.depth);
   out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
                      st.seconds, st.states_per_second(), st.peak_memory_mb);
-  if (!messages.run.empty())
-    out << fmt::format("messages ({}): {}\n", messages.run, messages_text(messages.counts));
+  if (!o.messages.run.empty())
+    out << fmt::format("messages ({}): {}\n", o.messages.run, messages_text(o.messages.counts));
 }
 
 /// --audit: the same search without reduction; their verdicts must agree wherever both
 /// searches are complete (docs/reduction.md "Audit").
-void audit(const ObjectSortingModel& m, const properties::Selection& selection,
-           checker::CheckOptions options, const checker::CheckResult& reduced,
-           ReductionReport& report, std::ostream& err) {
+void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::CheckOptions options,
+           const checker::CheckResult& reduced, ReductionReport& report, std::ostream& err) {
   if (!reduced.stats.reduced) {
     err << "note: --audit: no reduction ran, nothing to compare\n";
     return;
   }
   options.reduce = false;
   options.graph = nullptr;
-  const auto full =
-      checker::explore(m, std::span<const properties::Property>(selection.properties), options);
+  const auto full = checker::explore(m, c.properties(), options);
   report.audit_detail =
       fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
                   full.property.empty() ? "" : " (" + full.property + ")", full.stats.states);
@@ -202,119 +178,96 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
                        checker::verdict_name(reduced.verdict), report.audit_detail);
 }
 
-[[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
-  const auto semantics = semantics_named(req.semantics);
-  if (req.latency < 1 || req.latency > 255) throw UsageError("--latency must be between 1 and 255");
-  if (semantics == model::Semantics::Async && req.latency != 1)
-    throw UsageError("--latency applies to --semantics sync only");
-  if (req.search != "bfs" && req.search != "dfs")
-    throw UsageError(fmt::format("unknown search '{}' (expected bfs|dfs)", req.search));
-  const auto strategy = strategy_named(req.strategy);
-  if (req.detection != "timeout" && req.detection != "probe")
-    throw UsageError(fmt::format("unknown detection '{}' (expected timeout|probe)", req.detection));
-  auto selection = properties::select(req.properties);
-  std::string not_applicable;
-  if (semantics == model::Semantics::Async && !selection.sync_only().empty() && selection.all) {
-    // `all` under async: the clock-reading claims do not apply; say so, never claim them.
-    not_applicable = fmt::format("{}", fmt::join(selection.sync_only(), ", "));
-    selection.drop(selection.sync_only());
-  }
-  const std::string text = read_file(req.scenario);
-  model::Scenario scenario = parse_scenario(text, req.scenario);
-  if (req.inbox_capacity > 0) scenario.inbox_capacity = req.inbox_capacity;
-  if (semantics == model::Semantics::Async && !selection.sync_only().empty())
-    throw UsageError(
-        fmt::format("--property {}: read off the sync clock, these claims do not apply under async "
-                    "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time",
-                    fmt::join(selection.sync_only(), ", ")));
-  const model::Readings readings =
-      readings_for(scenario.readings, req.detection, req.variants, strategy, err);
-  const ObjectSortingModel m(model::World(std::move(scenario)), strategy,
-                             {.semantics = semantics,
-                              .latency = req.latency,
-                              .readings = readings,
-                              .monitors = selection.needs_monitors()});
-  if (!not_applicable.empty())
-    err << fmt::format("note: {} do not apply under async, not checked\n", not_applicable);
-  if (!selection.not_checked.empty())
-    err << fmt::format("note: not checked: {}\n", fmt::join(selection.not_checked, ", "));
-  // Worker threads: 0 = every core. DFS and --graph explore on one thread.
-  unsigned threads =
-      req.threads != 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
-  if (threads > 1 && (req.search == "dfs" || !req.graph_file.empty())) {
-    if (req.threads > 1)
-      err << fmt::format("note: {} explores on one thread; --threads {} ignored\n",
-                         req.search == "dfs" ? "--search dfs" : "--graph", req.threads);
-    threads = 1;
+/// The scenario file and its text, loaded once for every set a request names.
+struct Loaded {
+  std::string text;
+  model::Scenario scenario;
+};
+[[nodiscard]] Loaded load(const CheckRequest& req) {
+  std::string text = read_file(req.scenario);
+  model::Scenario scenario = config::parse_scenario(text, req.scenario);
+  return {std::move(text), std::move(scenario)};
+}
+
+/// Checks `c` and writes the outputs `req` asks for (trace, JSON trace, graph, chart,
+/// viewer); the summary is the caller's.
+[[nodiscard]] Outcome check(const config::RunConfig& c, const CheckRequest& req,
+                            const std::string& text, std::ostream& out, std::ostream& err) {
+  const ObjectSortingModel m = c.build();
+  for (const auto& note : c.notes) err << "note: " << note << "\n";
+  if (!c.selection.not_checked.empty())
+    err << fmt::format("note: not checked: {}\n", fmt::join(c.selection.not_checked, ", "));
+  checker::CheckOptions options = c.search;
+  // --graph explores on one thread.
+  if (options.threads > 1 && !req.graph_file.empty()) {
+    if (req.run.threads > 1)
+      err << fmt::format("note: --graph explores on one thread; --threads {} ignored\n",
+                         req.run.threads);
+    options.threads = 1;
   }
 
   std::uint32_t reads = 0;
-  for (const auto& p : selection.properties) reads |= p.reads;
-  ReductionReport reduction;
+  for (const auto& p : c.selection.properties) reads |= p.reads;
+  Outcome o;
   if (req.reduce == "por") {
-    if (semantics != model::Semantics::Async)
+    if (c.model.semantics != model::Semantics::Async)
       throw UsageError(
           "--reduce por applies to --semantics async only: under sync a state has one action "
           "but for ties and latency choices");
     if (!m.reduction_applies(reads))
       throw UsageError(fmt::format(
           "--reduce por does not preserve {} (timed claims read every step); use --reduce none",
-          fmt::join(selection.groups, ",")));
+          fmt::join(c.selection.groups, ",")));
   }
   if (req.reduce == "por" || (req.reduce.empty() && m.reduction_applies(reads)))
-    reduction.name = "por";
+    o.reduction.name = "por";
 
   checker::Graph graph{.max_states = max_graph_states};
-  const checker::CheckOptions options{
-      .order = req.search == "dfs" ? checker::SearchOrder::Dfs : checker::SearchOrder::Bfs,
-      .max_states = req.max_states,
-      .time_limit_seconds = req.time_limit,
-      .memory_limit_mb = req.memory_limit_mb,
-      .progress = req.progress ? stderr : nullptr,
-      .graph = req.graph_file.empty() ? nullptr : &graph,
-      .reduce = reduction.name == "por",
-      .threads = threads,
-  };
-  const auto result =
-      checker::explore(m, std::span<const properties::Property>(selection.properties), options);
-  if (req.audit) audit(m, selection, options, result, reduction, err);
+  options.progress = req.progress ? stderr : nullptr;
+  options.graph = req.graph_file.empty() ? nullptr : &graph;
+  options.reduce = o.reduction.name == "por";
+  o.result = checker::explore(m, c.properties(), options);
+  const auto& result = o.result;
+  if (req.audit) audit(m, c, options, result, o.reduction, err);
 
-  // The reported run, rebuilt once: the counterexample, else a shortest finishing run.
+  // The reported run: the counterexample, else a shortest finishing run. Executed once
+  // with logs; every output below reads it.
   const bool violated = result.verdict == checker::Verdict::Violated;
-  // Executed once with logs; every output below reads it.
+  const auto& indices = violated ? result.path : result.end_path;
   std::optional<RecordedRun> run;
-  if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
+  if (!indices.empty()) {
     std::string why;
     auto path = checker::replay_indices(m, indices, &why);
     if (!path) throw std::logic_error("explored run does not replay: " + why);
     run = record(m, std::move(*path));
+    o.messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
+                  run->path.actions.size()};
   }
-  const auto& indices = violated ? result.path : result.end_path;
   // One header for every output of the run; a finishing run (a witness) names no property.
   const auto* failed = violated ? properties::find(result.property) : nullptr;
   const TraceHeader header{.scenario_file = req.scenario,
                            .scenario_text = text,
                            .property = failed != nullptr ? result.property : std::string(),
                            .property_cite = failed != nullptr ? std::string(failed->cite) : "",
-                           .search = req.search,
+                           .search = req.run.search,
                            .cycle_start = result.cycle_start,
                            .detail = result.detail};
-  if (violated) {
-    const Path* path = &run->path;
-    // Validate before printing: the final state must violate the property.
-    for (const auto& p : selection.properties)
-      if (p.name == result.property && p.expectation == checker::Expectation::Always &&
-          p.holds(m, path->states.back()))
-        throw std::logic_error("replayed counterexample does not violate " + result.property);
-    const std::string trace =
-        readable_trace(m, *run, header) +
-        fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/"));
+  const auto write_trace = [&](const std::string& trace) {
     if (req.trace_file.empty())
       out << trace;
     else
       write_file(req.trace_file, trace);
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
+  };
+  if (violated) {
+    // Validate before printing: the final state must violate the property.
+    for (const auto& p : c.selection.properties)
+      if (p.name == result.property && p.expectation == checker::Expectation::Always &&
+          p.holds(m, run->path.states.back()))
+        throw std::logic_error("replayed counterexample does not violate " + result.property);
+    write_trace(readable_trace(m, *run, header) +
+                fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/")));
   }
   if (!req.graph_file.empty()) {
     if (graph.total_states > max_graph_states && run) {
@@ -337,24 +290,18 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
       write_file(req.graph_file, dot.str());
     }
   }
-  if (req.witness && result.verdict == checker::Verdict::Holds && run) {
-    const std::string trace = readable_trace(m, *run, header) + "\n";
-    if (req.trace_file.empty())
-      out << trace;
-    else
-      write_file(req.trace_file, trace);
-    // The witness replays like a counterexample: it names no property.
-    if (!req.trace_json_file.empty())
-      write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
-  }
+  // The witness replays like a counterexample: it names no property.
+  if (req.witness && result.verdict == checker::Verdict::Holds && run)
+    write_trace(readable_trace(m, *run, header) + "\n");
   if (!req.msc_file.empty() || !req.html_file.empty()) {
     if (!run) {
       err << "note: --msc, --html: no run to draw (no counterexample and no finishing run)\n";
     } else {
-      const std::string title = fmt::format("{}: {} under {}, {}", m.world().scenario().name,
-                                            violated ? "counterexample to " + result.property
-                                                     : std::string("a shortest finishing run"),
-                                            req.strategy, req.semantics);
+      const std::string title =
+          fmt::format("{}: {} under {}, {}", m.world().scenario().name,
+                      violated ? "counterexample to " + result.property
+                               : std::string("a shortest finishing run"),
+                      c.strategy.name, config::semantics_name(c.model.semantics));
       const std::string chart = msc_svg(m, *run, title);
       if (!req.msc_file.empty()) write_file(req.msc_file, chart);
       if (!req.html_file.empty())
@@ -362,48 +309,47 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
                    html_view(m, json_trace(m, *run, header, indices.front()), chart, title));
     }
   }
-  RunMessages messages;
-  if (run)
-    messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
-                run->path.actions.size()};
-  print_summary(out, result, req, m.options().readings, selection, messages, reduction, req.json);
-  if (reduction.audit == "disagrees") return exit_violated;
-  switch (result.verdict) {
-    case checker::Verdict::Holds: return exit_holds;
-    case checker::Verdict::Violated: return exit_violated;
-    case checker::Verdict::Incomplete: return exit_incomplete;
-  }
-  return exit_incomplete;
+  return o;
+}
+
+[[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
+  Loaded file = load(req);
+  const config::RunConfig c = config::configure(std::move(file.scenario), req.run);
+  const Outcome o = check(c, req, file.text, out, err);
+  print_summary(out, o, c, req.json);
+  return o.status();
 }
 
 /// `--strategy all`: every set on the same scenario, reading and properties, as one table
 /// (Lin & Hsu §5 compare the schemes: "none of the two sets of strategies is better for
-/// all cases"). Each row is that set's own `check --json` summary.
+/// all cases").
 [[nodiscard]] int compare(const CheckRequest& req, std::ostream& out, std::ostream& err) {
   if (!req.trace_file.empty() || !req.trace_json_file.empty() || !req.graph_file.empty() ||
       !req.msc_file.empty() || !req.html_file.empty() || req.witness)
     throw UsageError(
         "--strategy all prints one comparison table; name one set for its trace, graph, chart "
         "or witness");
-  nlohmann::json rows = nlohmann::json::array();
+  const Loaded file = load(req);
+  std::vector<std::pair<config::RunConfig, Outcome>> rows;
   int status = exit_holds;
   for (const auto& t : model::AllStrategySets::tables) {
-    CheckRequest one = req;
+    config::RunSettings one = req.run;
     one.strategy = std::string(t.name);
-    one.json = true;
     if (t.handling != model::DeadlockHandling::Detection) one.detection = "timeout";
-    std::ostringstream summary;
-    const int code = check(one, summary, err);
-    std::string text = summary.str();
-    text.pop_back();  // The summary is the last line.
-    rows.push_back(nlohmann::json::parse(text.substr(text.rfind('\n') + 1)));
+    const config::RunConfig c = config::configure(file.scenario, one);
+    std::ostringstream no_trace;  // A violation's trace is not part of the table.
+    Outcome o = check(c, req, file.text, no_trace, err);
+    const int code = o.status();
     if (code == exit_violated || (code == exit_incomplete && status == exit_holds)) status = code;
+    rows.emplace_back(c, std::move(o));
   }
-  const auto verdict = [&](int code) {
-    return code == exit_violated ? "violated" : code == exit_incomplete ? "incomplete" : "holds";
-  };
+  const char* verdict = status == exit_violated     ? "violated"
+                        : status == exit_incomplete ? "incomplete"
+                                                    : "holds";
   if (req.json) {
-    out << nlohmann::json{{"result", verdict(status)}, {"comparison", rows}}.dump() << "\n";
+    nlohmann::json table = nlohmann::json::array();
+    for (const auto& [c, o] : rows) table.push_back(summary_json(o, c));
+    out << nlohmann::json{{"result", verdict}, {"comparison", table}}.dump() << "\n";
     return status;
   }
   std::string kinds;
@@ -414,27 +360,22 @@ void audit(const ObjectSortingModel& m, const properties::Selection& selection,
   out << "|---|---|---|---|---|---|---|";
   for (int k = 0; k < model::message_kind_count; ++k) out << "---|";
   out << "\n";
-  for (const auto& r : rows) {
-    const bool has_run = r.contains("run");
+  for (const auto& [c, o] : rows) {
+    const auto& r = o.result;
+    const bool has_run = !o.messages.run.empty();
     std::string counts;
-    for (int k = 0; k < model::message_kind_count; ++k) {
-      const std::string kind(model::paper_name(static_cast<model::MessageKind>(k)));
-      counts += has_run ? fmt::format(" {} |", r["messages"][kind].get<std::uint64_t>()) : " - |";
-    }
-    out << fmt::format("| {} | {} | {} | {} | {} | {} | {} |{}\n", r["strategy"].get<std::string>(),
-                       r["result"].get<std::string>(),
-                       r["property"].is_null() ? "-" : r["property"].get<std::string>(),
-                       r["states"].get<std::uint64_t>(), r["transitions"].get<std::uint64_t>(),
-                       has_run ? r["run"]["kind"].get<std::string>() : "-",
-                       has_run ? std::to_string(r["run"]["steps"].get<std::size_t>()) : "-",
-                       counts);
+    for (const auto n : o.messages.counts)
+      counts += has_run ? fmt::format(" {} |", n) : std::string(" - |");
+    out << fmt::format("| {} | {} | {} | {} | {} | {} | {} |{}\n", c.strategy.name,
+                       checker::verdict_name(r.verdict),
+                       r.property.empty() ? "-" : std::string(properties::group_of(r.property)),
+                       r.stats.states, r.stats.transitions, has_run ? o.messages.run : "-",
+                       has_run ? std::to_string(o.messages.steps) : "-", counts);
   }
-  model::Readings readings;  // The first set's, as its summary gives it.
-  for (const auto& [key, value] : rows[0]["readings"].items())
-    (void)model::set_variant(readings, key, value.get<std::string>());
-  out << fmt::format("result: {}\nchecked: {}\nsemantics: {}\nreadings: {}\n", verdict(status),
-                     fmt::join(rows[0]["checked"].get<std::vector<std::string>>(), ","),
-                     req.semantics, readings_text(readings));
+  const config::RunConfig& first = rows.front().first;
+  out << fmt::format("result: {}\nchecked: {}\nsemantics: {}\nreadings: {}\n", verdict,
+                     fmt::join(first.selection.groups, ","), req.run.semantics,
+                     config::readings_text(first.model.readings));
   out << "run: the counterexample, else a shortest finishing run; steps and messages along it\n";
   return status;
 }
@@ -455,9 +396,9 @@ int run_variants(std::ostream& out) {
 
 int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err) {
   try {
-    if (request.strategy == "all") return compare(request, out, err);
+    if (request.run.strategy == "all") return compare(request, out, err);
     return check(request, out, err);
-  } catch (const ScenarioError& e) {
+  } catch (const config::ScenarioError& e) {
     err << "sortcheck: " << e.what() << "\n";
   } catch (const UsageError& e) {
     err << "sortcheck: " << e.what() << "\n";

@@ -8,8 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "model/object_sorting_model.hpp"
-#include "model/readings.hpp"
+#include "config/run_config.hpp"
 #include "model/strategies/strategy_set.hpp"
 
 namespace sortcheck::cli {
@@ -17,47 +16,21 @@ namespace sortcheck::cli {
 /// Exit statuses of cli.md. Anything else is a bug.
 enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_incomplete = 3 };
 
-/// Bad usage: reported with exit 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Bad usage or a setting that cannot be used: reported with exit 2.
+using UsageError = config::ConfigError;
 
 // ---- shared by the commands; each throws UsageError ----
 [[nodiscard]] std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& text);
-/// The registry's set called `name`, else one of `extra`'s.
-[[nodiscard]] model::StrategyTable strategy_named(const std::string& name,
-                                                  std::span<const model::StrategyTable> extra = {});
-[[nodiscard]] model::Semantics semantics_named(const std::string& name);
-/// The reading a run is under: the file's [variants], then `--detection`, then each
-/// `--variant KEY=VALUE` in order; notes on `err` a reading meant for another set.
-[[nodiscard]] model::Readings readings_for(const model::Readings& file,
-                                           const std::string& detection,
-                                           const std::vector<std::string>& variants,
-                                           const model::StrategyTable& strategy, std::ostream& err);
-/// "defaults" or the readings that differ from them, for summaries.
-[[nodiscard]] std::string readings_text(const model::Readings& r);
 
 struct CheckRequest {
   std::string scenario;
-  std::string strategy = "base";
-  std::string semantics = "sync";
-  int latency = 1;
-  std::string detection = "timeout";  ///< `detection` set: timeout|probe (Lin & Hsu §4.1).
-  /// KEY=VALUE readings (model/readings.hpp), applied over the scenario's [variants].
-  std::vector<std::string> variants;
-  /// A permanent deadlock (stuck) by default; the paper's configuration is `deadlock`.
-  std::string properties = "safety,stuck";
-  std::string search = "bfs";
-  /// Worker threads; 0 = all cores. 1 by default: on this 2-core machine the parallel
-  /// search does not yet pay (docs/cli-extensions.md).
-  unsigned threads = 1;
-  std::string reduce;  ///< none|por; "" = por where it preserves every selected property.
-  bool audit = false;  ///< Also run unreduced and compare verdicts.
-  std::uint64_t max_states = 0;
-  double time_limit = 0;
-  std::uint64_t memory_limit_mb = 0;
-  int inbox_capacity = 0;  ///< 0 = the scenario's, or the default.
+  /// Strategy ("all": one table comparing every set), semantics, readings, properties,
+  /// bounds. One worker thread by default: on a 2-core machine the parallel search does not
+  /// yet pay (docs/cli-extensions.md).
+  config::RunSettings run;
+  std::string reduce;      ///< none|por; "" = por where it preserves every selected property.
+  bool audit = false;      ///< Also run unreduced and compare verdicts.
   std::string trace_file;  ///< "" = stdout.
   std::string trace_json_file;
   std::string graph_file;  ///< "" = none; else the explored graph as DOT (small spaces).

@@ -33,9 +33,8 @@ using Bytes = std::vector<std::uint8_t>;
 }
 
 [[nodiscard]] std::string envelope_text(const model::Envelope& e) {
-  return fmt::format("{}{} {}->{}", model::paper_name(e.kind),
-                     e.object == model::no_object ? "" : " " + model::object_name(e.object),
-                     model::agent_name(e.from), model::agent_name(e.to));
+  return fmt::format("{} {}->{}", model::message_text(e), model::agent_name(e.from),
+                     model::agent_name(e.to));
 }
 
 /// Every agent, every object, the messages in flight and the queued helps: two states that

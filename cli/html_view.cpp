@@ -59,7 +59,7 @@ function add(tag, attrs, text) {{
   return e;
 }}
 function centre(c) {{ return [c[0] * size + size / 2 + 1, c[1] * size + size / 2 + 1]; }}
-function message(m) {{ return m.kind + (m.object ? " " + m.object : "") + " " + m.from + "->" + m.to; }}
+function message(m) {{ return m.text + " " + m.from + "->" + m.to; }}
 function render(k) {{
   const s = states[k];
   grid.textContent = "";

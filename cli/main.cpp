@@ -4,9 +4,9 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "cli/family.hpp"
 #include "cli/simulate.hpp"
 #include "cli/sweep.hpp"
+#include "config/family.hpp"
 #include "model/strategies/registry.hpp"
 
 int main(int argc, char** argv) {
@@ -29,38 +29,38 @@ int main(int argc, char** argv) {
   for (const auto& s : model::AllStrategySets::tables) strategy_choices.emplace_back(s.name);
   check
       ->add_option(
-          "--strategy", req.strategy,
+          "--strategy", req.run.strategy,
           "strategy set: " + model::strategy_names() + ", or all (one table comparing every set)")
       ->check(CLI::IsMember(strategy_choices))
       ->capture_default_str();
-  check->add_option("--semantics", req.semantics, "sync|async")
+  check->add_option("--semantics", req.run.semantics, "sync|async")
       ->check(CLI::IsMember({"sync", "async"}))
       ->capture_default_str();
   check
-      ->add_option("--latency", req.latency,
+      ->add_option("--latency", req.run.latency,
                    "sync only: messages arrive 1..D time units after sending")
       ->check(CLI::Range(1, 255))
       ->capture_default_str();
   check
-      ->add_option("--detection", req.detection,
+      ->add_option("--detection", req.run.detection,
                    "--strategy detection only: timeout (2(N-1)MTT) or probe (is-blocked)")
       ->check(CLI::IsMember({"timeout", "probe"}))
       ->capture_default_str();
   check
-      ->add_option("--variant", req.variants,
+      ->add_option("--variant", req.run.variants,
                    "KEY=VALUE, repeatable: a reading of an open rule of the paper, over the "
                    "scenario's [variants] ('sortcheck variants' lists them)")
       ->take_all()
       ->allow_extra_args(false);
   check
       ->add_option(
-          "--property", req.properties,
+          "--property", req.run.properties,
           "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
       ->capture_default_str();
-  check->add_option("--search", req.search, "bfs|dfs (bfs gives shortest counterexamples)")
+  check->add_option("--search", req.run.search, "bfs|dfs (bfs gives shortest counterexamples)")
       ->check(CLI::IsMember({"bfs", "dfs"}))
       ->capture_default_str();
-  check->add_option("--threads", req.threads, "worker threads (0 = all cores)")
+  check->add_option("--threads", req.run.threads, "worker threads (0 = all cores)")
       ->capture_default_str();
   check
       ->add_option("--reduce", req.reduce,
@@ -69,16 +69,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "por"}));
   check->add_flag("--audit", req.audit,
                   "also run the unreduced search and compare verdicts (exit 1 if they differ)");
-  check->add_option("--max-states", req.max_states, "stop after this many states: incomplete")
+  check->add_option("--max-states", req.run.max_states, "stop after this many states: incomplete")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
-  check->add_option("--time-limit", req.time_limit, "stop after this many seconds: incomplete")
+  check->add_option("--time-limit", req.run.time_limit, "stop after this many seconds: incomplete")
       ->check(CLI::PositiveNumber);
   check
-      ->add_option("--memory-limit", req.memory_limit_mb,
+      ->add_option("--memory-limit", req.run.memory_limit_mb,
                    "stop at this resident memory (MB): incomplete")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
   check
-      ->add_option("--inbox-capacity", req.inbox_capacity,
+      ->add_option("--inbox-capacity", req.run.inbox_capacity,
                    "messages in flight to one agent (default: scenario's)")
       ->check(CLI::Range(1, 1'000'000));
   check->add_option("--trace", req.trace_file,
@@ -122,9 +122,9 @@ int main(int argc, char** argv) {
   sweep
       ->add_option("--sample", sweep_req.sample,
                    "check this many scenarios drawn at random, not all (family sample)")
-      ->check(CLI::Range(std::uint64_t{1}, cli::max_sample));
+      ->check(CLI::Range(std::uint64_t{1}, config::max_sample));
   sweep->add_option("--seed", sweep_req.seed, "the sample's seed (family seed, default 1)")
-      ->check(CLI::Range(std::uint64_t{0}, cli::max_seed));
+      ->check(CLI::Range(std::uint64_t{0}, config::max_seed));
   // The family file's values, overridden.
   sweep
       ->add_option(
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
   sweep
       ->add_option("--time-limit", sweep_req.time_limit,
                    "seconds per check, 0 = none: a check stopped is incomplete (family time_limit)")
-      ->check(CLI::Range(0.0, cli::max_time_limit));
+      ->check(CLI::Range(0.0, config::max_time_limit));
   sweep
       ->add_option("--max-states", sweep_req.max_states,
                    "states per check: a check stopped is incomplete (family max_states)")

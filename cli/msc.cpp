@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/format.hpp"
 #include "model/names.hpp"
 #include "properties/deadlock.hpp"
 
@@ -104,10 +105,7 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
     const int x1 = x_of(arrow.e.from), x2 = x_of(arrow.e.to);
     const int y1 = y_of(arrow.sent) - row / 3;
     const int y2 = arrow.delivered != 0 ? y_of(arrow.delivered) - row / 3 : bottom;
-    const std::string label = arrow.e.object == model::no_object
-                                  ? std::string(model::paper_name(arrow.e.kind))
-                                  : fmt::format("{} {}", model::paper_name(arrow.e.kind),
-                                                model::object_name(arrow.e.object));
+    const std::string label = model::message_text(arrow.e);
     svg += fmt::format(
         "<g><title>{} -&gt; {}: {}{}</title><line class=\"message\" x1=\"{}\" y1=\"{}\" "
         "x2=\"{}\" y2=\"{}\" stroke=\"#333\" marker-end=\"url(#head)\"{}/></g>\n",

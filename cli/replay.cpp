@@ -7,8 +7,9 @@
 
 #include "checker/path.hpp"
 #include "cli/commands.hpp"
-#include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
 #include "model/format.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -112,66 +113,69 @@ struct Illegal : std::runtime_error {
   const auto scenario_file =
       field(scenario, "file", json::value_t::string, "scenario").get<std::string>();
   const auto text = field(scenario, "toml", json::value_t::string, "scenario").get<std::string>();
-  model::Scenario sc = parse_scenario(text, fmt::format("{} (scenario {})", file, scenario_file));
+  model::Scenario sc =
+      config::parse_scenario(text, fmt::format("{} (scenario {})", file, scenario_file));
   const auto capacity =
       field(root, "inbox_capacity", json::value_t::number_integer, "trace").get<long long>();
   if (capacity < 1 || capacity > 1'000'000) throw Malformed("trace: inbox_capacity out of range");
-  sc.inbox_capacity = static_cast<int>(capacity);
   const auto strategy_name =
       field(root, "strategy", json::value_t::string, "trace").get<std::string>();
-  auto strategy = model::find_strategy(strategy_name);
-  for (const auto& t : extra)
-    if (!strategy && t.name == strategy_name) strategy = t;
-  if (!strategy) throw Malformed(fmt::format("trace: unknown strategy '{}'", strategy_name));
-  const auto semantics =
-      field(root, "semantics", json::value_t::string, "trace").get<std::string>();
-  if (semantics != "sync" && semantics != "async")
-    throw Malformed("trace: unknown semantics " + semantics);
   const auto latency =
       field(root, "latency", json::value_t::number_integer, "trace").get<long long>();
   if (latency < 1 || latency > 255) throw Malformed("trace: latency out of range");
-  if (semantics == "async" && latency != 1) throw Malformed("trace: latency applies to sync only");
+  config::RunSettings settings{
+      .strategy = strategy_name,
+      .semantics = field(root, "semantics", json::value_t::string, "trace").get<std::string>(),
+      .latency = static_cast<int>(latency),
+      .monitors = root.contains("monitors") &&
+                  field(root, "monitors", json::value_t::boolean, "trace").get<bool>(),
+      .inbox_capacity = static_cast<int>(capacity)};
   // Optional: traces written before detection modes existed have none.
-  std::string detection = "timeout";
   if (root.contains("detection"))
-    detection = field(root, "detection", json::value_t::string, "trace").get<std::string>();
-  if (detection != "timeout" && detection != "probe")
-    throw Malformed("trace: unknown detection " + detection);
+    settings.detection =
+        field(root, "detection", json::value_t::string, "trace").get<std::string>();
   // Optional: traces written before readings were named ran under the defaults.
-  model::Readings readings;
-  (void)model::set_variant(readings, "detection", detection);
   if (root.contains("readings"))
     for (const auto& [key, value] :
          field(root, "readings", json::value_t::object, "trace").items()) {
       if (!value.is_string())
         throw Malformed(fmt::format("trace: readings.{} must be a string", key));
-      if (const std::string error = model::set_variant(readings, key, value.get<std::string>());
-          !error.empty())
-        throw Malformed("trace: readings: " + error);
+      if (key == "detection" && value.get<std::string>() != settings.detection)
+        throw Malformed("trace: detection and readings.detection differ");
+      settings.variants.push_back(key + "=" + value.get<std::string>());
     }
-  if (readings.detection !=
-      (detection == "probe" ? model::DetectionMode::Probe : model::DetectionMode::Timeout))
-    throw Malformed("trace: detection and readings.detection differ");
+  // The recorded property, re-judged below; its claim decides the monitors the model keeps.
+  if (root.contains("property") && !root["property"].is_null() && !root["property"].is_string())
+    throw Malformed("trace: 'property' has the wrong type");
+  const std::string property = root.contains("property") && root["property"].is_string()
+                                   ? root["property"].get<std::string>()
+                                   : std::string();
+  if (!property.empty() && properties::find(property) == nullptr)
+    throw Malformed(fmt::format("trace: unknown property '{}'", property));
+  if (!property.empty()) settings.properties = std::string(properties::group_of(property));
   // --strategy X: the same schedule under another set (Lin & Hsu §4: does the scheme
   // remove this counterexample?).
   if (!under.empty()) {
-    std::optional<model::StrategyTable> other = model::find_strategy(under);
-    for (const auto& t : extra)
-      if (!other && t.name == under) other = t;
-    if (!other) throw Unusable(fmt::format("--strategy: unknown strategy '{}'", under));
-    if (readings.detection != model::DetectionMode::Timeout &&
-        other->handling != model::DeadlockHandling::Detection)
-      readings.detection = model::DetectionMode::Timeout;  // Detection's reading only.
-    strategy = other;
+    try {
+      settings.strategy = config::strategy_named(under, extra).name;
+    } catch (const config::ConfigError& e) {
+      throw Unusable(std::string("--strategy: ") + e.what());
+    }
+    if (config::strategy_named(under, extra).handling != model::DeadlockHandling::Detection) {
+      // Detection's reading only.
+      settings.detection = "timeout";
+      std::erase_if(settings.variants,
+                    [](const std::string& kv) { return kv.starts_with("detection="); });
+    }
   }
-  const bool monitors = root.contains("monitors") &&
-                        field(root, "monitors", json::value_t::boolean, "trace").get<bool>();
-  const Model m(
-      model::World(std::move(sc)), *strategy,
-      {.semantics = semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async,
-       .latency = static_cast<int>(latency),
-       .readings = readings,
-       .monitors = monitors});
+  const config::RunConfig run = [&] {
+    try {
+      return config::configure(std::move(sc), settings, extra);
+    } catch (const config::ConfigError& e) {
+      throw Malformed(std::string("trace: ") + e.what());
+    }
+  }();
+  const Model m = run.build();
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;
@@ -209,9 +213,6 @@ struct Illegal : std::runtime_error {
       if (!differs) differs = i + 1;
     }
   }
-  const std::string property = root.contains("property") && root["property"].is_string()
-                                   ? root["property"].get<std::string>()
-                                   : std::string();
   const auto* p = properties::find(property);
   const std::optional<bool> still = violates(m, property, path.states.back());
   out << readable_trace(m, record(m, path),
@@ -254,7 +255,7 @@ int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& e
     err << fmt::format("sortcheck: {}\n", e.what());
   } catch (const Malformed& e) {
     err << fmt::format("sortcheck: {}: malformed trace: {}\n", trace_json, e.what());
-  } catch (const ScenarioError& e) {
+  } catch (const config::ScenarioError& e) {
     err << fmt::format("sortcheck: {}\n", e.what());
   } catch (const std::invalid_argument& e) {
     err << fmt::format("sortcheck: {}: {}\n", trace_json, e.what());

@@ -12,14 +12,16 @@
 #include <filesystem>
 #include <optional>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "checker/simulator.hpp"
 #include "cli/commands.hpp"
 #include "cli/parallel.hpp"
-#include "cli/scenario_file.hpp"
 #include "cli/trace.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
 #include "model/generator.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -62,6 +64,8 @@ constexpr std::size_t full_trace_entries = 2'000'000;
 struct Strategy {
   model::StrategyTable table;
   std::uint64_t stream = 1;
+  /// Validated once, on the first scenario; every run's model is built from it.
+  std::optional<config::RunConfig> config;
 };
 
 /// What one run found: a row of the CSV.
@@ -82,23 +86,23 @@ struct RunRecord {
 struct Source {
   std::string text;  ///< The scenario's TOML (a fixed scenario only).
   std::optional<model::Scenario> scenario;
-  RandomFamily family;
+  config::RandomFamily family;
   [[nodiscard]] std::size_t points() const { return scenario ? 1 : family.points.size(); }
 };
 
 [[nodiscard]] Source load_source(const std::string& path) {
   Source src;
   const std::string text = read_file(path);
-  const FileKind kind = file_kind(text);
-  if (kind == FileKind::RandomFamily) {
-    src.family = parse_random_family(text, path);
+  const config::FileKind kind = config::file_kind(text);
+  if (kind == config::FileKind::RandomFamily) {
+    src.family = config::parse_random_family(text, path);
     return src;
   }
-  if (kind == FileKind::Family)
+  if (kind == config::FileKind::Family)
     throw UsageError(path +
                      ": a [family] file is enumerated by 'sortcheck sweep'; simulate reads a "
                      "scenario or a random family ([generate])");
-  src.scenario = parse_scenario(text, path);
+  src.scenario = config::parse_scenario(text, path);
   src.text = text;
   return src;
 }
@@ -108,10 +112,10 @@ struct Plan {
   const SimulateRequest& req;
   Source source;
   std::vector<Strategy> strategies;
+  // The first set's configuration's, the same for every set: the summary's.
   model::Semantics semantics = model::Semantics::Sync;
-  std::vector<std::string> variants;
   properties::Selection selection;
-  model::Readings readings;  ///< The first scenario's under the first set: the summary's.
+  model::Readings readings;
   /// A scenario file's models, one per set, built once for all its runs (random families
   /// draw a scenario, so a model, per run).
   std::vector<ObjectSortingModel> fixed;
@@ -127,8 +131,8 @@ struct Plan {
 }
 
 /// The scenario a random family draws for point p, run r: `simulate`'s and `generate`'s.
-[[nodiscard]] model::Scenario drawn(const RandomFamily& family, std::uint64_t seed, std::uint64_t p,
-                                    std::uint64_t r) {
+[[nodiscard]] model::Scenario drawn(const config::RandomFamily& family, std::uint64_t seed,
+                                    std::uint64_t p, std::uint64_t r) {
   checker::Random rng(seed, stream(p, r, 0));
   model::Scenario s = model::generate_scenario(family.points[p], rng);
   s.name = fmt::format("{}-r{}", s.name, r);
@@ -156,9 +160,10 @@ struct Plan {
   std::string scenario_file = plan.req.input;
   std::string text = plan.source.text;
   if (!plan.source.scenario) {
-    text = scenario_toml(scenario, fmt::format("drawn by sortcheck simulate {} --seed {}, point {} "
-                                               "run {}",
-                                               plan.req.input, plan.req.seed, rec.point, rec.run));
+    text = config::scenario_toml(scenario,
+                                 fmt::format("drawn by sortcheck simulate {} --seed {}, point {} "
+                                             "run {}",
+                                             plan.req.input, plan.req.seed, rec.point, rec.run));
     scenario_file = fmt::format("{}/{}.toml", plan.req.out_dir, name);
     write_file(scenario_file, text);
   }
@@ -187,19 +192,10 @@ struct Plan {
   return file;
 }
 
-/// The model of one strategy set on one scenario. Notes on the reading were said once,
-/// before the runs started.
+/// The model of set k on one scenario.
 [[nodiscard]] ObjectSortingModel model_of(const Plan& plan, const model::Scenario& scenario,
-                                          const model::StrategyTable& strategy,
-                                          std::ostream* notes = nullptr) {
-  std::ostringstream quiet;
-  const model::Readings readings = readings_for(scenario.readings, "timeout", plan.variants,
-                                                strategy, notes != nullptr ? *notes : quiet);
-  return ObjectSortingModel(model::World(scenario), strategy,
-                            {.semantics = plan.semantics,
-                             .latency = plan.req.latency,
-                             .readings = readings,
-                             .monitors = plan.selection.needs_monitors()});
+                                          std::size_t k) {
+  return plan.strategies[k].config->build(scenario);
 }
 
 /// Run r of point p under set k, on `m`, recorded into `rec`. Drawn from its own stream,
@@ -239,7 +235,7 @@ struct Plan {
   if (!plan.fixed.empty())
     (void)run_of(plan, plan.fixed[k], rec);
   else
-    (void)run_of(plan, model_of(plan, scenario, plan.strategies[k].table), rec);
+    (void)run_of(plan, model_of(plan, scenario, k), rec);
   return rec;
 }
 
@@ -375,7 +371,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   out << fmt::format("semantics: {}\n", plan.req.semantics);
   if (plan.semantics == model::Semantics::Sync && plan.req.latency > 1)
     out << fmt::format("latency: {}\n", plan.req.latency);
-  out << fmt::format("readings: {}\n", readings_text(plan.readings));
+  out << fmt::format("readings: {}\n", config::readings_text(plan.readings));
   if (plan.source.scenario) {
     out << fmt::format("scenario: {}\n", plan.source.scenario->name);
   } else {
@@ -400,10 +396,6 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
 [[nodiscard]] int simulate(const SimulateRequest& req, std::ostream& out, std::ostream& err,
                            std::span<const model::StrategyTable> extra) {
   Plan plan{.req = req, .source = load_source(req.input)};
-  plan.semantics = semantics_named(req.semantics);
-  if (req.latency < 1 || req.latency > 255) throw UsageError("--latency must be between 1 and 255");
-  if (plan.semantics == model::Semantics::Async && req.latency != 1)
-    throw UsageError("--latency applies to --semantics sync only");
   if (req.runs < 1 || req.runs >= max_runs)
     throw UsageError(fmt::format("--runs must be between 1 and {}", max_runs - 1));
   // Each strategy set keeps its stream whatever else is selected (registry order, then extra).
@@ -420,39 +412,45 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     for (const auto& t : model::AllStrategySets::tables) names.emplace_back(t.name);
   }
   for (const auto& name : names) {
-    const model::StrategyTable t = strategy_named(name, extra);
+    const model::StrategyTable t = config::strategy_named(name, extra);
     const std::uint64_t index = set_index(t.name, extra);
     if (std::any_of(plan.strategies.begin(), plan.strategies.end(),
                     [&](const Strategy& s) { return s.table.name == t.name; }))
       throw UsageError(fmt::format("--strategy {} is named twice", name));
     if (index + 1 >= 16) throw UsageError("too many strategy sets for one simulation");
-    plan.strategies.push_back({t, index + 1});
+    plan.strategies.push_back({t, index + 1, std::nullopt});
   }
-  plan.variants = req.variants;
-  plan.selection = properties::select(req.properties);
-  if (std::find(plan.selection.groups.begin(), plan.selection.groups.end(), "termination") !=
-      plan.selection.groups.end()) {
-    err << "note: termination is a claim about every run; a random run cannot show it, not "
-           "checked\n";
-    plan.selection.drop({"termination"});
+  // One configuration per set, on the first scenario; then every point's first scenario
+  // builds a model per set: bad readings and scenarios fail here, once, with exit 2, not
+  // inside a worker.
+  std::set<std::string> said;  // Notes, once each.
+  for (Strategy& strategy : plan.strategies) {
+    auto& c = strategy.config = config::configure(scenario_of(plan, 0, 0),
+                                                  {.strategy = std::string(strategy.table.name),
+                                                   .semantics = req.semantics,
+                                                   .latency = req.latency,
+                                                   .variants = req.variants,
+                                                   .properties = req.properties},
+                                                  extra);
+    const auto& groups = c->selection.groups;
+    if (std::find(groups.begin(), groups.end(), "termination") != groups.end()) {
+      c->notes.emplace_back(
+          "termination is a claim about every run; a random run cannot show it, not checked");
+      c->selection.drop({"termination"});
+    }
+    for (const auto& note : c->notes)
+      if (said.insert(note).second) err << "note: " << note << "\n";
   }
-  if (plan.semantics == model::Semantics::Async && !plan.selection.sync_only().empty()) {
-    if (!plan.selection.all)
-      throw UsageError(
-          fmt::format("--property {}: read off the sync clock, these claims do not "
-                      "apply under async",
-                      fmt::join(plan.selection.sync_only(), ", ")));
-    plan.selection.drop(plan.selection.sync_only());
-  }
-  // Every point's first scenario builds a model per set: bad readings and scenarios fail
-  // here, once, with exit 2, not inside a worker.
+  const config::RunConfig& first = *plan.strategies.front().config;
+  plan.semantics = first.model.semantics;
+  plan.selection = first.selection;
+  plan.readings = first.model.readings;
   std::vector<std::pair<int, int>> sizes;
   for (std::size_t p = 0; p < plan.source.points(); ++p) {
     const model::Scenario s = scenario_of(plan, p, 0);
     sizes.emplace_back(static_cast<int>(s.subareas.size()), static_cast<int>(s.objects.size()));
-    for (const Strategy& strategy : plan.strategies) {
-      auto m = model_of(plan, s, strategy.table, p == 0 ? &err : nullptr);
-      if (p == 0 && &strategy == &plan.strategies.front()) plan.readings = m.options().readings;
+    for (std::size_t k = 0; k < plan.strategies.size(); ++k) {
+      auto m = model_of(plan, s, k);
       if (plan.source.scenario) plan.fixed.push_back(std::move(m));
     }
   }
@@ -495,7 +493,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     for (RunRecord& rec : by_case[c]) {
       if (rec.end == checker::RunEnd::Violated && traces < req.max_traces) {
         if (!scenario) scenario = scenario_of(plan, rec.point, rec.run);
-        const auto m = model_of(plan, *scenario, plan.strategies[rec.strategy].table);
+        const auto m = model_of(plan, *scenario, rec.strategy);
         RunRecord again = rec;
         const RunResult run = run_of(plan, m, again);
         if (again.steps != rec.steps || again.property != rec.property)
@@ -521,9 +519,9 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
 
 [[nodiscard]] int generate(const GenerateRequest& req, std::ostream& out) {
   const std::string text = read_file(req.input);
-  if (file_kind(text) != FileKind::RandomFamily)
+  if (config::file_kind(text) != config::FileKind::RandomFamily)
     throw UsageError(req.input + ": not a random family (it needs a [generate] table)");
-  const RandomFamily family = parse_random_family(text, req.input);
+  const config::RandomFamily family = config::parse_random_family(text, req.input);
   if (req.count < 1 || req.count >= max_runs)
     throw UsageError(fmt::format("--count must be between 1 and {}", max_runs - 1));
   std::filesystem::create_directories(req.out_dir);
@@ -531,9 +529,10 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     for (std::uint64_t r = 0; r < req.count; ++r) {
       const model::Scenario s = drawn(family, req.seed, p, r);
       const std::string file = fmt::format("{}/{}.toml", req.out_dir, s.name);
-      write_file(file, scenario_toml(s, fmt::format("drawn by sortcheck generate {} --seed {}: "
-                                                    "point {} run {}, as simulate draws it",
-                                                    req.input, req.seed, p, r)));
+      write_file(file,
+                 config::scenario_toml(s, fmt::format("drawn by sortcheck generate {} --seed {}: "
+                                                      "point {} run {}, as simulate draws it",
+                                                      req.input, req.seed, p, r)));
       out << file << "\n";
     }
   return exit_holds;
@@ -544,7 +543,7 @@ template <class Body>
 [[nodiscard]] int guarded(const std::string& input, std::ostream& err, Body&& body) {
   try {
     return body();
-  } catch (const ScenarioError& e) {
+  } catch (const config::ScenarioError& e) {
     err << "sortcheck: " << e.what() << "\n";
   } catch (const UsageError& e) {
     err << "sortcheck: " << e.what() << "\n";

@@ -11,12 +11,15 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
+#include <string>
 
 #include "checker/explorer.hpp"
 #include "cli/commands.hpp"
-#include "cli/family.hpp"
 #include "cli/parallel.hpp"
-#include "cli/scenario_file.hpp"
+#include "config/family.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
 #include "model/names.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -31,7 +34,7 @@ using checker::Verdict;
 /// One cell of the matrix: a strategy set and a property group over the whole family.
 struct Cell {
   std::string strategy, property;
-  std::size_t reading = 0;  ///< Index into Family::readings.
+  std::size_t reading = 0;  ///< Index into config::Family::readings.
   std::size_t checked = 0, failing = 0, incomplete = 0;
   std::uint64_t states = 0;
   double seconds = 0;
@@ -49,8 +52,8 @@ struct Cell {
 
 /// For each strategy and claim, the readings under which it holds on the whole family.
 template <class Label>
-[[nodiscard]] std::string claims_by_reading(const Family& family, const std::vector<Cell>& cells,
-                                            Label label) {
+[[nodiscard]] std::string claims_by_reading(const config::Family& family,
+                                            const std::vector<Cell>& cells, Label label) {
   std::string out = "claims by reading:\n";
   for (const auto& s : family.strategies)
     for (const auto& p : family.properties) {
@@ -73,7 +76,7 @@ template <class Label>
 }
 
 /// The command line's values over the family file's, checked as the file's are.
-void override_family(Family& f, const SweepRequest& req) {
+void override_family(config::Family& f, const SweepRequest& req) {
   if (!req.strategies.empty()) {
     for (const auto& s : req.strategies)
       if (!model::find_strategy(s))
@@ -112,11 +115,11 @@ struct Plan {
   bool sampled = false;               ///< A sample: a cell that holds holds on it only.
 };
 
-[[nodiscard]] Plan plan_of(const Family& f) {
-  const auto size = family_size(f);
+[[nodiscard]] Plan plan_of(const config::Family& f) {
+  const auto size = config::family_size(f);
   // A sample as large as the family is the family: check all of it (the output says so).
-  if (f.sample == 0 || (size && f.sample >= *size)) return {scenarios_of(f), size, false};
-  return {sample_of(f, f.sample, f.seed), size, true};
+  if (f.sample == 0 || (size && f.sample >= *size)) return {config::scenarios_of(f), size, false};
+  return {config::sample_of(f, f.sample, f.seed), size, true};
 }
 
 /// One check of the matrix: scenario i under cell c is job i * cells + c.
@@ -163,7 +166,7 @@ class Progress {
 }
 
 /// The text summary's line on sampling, "" when the family asked for none.
-[[nodiscard]] std::string sample_line(const Family& f, const Plan& plan) {
+[[nodiscard]] std::string sample_line(const config::Family& f, const Plan& plan) {
   if (f.sample == 0) return "";
   if (!plan.sampled)
     return fmt::format(
@@ -177,7 +180,7 @@ class Progress {
 }
 
 /// JSON `sample`: what was asked and drawn, and what a cell that holds means then.
-[[nodiscard]] nlohmann::json sample_json(const Family& f, const Plan& plan) {
+[[nodiscard]] nlohmann::json sample_json(const config::Family& f, const Plan& plan) {
   nlohmann::json j{{"requested", f.sample},
                    {"seed", f.seed},
                    {"of", plan.size ? nlohmann::json(*plan.size) : nlohmann::json(nullptr)}};
@@ -194,24 +197,36 @@ class Progress {
 }
 
 [[nodiscard]] int sweep(const SweepRequest& req, std::ostream& out, std::ostream& err) {
-  Family family = load_family(req.family);
+  config::Family family = config::load_family(req.family);
   override_family(family, req);
   if (req.seed && family.sample == 0)
     err << "note: --seed without a sample (--sample or family sample): every scenario is checked\n";
   const Plan plan = plan_of(family);
   const auto& scenarios = plan.scenarios;
-  const auto semantics =
-      family.semantics == "sync" ? model::Semantics::Sync : model::Semantics::Async;
+  // One configuration per cell, validated before any check runs; each check on one thread.
   std::vector<Cell> cells;
-  std::vector<properties::Selection> selections;
+  std::vector<config::RunConfig> configs;
+  std::set<std::string> said;  // Notes, once each.
   for (const auto& s : family.strategies)
     for (const auto& p : family.properties)
       for (std::size_t r = 0; r < family.readings.size(); ++r) {
         cells.push_back({.strategy = s, .property = p, .reading = r});
-        selections.push_back(properties::select(p));
-        if (semantics == model::Semantics::Async && !selections.back().sync_only().empty())
-          throw std::invalid_argument(fmt::format("{}: property {} does not apply under async",
-                                                  req.semantics ? "--semantics" : req.family, p));
+        model::Scenario layout = family.layout;
+        layout.readings = family.readings[r].readings;
+        try {
+          configs.push_back(
+              config::configure(std::move(layout), {.strategy = s,
+                                                    .semantics = family.semantics,
+                                                    .latency = family.latency,
+                                                    .properties = p,
+                                                    .max_states = family.max_states,
+                                                    .time_limit = family.time_limit}));
+        } catch (const config::ConfigError& e) {
+          throw UsageError(
+              fmt::format("{}: {}", req.semantics ? "--semantics" : req.family, e.what()));
+        }
+        for (const auto& note : configs.back().notes)
+          if (said.insert(note).second) err << "note: " << note << "\n";
       }
   const std::size_t total = scenarios.size() * cells.size();
   const unsigned threads = worker_count(req.threads, total);
@@ -219,17 +234,9 @@ class Progress {
   Progress progress(req.progress ? &err : nullptr, scenarios.size(), total, threads);
   // Each check on one thread; the checks of the matrix `threads` at a time.
   const auto outcomes = map_jobs(total, threads, [&](std::size_t j) {
-    const std::size_t i = j / cells.size(), c = j % cells.size();
-    const auto& sel = selections[c];
-    const model::ObjectSortingModel m(model::World{scenarios[i]},
-                                      *model::find_strategy(cells[c].strategy),
-                                      {.semantics = semantics,
-                                       .latency = family.latency,
-                                       .readings = family.readings[cells[c].reading].readings,
-                                       .monitors = sel.needs_monitors()});
-    const auto r = checker::explore(
-        m, std::span<const properties::Property>(sel.properties),
-        {.max_states = family.max_states, .time_limit_seconds = family.time_limit});
+    const std::size_t i = j / cells.size(), cell = j % cells.size();
+    const auto& c = configs[cell];
+    const auto r = checker::explore(c.build(scenarios[i]), c.properties(), c.search);
     progress.done(i);
     return Outcome{r.verdict, r.stats.states, r.stats.seconds};
   });
@@ -261,7 +268,7 @@ class Progress {
     file << "# The smallest " << (plan.sampled ? "sampled " : "") << "scenario of family "
          << family.name << " on which " << cell.property << " fails under " << cell.strategy
          << ". Reproduce:\n#   " << cmd << "\n"
-         << scenario_toml(s, "smallest failing scenario of " + family.name + ": " + cmd);
+         << config::scenario_toml(s, "smallest failing scenario of " + family.name + ": " + cmd);
     if (!file) throw std::runtime_error(cell.file + ": cannot write");
   }
 
@@ -327,7 +334,7 @@ class Progress {
 int run_sweep(const SweepRequest& request, std::ostream& out, std::ostream& err) {
   try {
     return sweep(request, out, err);
-  } catch (const ScenarioError& e) {
+  } catch (const config::ScenarioError& e) {
     err << "sortcheck: " << e.what() << "\n";
   } catch (const std::invalid_argument& e) {
     err << "sortcheck: " << e.what() << "\n";

@@ -225,7 +225,8 @@ namespace {
 [[nodiscard]] nlohmann::json envelope_json(const model::Envelope& e) {
   nlohmann::json j = {{"from", model::agent_name(e.from)},
                       {"to", model::agent_name(e.to)},
-                      {"kind", std::string(model::paper_name(e.kind))}};
+                      {"kind", std::string(model::paper_name(e.kind))},
+                      {"text", model::message_text(e)}};
   if (e.object != model::no_object) j["object"] = model::object_name(e.object);
   if (e.kind == model::MessageKind::WillHelp) {
     j["pos"] = cell_json(e.pos);

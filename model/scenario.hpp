@@ -19,7 +19,7 @@ struct ObjectSpec {
   int agents = 1;  ///< n_i, agents needed to move it; 1 means small.
 };
 
-/// What a scenario file says. Validated by the loader (cli/scenario_file.hpp).
+/// What a scenario file says. Validated by the loader (config/scenario_file.hpp).
 struct Scenario {
   std::string name;
   int width = 1;

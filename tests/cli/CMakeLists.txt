@@ -1,12 +1,13 @@
 add_executable(cli_tests
   binary.cpp
-  scenario_file_test.cpp
+  golden_trace_test.cpp
   scenario_mutation_test.cpp
   check_command_test.cpp
   replay_command_test.cpp
   sweep_command_test.cpp
   simulate_command_test.cpp
 )
+target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cli_tests PRIVATE sortcheck_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}"

@@ -235,7 +235,7 @@ TEST(CheckCommand, GraphWritesTheExploredSpaceAsDotWhenSmall) {
   EXPECT_FALSE(contains(dot, "7[label=")) << dot;
   EXPECT_TRUE(contains(dot, "color=red")) << dot;                      // The counterexample.
   EXPECT_TRUE(contains(dot, "->1 [label=\"tick\",color=red")) << dot;  // Arcs name their action.
-  EXPECT_TRUE(contains(dot, "in flight: help o1 r1->r2")) << dot;      // Nodes, their messages.
+  EXPECT_TRUE(contains(dot, "in flight: help(o1) r1->r2")) << dot;     // Nodes, their messages.
   // Too large to draw: the run found (here a shortest finishing run) and its neighbours.
   const auto big = temp_dir() / "big.dot";
   const auto async = run({"check", example("single-large.toml"), "--semantics", "async", "--reduce",

@@ -15,7 +15,7 @@
 
 #include "binary.hpp"
 #include "checker/explorer.hpp"
-#include "cli/scenario_file.hpp"
+#include "config/scenario_file.hpp"
 #include "model/object_sorting_model.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -65,8 +65,8 @@ bool check_mutant(const std::string& text) {
   SCOPED_TRACE("mutant:\n" + text);
   std::optional<model::Scenario> scenario;
   try {
-    scenario = cli::parse_scenario(text, "mutant.toml");
-  } catch (const cli::ScenarioError&) {
+    scenario = config::parse_scenario(text, "mutant.toml");
+  } catch (const config::ScenarioError&) {
     return false;
   } catch (const std::exception& e) {
     ADD_FAILURE() << "parse_scenario threw something other than ScenarioError: " << e.what();

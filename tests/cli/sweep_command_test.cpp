@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "binary.hpp"
-#include "cli/family.hpp"
+#include "config/family.hpp"
 
 namespace {
 
@@ -167,7 +167,7 @@ variants = ["defaults", "priority-leave=finder-only"]
 // from the command line.
 namespace {
 
-using sortcheck::cli::Family;
+using sortcheck::config::Family;
 
 /// Object placements as (x, y, n_i) triples, for comparing scenarios.
 [[nodiscard]] std::vector<std::array<int, 3>> placements(const sortcheck::model::Scenario& s) {
@@ -207,10 +207,10 @@ using sortcheck::cli::Family;
 }
 
 TEST(SweepSample, FamilySizeCountsWhatScenariosOfLists) {
-  const Family f = sortcheck::cli::load_family(example("families/quadrants-4x2.toml"));
+  const Family f = sortcheck::config::load_family(example("families/quadrants-4x2.toml"));
   // 7 free cells: C(7,2) * 4^2 + C(7,3) * 4^3.
-  EXPECT_EQ(sortcheck::cli::family_size(f), 2576u);
-  EXPECT_EQ(sortcheck::cli::scenarios_of(f).size(), 2576u);
+  EXPECT_EQ(sortcheck::config::family_size(f), 2576u);
+  EXPECT_EQ(sortcheck::config::scenarios_of(f).size(), 2576u);
   // Past 2^64 - 1: none, "more than".
   const auto big = temp_dir() / "big-family.toml";
   write_text(big, R"(name = "big"
@@ -224,13 +224,14 @@ objects = [8]
 agents_needed = [1, 1]
 to = [0, 0]
 )");
-  EXPECT_EQ(sortcheck::cli::family_size(sortcheck::cli::load_family(big.string())), std::nullopt);
+  EXPECT_EQ(sortcheck::config::family_size(sortcheck::config::load_family(big.string())),
+            std::nullopt);
 }
 
 TEST(SweepSample, DrawsDistinctScenariosOfTheFamilySmallestFirst) {
-  const Family f = sortcheck::cli::load_family(example("families/quadrants-4x2.toml"));
-  const auto all = sortcheck::cli::scenarios_of(f);
-  const auto sample = sortcheck::cli::sample_of(f, 300, 7);
+  const Family f = sortcheck::config::load_family(example("families/quadrants-4x2.toml"));
+  const auto all = sortcheck::config::scenarios_of(f);
+  const auto sample = sortcheck::config::sample_of(f, 300, 7);
   ASSERT_EQ(sample.size(), 300u);
   std::size_t previous = 0;
   for (std::size_t i = 0; i < sample.size(); ++i) {
@@ -251,9 +252,10 @@ TEST(SweepSample, DrawsDistinctScenariosOfTheFamilySmallestFirst) {
 }
 
 TEST(SweepSample, TheSameSeedDrawsTheSameScenariosEverywhere) {
-  const Family f = sortcheck::cli::load_family(example("families/quadrants-4x2.toml"));
-  const auto a = sortcheck::cli::sample_of(f, 20, 42), b = sortcheck::cli::sample_of(f, 20, 42);
-  const auto c = sortcheck::cli::sample_of(f, 20, 43);
+  const Family f = sortcheck::config::load_family(example("families/quadrants-4x2.toml"));
+  const auto a = sortcheck::config::sample_of(f, 20, 42),
+             b = sortcheck::config::sample_of(f, 20, 42);
+  const auto c = sortcheck::config::sample_of(f, 20, 43);
   std::vector<std::vector<std::array<int, 3>>> pa, pb, pc;
   for (std::size_t i = 0; i < 20; ++i) {
     pa.push_back(placements(a[i]));
@@ -265,7 +267,7 @@ TEST(SweepSample, TheSameSeedDrawsTheSameScenariosEverywhere) {
   // Pinned: checker::Random (std::mt19937_64 and its own mapping) gives these on every
   // standard library; a change here changes what every seed means.
   std::string drawn;
-  for (const auto& s : sortcheck::cli::sample_of(f, 3, 1)) {
+  for (const auto& s : sortcheck::config::sample_of(f, 3, 1)) {
     for (const auto& [x, y, n] : placements(s)) drawn += fmt::format("({},{})n{} ", x, y, n);
     drawn += "| ";
   }
@@ -481,7 +483,7 @@ INSTANTIATE_TEST_SUITE_P(
                                   "--latency applies to --semantics sync only"},
                       BadOverride{"TimedClaimUnderAsync",
                                   {"--semantics", "async", "--property", "fact1"},
-                                  "--semantics: property fact1 does not apply under async"},
+                                  "--semantics: --property fact1: read off the sync clock"},
                       BadOverride{"MaxStatesZero", {"--max-states", "0"}, "--max-states"},
                       BadOverride{"NegativeTimeLimit", {"--time-limit", "-1"}, "--time-limit"},
                       BadOverride{"SampleZero", {"--sample", "0"}, "--sample"},

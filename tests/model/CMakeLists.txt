@@ -6,6 +6,6 @@ add_executable(model_tests
   simulation_test.cpp
 )
 target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(model_tests PRIVATE sortcheck_cli GTest::gtest_main)
+target_link_libraries(model_tests PRIVATE sortcheck_config GTest::gtest_main)
 target_compile_definitions(model_tests PRIVATE SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}")
 gtest_discover_tests(model_tests PROPERTIES LABELS model)

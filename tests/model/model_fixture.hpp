@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <string>
 
-#include "cli/scenario_file.hpp"
+#include "config/scenario_file.hpp"
 #include "model/object_sorting_model.hpp"
 #include "model/strategies/registry.hpp"
 
@@ -39,8 +39,8 @@ agents = 1
 [[nodiscard]] inline ObjectSortingModel make_model(const std::string& toml, Semantics semantics,
                                                    const std::string& strategy = "base",
                                                    int latency = 1) {
-  return ObjectSortingModel(World(cli::parse_scenario(toml, "test.toml")), *find_strategy(strategy),
-                            {.semantics = semantics, .latency = latency});
+  return ObjectSortingModel(World(config::parse_scenario(toml, "test.toml")),
+                            *find_strategy(strategy), {.semantics = semantics, .latency = latency});
 }
 
 [[nodiscard]] inline WorldState initial(const ObjectSortingModel& m) {

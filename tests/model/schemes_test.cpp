@@ -12,8 +12,9 @@ namespace {
 [[nodiscard]] ObjectSortingModel example(const std::string& name, const std::string& strategy,
                                          DetectionMode detection = DetectionMode::Timeout) {
   return ObjectSortingModel(
-      World(cli::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name + ".toml")),
-      *find_strategy(strategy), {.semantics = Semantics::Sync, .readings = {.detection = detection}});
+      World(config::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name + ".toml")),
+      *find_strategy(strategy),
+      {.semantics = Semantics::Sync, .readings = {.detection = detection}});
 }
 
 /// One sync time unit, every tie resolved the first way.
@@ -101,9 +102,9 @@ TEST(Detection, ProbeBroadcastsIsBlockedEveryTwoMttAndDetectsWhenUnanswered) {
 
 TEST(Detection, NotBlockedKeepsTheProberWaiting) {
   // Async, so that r2 stays busy sweeping while r1 waits at o1 (n=2) and probes.
-  const ObjectSortingModel m(World(cli::parse_scenario(three_columns, "test.toml")),
-                             *find_strategy("detection"),
-                             {.semantics = Semantics::Async, .readings = {.detection = DetectionMode::Probe}});
+  const ObjectSortingModel m(
+      World(config::parse_scenario(three_columns, "test.toml")), *find_strategy("detection"),
+      {.semantics = Semantics::Async, .readings = {.detection = DetectionMode::Probe}});
   WorldState s = initial(m);
   s = take(m, s, step(0));
   s = take(m, s, step(0));  // r1 finds o1 and waits.
@@ -262,7 +263,7 @@ at = [20001, 0]
 to = [0, 0]
 agents = 2
 )";
-  const ObjectSortingModel m(World(cli::parse_scenario(line, "long-line")),
+  const ObjectSortingModel m(World(config::parse_scenario(line, "long-line")),
                              *find_strategy("detection"), {.semantics = Semantics::Sync});
   ASSERT_EQ(m.world().deadlock_timeout(), 79'998u);
   std::vector<WorldState> init;

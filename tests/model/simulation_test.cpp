@@ -22,8 +22,8 @@ namespace {
 
 [[nodiscard]] ObjectSortingModel section4(Semantics semantics, const std::string& strategy,
                                           int latency = 1) {
-  return ObjectSortingModel(World(cli::load_scenario(paper_section4())), *find_strategy(strategy),
-                            {.semantics = semantics, .latency = latency});
+  return ObjectSortingModel(World(config::load_scenario(paper_section4())),
+                            *find_strategy(strategy), {.semantics = semantics, .latency = latency});
 }
 
 [[nodiscard]] checker::RunResult<ObjectSortingModel> run_once(const ObjectSortingModel& m,

@@ -4,7 +4,8 @@
 #include <string>
 
 #include "checker/explorer.hpp"
-#include "cli/scenario_file.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
 #include "model/object_sorting_model.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -21,11 +22,11 @@ using model::Semantics;
 [[nodiscard]] inline ObjectSortingModel example_model(const std::string& name, Semantics semantics,
                                                       const model::StrategyTable& strategy,
                                                       int latency = 1, int inbox_capacity = 0) {
-  auto scenario = cli::load_scenario(example_path(name));
-  if (inbox_capacity > 0) scenario.inbox_capacity = inbox_capacity;
-  const model::Readings readings = scenario.readings;
-  return ObjectSortingModel(model::World(std::move(scenario)), strategy,
-                            {.semantics = semantics, .latency = latency, .readings = readings});
+  return config::configure(config::load_scenario(example_path(name)), strategy,
+                           {.semantics = config::semantics_name(semantics),
+                            .latency = latency,
+                            .inbox_capacity = inbox_capacity})
+      .build();
 }
 
 [[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m,

@@ -37,7 +37,7 @@ TEST(Schemes, PriorityAndFeasibleNeverDeadlockOnTheSection4ExamplesUnderSync) {
 TEST(Schemes, DetectionReachesThePaperDeadlockByDesignAndBreaksIt) {
   for (const char* e : section4_examples) {
     for (const auto mode : {DetectionMode::Timeout, DetectionMode::Probe}) {
-      auto scenario = cli::load_scenario(example_path(e));
+      auto scenario = config::load_scenario(example_path(e));
       const ObjectSortingModel m(World(std::move(scenario)), *find_strategy("detection"),
                                  {.semantics = Semantics::Sync, .readings = {.detection = mode}});
       const auto reached = check(m, "deadlock");

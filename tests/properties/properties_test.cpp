@@ -199,14 +199,14 @@ agents = 2
 
 TEST(Fact1, HoldsOnTheSection4DeadlockWhoseObjectsWereFoundTogether) {
   for (const int latency : {1, 2}) {
-    const auto m = timed_model(cli::load_scenario(example_path("paper-section4")),
+    const auto m = timed_model(config::load_scenario(example_path("paper-section4")),
                                *find_strategy("base"), Semantics::Sync, latency);
     EXPECT_EQ(check(m, "fact1").verdict, Verdict::Holds) << latency;
   }
 }
 
 TEST(Fact1, FailsWhenAgentsThatNeverHelpDeadlockOnObjectsFoundApart) {
-  const auto scenario = cli::parse_scenario(staggered_finds, "staggered.toml");
+  const auto scenario = config::parse_scenario(staggered_finds, "staggered.toml");
   EXPECT_EQ(check(timed_model(scenario, *find_strategy("base")), "fact1,deadlock").verdict,
             Verdict::Holds);  // r2 helps r1 first, as when-help says.
   const auto r = check(timed_model(scenario, test_strategy("test-never-help")), "fact1");
@@ -215,7 +215,7 @@ TEST(Fact1, FailsWhenAgentsThatNeverHelpDeadlockOnObjectsFoundApart) {
 }
 
 TEST(Lemma1, HoldsWithUnitLatencyAndFailsWhenMessagesTakeTwoUnits) {
-  const auto scenario = cli::load_scenario(example_path("single-large"));
+  const auto scenario = config::load_scenario(example_path("single-large"));
   EXPECT_EQ(check(timed_model(scenario, *find_strategy("base")), "lemma1").verdict, Verdict::Holds);
   const auto r = check(timed_model(scenario, *find_strategy("base"), Semantics::Sync, 2), "lemma1");
   ASSERT_EQ(r.verdict, Verdict::Violated);  // docs/findings.md "Timed claims".
@@ -223,13 +223,13 @@ TEST(Lemma1, HoldsWithUnitLatencyAndFailsWhenMessagesTakeTwoUnits) {
 }
 
 TEST(Theorem1, HoldsUnderDetectionAndFailsWhenMessagesTakeThreeUnits) {
-  const auto p4 = cli::load_scenario(example_path("paper-section4"));
+  const auto p4 = config::load_scenario(example_path("paper-section4"));
   for (const char* s : {"base", "detection"})
     EXPECT_EQ(check(timed_model(p4, *find_strategy(s)), "theorem1,termination").verdict,
               s == std::string_view("base") ? Verdict::Violated : Verdict::Holds)
         << s;  // base: theorem1 holds, but its deadlock never terminates.
   EXPECT_EQ(check(timed_model(p4, *find_strategy("base")), "theorem1").verdict, Verdict::Holds);
-  const auto single = cli::load_scenario(example_path("single-large"));
+  const auto single = config::load_scenario(example_path("single-large"));
   const auto r =
       check(timed_model(single, *find_strategy("detection"), Semantics::Sync, 3), "theorem1");
   ASSERT_EQ(r.verdict, Verdict::Violated);
@@ -237,7 +237,7 @@ TEST(Theorem1, HoldsUnderDetectionAndFailsWhenMessagesTakeThreeUnits) {
 }
 
 TEST(Theorem1, UnderAsyncAWaitingAgentsOwnTimeRunsAhead) {
-  const auto single = cli::load_scenario(example_path("single-large"));
+  const auto single = config::load_scenario(example_path("single-large"));
   const auto r = check(timed_model(single, *find_strategy("base"), Semantics::Async), "theorem1");
   ASSERT_EQ(r.verdict, Verdict::Violated);  // docs/findings.md "Timed claims".
 }

@@ -42,7 +42,6 @@ to = [2, 2]
 agents = 4
 )";
 
-
 [[nodiscard]] model::Readings reading(std::initializer_list<const char*> variants) {
   model::Readings r;
   for (const std::string kv : variants) {
@@ -59,21 +58,22 @@ agents = 4
 }
 [[nodiscard]] ObjectSortingModel model_of(const char* toml, const char* strategy,
                                           const model::Readings& readings) {
-  return model_of(cli::parse_scenario(toml, "test"), strategy, readings);
+  return model_of(config::parse_scenario(toml, "test"), strategy, readings);
 }
 
 /// The §4 layout with o1 at (2,0) and o2 at (1,1), both n = 3 (the 4x2 family's scenario
 /// 203): the helpers of r2 and r3 are waiting agents that must leave.
 [[nodiscard]] model::Scenario crossed_quadrants() {
-  auto s = cli::load_scenario(example_path("paper-section4"));
-  s.objects = {{.at = {2, 0}, .to = {0, 1}, .agents = 3}, {.at = {1, 1}, .to = {0, 1}, .agents = 3}};
+  auto s = config::load_scenario(example_path("paper-section4"));
+  s.objects = {{.at = {2, 0}, .to = {0, 1}, .agents = 3},
+               {.at = {1, 1}, .to = {0, 1}, .agents = 3}};
   return s;
 }
 
 /// The §4 example under sync; `monitors` for the timed claims.
 [[nodiscard]] ObjectSortingModel section4(const char* strategy, const model::Readings& readings,
                                           bool monitors = false) {
-  auto scenario = cli::load_scenario(example_path("paper-section4"));
+  auto scenario = config::load_scenario(example_path("paper-section4"));
   return ObjectSortingModel(
       model::World(std::move(scenario)), *model::find_strategy(strategy),
       {.semantics = Semantics::Sync, .readings = readings, .monitors = monitors});
@@ -89,9 +89,9 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.passage.empty()) << v.key;
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
-  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "priority-leave", "stale-help",
-                                            "leave", "module-order", "feasible-l",
-                                            "sorted-sequence", "travel-slack"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "priority-leave", "stale-help", "leave",
+                                            "module-order", "feasible-l", "sorted-sequence",
+                                            "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
 
@@ -109,16 +109,15 @@ TEST(Readings, UnknownKeysAndValuesAreNamed) {
 }
 
 TEST(Readings, ScenarioFilesCarryTheirReading) {
-  const std::string toml =
-      std::string(five_columns) + "[variants]\npriority-leave = \"finder-only\"\ntravel-slack = 1\n";
-  const auto s = cli::parse_scenario(toml, "test");
+  const std::string toml = std::string(five_columns) +
+                           "[variants]\npriority-leave = \"finder-only\"\ntravel-slack = 1\n";
+  const auto s = config::parse_scenario(toml, "test");
   EXPECT_EQ(s.readings, reading({"priority-leave=finder-only", "travel-slack=1"}));
   // Written back, the file keeps it.
-  EXPECT_EQ(cli::parse_scenario(cli::scenario_toml(s, ""), "again").readings, s.readings);
-  EXPECT_THROW((void)cli::parse_scenario(std::string(five_columns) +
-                                             "[variants]\nstale-help = \"sometimes\"\n",
-                                         "test"),
-               cli::ScenarioError);
+  EXPECT_EQ(config::parse_scenario(config::scenario_toml(s, ""), "again").readings, s.readings);
+  EXPECT_THROW((void)config::parse_scenario(
+                   std::string(five_columns) + "[variants]\nstale-help = \"sometimes\"\n", "test"),
+               config::ScenarioError);
 }
 
 TEST(Readings, PriorityLeaveFinderOnlyGetsStuckWhereAnyWaitingAgentMayLeave) {
@@ -152,7 +151,7 @@ TEST(Readings, FeasibleOnTheObjectsFoundTogetherIsNotStuckOnFiveColumns) {
   EXPECT_EQ(lt.verdict, Verdict::Holds);
   EXPECT_EQ(lt.stats.states, 165u);
   // Async has no common clock: the reading is refused there.
-  EXPECT_THROW(ObjectSortingModel(model::World(cli::parse_scenario(five_columns, "test")),
+  EXPECT_THROW(ObjectSortingModel(model::World(config::parse_scenario(five_columns, "test")),
                                   *model::find_strategy("feasible"),
                                   {.semantics = Semantics::Async,
                                    .readings = reading({"feasible-l=found-together"})}),
@@ -165,7 +164,8 @@ TEST(Readings, AKeptSequenceIsWorkedInItsOrder) {
   const auto lt = reading({"feasible-l=found-together"});
   const auto kept = reading({"feasible-l=found-together", "sorted-sequence=kept"});
   const auto resorted = check(model_of(five_columns, "feasible", lt), "safety,stuck,termination");
-  const auto one_order = check(model_of(five_columns, "feasible", kept), "safety,stuck,termination");
+  const auto one_order =
+      check(model_of(five_columns, "feasible", kept), "safety,stuck,termination");
   EXPECT_EQ(resorted.verdict, Verdict::Holds);
   EXPECT_EQ(one_order.verdict, Verdict::Holds);
   EXPECT_EQ(resorted.stats.states, 165u);
@@ -177,13 +177,13 @@ TEST(Readings, AKeptSequenceIsWorkedInItsOrder) {
 
 TEST(Readings, ALeaverThatKeepsItsPlaceChangesThePriorityRun) {
   // Lin & Hsu §4.2 lets a waiting agent offer help; when it gives up its place is open.
-  auto scenario = cli::load_scenario(example_path("paper-section4"));
+  auto scenario = config::load_scenario(example_path("paper-section4"));
   scenario.objects = {{.at = {0, 0}, .to = {0, 1}, .agents = 2},
                       {.at = {2, 0}, .to = {0, 1}, .agents = 2},
                       {.at = {2, 1}, .to = {0, 1}, .agents = 2}};
   const auto now = check(model_of(scenario, "priority", {}), "safety,stuck,termination");
-  const auto later =
-      check(model_of(scenario, "priority", reading({"leave=when-accepted"})), "safety,stuck,termination");
+  const auto later = check(model_of(scenario, "priority", reading({"leave=when-accepted"})),
+                           "safety,stuck,termination");
   EXPECT_EQ(now.verdict, Verdict::Holds);
   EXPECT_EQ(later.verdict, Verdict::Holds);
   EXPECT_EQ(now.stats.states, 34u);
@@ -193,7 +193,8 @@ TEST(Readings, ALeaverThatKeepsItsPlaceChangesThePriorityRun) {
 TEST(Readings, SearchFirstDelaysEveryAnswerByAStep) {
   // Lin & Hsu §5: "each agent executes its search, motion and communication modules".
   const auto first = check(section4("base", {}), "safety,deadlock");
-  const auto last = check(section4("base", reading({"module-order=search-first"})), "safety,deadlock");
+  const auto last =
+      check(section4("base", reading({"module-order=search-first"})), "safety,deadlock");
   ASSERT_EQ(first.verdict, Verdict::Violated);
   ASSERT_EQ(last.verdict, Verdict::Violated);  // The §4 deadlock either way, found later.
   EXPECT_EQ(first.path.size() + 2, last.path.size());
@@ -209,11 +210,11 @@ TEST(Readings, TravelSlackBreaksLemma1UnderDetection) {
   const auto slack = check(section4("detection", reading({"travel-slack=1"}), true), "lemma1");
   EXPECT_EQ(slack.verdict, Verdict::Violated);
   EXPECT_EQ(slack.stats.states, 172u);
-  EXPECT_THROW(ObjectSortingModel(model::World(cli::load_scenario(example_path("paper-section4"))),
-                                  *model::find_strategy("detection"),
-                                  {.semantics = Semantics::Async,
-                                   .readings = reading({"travel-slack=1"})}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      ObjectSortingModel(model::World(config::load_scenario(example_path("paper-section4"))),
+                         *model::find_strategy("detection"),
+                         {.semantics = Semantics::Async, .readings = reading({"travel-slack=1"})}),
+      std::invalid_argument);
 }
 
 TEST(Readings, DetectionProbeIsAReadingToo) {

@@ -12,7 +12,7 @@
 
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
-#include "cli/scenario_file.hpp"
+#include "config/scenario_file.hpp"
 #include "model/object_sorting_model.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
@@ -35,9 +35,8 @@ std::string three_columns(const std::vector<Placed>& objects) {
       "[[agent]]\nsubarea = [2, 0, 2, 1]\n";
   for (const Placed& o : objects) {
     const bool at_target = o.x == 1 && o.y == 0;
-    toml += "[[object]]\nat = [" + std::to_string(o.x) + ", " + std::to_string(o.y) +
-            "]\nto = [" + (at_target ? "0, 0" : "1, 0") + "]\nagents = " + std::to_string(o.n) +
-            "\n";
+    toml += "[[object]]\nat = [" + std::to_string(o.x) + ", " + std::to_string(o.y) + "]\nto = [" +
+            (at_target ? "0, 0" : "1, 0") + "]\nagents = " + std::to_string(o.n) + "\n";
   }
   return toml;
 }
@@ -58,8 +57,8 @@ std::vector<std::string> generated_scenarios() {
   for (const auto& s : sets) out.push_back(three_columns(s));
   // And the four-agent examples whose unreduced space fits the budget.
   for (const char* name : {"small-objects.toml", "single-large.toml"})
-    out.push_back(cli::scenario_toml(
-        cli::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name), name));
+    out.push_back(config::scenario_toml(
+        config::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name), name));
   return out;
 }
 
@@ -78,7 +77,7 @@ TEST(ReductionAudit, VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios) {
   int compared = 0, reduced_violations = 0;
   for (const std::string& toml : generated_scenarios()) {
     for (const std::string_view strategy : {"base", "priority", "detection", "feasible"}) {
-      const ObjectSortingModel m(model::World(cli::parse_scenario(toml, "gen.toml")),
+      const ObjectSortingModel m(model::World(config::parse_scenario(toml, "gen.toml")),
                                  *model::find_strategy(strategy),
                                  {.semantics = model::Semantics::Async});
       for (const char* group : {"safety", "deadlock", "stuck", "termination"}) {
@@ -119,8 +118,9 @@ TEST(ReductionAudit, VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios) {
 
 /// Builds the model of `toml` under async with `strategy`.
 ObjectSortingModel async_model(const std::string& toml, std::string_view strategy = "base") {
-  return ObjectSortingModel(model::World(cli::parse_scenario(toml, "gen.toml")),
-                            *model::find_strategy(strategy), {.semantics = model::Semantics::Async});
+  return ObjectSortingModel(model::World(config::parse_scenario(toml, "gen.toml")),
+                            *model::find_strategy(strategy),
+                            {.semantics = model::Semantics::Async});
 }
 
 TEST(ReductionAudit, NoAgentAloneWhileAHelpMayStillArrive) {
@@ -146,20 +146,21 @@ TEST(ReductionAudit, TimedClaimsAndSyncAreNotReduced) {
   const auto m = async_model(three_columns({{0, 1, 2}}));
   EXPECT_TRUE(m.reduction_applies(model::reduction_safe_reads));
   EXPECT_FALSE(m.reduction_applies(model::kReadsEverything));
-  const ObjectSortingModel sync(model::World(cli::parse_scenario(three_columns({{0, 1, 2}}), "g")),
-                                *model::find_strategy("base"), {});
+  const ObjectSortingModel sync(
+      model::World(config::parse_scenario(three_columns({{0, 1, 2}}), "g")),
+      *model::find_strategy("base"), {});
   EXPECT_FALSE(sync.reduction_applies(model::reduction_safe_reads));
 }
 
 TEST(ReductionAudit, PinnedReducedCountsOfThePaperExample) {
   // The §4 deadlock under async, reduced: fewer states than the 691,144 unreduced, the same
   // verdict. A change to the reduction's rules shows here.
-  const ObjectSortingModel m(
-      model::World(cli::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/paper-section4.toml")),
-      *model::find_strategy("base"), {.semantics = model::Semantics::Async});
+  const ObjectSortingModel m(model::World(config::load_scenario(
+                                 std::string(SORTCHECK_EXAMPLES_DIR) + "/paper-section4.toml")),
+                             *model::find_strategy("base"), {.semantics = model::Semantics::Async});
   const auto sel = properties::select("safety,deadlock,stuck");
-  const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
-                                  {.reduce = true});
+  const auto r =
+      checker::explore(m, std::span<const properties::Property>(sel.properties), {.reduce = true});
   EXPECT_EQ(r.verdict, checker::Verdict::Violated);
   EXPECT_EQ(r.property, "deadlock");
   std::printf("paper-section4 async reduced: %llu states, %llu transitions\n",

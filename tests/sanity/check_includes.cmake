@@ -1,5 +1,11 @@
-# Fails if any source under DIR includes a header matching FORBIDDEN ("a/|b/").
-file(GLOB_RECURSE sources "${DIR}/*.hpp" "${DIR}/*.cpp")
+# Fails if any source under DIR ("a|b": several folders) includes a header matching
+# FORBIDDEN ("x/|y/").
+string(REPLACE "|" ";" dirs "${DIR}")
+set(sources "")
+foreach(d IN LISTS dirs)
+  file(GLOB_RECURSE found "${d}/*.hpp" "${d}/*.cpp")
+  list(APPEND sources ${found})
+endforeach()
 set(bad "")
 foreach(f IN LISTS sources)
   file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"(${FORBIDDEN})")

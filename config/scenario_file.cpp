@@ -1,4 +1,4 @@
-#include "cli/scenario_file.hpp"
+#include "config/scenario_file.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -13,7 +13,7 @@
 #include "model/generator.hpp"
 #include "model/names.hpp"
 
-namespace sortcheck::cli {
+namespace sortcheck::config {
 
 namespace {
 
@@ -395,4 +395,4 @@ std::string scenario_toml(const model::Scenario& s, std::string_view description
   return out.str();
 }
 
-}  // namespace sortcheck::cli
+}  // namespace sortcheck::config

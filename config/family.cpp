@@ -1,4 +1,4 @@
-#include "cli/family.hpp"
+#include "config/family.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -12,11 +12,11 @@
 #include <sstream>
 
 #include "checker/random.hpp"
-#include "cli/scenario_file.hpp"
+#include "config/scenario_file.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
 
-namespace sortcheck::cli {
+namespace sortcheck::config {
 
 namespace {
 
@@ -307,4 +307,4 @@ std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::ui
   return out;
 }
 
-}  // namespace sortcheck::cli
+}  // namespace sortcheck::config

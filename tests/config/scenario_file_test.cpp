@@ -1,21 +1,20 @@
 /// Every rejection of cli.md "Scenario files", through `parse_scenario`: a ScenarioError
 /// whose message starts with "ORIGIN:LINE:" naming the offending key or table.
 
-#include "cli/scenario_file.hpp"
+#include "config/scenario_file.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "binary.hpp"
-
 namespace {
 
-using sortcheck::cli::parse_scenario;
-using sortcheck::cli::ScenarioError;
+using sortcheck::config::parse_scenario;
+using sortcheck::config::ScenarioError;
 
 /// A valid 3x1 scenario; the tests edit it by line number.
 constexpr std::string_view base = R"(name = "base"
@@ -65,11 +64,13 @@ TEST(ScenarioFile, AcceptsTheBaseScenario) {
 }
 
 TEST(ScenarioFile, AcceptsEveryExample) {
-  const auto files = sortcheck::cli::testing::example_files();
-  EXPECT_GE(files.size(), 4u);
-  for (const auto& file : files)
-    EXPECT_NO_THROW((void)parse_scenario(sortcheck::cli::testing::read_text(file), file.string()))
-        << file;
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SORTCHECK_EXAMPLES_DIR))
+    if (entry.path().extension() == ".toml") {
+      ++files;
+      EXPECT_NO_THROW((void)sortcheck::config::load_scenario(entry.path().string())) << entry;
+    }
+  EXPECT_GE(files, 4u);
 }
 
 TEST(ScenarioFile, RejectsAnUnknownTopLevelKeyNamingTheLine) {

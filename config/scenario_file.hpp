@@ -9,7 +9,7 @@
 #include "model/generator.hpp"
 #include "model/scenario.hpp"
 
-namespace sortcheck::cli {
+namespace sortcheck::config {
 
 /// A scenario file that cannot be used. `what()` is "FILE:LINE: message".
 class ScenarioError : public std::runtime_error {
@@ -45,4 +45,4 @@ enum class FileKind { Scenario, Family, RandomFamily };
 /// The scenario as a TOML file that load_scenario reads back to the same scenario.
 [[nodiscard]] std::string scenario_toml(const model::Scenario& s, std::string_view description);
 
-}  // namespace sortcheck::cli
+}  // namespace sortcheck::config

@@ -10,7 +10,7 @@
 
 #include "model/scenario.hpp"
 
-namespace sortcheck::cli {
+namespace sortcheck::config {
 
 /// Bounds of [family] sample, seed (TOML's integers) and time_limit, shared by `sweep`'s options.
 inline constexpr std::uint64_t max_sample = 1'000'000'000;
@@ -63,4 +63,4 @@ struct Family {
 [[nodiscard]] std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k,
                                                      std::uint64_t seed);
 
-}  // namespace sortcheck::cli
+}  // namespace sortcheck::config

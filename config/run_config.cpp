@@ -1,0 +1,129 @@
+#include "config/run_config.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <thread>
+
+#include "model/strategies/registry.hpp"
+
+namespace sortcheck::config {
+
+model::StrategyTable strategy_named(const std::string& name,
+                                    std::span<const model::StrategyTable> extra) {
+  if (const auto s = model::find_strategy(name)) return *s;
+  for (const auto& t : extra)
+    if (t.name == name) return t;
+  throw ConfigError(
+      fmt::format("unknown strategy '{}' (expected {})", name, model::strategy_names()));
+}
+
+model::Semantics semantics_named(const std::string& name) {
+  if (name == "sync") return model::Semantics::Sync;
+  if (name == "async") return model::Semantics::Async;
+  throw ConfigError(fmt::format("unknown semantics '{}' (expected sync|async)", name));
+}
+
+std::string readings_text(const model::Readings& r) {
+  const auto changed = model::non_default_readings(r);
+  return changed.empty() ? std::string("defaults") : fmt::format("{}", fmt::join(changed, " "));
+}
+
+namespace {
+
+/// The file's [variants], then `detection`, then each KEY=VALUE in order.
+[[nodiscard]] model::Readings readings_of(const RunSettings& s, const model::Readings& file,
+                                          const model::StrategyTable& strategy,
+                                          std::vector<std::string>& notes) {
+  model::Readings r = file;
+  if (s.detection != "timeout" && s.detection != "probe")
+    throw ConfigError(fmt::format("unknown detection '{}' (expected timeout|probe)", s.detection));
+  if (s.detection != "timeout") (void)model::set_variant(r, "detection", s.detection);
+  for (const std::string& kv : s.variants) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(
+          fmt::format("--variant {}: expected KEY=VALUE (see 'sortcheck variants')", kv));
+    if (const std::string error = model::set_variant(r, kv.substr(0, eq), kv.substr(eq + 1));
+        !error.empty())
+      throw ConfigError("--variant " + kv + ": " + error);
+  }
+  if (r.detection != model::DetectionMode::Timeout &&
+      strategy.handling != model::DeadlockHandling::Detection)
+    throw ConfigError(
+        "--detection applies to --strategy detection only (as does variant detection)");
+  // A reading of another strategy set's rule changes nothing here: say so.
+  const model::Readings defaults;
+  if (r.priority_leave != defaults.priority_leave && strategy.name != "priority")
+    notes.emplace_back("variant priority-leave applies to --strategy priority; no effect here");
+  if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
+    notes.emplace_back("variant feasible-l applies to --strategy feasible; no effect here");
+  return r;
+}
+
+}  // namespace
+
+RunConfig configure(model::Scenario scenario, const RunSettings& s,
+                    std::span<const model::StrategyTable> extra) {
+  return configure(std::move(scenario), strategy_named(s.strategy, extra), s);
+}
+
+RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, const RunSettings& s) {
+  RunConfig c{.scenario = std::move(scenario), .strategy = std::move(strategy)};
+  const model::Semantics semantics = semantics_named(s.semantics);
+  if (s.latency < 1 || s.latency > 255) throw ConfigError("--latency must be between 1 and 255");
+  if (semantics == model::Semantics::Async && s.latency != 1)
+    throw ConfigError("--latency applies to --semantics sync only");
+  if (s.inbox_capacity < 0 || s.inbox_capacity > 1'000'000)
+    throw ConfigError("--inbox-capacity must be between 1 and 1000000");
+  if (s.inbox_capacity > 0) c.scenario.inbox_capacity = s.inbox_capacity;
+
+  try {
+    c.selection = properties::select(s.properties);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  const model::Readings readings = readings_of(s, c.scenario.readings, c.strategy, c.notes);
+  if (semantics == model::Semantics::Async && !c.selection.sync_only().empty()) {
+    // Read off the sync clock: named, they are refused; under `all`, left out and said.
+    if (!c.selection.all)
+      throw ConfigError(fmt::format(
+          "--property {}: read off the sync clock, these claims do not apply under async "
+          "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time",
+          fmt::join(c.selection.sync_only(), ", ")));
+    c.notes.push_back(fmt::format("{} do not apply under async, not checked",
+                                  fmt::join(c.selection.sync_only(), ", ")));
+    c.selection.drop(c.selection.sync_only());
+  }
+  c.model = {.semantics = semantics,
+             .latency = s.latency,
+             .readings = readings,
+             .monitors = s.monitors || c.selection.needs_monitors()};
+
+  if (s.search != "bfs" && s.search != "dfs")
+    throw ConfigError(fmt::format("unknown search '{}' (expected bfs|dfs)", s.search));
+  if (s.time_limit < 0 || !(s.time_limit <= 1e9))  // Also NaN.
+    throw ConfigError("--time-limit must be between 0 and 1e9 seconds");
+  unsigned threads = s.threads != 0 ? s.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (threads > 1 && s.search == "dfs") {
+    if (s.threads > 1)
+      c.notes.push_back(
+          fmt::format("--search dfs explores on one thread; --threads {} ignored", s.threads));
+    threads = 1;
+  }
+  c.search = {.order = s.search == "dfs" ? checker::SearchOrder::Dfs : checker::SearchOrder::Bfs,
+              .max_states = s.max_states,
+              .time_limit_seconds = s.time_limit,
+              .memory_limit_mb = s.memory_limit_mb,
+              .threads = threads};
+  return c;
+}
+
+model::ObjectSortingModel RunConfig::build() const { return build(scenario); }
+
+model::ObjectSortingModel RunConfig::build(model::Scenario other) const {
+  return model::ObjectSortingModel(model::World(std::move(other)), strategy, model);
+}
+
+}  // namespace sortcheck::config

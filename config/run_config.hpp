@@ -1,0 +1,91 @@
+#pragma once
+/// One run's configuration, parsed and validated once: the scenario, the strategy set, the
+/// model's options (semantics, latency, readings, monitors), the property selection and the
+/// search's options. `check`, `replay`, `sweep`, `simulate`, the C++ API, the tests and the
+/// benchmarks all build their models from a RunConfig, so one setting means one thing
+/// everywhere (docs/cli.md).
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "checker/options.hpp"
+#include "model/object_sorting_model.hpp"
+#include "model/readings.hpp"
+#include "model/scenario.hpp"
+#include "model/strategies/strategy_set.hpp"
+#include "properties/catalogue.hpp"
+
+namespace sortcheck::config {
+
+/// A setting that cannot be used (exit 2). `what()` names the option or field and the rule.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A run's settings as text, as the command line, a trace's header or a family file name
+/// them (docs/cli.md "check"). configure() validates them.
+struct RunSettings {
+  std::string strategy = "base";
+  std::string semantics = "sync";
+  int latency = 1;  ///< sync only: messages arrive 1..latency time units after sending.
+  std::string detection = "timeout";  ///< `detection` set only: timeout|probe (Lin & Hsu §4.1).
+  /// KEY=VALUE readings (model/readings.hpp), applied over the scenario's [variants].
+  std::vector<std::string> variants;
+  /// A `--property` list; `all` under async leaves out the clock-reading claims, with a note.
+  std::string properties = "safety,stuck";
+  /// Keep the timed claims' monitors although no selected property needs them (a trace
+  /// recorded with them replays only with them).
+  bool monitors = false;
+  int inbox_capacity = 0;  ///< 0 = the scenario's, or the default.
+  // The search (checker/options.hpp): bounds of 0 are none.
+  std::string search = "bfs";  ///< bfs|dfs
+  std::uint64_t max_states = 0;
+  double time_limit = 0;  ///< Seconds.
+  std::uint64_t memory_limit_mb = 0;
+  unsigned threads = 1;  ///< 0 = all cores; DFS runs on one.
+};
+
+/// A validated run: everything a model, its properties and a search are built from.
+struct RunConfig {
+  model::Scenario scenario;  ///< With the settings' inbox capacity applied.
+  model::StrategyTable strategy;
+  model::ModelOptions model;  ///< Readings: the scenario's [variants], then the settings'.
+  properties::Selection selection;
+  checker::CheckOptions search;  ///< Bounds, order, threads; no progress sink, no graph.
+  /// What the settings leave unchecked or without effect, one line each, for stderr.
+  std::vector<std::string> notes;
+
+  [[nodiscard]] model::ObjectSortingModel build() const;
+  /// The same options over another scenario (sweeps and random runs: one configuration,
+  /// many scenarios).
+  [[nodiscard]] model::ObjectSortingModel build(model::Scenario other) const;
+  [[nodiscard]] std::span<const properties::Property> properties() const {
+    return selection.properties;
+  }
+};
+
+/// Validates `settings` over `scenario`; `extra` adds strategy sets to the registry's, by name.
+/// Throws ConfigError, naming the setting.
+[[nodiscard]] RunConfig configure(model::Scenario scenario, const RunSettings& settings,
+                                  std::span<const model::StrategyTable> extra = {});
+/// The same under the set `strategy` itself, whatever `settings.strategy` names (a user's
+/// own set may share a name with the registry's).
+[[nodiscard]] RunConfig configure(model::Scenario scenario, model::StrategyTable strategy,
+                                  const RunSettings& settings);
+
+/// The registry's set called `name`, else one of `extra`'s. Throws ConfigError.
+[[nodiscard]] model::StrategyTable strategy_named(const std::string& name,
+                                                  std::span<const model::StrategyTable> extra = {});
+/// "sync" or "async". Throws ConfigError.
+[[nodiscard]] model::Semantics semantics_named(const std::string& name);
+[[nodiscard]] constexpr const char* semantics_name(model::Semantics s) {
+  return s == model::Semantics::Sync ? "sync" : "async";
+}
+
+/// "defaults" or the readings that differ from them, for summaries.
+[[nodiscard]] std::string readings_text(const model::Readings& r);
+
+}  // namespace sortcheck::config
