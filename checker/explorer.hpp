@@ -386,7 +386,11 @@ template <StorableSystem M>
   std::uint32_t expanding_depth = 0;
   StateId next_level_first = static_cast<StateId>(store.size());
   while (!frontier.empty()) {
-    const auto [id, depth] = frontier.pop();
+    // Variables, not structured bindings: the lambdas below capture them (clang before 16
+    // rejects captured bindings).
+    const auto entry = frontier.pop();
+    const StateId id = entry.first;
+    const std::uint32_t depth = entry.second;
     if (depth != expanding_depth) {  // BFS: a new level; its successors get ids from here.
       expanding_depth = depth;
       next_level_first = static_cast<StateId>(store.size());

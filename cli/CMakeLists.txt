@@ -11,9 +11,12 @@ sortcheck_library(cli
   api.cpp
 )
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
-# Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file.
-set_source_files_properties(graph_file.cpp PROPERTIES
-  COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-stringop-overread")
+# Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file
+# (clang has neither warning, and rejects the unknown options).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(graph_file.cpp PROPERTIES
+    COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-stringop-overread")
+endif()
 target_link_libraries(sortcheck_cli PUBLIC
   sortcheck_config sortcheck_properties sortcheck_model sortcheck_checker
   fmt::fmt nlohmann_json::nlohmann_json Boost::headers)

@@ -311,7 +311,8 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     if (size > 0) order.push_back({size, static_cast<AgentId>(i)});
   }
   std::sort(order.begin(), order.end());
-  for (const auto& [size, i] : order) {
+  for (const auto& [size, agent] : order) {
+    const AgentId i = agent;  // A variable: lambdas capture it (clang before 16 rejects bindings).
     if (size >= enabled_total) break;  // Not smaller than a full expansion.
     const AgentState& me = s.agents[i];
     // Others write a moving agent (carries) and a waiting one (a join that completes its

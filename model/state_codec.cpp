@@ -22,7 +22,7 @@ class Writer {
 
  private:
   std::uint8_t* p_;
-  std::uint8_t* end_;
+  [[maybe_unused]] std::uint8_t* end_;  // Read by the assert only.
 };
 
 class Reader {

@@ -171,7 +171,7 @@ TEST(Readings, AKeptSequenceIsWorkedInItsOrder) {
   EXPECT_EQ(resorted.stats.states, 165u);
   EXPECT_EQ(one_order.stats.states, 47u);
   // A kept sequence is L_t's: without found-together there is none to keep.
-  EXPECT_THROW(model_of(five_columns, "feasible", reading({"sorted-sequence=kept"})),
+  EXPECT_THROW((void)model_of(five_columns, "feasible", reading({"sorted-sequence=kept"})),
                std::invalid_argument);
 }
 
