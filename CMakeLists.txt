@@ -13,6 +13,7 @@ option(SORTCHECK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(SORTCHECK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SORTCHECK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SORTCHECK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SORTCHECK_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -Wno-missing-field-initializers)  # designated initializers leave the rest defaulted
@@ -23,10 +24,29 @@ if(SORTCHECK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SORTCHECK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SORTCHECK_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  # Everything instrumented for the fuzzers' coverage and sanitized; tests/fuzz links libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(fmt REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Graph is header-only
-find_package(tomlplusplus REQUIRED)
+if(SORTCHECK_FUZZ)
+  # toml++ header-only, compiled here: the fuzzers then see (and sanitize) the TOML parser,
+  # which the packaged shared library hides. Its own asserts off, as in that library (built
+  # with NDEBUG by GCC, where they assume nothing); the fuzz build keeps ours.
+  add_library(tomlplusplus::tomlplusplus INTERFACE IMPORTED)
+  target_compile_definitions(tomlplusplus::tomlplusplus INTERFACE TOML_HEADER_ONLY=1)
+  target_compile_options(tomlplusplus::tomlplusplus INTERFACE
+    "-DTOML_ASSERT(expr)=static_cast<void>(0)")  # Function-like: not a compile definition.
+else()
+  find_package(tomlplusplus REQUIRED)
+endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
@@ -74,6 +94,9 @@ if(SORTCHECK_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SORTCHECK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SORTCHECK_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,26 @@
+/// libFuzzer target: config::parse_scenario on the input as TOML text, as a scenario and as
+/// a family's layout. A ScenarioError or ConfigError is a rejection; any other exception
+/// escapes and crashes, as a finding. Skips the known toml++ bugs (known_toml_bugs.hpp).
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
+#include "tests/fuzz/known_toml_bugs.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  if (sortcheck::fuzz::hits_known_toml_bug(text)) return -1;  // Not kept in the corpus.
+  using namespace sortcheck::config;
+  for (const bool family : {false, true}) {
+    try {
+      (void)parse_scenario(text, "fuzz.toml", family);
+    } catch (const ScenarioError&) {
+    } catch (const ConfigError&) {
+    }
+  }
+  (void)file_kind(text);
+  return 0;
+}
