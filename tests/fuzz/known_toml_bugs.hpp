@@ -5,34 +5,82 @@
 /// off (scripts/fuzz.sh --regressions sets it).
 ///
 /// is_non_ascii_horizontal_whitespace reaches TOML_UNREACHABLE (undefined behaviour) for
-/// U+00A1..U+0499 and U+FB26..U+FEFE wherever the parser asks whether one is whitespace:
-/// `x = 1Т`, or a bare `§`. Skipped: such a code point before any `#` on its line, so
-/// outside comments, roughly (inside strings too).
+/// U+00A1..U+0499, U+2C5E..U+3057 but U+3000, and U+FB26..U+FEFE, wherever the parser asks
+/// whether one is whitespace: `x = 1Т`, or a bare `§`. Skipped: such a code point outside
+/// comments, single-line strings and multi-line literal strings (where it is never asked).
 
 #include <cstdlib>
 #include <string_view>
 
 namespace sortcheck::fuzz {
 
-/// Whether `toml` has such a code point outside comments, and the skipping is on.
+/// Whether `toml` has such a code point where the parser may ask, and the skipping is on.
 [[nodiscard]] inline bool hits_known_toml_bug(std::string_view toml) {
   static const bool skip = [] {
     const char* v = std::getenv("SORTCHECK_FUZZ_NO_SKIP");
     return v == nullptr || std::string_view(v) != "1";
   }();
   if (!skip) return false;
-  bool comment = false;
+  // Where the parser is, roughly: a lexer of comments and the four kinds of strings.
+  enum class At { Code, Comment, Basic, Literal, LongBasic, LongLiteral } at = At::Code;
   for (std::size_t i = 0; i < toml.size(); ++i) {
-    const auto b = [&](std::size_t k) { return static_cast<unsigned char>(toml[i + k]); };
-    if (b(0) == '\n') comment = false;
-    if (b(0) == '#') comment = true;
-    if (comment || b(0) < 0xC0) continue;
+    const std::string_view rest = toml.substr(i);
+    const auto b = [&](std::size_t k) { return static_cast<unsigned char>(rest[k]); };
+    const bool newline = b(0) == '\n';
+    std::size_t skip_over = 0;  // Bytes of a delimiter or escape, after this one.
+    switch (at) {
+      case At::Code:
+        if (rest.starts_with("\"\"\"")) {
+          at = At::LongBasic;
+          skip_over = 2;
+        } else if (rest.starts_with("'''")) {
+          at = At::LongLiteral;
+          skip_over = 2;
+        } else if (b(0) == '"') {
+          at = At::Basic;
+        } else if (b(0) == '\'') {
+          at = At::Literal;
+        } else if (b(0) == '#') {
+          at = At::Comment;
+        }
+        break;
+      case At::Comment:
+        if (newline) at = At::Code;
+        break;
+      case At::Basic:
+        if (b(0) == '\\') skip_over = 1;
+        else if (b(0) == '"' || newline) at = At::Code;
+        break;
+      case At::Literal:
+        if (b(0) == '\'' || newline) at = At::Code;
+        break;
+      case At::LongBasic:  // After a backslash the parser asks whether the next is whitespace.
+        if (rest.starts_with("\\\"") || rest.starts_with("\\\\")) {
+          skip_over = 1;
+        } else if (rest.starts_with("\"\"\"")) {
+          at = At::Code;
+          skip_over = 2;
+        }
+        break;
+      case At::LongLiteral:
+        if (rest.starts_with("'''")) {
+          at = At::Code;
+          skip_over = 2;
+        }
+        break;
+    }
+    i += skip_over;
+    if (at == At::Comment || at == At::Basic || at == At::Literal || at == At::LongLiteral ||
+        b(0) < 0xC0)
+      continue;
     char32_t cp = 0;  // The UTF-8 sequence's code point; longer ones are outside the ranges.
-    if (b(0) < 0xE0 && i + 1 < toml.size())
+    if (b(0) < 0xE0 && rest.size() > 1)
       cp = static_cast<char32_t>(((b(0) & 0x1F) << 6) | (b(1) & 0x3F));
-    else if (b(0) < 0xF0 && i + 2 < toml.size())
+    else if (b(0) < 0xF0 && rest.size() > 2)
       cp = static_cast<char32_t>(((b(0) & 0x0F) << 12) | ((b(1) & 0x3F) << 6) | (b(2) & 0x3F));
-    if ((cp >= 0xA1 && cp <= 0x499) || (cp >= 0xFB26 && cp <= 0xFEFE)) return true;
+    if ((cp >= 0xA1 && cp <= 0x499) || (cp >= 0x2C5E && cp <= 0x3057 && cp != 0x3000) ||
+        (cp >= 0xFB26 && cp <= 0xFEFE))
+      return true;
   }
   return false;
 }
