@@ -23,25 +23,34 @@ namespace sortcheck::fuzz {
   if (!skip) return false;
   // Where the parser is, roughly: a lexer of comments and the four kinds of strings.
   enum class At { Code, Comment, Basic, Literal, LongBasic, LongLiteral } at = At::Code;
+  char last = '\n';  // The last code byte but blanks: a quote after it opens a string or not.
+  bool token = false;  // In a bare key or value (`1'x`, `a.b`): a quote there opens none.
   for (std::size_t i = 0; i < toml.size(); ++i) {
     const std::string_view rest = toml.substr(i);
     const auto b = [&](std::size_t k) { return static_cast<unsigned char>(rest[k]); };
     const bool newline = b(0) == '\n';
+    // A key or a value may start here.
+    const bool starts = std::string_view("\n=[,{.").find(last) != std::string_view::npos;
     std::size_t skip_over = 0;  // Bytes of a delimiter or escape, after this one.
     switch (at) {
       case At::Code:
-        if (rest.starts_with("\"\"\"")) {
+        if (token && std::string_view(" \t\r\n]},#").find(rest[0]) != std::string_view::npos)
+          token = false;
+        if (token) break;
+        if (b(0) == '#') {
+          at = At::Comment;
+        } else if (starts && rest.starts_with("\"\"\"")) {
           at = At::LongBasic;
           skip_over = 2;
-        } else if (rest.starts_with("'''")) {
+        } else if (starts && rest.starts_with("'''")) {
           at = At::LongLiteral;
           skip_over = 2;
-        } else if (b(0) == '"') {
+        } else if (starts && b(0) == '"') {
           at = At::Basic;
-        } else if (b(0) == '\'') {
+        } else if (starts && b(0) == '\'') {
           at = At::Literal;
-        } else if (b(0) == '#') {
-          at = At::Comment;
+        } else if (std::string_view(" \t\r\n=[]{},.").find(rest[0]) == std::string_view::npos) {
+          token = true;
         }
         break;
       case At::Comment:
@@ -70,6 +79,7 @@ namespace sortcheck::fuzz {
         break;
     }
     i += skip_over;
+    if (newline || (at == At::Code && b(0) != ' ' && b(0) != '\t')) last = newline ? '\n' : rest[0];
     if (at == At::Comment || at == At::Basic || at == At::Literal || at == At::LongLiteral ||
         b(0) < 0xC0)
       continue;
