@@ -5,6 +5,9 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build
+  clang-14             # the clang build and scripts/fuzz.sh (docs/fuzzing.md)
+  libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang
+  llvm-14              # llvm-symbolizer: the fuzzers' stack traces name files and lines
   libboost-graph-dev
   libgtest-dev libgmock-dev
   libfmt-dev
