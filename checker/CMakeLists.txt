@@ -4,6 +4,7 @@ sortcheck_library(checker
   tree_store.cpp
   concurrent_state_store.cpp
   process_memory.cpp
+  bounds.cpp
   termination.cpp
 )
 find_package(Threads REQUIRED)

@@ -1,5 +1,6 @@
 #include "checker/concurrent_state_store.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cstring>
 #include <stdexcept>
@@ -79,13 +80,15 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
   std::uint8_t prefix[max_length_prefix];
   const std::size_t n = write_length_prefix(bytes.size(), prefix);
   const std::size_t need = n + bytes.size();
-  if (need > block_bytes) throw std::length_error("a state's encoding exceeds 1 MiB");
   const std::size_t raw_id = next_id_.fetch_add(1, std::memory_order_acq_rel);
   if (raw_id >= no_state) throw std::length_error("state store full (2^32 - 1 states)");
   const auto id = static_cast<StateId>(raw_id);
   Arena& arena = arenas_.at(worker);
-  if (arena.used + need > block_bytes) {
-    arena.blocks.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(block_bytes));
+  if (arena.used + need > arena.capacity) {
+    // A state larger than a block gets a block of its own.
+    arena.capacity = std::max(need, block_bytes);
+    arena.blocks.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(arena.capacity));
+    arena.bytes += arena.capacity;
     arena.used = 0;
   }
   std::uint8_t* p = arena.blocks.back().get() + arena.used;
@@ -121,10 +124,8 @@ std::size_t ConcurrentStateStore::memory_bytes() const {
   for (std::size_t b = 0; b < record_blocks; ++b)
     if (record_blocks_[b].load(std::memory_order_relaxed) != nullptr)
       total += records_per_block * sizeof(Record);
-  for (std::size_t k = 0; k < shards; ++k)
-    total += (shards_[k].mask + 1) * sizeof(std::uint64_t);
-  for (const Arena& a : arenas_)
-    total += a.blocks.size() * block_bytes + a.blocks.capacity() * sizeof(void*);
+  for (std::size_t k = 0; k < shards; ++k) total += (shards_[k].mask + 1) * sizeof(std::uint64_t);
+  for (const Arena& a : arenas_) total += a.bytes + a.blocks.capacity() * sizeof(void*);
   return total;
 }
 

@@ -67,8 +67,9 @@ class ConcurrentStateStore {
   };
   struct alignas(64) Arena {
     std::vector<std::unique_ptr<std::uint8_t[]>> blocks;
-    std::size_t used = block_bytes;
+    std::size_t used = 0, capacity = 0;  ///< Of the last block.
     std::size_t payload = 0;
+    std::size_t bytes = 0;  ///< Of every block.
   };
 
   [[nodiscard]] const Record& record(StateId id) const {

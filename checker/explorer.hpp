@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "checker/bounds.hpp"
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
@@ -28,7 +29,7 @@ namespace sortcheck::checker {
 
 namespace detail {
 
-using Clock = std::chrono::steady_clock;
+using checker::Clock;
 
 /// Prints "states, states/s, depth, frontier, memory" about once a second, as SPIN and TLC
 /// do, and says when the search gives way to the termination analysis.
@@ -121,7 +122,7 @@ void fill_final_stats(Stats& stats, const Store& store, Clock::time_point start)
 /// The memory the termination analysis may take: what is left under `--memory-limit`.
 [[nodiscard]] inline std::size_t termination_budget(const CheckOptions& options) {
   if (options.memory_limit_mb == 0) return SIZE_MAX;
-  const std::size_t limit = options.memory_limit_mb * 1024 * 1024, used = current_rss_bytes();
+  const std::size_t limit = mib_to_bytes(options.memory_limit_mb), used = current_rss_bytes();
   return used < limit ? limit - used : 0;
 }
 
@@ -257,16 +258,20 @@ void report_termination(CheckResult& result, const Store& store, const Terminati
 /// pass the limit) or `Violated` (with the counterexample in `result`), or nothing when
 /// termination holds.
 template <class Store>
-[[nodiscard]] std::optional<Verdict> judge_termination(CheckResult& result, const Store& store,
-                                                       std::span<const Edge> edges,
-                                                       std::span<const StateId> ends,
-                                                       const CheckOptions& options,
-                                                       const Progress& progress,
-                                                       std::string_view name) {
+[[nodiscard]] std::optional<Verdict> judge_termination(
+    CheckResult& result, const Store& store, std::span<const Edge> edges,
+    std::span<const StateId> ends, const CheckOptions& options, Clock::time_point start,
+    const Progress& progress, std::string_view name) {
   progress.termination(store.size(), edges.size());
-  const auto outcome = check_termination(store.size(), edges, ends, termination_budget(options));
-  if (outcome.out_of_memory) {
-    result.incomplete_reason = "memory-limit";
+  Bounds bounds(options, start);
+  Bound bound = Bound::None;
+  const auto outcome =
+      check_termination(store.size(), edges, ends, termination_budget(options), [&] {
+        bound = bounds.passed();
+        return bound != Bound::None;
+      });
+  if (outcome.out_of_memory || outcome.stopped) {
+    result.incomplete_reason = outcome.stopped ? bound_name(bound) : "memory-limit";
     return Verdict::Incomplete;
   }
   if (outcome.violation) {
@@ -309,7 +314,7 @@ template <StorableSystem M>
   // property or a drawing asks for it: the plain safety search keeps no edges.
   std::vector<Edge> edges;
   std::vector<StateId> ends;
-  const bool keep_edges = terminates != nullptr || options.graph != nullptr;
+  bool keep_edges = terminates != nullptr || options.graph != nullptr;
   // Partial-order reduction: the properties say what they read; the model says whether it
   // can keep that invisible.
   std::uint32_t reads = 0;
@@ -333,6 +338,8 @@ template <StorableSystem M>
     if (first_end != no_state) result.end_path = full_path(detail::path_to(store, first_end));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
     detail::fill_final_stats(result.stats, store, start);
+    // The state past the bound was stored, never examined: it does not count.
+    if (result.incomplete_reason == "max-states") result.stats.states = options.max_states;
     return result;
   };
   auto violated = [&](const Property<M>& p, StateId id) {
@@ -351,20 +358,13 @@ template <StorableSystem M>
     result.incomplete_reason = "max-states";
     return true;
   };
-  auto out_of_bounds = [&](std::uint64_t expanded, std::uint32_t depth) {
+  Bounds bounds(options, start);
+  auto out_of_bounds = [&](std::uint32_t depth) {
     const auto now = detail::Clock::now();  // Every expansion: one can be slow at scale.
     progress.maybe_print(now, store.size(), depth, frontier.size());
-    if (options.time_limit_seconds > 0 &&
-        std::chrono::duration<double>(now - start).count() >= options.time_limit_seconds) {
-      result.incomplete_reason = "time-limit";
-      return true;
-    }
-    if (options.memory_limit_mb != 0 && expanded % 1024 == 0 &&
-        current_rss_bytes() >= options.memory_limit_mb * 1024 * 1024) {
-      result.incomplete_reason = "memory-limit";
-      return true;
-    }
-    return false;
+    if (const Bound b = bounds.passed(now); b != Bound::None)
+      result.incomplete_reason = bound_name(b);
+    return !result.incomplete_reason.empty();
   };
 
   std::vector<State> initial;
@@ -382,7 +382,6 @@ template <StorableSystem M>
     frontier.push(id, 0);
   }
 
-  std::uint64_t expanded = 0;
   std::uint32_t expanding_depth = 0;
   StateId next_level_first = static_cast<StateId>(store.size());
   while (!frontier.empty()) {
@@ -392,7 +391,7 @@ template <StorableSystem M>
       next_level_first = static_cast<StateId>(store.size());
     }
     result.stats.depth = std::max(result.stats.depth, depth);
-    if (out_of_bounds(++expanded, depth)) return finish(Verdict::Incomplete);
+    if (out_of_bounds(depth)) return finish(Verdict::Incomplete);
     store.read(id, current_bytes);
     decode_state(model, current_bytes, s);
     bool terminal = true;
@@ -419,8 +418,15 @@ template <StorableSystem M>
     };
     auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
     auto record = [&](StateId from, StateId to, std::uint32_t code) {
-      if (to == from) return;
-      if (keep_edges) edges.push_back({from, to, code});
+      if (to == from || !keep_edges) return;
+      // A drawing past its size is not drawn: unless termination needs them, edges go.
+      if (terminates == nullptr && options.graph->max_states != 0 &&
+          store.size() > options.graph->max_states) {
+        keep_edges = false;
+        edges = {};
+        return;
+      }
+      edges.push_back({from, to, code});
     };
     ++result.stats.expanded;
     const bool kept = detail::expand_state(
@@ -437,7 +443,7 @@ template <StorableSystem M>
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
-    if (const auto verdict = detail::judge_termination(result, store, edges, ends, options,
+    if (const auto verdict = detail::judge_termination(result, store, edges, ends, options, start,
                                                        progress, terminates->name))
       return finish(*verdict);
   }

@@ -1,6 +1,7 @@
 #pragma once
 /// Options and results of one exploration.
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -26,9 +27,13 @@ struct Graph {
 /// Bounds of zero mean "no bound". Hitting any bound yields `Verdict::Incomplete`.
 struct CheckOptions {
   SearchOrder order = SearchOrder::Bfs;
+  /// States explored: the search stops, incomplete, rather than store one more.
   std::uint64_t max_states = 0;
   double time_limit_seconds = 0;
-  std::uint64_t memory_limit_mb = 0;
+  /// Where the time limit counts from; unset, the search's own start. `check` passes the
+  /// process's start, so that loading and output count too.
+  std::optional<std::chrono::steady_clock::time_point> time_origin;
+  std::uint64_t memory_limit_mb = 0;  ///< The process's resident set.
   /// Where the progress line goes, about once a second; null for none.
   std::FILE* progress = nullptr;
   /// If set, receives the explored graph: every state's encoding (by id) and every edge
@@ -59,11 +64,11 @@ struct Stats {
   std::uint64_t transitions = 0;  ///< (state, action) pairs evaluated, self-loops included.
   std::uint32_t depth = 0;        ///< Deepest state reached (initial states have depth 0).
   double seconds = 0;
-  std::uint64_t store_bytes = 0;    ///< Memory held by the visited store.
-  std::uint64_t payload_bytes = 0;  ///< Encoded state bytes alone.
-  double peak_memory_mb = 0;        ///< Peak resident set of the process.
-  bool reduced = false;             ///< Partial-order reduction ran.
-  std::uint64_t expanded = 0;       ///< States whose successors were computed.
+  std::uint64_t store_bytes = 0;       ///< Memory held by the visited store.
+  std::uint64_t payload_bytes = 0;     ///< Encoded state bytes alone.
+  double peak_memory_mb = 0;           ///< Peak resident set of the process.
+  bool reduced = false;                ///< Partial-order reduction ran.
+  std::uint64_t expanded = 0;          ///< States whose successors were computed.
   std::uint64_t reduced_expanded = 0;  ///< Of those, expanded by a stubborn set alone.
   unsigned threads = 1;                ///< Worker threads the search ran on.
   [[nodiscard]] double states_per_second() const {

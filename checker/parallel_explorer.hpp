@@ -74,11 +74,10 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   };
   std::vector<Worker> workers(threads);
 
-  // Why the search stopped early: 0 not, else the index of a reason.
-  enum Stop : int { none, max_states, time_limit, memory_limit, error };
-  std::atomic<int> stop{none};
-  auto stop_for = [&](Stop why) {
-    int expected = none;
+  // Why the search stopped early: a bound, or a worker's exception; the first one holds.
+  std::atomic<Bound> stop{Bound::None};
+  auto stop_for = [&](Bound why) {
+    Bound expected = Bound::None;
     stop.compare_exchange_strong(expected, why);
   };
 
@@ -101,13 +100,10 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     }
     if (first_end != no_state) result.end_path = full_path(path_to(store, first_end));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
-    switch (stop.load()) {
-      case max_states: result.incomplete_reason = "max-states"; break;
-      case time_limit: result.incomplete_reason = "time-limit"; break;
-      case memory_limit: result.incomplete_reason = "memory-limit"; break;
-      default: break;
-    }
+    result.incomplete_reason = bound_name(stop.load());
     fill_final_stats(result.stats, store, start);
+    // States past the bound were stored, never examined: they do not count.
+    if (stop.load() == Bound::MaxStates) result.stats.states = options.max_states;
     return result;
   };
   auto violated = [&](const Property<M>& p, StateId id) {
@@ -118,7 +114,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   // A fresh state `id`: over the state bound, or checked. Returns false to stop.
   auto admit = [&](Worker& me, const State& state, StateId id) {
     if (options.max_states != 0 && id >= options.max_states) {
-      stop_for(max_states);
+      stop_for(Bound::MaxStates);
       return false;
     }
     if (model.is_valid_end(state)) {
@@ -150,7 +146,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     decode_state(model, me.current_bytes, me.s);
     const State& s = me.s;
     bool terminal = true;
-    auto stopped = [&] { return stop.load(std::memory_order_relaxed) != none; };
+    auto stopped = [&] { return stop.load(std::memory_order_relaxed) != Bound::None; };
     auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
       ++me.transitions;
       encode_state(model, next, me.bytes);
@@ -188,8 +184,8 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     auto work = [&](std::size_t w) {
       Worker& me = workers[w];
       try {
-        std::uint64_t checks = 0;
-        while (stop.load(std::memory_order_relaxed) == none) {
+        Bounds bounds(options, start);
+        while (stop.load(std::memory_order_relaxed) == Bound::None) {
           const StateId first = next_chunk.fetch_add(chunk, std::memory_order_relaxed);
           if (first >= level_end) return;
           const StateId last = std::min<StateId>(level_end, first + chunk);
@@ -199,19 +195,14 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
               progress.maybe_print(
                   now, store.size(), depth,
                   level_end - std::min(level_end, next_chunk.load()) + (store.size() - level_end));
-            if (options.time_limit_seconds > 0 &&
-                std::chrono::duration<double>(now - start).count() >= options.time_limit_seconds)
-              stop_for(time_limit);
-            if (options.memory_limit_mb != 0 && ++checks % 1024 == 0 &&
-                current_rss_bytes() >= options.memory_limit_mb * 1024 * 1024)
-              stop_for(memory_limit);
-            if (stop.load(std::memory_order_relaxed) != none) return;
+            if (const Bound b = bounds.passed(now); b != Bound::None) stop_for(b);
+            if (stop.load(std::memory_order_relaxed) != Bound::None) return;
             expand(me, w, id, depth, level_end);
           }
         }
       } catch (...) {
         me.error = std::current_exception();
-        stop_for(error);
+        stop_for(Bound::Interrupted);  // Stops the others; the exception is rethrown below.
       }
     };
     if (level_size >= threads * 8) {
@@ -230,7 +221,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       result.stats.depth = failed.depth;
       return violated(*failed.property, failed.state);
     }
-    if (stop.load() != none) return finish(Verdict::Incomplete);
+    if (stop.load() != Bound::None) return finish(Verdict::Incomplete);
     level_first = level_end;
     level_end = static_cast<StateId>(store.size());
   }
@@ -249,8 +240,8 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return std::tie(a.from, a.action) < std::tie(b.from, b.action);
     });
     std::sort(ends.begin(), ends.end());
-    if (const auto verdict =
-            judge_termination(result, store, edges, ends, options, progress, terminates->name))
+    if (const auto verdict = judge_termination(result, store, edges, ends, options, start, progress,
+                                               terminates->name))
       return finish(*verdict);
   }
   return finish(Verdict::Holds);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "checker/function_ref.hpp"
 #include "checker/transition_system.hpp"
 
 namespace sortcheck::checker {
@@ -20,11 +21,12 @@ struct Path {
 };
 
 /// Rebuilds the path named by `indices` (initial-state index, then action indices).
-/// Returns nothing, with `error` set, if an index names no initial state or action.
+/// Returns nothing, with `error` set, if an index names no initial state or action, or if
+/// `stop`, asked before each step, says stop (a run's time or memory bound).
 template <TransitionSystem M>
-[[nodiscard]] std::optional<Path<M>> replay_indices(const M& model,
-                                                    std::span<const std::uint32_t> indices,
-                                                    std::string* error = nullptr) {
+[[nodiscard]] std::optional<Path<M>> replay_indices(
+    const M& model, std::span<const std::uint32_t> indices, std::string* error = nullptr,
+    FunctionRef<bool()> stop = [] { return false; }) {
   auto fail = [&](std::string why) -> std::optional<Path<M>> {
     if (error != nullptr) *error = std::move(why);
     return std::nullopt;
@@ -37,6 +39,7 @@ template <TransitionSystem M>
   path.states.push_back(initial[indices[0]]);
   std::vector<typename M::Action> actions;
   for (std::size_t step = 1; step < indices.size(); ++step) {
+    if (stop()) return fail("stopped at step " + std::to_string(step));
     actions.clear();
     model.actions(path.states.back(), actions);
     if (indices[step] >= actions.size())

@@ -65,9 +65,9 @@ std::uint64_t ByteTable::append(std::span<const std::uint8_t> bytes) {
   std::uint8_t prefix[max_length_prefix];
   const std::size_t n = write_length_prefix(bytes.size(), prefix);
   const std::size_t need = n + bytes.size();
-  if (need > block_bytes) throw std::length_error("a state's encoding exceeds 2 MiB");
   if (arena_used_ + need > arena_capacity_) {
-    // Blocks grow from 4 KiB to 2 MiB: a store of many small tables stays small.
+    // Blocks grow from 4 KiB to 2 MiB: a store of many small tables stays small. A state
+    // larger than that gets a block of its own, at offset 0.
     const std::size_t next = std::size_t{4096} << std::min<std::size_t>(arena_.size(), 9);
     arena_capacity_ = std::max(need, std::min(block_bytes, next));
     arena_.push_back(allocate_pages<std::uint8_t>(arena_capacity_));

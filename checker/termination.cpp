@@ -17,17 +17,23 @@ namespace {
 
 using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
 
-/// Records every vertex the search discovers.
+/// Thrown out of a Boost.Graph search when `stop` says so.
+struct Stopped {};
+
+/// Records every vertex the search discovers; asks `stop` every 64 Ki vertices.
 class Marker : public boost::default_bfs_visitor {
  public:
-  explicit Marker(std::vector<bool>& seen) : seen_(&seen) {}
+  Marker(std::vector<bool>& seen, FunctionRef<bool()> stop) : seen_(&seen), stop_(stop) {}
   template <class Vertex, class G>
-  void discover_vertex(Vertex v, const G&) const {
+  void discover_vertex(Vertex v, const G&) {
     (*seen_)[v] = true;
+    if ((++count_ & 0xFFFF) == 0 && stop_()) throw Stopped{};
   }
 
  private:
   std::vector<bool>* seen_;
+  FunctionRef<bool()> stop_;
+  std::size_t count_ = 0;
 };
 
 /// The shortest path from `start` to the first state `goal` accepts, as action indices, and
@@ -99,14 +105,13 @@ bool acyclic_with_valid_sinks(std::size_t states, std::span<const Edge> edges,
   for (const StateId end : ends) is_end[end] = true;
   for (std::size_t v = 0; v < states; ++v)
     if (!has_successor[v] && !is_end[v]) return false;
-  using Rows = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property,
-                                                  boost::no_property, boost::no_property,
-                                                  StateId, std::size_t>;
+  using Rows =
+      boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, boost::no_property,
+                                         boost::no_property, StateId, std::size_t>;
   const auto as_pair = [](const Edge& e) { return std::pair<StateId, StateId>(e.from, e.to); };
   const Rows g(boost::edges_are_unsorted_multi_pass,
                boost::make_transform_iterator(edges.begin(), as_pair),
-               boost::make_transform_iterator(edges.end(), as_pair),
-               static_cast<StateId>(states));
+               boost::make_transform_iterator(edges.end(), as_pair), static_cast<StateId>(states));
   try {
     boost::topological_sort(g, boost::make_function_output_iterator([](StateId) {}));
   } catch (const boost::not_a_dag&) {
@@ -116,9 +121,9 @@ bool acyclic_with_valid_sinks(std::size_t states, std::span<const Edge> edges,
 }
 
 /// The full analysis: the first state that cannot finish, or the first cycle.
-std::optional<TerminationViolation> find_violation(std::size_t states,
-                                                   std::span<const Edge> edges,
-                                                   std::span<const StateId> ends) {
+std::optional<TerminationViolation> find_violation(std::size_t states, std::span<const Edge> edges,
+                                                   std::span<const StateId> ends,
+                                                   FunctionRef<bool()> stop) {
   // AG EF end: search backwards from a sink that every valid end points to.
   const std::size_t sink = states;
   Graph g(states + 1);
@@ -126,7 +131,8 @@ std::optional<TerminationViolation> find_violation(std::size_t states,
   for (const StateId end : ends) boost::add_edge(end, sink, g);
   std::vector<bool> reaches_end(states + 1, false);
   boost::breadth_first_search(boost::make_reverse_graph(g), sink,
-                              boost::visitor(Marker(reaches_end)));
+                              boost::visitor(Marker(reaches_end, stop)));
+  if (stop()) throw Stopped{};
 
   // A strongly connected component of more than one state is a cycle of states that are
   // not valid ends (a valid end has no successors but itself).
@@ -163,13 +169,20 @@ std::optional<TerminationViolation> find_violation(std::size_t states,
 }  // namespace
 
 TerminationOutcome check_termination(std::size_t states, std::span<const Edge> edges,
-                                     std::span<const StateId> ends, std::size_t budget_bytes) {
+                                     std::span<const StateId> ends, std::size_t budget_bytes,
+                                     FunctionRef<bool()> stop) {
   if (acyclic_check_memory_bytes(states, edges.size()) > budget_bytes)
     return {.out_of_memory = true};
+  if (stop()) return {.stopped = true};
   if (acyclic_with_valid_sinks(states, edges, ends)) return {};
-  if (termination_memory_bytes(states, edges.size()) > budget_bytes)
-    return {.out_of_memory = true};
-  auto violation = find_violation(states, edges, ends);
+  if (termination_memory_bytes(states, edges.size()) > budget_bytes) return {.out_of_memory = true};
+  if (stop()) return {.stopped = true};
+  std::optional<TerminationViolation> violation;
+  try {
+    violation = find_violation(states, edges, ends, stop);
+  } catch (const Stopped&) {
+    return {.stopped = true};
+  }
   // The light pass found a cycle or a bad end, so the full analysis finds it too.
   assert(violation.has_value());
   return {.violation = std::move(violation)};

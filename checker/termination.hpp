@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "checker/function_ref.hpp"
 #include "checker/state_store.hpp"
 
 namespace sortcheck::checker {
@@ -44,6 +45,7 @@ struct TerminationViolation {
 
 struct TerminationOutcome {
   bool out_of_memory = false;  ///< A pass would have passed the budget: no verdict.
+  bool stopped = false;        ///< `stop` said so between or inside passes: no verdict.
   std::optional<TerminationViolation> violation;
 };
 
@@ -53,8 +55,10 @@ struct TerminationOutcome {
 /// cycles whose every state without successors is a valid end terminates. Only when that
 /// fails does the full analysis run, to find the first state that cannot finish and build
 /// its witness.
-[[nodiscard]] TerminationOutcome check_termination(std::size_t states, std::span<const Edge> edges,
-                                                   std::span<const StateId> ends,
-                                                   std::size_t budget_bytes = SIZE_MAX);
+/// `stop`, if given, is asked between the passes and as the backward search goes: true
+/// ends the analysis without a verdict (a time limit, an interrupt).
+[[nodiscard]] TerminationOutcome check_termination(
+    std::size_t states, std::span<const Edge> edges, std::span<const StateId> ends,
+    std::size_t budget_bytes = SIZE_MAX, FunctionRef<bool()> stop = [] { return false; });
 
 }  // namespace sortcheck::checker

@@ -10,13 +10,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "checker/bounds.hpp"
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
+#include "checker/process_memory.hpp"
 #include "cli/graph_file.hpp"
 #include "cli/html_view.hpp"
 #include "cli/msc.hpp"
 #include "cli/trace.hpp"
 #include "config/scenario_file.hpp"
+#include "config/toml_shape.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
 
@@ -25,6 +28,9 @@ namespace sortcheck::cli {
 std::string read_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw UsageError(path + ": not a readable file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > config::max_file_bytes)
+    throw UsageError(fmt::format("{}: {} bytes: files of at most {} bytes are read", path, size,
+                                 config::max_file_bytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError(path + ": cannot open");
   std::ostringstream text;
@@ -63,6 +69,11 @@ struct Outcome {
   checker::CheckResult result;
   RunMessages messages;
   ReductionReport reduction;
+  /// Seconds and peak memory of the whole check (loading, search, outputs); the search's
+  /// own are in result.stats.
+  double seconds = 0, peak_memory_mb = 0;
+  /// Why the reported run was not built ("" if it was, or there is none): a bound passed.
+  std::string run_not_built;
   [[nodiscard]] int status() const {
     if (reduction.audit == "disagrees") return exit_violated;
     switch (result.verdict) {
@@ -89,9 +100,10 @@ struct Outcome {
       {"states", st.states},
       {"transitions", st.transitions},
       {"depth", st.depth},
-      {"seconds", st.seconds},
+      {"seconds", o.seconds},
+      {"search_seconds", st.seconds},
       {"states_per_second", st.states_per_second()},
-      {"peak_memory_mb", st.peak_memory_mb},
+      {"peak_memory_mb", o.peak_memory_mb},
       {"checked", sel.groups},
       {"reduction", o.reduction.name},
       {"threads", st.threads},
@@ -106,6 +118,7 @@ struct Outcome {
   const bool detection = c.strategy.handling == model::DeadlockHandling::Detection;
   if (detection) j["detection"] = model::variant_value(c.model.readings, "detection");
   j["readings"] = readings_json(c.model.readings);
+  if (!o.run_not_built.empty()) j["run_not_built"] = o.run_not_built;
   if (const auto& m = o.messages; !m.run.empty()) {
     nlohmann::json counts = {{"run", m.run}};
     for (std::size_t k = 0; k < m.counts.size(); ++k)
@@ -149,7 +162,9 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
                      st.depth);
   out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
-                     st.seconds, st.states_per_second(), st.peak_memory_mb);
+                     o.seconds, st.states_per_second(), o.peak_memory_mb);
+  if (!o.run_not_built.empty())
+    out << fmt::format("run: not built, {} passed after the search\n", o.run_not_built);
   if (!o.messages.run.empty())
     out << fmt::format("messages ({}): {}\n", o.messages.run, messages_text(o.messages.counts));
 }
@@ -190,14 +205,17 @@ struct Loaded {
 }
 
 /// Checks `c` and writes the outputs `req` asks for (trace, JSON trace, graph, chart,
-/// viewer); the summary is the caller's.
+/// viewer); the summary is the caller's. Its bounds count from `origin` and cover the
+/// search, the termination analysis and the building of the reported run.
 [[nodiscard]] Outcome check(const config::RunConfig& c, const CheckRequest& req,
-                            const std::string& text, std::ostream& out, std::ostream& err) {
+                            const std::string& text, std::ostream& out, std::ostream& err,
+                            checker::Clock::time_point origin) {
   const ObjectSortingModel m = c.build();
   for (const auto& note : c.notes) err << "note: " << note << "\n";
   if (!c.selection.not_checked.empty())
     err << fmt::format("note: not checked: {}\n", fmt::join(c.selection.not_checked, ", "));
   checker::CheckOptions options = c.search;
+  options.time_origin = origin;
   // --graph explores on one thread.
   if (options.threads > 1 && !req.graph_file.empty()) {
     if (req.run.threads > 1)
@@ -235,13 +253,26 @@ struct Loaded {
   const bool violated = result.verdict == checker::Verdict::Violated;
   const auto& indices = violated ? result.path : result.end_path;
   std::optional<RecordedRun> run;
+  checker::Bounds bounds(options, origin);
+  checker::Bound bound = checker::Bound::None;
+  const auto stop = [&] {
+    bound = bounds.passed();
+    return bound != checker::Bound::None;
+  };
   if (!indices.empty()) {
     std::string why;
-    auto path = checker::replay_indices(m, indices, &why);
-    if (!path) throw std::logic_error("explored run does not replay: " + why);
-    run = record(m, std::move(*path));
+    if (auto path = checker::replay_indices(m, indices, &why, stop))
+      run = record(m, std::move(*path), stop);
+    else if (bound == checker::Bound::None)
+      throw std::logic_error("explored run does not replay: " + why);
+  }
+  if (run) {
     o.messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
                   run->path.actions.size()};
+  } else if (bound != checker::Bound::None) {
+    o.run_not_built = checker::bound_name(bound);
+    err << fmt::format("note: {} passed after the search: the {} was not built\n", o.run_not_built,
+                       violated ? "counterexample" : "shortest finishing run");
   }
   // One header for every output of the run; a finishing run (a witness) names no property.
   const auto* failed = violated ? properties::find(result.property) : nullptr;
@@ -260,7 +291,7 @@ struct Loaded {
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
   };
-  if (violated) {
+  if (violated && run) {
     // Validate before printing: the final state must violate the property.
     for (const auto& p : c.selection.properties)
       if (p.name == result.property && p.expectation == checker::Expectation::Always &&
@@ -286,7 +317,7 @@ struct Loaded {
           graph.total_states, max_graph_states);
     } else {
       std::ostringstream dot;
-      write_dot(m, graph, violated ? &run->path : nullptr, dot);
+      write_dot(m, graph, violated && run ? &run->path : nullptr, dot);
       write_file(req.graph_file, dot.str());
     }
   }
@@ -309,13 +340,16 @@ struct Loaded {
                    html_view(m, json_trace(m, *run, header, indices.front()), chart, title));
     }
   }
+  o.seconds = std::chrono::duration<double>(checker::Clock::now() - origin).count();
+  o.peak_memory_mb = static_cast<double>(checker::peak_rss_bytes()) / (1024.0 * 1024.0);
   return o;
 }
 
 [[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
   Loaded file = load(req);
   const config::RunConfig c = config::configure(std::move(file.scenario), req.run);
-  const Outcome o = check(c, req, file.text, out, err);
+  // The bounds and the seconds reported cover the whole command, from the process's start.
+  const Outcome o = check(c, req, file.text, out, err, checker::process_start());
   print_summary(out, o, c, req.json);
   return o.status();
 }
@@ -338,7 +372,8 @@ struct Loaded {
     if (t.handling != model::DeadlockHandling::Detection) one.detection = "timeout";
     const config::RunConfig c = config::configure(file.scenario, one);
     std::ostringstream no_trace;  // A violation's trace is not part of the table.
-    Outcome o = check(c, req, file.text, no_trace, err);
+    // Each set's bounds and seconds from its own start.
+    Outcome o = check(c, req, file.text, no_trace, err, checker::Clock::now());
     const int code = o.status();
     if (code == exit_violated || (code == exit_incomplete && status == exit_holds)) status = code;
     rows.emplace_back(c, std::move(o));

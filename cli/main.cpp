@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "checker/bounds.hpp"
 #include "cli/commands.hpp"
 #include "cli/simulate.hpp"
 #include "cli/sweep.hpp"
@@ -11,6 +12,7 @@
 
 int main(int argc, char** argv) {
   using namespace sortcheck;
+  checker::catch_interrupts();  // SIGINT, SIGTERM: the run ends incomplete, its summary printed.
   CLI::App app{
       "sortcheck: an explicit-state model checker for Lin & Hsu's object-sorting protocol"};
   app.require_subcommand(1);

@@ -134,10 +134,16 @@ std::string wait_for_summary(const Model& m, const model::WorldState& s) {
 }
 
 RecordedRun record(const Model& m, Path path) {
+  return *record(m, std::move(path), [] { return false; });
+}
+
+std::optional<RecordedRun> record(const Model& m, Path path, checker::FunctionRef<bool()> stop) {
   RecordedRun run{.path = std::move(path), .logs = {}};
   run.logs.resize(run.path.actions.size());
-  for (std::size_t i = 0; i < run.path.actions.size(); ++i)
+  for (std::size_t i = 0; i < run.path.actions.size(); ++i) {
+    if (stop()) return std::nullopt;
     (void)m.next_state_logged(run.path.states[i], run.path.actions[i], run.logs[i]);
+  }
   return run;
 }
 

@@ -36,6 +36,9 @@ struct RecordedRun {
 
 /// Re-executes `path` once with logs.
 [[nodiscard]] RecordedRun record(const Model& m, Path path);
+/// The same, unless `stop`, asked before each step, says stop.
+[[nodiscard]] std::optional<RecordedRun> record(const Model& m, Path path,
+                                                checker::FunctionRef<bool()> stop);
 
 /// The readable trace: the initial state in full, one block per step in the paper's
 /// vocabulary, then the final state, the failing property and, for a deadlock, the

@@ -2,6 +2,7 @@
 # settings of one run (RunConfig) that every command, the API, the tests and the benchmarks
 # build their models from.
 sortcheck_library(config
+  toml_shape.cpp
   scenario_file.cpp
   family.cpp
   run_config.cpp

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "config/toml_shape.hpp"
 #include "model/generator.hpp"
 #include "model/names.hpp"
 
@@ -19,11 +20,6 @@ namespace {
 
 using model::Cell;
 using model::Rect;
-
-/// Area bounds that keep every derived table small (the paper's scale is 100 x 100).
-constexpr long max_cells = 1'000'000;
-constexpr long max_agents = 1000;
-constexpr long max_objects = 10'000;
 
 class Loader {
  public:
@@ -326,6 +322,7 @@ RandomFamily Loader::load_random(const toml::table& root) const {
 }
 
 [[nodiscard]] toml::table parse_toml(std::string_view text, const std::string& origin) {
+  check_toml_shape(text, origin);
   try {
     return toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
@@ -338,11 +335,14 @@ RandomFamily Loader::load_random(const toml::table& root) const {
 
 FileKind file_kind(std::string_view text) {
   try {
+    check_toml_shape(text, "");
     const toml::table root = toml::parse(text);
     if (root.contains("generate")) return FileKind::RandomFamily;
     if (root.contains("family")) return FileKind::Family;
   } catch (const toml::parse_error&) {
     // The loader reports it, with its line.
+  } catch (const ScenarioError&) {
+    // So does the loader.
   }
   return FileKind::Scenario;
 }
@@ -364,6 +364,9 @@ model::Scenario load_scenario(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw ScenarioError(path, 0, "not a readable file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > max_file_bytes)
+    throw ScenarioError(
+        path, 0, fmt::format("{} bytes: files of at most {} bytes are read", size, max_file_bytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, 0, "cannot open the scenario file");
   std::ostringstream text;

@@ -11,6 +11,13 @@
 
 namespace sortcheck::config {
 
+/// What the loader accepts (docs/scenario-format.md "Limits"): bounds that keep every derived
+/// table small and every counter of a state within its width (the paper's scale is
+/// 100 x 100 cells, 50 agents, 200 objects). config/toml_shape.hpp bounds the file itself.
+inline constexpr long max_cells = 1'000'000;
+inline constexpr long max_agents = 1000;
+inline constexpr long max_objects = 10'000;
+
 /// A scenario file that cannot be used. `what()` is "FILE:LINE: message".
 class ScenarioError : public std::runtime_error {
  public:

@@ -90,6 +90,42 @@ TEST(Explorer, MaxStatesGivesIncompleteNeverHolds) {
   EXPECT_EQ(exact.verdict, Verdict::Holds);
 }
 
+TEST(Explorer, MaxStatesCountsTheStatesExploredNotOneMore) {
+  const GridWalk walk{.width = 10, .height = 10};
+  for (const unsigned threads : {1u, 2u}) {
+    const auto r = explore(walk, std::span<const Property<GridWalk>>{},
+                           {.max_states = 20, .threads = threads});
+    EXPECT_EQ(r.stats.states, 20u) << threads;
+  }
+}
+
+TEST(Explorer, AStopRequestedGivesIncompleteInterruptedOnEveryThreadCount) {
+  const GridWalk walk{.width = 100, .height = 100};
+  request_stop();
+  for (const unsigned threads : {1u, 2u}) {
+    const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.threads = threads});
+    EXPECT_EQ(r.verdict, Verdict::Incomplete) << threads;
+    EXPECT_EQ(r.incomplete_reason, "interrupted") << threads;
+  }
+  clear_interrupt();
+  EXPECT_EQ(explore(walk, std::span<const Property<GridWalk>>{}).verdict, Verdict::Holds);
+}
+
+TEST(Explorer, ATimeLimitCountsFromTheOriginGiven) {
+  const GridWalk walk{.width = 10, .height = 10};
+  // An origin an hour ago: the limit has long passed before the search begins.
+  const auto r =
+      explore(walk, std::span<const Property<GridWalk>>{},
+              {.time_limit_seconds = 60, .time_origin = Clock::now() - std::chrono::hours(1)});
+  EXPECT_EQ(r.verdict, Verdict::Incomplete);
+  EXPECT_EQ(r.incomplete_reason, "time-limit");
+}
+
+TEST(Bounds, AMemoryLimitInMebibytesSaturatesRatherThanWraps) {
+  EXPECT_EQ(mib_to_bytes(300), 300u << 20);
+  EXPECT_EQ(mib_to_bytes(std::uint64_t{1} << 44), std::numeric_limits<std::uint64_t>::max());
+}
+
 TEST(Explorer, TimeLimitGivesIncomplete) {
   const GridWalk walk{.width = 3000, .height = 3000};
   const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.time_limit_seconds = 0.05});

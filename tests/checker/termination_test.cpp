@@ -57,9 +57,28 @@ TEST(Termination, EachPassStaysWithinTheBudgetOrGivesNoVerdict) {
   edges.push_back({1, 0, 1});
   ASSERT_LT(light + 4, termination_memory_bytes(4, edges.size()));
   EXPECT_TRUE(check_termination(4, edges, diamond_end, light + 4).out_of_memory);
-  EXPECT_TRUE(
-      check_termination(4, edges, diamond_end, termination_memory_bytes(4, edges.size()))
-          .violation.has_value());
+  EXPECT_TRUE(check_termination(4, edges, diamond_end, termination_memory_bytes(4, edges.size()))
+                  .violation.has_value());
+}
+
+}  // namespace
+}  // namespace sortcheck::checker
+
+namespace sortcheck::checker {
+namespace {
+
+/// A stop asked for (a time limit, an interrupt) ends either pass without a verdict.
+TEST(Termination, AStopEndsEitherPassWithoutAVerdict) {
+  int asked = 0;
+  const auto r = check_termination(4, diamond, diamond_end, SIZE_MAX, [&] { return ++asked > 0; });
+  EXPECT_TRUE(r.stopped);
+  EXPECT_FALSE(r.violation.has_value());
+  std::vector<Edge> edges = diamond;
+  edges.push_back({1, 0, 1});  // The light pass fails: the full one runs, and is stopped.
+  asked = 0;
+  const auto full = check_termination(4, edges, diamond_end, SIZE_MAX, [&] { return ++asked > 1; });
+  EXPECT_TRUE(full.stopped);
+  EXPECT_FALSE(full.violation.has_value());
 }
 
 }  // namespace

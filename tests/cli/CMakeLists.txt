@@ -1,6 +1,7 @@
 add_executable(cli_tests
   binary.cpp
   golden_trace_test.cpp
+  bounds_test.cpp
   scenario_mutation_test.cpp
   check_command_test.cpp
   replay_command_test.cpp

@@ -108,6 +108,11 @@ const Corruption corruptions[] = {
     {"ZeroLatency", "sync", [](json& t) { t["latency"] = 0; }, 2},
     {"UnknownDetection", "sync", [](json& t) { t["detection"] = "sometimes"; }, 2},
     {"InvalidScenario", "sync", [](json& t) { t["scenario"]["toml"] = "colour = 1\n"; }, 2},
+    {"UnknownProperty", "sync", [](json& t) { t["property"] = "nonexistent"; }, 2},
+    {"NumericProperty", "sync", [](json& t) { t["property"] = 5; }, 2},
+    // A timed claim needs the monitors the recorded run was not written with: its states
+    // differ from the model's (it used to replay without them and crash).
+    {"ClaimsATimedPropertyWithoutItsMonitors", "sync", [](json& t) { t["property"] = "fact1"; }, 1},
     // The run replays but does not show what the file claims (cli.md: exit 1).
     {"ClaimsAViolationItDoesNotShow", "sync",
      [](json& t) { t["property"] = "safety_channel_bound"; }, 1},

@@ -162,7 +162,7 @@ TEST(Scale, PaperSimulationSizeRunsUnderABound) {
     const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
                                     {.max_states = 2000});
     EXPECT_EQ(r.verdict, checker::Verdict::Incomplete);
-    EXPECT_EQ(r.stats.states, 2001u);
+    EXPECT_EQ(r.stats.states, 2000u);
   }
 }
 

@@ -1,0 +1,98 @@
+#include "config/toml_shape.hpp"
+
+#include <fmt/format.h>
+
+#include "config/scenario_file.hpp"
+
+namespace sortcheck::config {
+
+namespace {
+
+/// Walks TOML text outside strings and comments: what toml++ would recurse on, and what
+/// TOML 1.0 allows there.
+class Shape {
+ public:
+  Shape(std::string_view text, const std::string& origin) : text_(text), origin_(origin) {}
+
+  void check() {
+    while (i_ < text_.size()) {
+      const char c = text_[i_];
+      if (c == '"' || c == '\'') {
+        skip_string(c);
+        continue;
+      }
+      if (c == '#') {
+        while (i_ < text_.size() && text_[i_] != '\n') ++i_;
+        continue;
+      }
+      if (c == '\n') ++line_;
+      if (c == '[' || c == '{') {
+        if (++depth_ > max_toml_nesting) fail("arrays and tables nested more than {} deep");
+      } else if ((c == ']' || c == '}') && depth_ > 0) {
+        --depth_;
+      }
+      // A dotted key's segments: a chain of dots up to the next `=`, separator or line end.
+      if (c == '.') {
+        if (++dots_ >= max_toml_nesting) fail("a dotted key of more than {} parts");
+      } else if (c == '=' || c == ',' || c == '[' || c == ']' || c == '{' || c == '}' ||
+                 c == '\n') {
+        dots_ = 0;
+      }
+      // TOML admits other characters in strings and comments only; toml++ 3.3 can reach
+      // undefined behaviour on some (`x = 1` followed by a Cyrillic letter).
+      if (static_cast<unsigned char>(c) >= 0x80)
+        throw ScenarioError(origin_, line_, "a non-ASCII character outside a string or a comment");
+      ++i_;
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) const {
+    throw ScenarioError(origin_, line_, fmt::format(fmt::runtime(what), max_toml_nesting));
+  }
+
+  /// Skips a basic ("), literal ('), or multi-line (""" or ''') string; an unterminated
+  /// one ends the walk and is toml++'s to report.
+  void skip_string(char quote) {
+    const bool multi = text_.substr(i_, 3) == std::string_view(quote == '"' ? "\"\"\"" : "'''");
+    i_ += multi ? 3 : 1;
+    while (i_ < text_.size()) {
+      const char c = text_[i_];
+      if (c == '\n') {
+        ++line_;
+        if (!multi) return;  // toml++ reports the unterminated string.
+      }
+      if (c == '\\' && quote == '"') {
+        if (i_ + 1 < text_.size() && text_[i_ + 1] == '\n') ++line_;
+        i_ += 2;
+        continue;
+      }
+      if (c != quote) {
+        ++i_;
+        continue;
+      }
+      std::size_t run = 0;
+      while (i_ < text_.size() && text_[i_] == quote) ++run, ++i_;
+      if (!multi || run >= 3) return;  // A multi-line string ends at the last three quotes.
+    }
+  }
+
+  std::string_view text_;
+  const std::string& origin_;
+  std::size_t i_ = 0;
+  long line_ = 1;
+  int depth_ = 0;
+  int dots_ = 0;
+};
+
+}  // namespace
+
+void check_toml_shape(std::string_view text, const std::string& origin) {
+  if (text.size() > max_file_bytes)
+    throw ScenarioError(
+        origin, 0,
+        fmt::format("{} bytes: files of at most {} bytes are read", text.size(), max_file_bytes));
+  Shape(text, origin).check();
+}
+
+}  // namespace sortcheck::config

@@ -1,0 +1,178 @@
+/// Hostile input and bounds (issue "never a wrong verdict, never a crash"): interrupts end a
+/// run with its summary, a bound covers the whole command, the loader refuses what toml++
+/// cannot take, and no scenario it accepts crashes a store.
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "binary.hpp"
+
+extern char** environ;
+
+namespace {
+
+using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::read_text;
+using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::temp_dir;
+using sortcheck::cli::testing::write_text;
+
+/// Starts the binary with `args`, stdout to `out`, stderr to /dev/null; returns its pid.
+[[nodiscard]] pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& out) {
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
+  std::vector<std::string> words{SORTCHECK_BINARY};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, SORTCHECK_BINARY, &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  return error == 0 ? pid : -1;
+}
+
+/// The summary: the last line of `out`, one JSON object.
+[[nodiscard]] nlohmann::json summary_of(const std::string& out) {
+  const std::string text = out.substr(0, out.find_last_not_of('\n') + 1);
+  return nlohmann::json::parse(text.substr(text.rfind('\n') + 1));
+}
+
+/// A search far longer than the test: priority on infeasible-4-4 under async, unreduced.
+const std::vector<std::string> long_check = {"check",       example("infeasible-4-4.toml"),
+                                             "--strategy",  "priority",
+                                             "--semantics", "async",
+                                             "--reduce",    "none",
+                                             "--quiet"};
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, EndsTheSearchWithItsSummaryIncompleteAndExitThree) {
+  const auto out = temp_dir() / fmt::format("interrupted-{}.txt", GetParam());
+  const pid_t pid = spawn(long_check, out);
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, GetParam()), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const std::string summary = read_text(out);
+  EXPECT_NE(summary.find("result: incomplete"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("bound: interrupted"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("states: "), std::string::npos) << summary;
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM));
+
+TEST(Bounds, MaxStatesExploresExactlyThatMany) {
+  for (const char* threads : {"1", "2"}) {
+    const auto r =
+        run({"check", example("paper-section4.toml"), "--semantics", "async", "--property",
+             "safety", "--max-states", "1000", "--threads", threads, "--json", "--quiet"});
+    ASSERT_EQ(r.exit, 3) << r.err;
+    const auto j = summary_of(r.out);
+    EXPECT_EQ(j["states"], 1000) << threads;
+    EXPECT_EQ(j["bound"], "max-states");
+  }
+}
+
+TEST(Bounds, ATimeLimitCoversTheWholeCommandNotJustTheSearch) {
+  // A million-cell line: the search is quick, its shortest finishing run a million steps.
+  const auto line = temp_dir() / "million-line.toml";
+  write_text(line, R"(name = "million-line"
+[area]
+width = 1000000
+height = 1
+[[agent]]
+subarea = [0, 0, 499999, 0]
+[[agent]]
+subarea = [500000, 0, 999999, 0]
+[[object]]
+at = [1, 0]
+to = [0, 0]
+agents = 1
+)");
+  const auto r = run(
+      {"check", line.string(), "--time-limit", "1", "--memory-limit", "300", "--json", "--quiet"});
+  ASSERT_TRUE(r.exit == 0 || r.exit == 3) << r.err;
+  const auto j = summary_of(r.out);
+  // Whatever the search finished, nothing after it ran past the bound: the summary's
+  // seconds are the whole command's.
+  EXPECT_LT(j["seconds"].get<double>(), 1.5) << r.out;
+  EXPECT_LT(j["peak_memory_mb"].get<double>(), 300.0) << r.out;
+  if (r.exit == 0) {
+    EXPECT_EQ(j["run_not_built"], "time-limit") << r.out;
+  }
+}
+
+/// A line of `n` one-cell subareas and one small object.
+[[nodiscard]] std::string agents_line(int n) {
+  std::string text = fmt::format("name = \"line-{}\"\n[area]\nwidth = {}\nheight = 1\n", n, n);
+  for (int i = 0; i < n; ++i) text += fmt::format("[[agent]]\nsubarea = [{0}, 0, {0}, 0]\n", i);
+  return text + "[[object]]\nat = [0, 0]\nto = [1, 0]\nagents = 1\n";
+}
+
+TEST(Bounds, TheLargestAgentCountTheLoaderAcceptsChecksOnEveryStore) {
+  // 1000 agents: a state holds ~10^6 sub-fin messages, more than a store block.
+  const auto file = temp_dir() / "thousand.toml";
+  write_text(file, agents_line(1000));
+  for (const char* threads : {"1", "2"}) {
+    const auto r =
+        run({"check", file.string(), "--max-states", "50", "--threads", threads, "--quiet"});
+    EXPECT_TRUE(r.exit == 0 || r.exit == 3) << threads << ": " << r.err;
+  }
+}
+
+/// Runs check on `text` as a scenario; expects exit 2 with `fragment` in the message.
+void expect_refused(const std::string& name, const std::string& text, const std::string& fragment) {
+  const auto file = temp_dir() / name;
+  write_text(file, text);
+  const auto r = run({"check", file.string(), "--quiet"});
+  EXPECT_EQ(r.exit, 2) << name << ": " << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << name << ": " << r.err;
+}
+
+TEST(Loader, RefusesWhatTomlPlusPlusCannotTakeBeforeItReadsIt) {
+  std::string dotted = "a";
+  for (int i = 0; i < 50'000; ++i) dotted += ".a";
+  expect_refused("dotted.toml", dotted + " = 1\n", "dotted.toml:1: a dotted key of more than");
+  expect_refused("arrays.toml", "x = " + std::string(50'000, '[') + "\n",
+                 "arrays.toml:1: arrays and tables nested more than");
+  expect_refused("tables.toml", "x = " + std::string(50'000, '{') + "\n", "nested more than");
+  expect_refused("cyrillic.toml", "x = 1\xD0\xA2\n",
+                 "cyrillic.toml:1: a non-ASCII character outside a string or a comment");
+  expect_refused("big.toml", std::string(17 << 20, '#'), "files of at most");
+  // Non-ASCII where TOML allows it is read as before.
+  expect_refused("in-string.toml", "name = \"\xD0\xA2\" # \xD0\xA2\n", "needs 'area'");
+}
+
+TEST(Loader, ADeepTableInsideATraceIsRefusedToo) {
+  const auto r0 = run({"check", example("paper-section4.toml"), "--trace-json",
+                       (temp_dir() / "deep.trace.json").string(), "--quiet"});
+  ASSERT_EQ(r0.exit, 1) << r0.err;
+  auto trace = nlohmann::json::parse(read_text(temp_dir() / "deep.trace.json"));
+  std::string dotted = "a";
+  for (int i = 0; i < 50'000; ++i) dotted += ".a";
+  trace["scenario"]["toml"] = dotted + " = 1\n";
+  write_text(temp_dir() / "deep-edited.json", trace.dump());
+  const auto r = run({"replay", (temp_dir() / "deep-edited.json").string()});
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_NE(r.err.find("a dotted key of more than"), std::string::npos) << r.err;
+}
+
+}  // namespace
