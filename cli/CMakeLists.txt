@@ -1,5 +1,6 @@
 # The composition root: traces, pictures, commands, the C++ API; and the sortcheck binary.
 sortcheck_library(cli
+  files.cpp
   trace.cpp
   commands.cpp
   replay.cpp

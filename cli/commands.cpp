@@ -25,25 +25,6 @@
 
 namespace sortcheck::cli {
 
-std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw UsageError(path + ": not a readable file");
-  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > config::max_file_bytes)
-    throw UsageError(fmt::format("{}: {} bytes: files of at most {} bytes are read", path, size,
-                                 config::max_file_bytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw UsageError(path + ": cannot write");
-}
-
 namespace {
 
 using model::ObjectSortingModel;
@@ -346,6 +327,12 @@ struct Loaded {
 }
 
 [[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
+  check_outputs({{"--trace", req.trace_file},
+                 {"--trace-json", req.trace_json_file},
+                 {"--graph", req.graph_file},
+                 {"--msc", req.msc_file},
+                 {"--html", req.html_file}},
+                {req.scenario});
   Loaded file = load(req);
   const config::RunConfig c = config::configure(std::move(file.scenario), req.run);
   // The bounds and the seconds reported cover the whole command, from the process's start.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/files.hpp"
 #include "config/run_config.hpp"
 #include "model/strategies/strategy_set.hpp"
 
@@ -18,10 +19,6 @@ enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_in
 
 /// Bad usage or a setting that cannot be used: reported with exit 2.
 using UsageError = config::ConfigError;
-
-// ---- shared by the commands; each throws UsageError ----
-[[nodiscard]] std::string read_file(const std::string& path);
-void write_file(const std::string& path, const std::string& text);
 
 struct CheckRequest {
   std::string scenario;

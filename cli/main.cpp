@@ -1,6 +1,7 @@
 /// sortcheck: the composition root. Parses the command line (cli.md) and dispatches.
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 
 #include "checker/bounds.hpp"
@@ -12,7 +13,8 @@
 
 int main(int argc, char** argv) {
   using namespace sortcheck;
-  checker::catch_interrupts();  // SIGINT, SIGTERM: the run ends incomplete, its summary printed.
+  checker::catch_interrupts();    // SIGINT, SIGTERM: the run ends incomplete, its summary printed.
+  std::signal(SIGXFSZ, SIG_IGN);  // A file-size limit: the write fails, and is reported.
   CLI::App app{
       "sortcheck: an explicit-state model checker for Lin & Hsu's object-sorting protocol"};
   app.require_subcommand(1);
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
   check->add_option("--max-states", req.run.max_states, "stop after this many states: incomplete")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   check->add_option("--time-limit", req.run.time_limit, "stop after this many seconds: incomplete")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, config::max_time_limit));
   check
       ->add_option("--memory-limit", req.run.memory_limit_mb,
                    "stop at this resident memory (MB): incomplete")
@@ -188,6 +190,7 @@ int main(int argc, char** argv) {
                    "worker threads (0 = all cores); output does not depend on it")
       ->capture_default_str();
   simulate->add_option("--max-steps", sim.max_steps, "steps per run before it is cut (no verdict)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40))
       ->capture_default_str();
   simulate->add_option("--csv", sim.csv_file, "write one row per run here");
   simulate->add_option("--out", sim.out_dir, "where traces of violating runs go")
@@ -228,16 +231,20 @@ int main(int argc, char** argv) {
     return cli::exit_usage;
   }
   req.progress = !quiet;
-  if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
-  if (variants->parsed()) return cli::run_variants(std::cout);
-  if (simulate->parsed()) {
-    sim.progress = !sim_quiet;
-    return cli::run_simulate(sim, std::cout, std::cerr);
+  sim.progress = !sim_quiet;
+  sweep_req.progress = !sweep_quiet;
+  const int status = [&] {
+    if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
+    if (variants->parsed()) return cli::run_variants(std::cout);
+    if (simulate->parsed()) return cli::run_simulate(sim, std::cout, std::cerr);
+    if (generate->parsed()) return cli::run_generate(gen, std::cout, std::cerr);
+    if (sweep->parsed()) return cli::run_sweep(sweep_req, std::cout, std::cerr);
+    return cli::run_replay(trace_json, std::cout, std::cerr, {}, replay_under);
+  }();
+  // A result that did not reach its reader is no result (docs/cli.md "Exit status").
+  if (!cli::flush_stdout()) {
+    std::cerr << "sortcheck: cannot write standard output\n";
+    return cli::exit_usage;
   }
-  if (generate->parsed()) return cli::run_generate(gen, std::cout, std::cerr);
-  if (sweep->parsed()) {
-    sweep_req.progress = !sweep_quiet;
-    return cli::run_sweep(sweep_req, std::cout, std::cerr);
-  }
-  return cli::run_replay(trace_json, std::cout, std::cerr, {}, replay_under);
+  return status;
 }

@@ -398,6 +398,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   Plan plan{.req = req, .source = load_source(req.input)};
   if (req.runs < 1 || req.runs >= max_runs)
     throw UsageError(fmt::format("--runs must be between 1 and {}", max_runs - 1));
+  check_outputs({{"--csv", req.csv_file}}, {req.input});
+  check_output_dir("--out", req.out_dir);
   // Each strategy set keeps its stream whatever else is selected (registry order, then extra).
   std::vector<std::string> names;
   for (const auto& item : req.strategies) {

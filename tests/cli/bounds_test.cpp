@@ -176,3 +176,60 @@ TEST(Loader, ADeepTableInsideATraceIsRefusedToo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Output, BadPathsAreRefusedBeforeTheSearchWithExitTwo) {
+  const std::string scenario = example("paper-section4.toml");
+  const std::string before = read_text(scenario);
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Bad> cases{
+      {{"--trace", scenario}, "--trace " + scenario + ": would overwrite the input file"},
+      {{"--trace-json", "/nonexistent-dir/x.json"}, "no directory /nonexistent-dir"},
+      {{"--graph", temp_dir().string()}, "is a directory"},
+      {{"--msc", (temp_dir() / "same.svg").string(), "--html", (temp_dir() / "same.svg").string()},
+       "named for two outputs"},
+  };
+  for (const Bad& b : cases) {
+    std::vector<std::string> args{"check", scenario, "--quiet"};
+    args.insert(args.end(), b.args.begin(), b.args.end());
+    const auto r = run(args);
+    EXPECT_EQ(r.exit, 2) << b.message;
+    EXPECT_NE(r.err.find(b.message), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("result:"), std::string::npos) << "searched first: " << r.out;
+  }
+  EXPECT_EQ(read_text(scenario), before);
+}
+
+/// Runs a shell command line; its exit status.
+[[nodiscard]] int shell(const std::string& line) {
+  const int status = std::system(line.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(Output, AFailedWriteLeavesTheOldFileAndExitsTwo) {
+  const auto trace = temp_dir() / "kept.json";
+  const std::string check =
+      fmt::format("'{}' check '{}' --quiet", SORTCHECK_BINARY, example("paper-section4.toml"));
+  ASSERT_EQ(shell(fmt::format("{} --trace-json '{}' >/dev/null", check, trace.string())), 1);
+  const std::string before = read_text(trace);
+  // A 4 KiB file-size limit: the new trace cannot be written whole.
+  EXPECT_EQ(shell(fmt::format("ulimit -f 4; {} --trace-json '{}' >/dev/null 2>&1", check,
+                              trace.string())),
+            2);
+  EXPECT_EQ(read_text(trace), before);
+  for (const auto& entry : std::filesystem::directory_iterator(temp_dir()))
+    EXPECT_EQ(entry.path().filename().string().find(".kept.json."), std::string::npos)
+        << "a temporary file was left: " << entry.path();
+}
+
+TEST(Output, AStandardOutputThatCannotBeWrittenExitsTwo) {
+  EXPECT_EQ(shell(fmt::format("'{}' check '{}' --quiet >/dev/full 2>/dev/null", SORTCHECK_BINARY,
+                              example("paper-section4.toml"))),
+            2);
+}
+
+}  // namespace

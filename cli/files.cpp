@@ -1,0 +1,120 @@
+#include "cli/files.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "config/toml_shape.hpp"
+
+namespace sortcheck::cli {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw UsageError(path + ": not a readable file");
+  if (const auto size = fs::file_size(path, ec); !ec && size > config::max_file_bytes)
+    throw UsageError(fmt::format("{}: {} bytes: files of at most {} bytes are read", path, size,
+                                 config::max_file_bytes));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(path + ": cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+namespace {
+
+[[nodiscard]] fs::path directory_of(const fs::path& file) {
+  return file.has_parent_path() ? file.parent_path() : fs::path(".");
+}
+
+}  // namespace
+
+void write_file(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  std::string temp =
+      (directory_of(target) / fmt::format(".{}.XXXXXX", target.filename().string())).string();
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  const auto fail = [&](int error) {
+    ::close(fd);
+    ::unlink(temp.c_str());
+    throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+  };
+  // A new file gets the usual 0644; one written over keeps its mode.
+  struct stat old {};
+  const mode_t mode = ::stat(path.c_str(), &old) == 0 ? old.st_mode & 07777 : 0644;
+  if (::fchmod(fd, mode) != 0) fail(errno);
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail(errno);
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+  }
+}
+
+void check_outputs(std::initializer_list<Output> outputs,
+                   std::initializer_list<std::string> inputs) {
+  std::vector<fs::path> seen;
+  for (const Output& o : outputs) {
+    if (o.path.empty()) continue;
+    std::error_code ec;
+    const fs::path p(o.path);
+    if (fs::is_directory(p, ec))
+      throw UsageError(fmt::format("{} {}: is a directory", o.option, o.path));
+    const fs::path dir = directory_of(p);
+    if (!fs::is_directory(dir, ec))
+      throw UsageError(fmt::format("{} {}: no directory {}", o.option, o.path, dir.string()));
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      throw UsageError(fmt::format("{} {}: cannot write in {}: {}", o.option, o.path, dir.string(),
+                                   std::strerror(errno)));
+    for (const std::string& input : inputs)
+      if (fs::exists(p, ec) && fs::equivalent(p, input, ec))
+        throw UsageError(fmt::format("{} {}: would overwrite the input file", o.option, o.path));
+    const fs::path full = fs::weakly_canonical(p, ec);
+    for (const fs::path& other : seen)
+      if (other == full)
+        throw UsageError(fmt::format("{} {}: named for two outputs", o.option, o.path));
+    seen.push_back(full);
+  }
+}
+
+void check_output_dir(const char* option, const std::string& dir) {
+  std::error_code ec;
+  fs::path p(dir);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+    throw UsageError(fmt::format("{} {}: not a directory", option, dir));
+  // The nearest existing ancestor must be a directory we may write (it is made on demand).
+  p = fs::absolute(p, ec);
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  if (!fs::is_directory(p, ec) || ::access(p.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(fmt::format("{} {}: cannot write in {}", option, dir, p.string()));
+}
+
+bool flush_stdout() {
+  std::cout.flush();
+  return static_cast<bool>(std::cout) && std::fflush(stdout) == 0 && !std::ferror(stdout);
+}
+
+}  // namespace sortcheck::cli
