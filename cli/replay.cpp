@@ -168,14 +168,14 @@ struct Illegal : std::runtime_error {
                     [](const std::string& kv) { return kv.starts_with("detection="); });
     }
   }
-  const config::RunConfig run = [&] {
+  const config::RunConfig config = [&] {
     try {
       return config::configure(std::move(sc), settings, extra);
     } catch (const config::ConfigError& e) {
       throw Malformed(std::string("trace: ") + e.what());
     }
   }();
-  const Model m = run.build();
+  const Model m = config.build();
 
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;
@@ -215,12 +215,29 @@ struct Illegal : std::runtime_error {
   }
   const auto* p = properties::find(property);
   const std::optional<bool> still = violates(m, property, path.states.back());
-  out << readable_trace(m, record(m, path),
-                        {.scenario_file = scenario_file,
-                         .scenario_text = text,
-                         .property = property,
-                         .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
-                         .search = ""});
+  const RecordedRun run = record(m, path);
+  const TraceHeader header{.scenario_file = scenario_file,
+                           .scenario_text = text,
+                           .property = property,
+                           .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
+                           .search = ""};
+  if (under.empty()) {
+    // Nothing in the file is taken on trust: it must be the trace of the run it replays.
+    const bool full = !root.contains("detail") || root["detail"] != "compact";
+    const json again = json_trace(m, run, header, index, full);
+    const json patch = json::diff(root, again);
+    if (!patch.empty()) {
+      const json::json_pointer at(patch.front()["path"].get<std::string>());
+      const auto shown = [](const json& j) {
+        std::string s = j.dump();
+        return s.size() > 80 ? s.substr(0, 77) + "..." : s;
+      };
+      throw Illegal(fmt::format("{} differs from the replayed run: the file has {}, the run {}",
+                                at.to_string(), root.contains(at) ? shown(root.at(at)) : "nothing",
+                                again.contains(at) ? shown(again.at(at)) : "nothing"));
+    }
+  }
+  out << readable_trace(m, run, header);
   if (!under.empty()) {
     out << fmt::format("replay under {}: the schedule recorded under {}", under, strategy_name);
     if (diverges)

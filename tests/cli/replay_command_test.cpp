@@ -109,6 +109,20 @@ const Corruption corruptions[] = {
     {"UnknownDetection", "sync", [](json& t) { t["detection"] = "sometimes"; }, 2},
     {"InvalidScenario", "sync", [](json& t) { t["scenario"]["toml"] = "colour = 1\n"; }, 2},
     {"UnknownProperty", "sync", [](json& t) { t["property"] = "nonexistent"; }, 2},
+    // Every field must be the replayed run's, not only the actions and states.
+    {"EditedStepText", "sync", [](json& t) { middle_step(t)["text"] = "something else"; }, 1},
+    {"EditedAgentPhase", "sync",
+     [](json& t) { t["steps"].back()["agents"][0]["phase"] = "SEARCHING"; }, 1},
+    {"EditedMessageSent", "sync",
+     [](json& t) {
+       for (json& step : t["steps"])
+         if (!step["sent"].empty()) {
+           step["sent"] = json::array();
+           return;
+         }
+     },
+     1},
+    {"AddedField", "sync", [](json& t) { t["verdict"] = "holds"; }, 1},
     {"NumericProperty", "sync", [](json& t) { t["property"] = 5; }, 2},
     // A timed claim needs the monitors the recorded run was not written with: its states
     // differ from the model's (it used to replay without them and crash).
