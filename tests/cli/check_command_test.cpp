@@ -99,7 +99,18 @@ INSTANTIATE_TEST_SUITE_P(
                       Usage{"LatencyUnderAsync", {"--semantics", "async", "--latency", "2"}},
                       Usage{"UnknownSearch", {"--search", "xyz"}},
                       Usage{"UnknownOption", {"--frobnicate"}},
-                      Usage{"NonNumericMaxStates", {"--max-states", "many"}}),
+                      Usage{"NonNumericMaxStates", {"--max-states", "many"}},
+                      // A bound that means nothing is refused, never read as "none".
+                      Usage{"NegativeTimeLimit", {"--time-limit", "-1"}},
+                      Usage{"NaNTimeLimit", {"--time-limit", "nan"}},
+                      Usage{"InfiniteTimeLimit", {"--time-limit", "inf"}},
+                      Usage{"ZeroTimeLimit", {"--time-limit", "0"}},
+                      Usage{"NegativeMaxStates", {"--max-states", "-1"}},
+                      Usage{"ZeroMaxStates", {"--max-states", "0"}},
+                      Usage{"NegativeMemoryLimit", {"--memory-limit", "-5"}},
+                      Usage{"OverflowingMemoryLimit", {"--memory-limit", "17592186044416"}},
+                      Usage{"NegativeInboxCapacity", {"--inbox-capacity", "-1"}},
+                      Usage{"NegativeThreads", {"--threads", "-1"}}),
     [](const auto& p) { return p.param.name; });
 
 TEST(CheckCommand, SingleLargeHoldsWithExitZero) {
