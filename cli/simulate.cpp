@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "checker/bounds.hpp"
 #include "checker/simulator.hpp"
 #include "cli/commands.hpp"
 #include "cli/parallel.hpp"
@@ -295,16 +296,17 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
 };
 
+/// `interrupted`: SIGINT or SIGTERM stopped the runs; `records` holds those that ran.
 void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRecord>& records,
-                   const std::vector<std::pair<int, int>>& sizes, double seconds,
-                   unsigned threads) {
+                   const std::vector<std::pair<int, int>>& sizes, double seconds, unsigned threads,
+                   bool interrupted) {
   const auto count = [&](auto pred) { return std::count_if(records.begin(), records.end(), pred); };
   const auto violated =
       count([](const RunRecord& r) { return r.end == checker::RunEnd::Violated; });
   const auto cut = count([](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
-  const std::string result = violated > 0 ? "violated"
-                             : cut > 0    ? "incomplete"
-                                          : "no violation found";
+  const std::string result = violated > 0             ? "violated"
+                             : cut > 0 || interrupted ? "incomplete"
+                                                      : "no violation found";
   nlohmann::json j = {{"result", result},
                       {"runs", records.size()},
                       {"points", plan.source.points()},
@@ -315,6 +317,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
                       {"threads", threads},
                       {"seconds", seconds}};
   if (!plan.selection.not_checked.empty()) j["not_checked"] = plan.selection.not_checked;
+  if (interrupted) j["bound"] = "interrupted";
   std::vector<std::string> lines;
   nlohmann::json per = nlohmann::json::object();
   for (std::size_t k = 0; k < plan.strategies.size(); ++k) {
@@ -365,6 +368,9 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     return;
   }
   out << fmt::format("result: {}\n", result);
+  if (interrupted)
+    out << fmt::format("bound: interrupted, {} of {} runs done\n", records.size(),
+                       plan.source.points() * plan.req.runs * plan.strategies.size());
   out << fmt::format("checked: {}\n", fmt::join(plan.selection.groups, ","));
   if (!plan.selection.not_checked.empty())
     out << fmt::format("not checked: {}\n", fmt::join(plan.selection.not_checked, ","));
@@ -472,6 +478,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
       }
     });
     by_case = map_jobs(cases, threads, [&](std::size_t c) {
+      // An interrupt: the runs not begun are not run; the summary covers those that were.
+      if (checker::interrupted()) return std::vector<RunRecord>{};
       const std::uint64_t p = c / req.runs, r = c % req.runs;
       const model::Scenario scenario = scenario_of(plan, p, r);
       std::vector<RunRecord> records;
@@ -510,13 +518,14 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   std::vector<RunRecord> records;
   for (auto& c : by_case)
     for (auto& r : c) records.push_back(std::move(r));
-  print_summary(out, plan, records, sizes, seconds, threads);
+  const bool interrupted = checker::interrupted();
+  print_summary(out, plan, records, sizes, seconds, threads, interrupted);
   const bool violated = std::any_of(records.begin(), records.end(), [](const RunRecord& r) {
     return r.end == checker::RunEnd::Violated;
   });
   const bool cut = std::any_of(records.begin(), records.end(),
                                [](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
-  return violated ? exit_violated : cut ? exit_incomplete : exit_holds;
+  return violated ? exit_violated : cut || interrupted ? exit_incomplete : exit_holds;
 }
 
 [[nodiscard]] int generate(const GenerateRequest& req, std::ostream& out) {

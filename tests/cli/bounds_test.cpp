@@ -79,6 +79,24 @@ TEST_P(Interrupt, EndsTheSearchWithItsSummaryIncompleteAndExitThree) {
 
 INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM));
 
+TEST(Interrupt, EndsASimulationWithTheRunsDoneSoFar) {
+  const auto out = temp_dir() / "simulate-interrupted.txt";
+  const pid_t pid =
+      spawn({"simulate", example("random/figure2.toml"), "--runs", "1000", "--threads", "1",
+             "--quiet", "--out", (temp_dir() / "simulate-out").string()},
+            out);
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const std::string summary = read_text(out);
+  EXPECT_NE(summary.find("result: incomplete"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("bound: interrupted, "), std::string::npos) << summary;
+}
+
 TEST(Bounds, MaxStatesExploresExactlyThatMany) {
   for (const char* threads : {"1", "2"}) {
     const auto r =
