@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "checker/bounds.hpp"
+#include "checker/checkpoint.hpp"
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
@@ -82,6 +83,33 @@ class Frontier {
   [[nodiscard]] bool empty() const { return size() == 0; }
   [[nodiscard]] std::size_t size() const {
     return order_ == SearchOrder::Dfs ? stack_.size() : pushed_ - head_;
+  }
+  /// The frontier as a checkpoint keeps it.
+  void save(CheckpointWriter& w) const {
+    w.number(head_);
+    w.number(pushed_);
+    w.number(level_);
+    for (const auto* list : {&levels_, &stack_}) {
+      w.number(list->size());
+      for (const auto& [id, depth] : *list) {
+        w.number(id);
+        w.number(depth);
+      }
+    }
+  }
+  /// Restores what save() wrote, for a store of `states` states.
+  void restore(CheckpointReader& r, std::uint64_t states) {
+    head_ = static_cast<StateId>(r.number_below(states + 1));
+    pushed_ = static_cast<StateId>(r.number_below(states + 1));
+    level_ = r.number();
+    for (auto* list : {&levels_, &stack_}) {
+      list->resize(r.number_below(states + 1));
+      for (auto& [id, depth] : *list) {
+        id = static_cast<StateId>(r.number_below(states));
+        depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+      }
+    }
+    if (head_ > pushed_ || (!levels_.empty() && level_ >= levels_.size())) r.fail();
   }
   std::pair<StateId, std::uint32_t> pop() {
     if (order_ == SearchOrder::Dfs) {
@@ -293,7 +321,8 @@ template <StorableSystem M>
 [[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
                                                          std::span<const Property<M>> properties,
                                                          const CheckOptions& options = {}) {
-  if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr)
+  if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr &&
+      options.checkpoint.empty() && options.resume.empty())
     return detail::explore_parallel(model, properties, options);
   using State = typename M::State;
   const auto start = detail::Clock::now();
@@ -367,31 +396,107 @@ template <StorableSystem M>
     return !result.incomplete_reason.empty();
   };
 
-  std::vector<State> initial;
-  model.init_states(initial);
-  for (std::uint32_t i = 0; i < initial.size(); ++i) {
-    store.encode(initial[i], bytes);
-    const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
-    if (!fresh) continue;
-    if (over_max_states()) return finish(Verdict::Incomplete);
-    if (model.is_valid_end(initial[i])) {
-      if (first_end == no_state) first_end = id;
-      if (terminates != nullptr) ends.push_back(id);
+  std::uint32_t expanding_depth = 0;
+  StateId next_level_first = 0;
+  // A checkpoint (checker/checkpoint.hpp): the store in id order with parents, the frontier,
+  // the ends and edges so far, the counters. Written only between two expansions.
+  auto save = [&] {
+    CheckpointWriter w(options.checkpoint, options.fingerprint);
+    std::vector<std::uint8_t> held;
+    w.number(store.size());
+    for (StateId v = 0; v < store.size(); ++v) {
+      const Parent p = store.parent(v);
+      w.number(p.parent == no_state ? 0 : std::uint64_t{p.parent} + 1);
+      w.number(p.action);
+      store.read(v, held);
+      w.bytes(held);
     }
-    if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
-    frontier.push(id, 0);
+    frontier.save(w);
+    w.number(first_end == no_state ? 0 : std::uint64_t{first_end} + 1);
+    w.number(ends.size());
+    for (const StateId e : ends) w.number(e);
+    w.number(edges.size());
+    for (const Edge& e : edges) {
+      w.number(e.from);
+      w.number(e.to);
+      w.number(e.action);
+    }
+    for (const std::uint64_t v :
+         {std::uint64_t{result.stats.transitions}, std::uint64_t{result.stats.depth},
+          result.stats.expanded, result.stats.reduced_expanded, std::uint64_t{expanding_depth},
+          std::uint64_t{next_level_first}})
+      w.number(v);
+    w.commit();
+  };
+  auto last_save = start;
+  if (!options.resume.empty()) {
+    CheckpointReader r(options.resume, options.fingerprint);
+    const std::uint64_t n = r.number_below(no_state);
+    std::vector<std::uint8_t> held;
+    for (std::uint64_t v = 0; v < n; ++v) {
+      const std::uint64_t parent = r.number_below(v + 1);  // Parents come first.
+      const auto action = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+      r.bytes(held);
+      // The store splits a state as `encode` leaves it: decoded and encoded again.
+      decode_state(model, held, s);
+      store.encode(s, bytes);
+      if (bytes != held) r.fail();
+      const auto [id, fresh] = store.insert(
+          bytes, Parent{parent == 0 ? no_state : static_cast<StateId>(parent - 1), action});
+      if (!fresh || id != v) r.fail();
+    }
+    frontier.restore(r, n);
+    const std::uint64_t end = r.number_below(n + 1);
+    first_end = end == 0 ? no_state : static_cast<StateId>(end - 1);
+    ends.resize(r.number_below(n + 1));
+    for (StateId& e : ends) e = static_cast<StateId>(r.number_below(n));
+    edges.resize(r.number_below(std::uint64_t{1} << 40));
+    for (Edge& e : edges)
+      e = {static_cast<StateId>(r.number_below(n)), static_cast<StateId>(r.number_below(n)),
+           static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32))};
+    result.stats.transitions = r.number();
+    result.stats.depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+    result.stats.expanded = r.number();
+    result.stats.reduced_expanded = r.number();
+    expanding_depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+    next_level_first = static_cast<StateId>(r.number_below(n + 1));
+    r.end();
+  } else {
+    std::vector<State> initial;
+    model.init_states(initial);
+    for (std::uint32_t i = 0; i < initial.size(); ++i) {
+      store.encode(initial[i], bytes);
+      const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
+      if (!fresh) continue;
+      if (over_max_states()) return finish(Verdict::Incomplete);
+      if (model.is_valid_end(initial[i])) {
+        if (first_end == no_state) first_end = id;
+        if (terminates != nullptr) ends.push_back(id);
+      }
+      if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
+      frontier.push(id, 0);
+    }
+    next_level_first = static_cast<StateId>(store.size());
   }
 
-  std::uint32_t expanding_depth = 0;
-  StateId next_level_first = static_cast<StateId>(store.size());
   while (!frontier.empty()) {
+    // Bounds and checkpoints between two expansions, where the search can go on from.
+    if (out_of_bounds(expanding_depth)) {
+      if (!options.checkpoint.empty()) save();
+      return finish(Verdict::Incomplete);
+    }
+    if (!options.checkpoint.empty() &&
+        std::chrono::duration<double>(detail::Clock::now() - last_save).count() >=
+            options.checkpoint_seconds) {
+      save();
+      last_save = detail::Clock::now();
+    }
     const auto [id, depth] = frontier.pop();
     if (depth != expanding_depth) {  // BFS: a new level; its successors get ids from here.
       expanding_depth = depth;
       next_level_first = static_cast<StateId>(store.size());
     }
     result.stats.depth = std::max(result.stats.depth, depth);
-    if (out_of_bounds(depth)) return finish(Verdict::Incomplete);
     store.read(id, current_bytes);
     decode_state(model, current_bytes, s);
     bool terminal = true;

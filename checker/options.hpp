@@ -42,6 +42,14 @@ struct CheckOptions {
   /// Partial-order reduction, for a model that offers it (HasReduction) and properties it
   /// can keep (`reduction_applies`); otherwise ignored, and `Stats::reduced` stays false.
   bool reduce = false;
+  /// One-thread searches only (checker/checkpoint.hpp): save the search to `checkpoint`
+  /// every `checkpoint_seconds` and when a time, memory or interrupt bound stops it; go on
+  /// from `resume` instead of from the initial states. `fingerprint` says what is searched
+  /// (the caller's text): a checkpoint of another fingerprint is refused.
+  std::string checkpoint;
+  double checkpoint_seconds = 60;
+  std::string resume;
+  std::string fingerprint;
   /// Worker threads. 0 or 1: the sequential search. More: the level-synchronous parallel
   /// BFS (checker/parallel_explorer.hpp), with the same verdict and, on a complete search,
   /// the same state count. DFS and `graph` always run on one thread.

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "checker/bounds.hpp"
+#include "checker/checkpoint.hpp"
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "checker/process_memory.hpp"
@@ -197,6 +198,27 @@ struct Loaded {
     err << fmt::format("note: not checked: {}\n", fmt::join(c.selection.not_checked, ", "));
   checker::CheckOptions options = c.search;
   options.time_origin = origin;
+  if (!req.checkpoint_file.empty() || !req.resume_file.empty()) {
+    if (options.threads > 1)
+      err << "note: --checkpoint and --resume run the search on one thread\n";
+    options.threads = 1;
+    options.checkpoint = req.checkpoint_file;
+    options.checkpoint_seconds = req.checkpoint_seconds;
+    options.resume = req.resume_file;
+    // What is searched, all of it: a checkpoint of anything else is refused.
+    options.fingerprint = nlohmann::json{
+        {"scenario", text},
+        {"inbox_capacity", m.world().inbox_capacity()},
+        {"strategy", c.strategy.name},
+        {"semantics", config::semantics_name(c.model.semantics)},
+        {"latency", c.model.latency},
+        {"readings", readings_json(c.model.readings)},
+        {"monitors", c.model.monitors},
+        {"properties", c.selection.groups},
+        {"search", req.run.search},
+        {"reduce",
+         req.reduce}}.dump();
+  }
   // --graph explores on one thread.
   if (options.threads > 1 && !req.graph_file.empty()) {
     if (req.run.threads > 1)
@@ -331,7 +353,8 @@ struct Loaded {
                  {"--trace-json", req.trace_json_file},
                  {"--graph", req.graph_file},
                  {"--msc", req.msc_file},
-                 {"--html", req.html_file}},
+                 {"--html", req.html_file},
+                 {"--checkpoint", req.checkpoint_file}},
                 {req.scenario});
   Loaded file = load(req);
   const config::RunConfig c = config::configure(std::move(file.scenario), req.run);
@@ -423,6 +446,8 @@ int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err)
   } catch (const config::ScenarioError& e) {
     err << "sortcheck: " << e.what() << "\n";
   } catch (const UsageError& e) {
+    err << "sortcheck: " << e.what() << "\n";
+  } catch (const checker::CheckpointError& e) {
     err << "sortcheck: " << e.what() << "\n";
   } catch (const std::invalid_argument& e) {
     err << "sortcheck: " << request.scenario << ": " << e.what() << "\n";

@@ -26,8 +26,12 @@ struct CheckRequest {
   /// bounds. One worker thread by default: on a 2-core machine the parallel search does not
   /// yet pay (docs/cli-extensions.md).
   config::RunSettings run;
-  std::string reduce;      ///< none|por; "" = por where it preserves every selected property.
-  bool audit = false;      ///< Also run unreduced and compare verdicts.
+  std::string reduce;  ///< none|por; "" = por where it preserves every selected property.
+  bool audit = false;  ///< Also run unreduced and compare verdicts.
+  /// Save the search here periodically and when a bound or an interrupt stops it; go on
+  /// from `resume_file` (docs/cli-extensions.md "Checkpoints"). One thread.
+  std::string checkpoint_file, resume_file;
+  double checkpoint_seconds = 60;
   std::string trace_file;  ///< "" = stdout.
   std::string trace_json_file;
   std::string graph_file;  ///< "" = none; else the explored graph as DOT (small spaces).

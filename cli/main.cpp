@@ -97,6 +97,17 @@ int main(int argc, char** argv) {
   check->add_option("--html", req.html_file,
                     "write the counterexample (else a shortest finishing run) as a self-contained "
                     "HTML viewer: the chart and a step slider over the area");
+  check->add_option("--checkpoint", req.checkpoint_file,
+                    "save the search here every --checkpoint-every seconds and when a bound or "
+                    "an interrupt stops it (one thread)");
+  check->add_option("--checkpoint-every", req.checkpoint_seconds, "seconds between checkpoints")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  check
+      ->add_option("--resume", req.resume_file,
+                   "go on from a checkpoint of the same check (same scenario, settings and "
+                   "properties) to its verdict")
+      ->check(CLI::ExistingFile);
   check->add_flag("--witness", req.witness,
                   "when the result holds, print a shortest run that finishes the task");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -248,6 +249,45 @@ TEST(Output, AStandardOutputThatCannotBeWrittenExitsTwo) {
   EXPECT_EQ(shell(fmt::format("'{}' check '{}' --quiet >/dev/full 2>/dev/null", SORTCHECK_BINARY,
                               example("paper-section4.toml"))),
             2);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Checkpoint, ACheckStoppedByItsTimeLimitAndResumedEndsAsAnUninterruptedOne) {
+  // 678,272 states to the counterexample, about 2 s: a half-second limit stops it midway.
+  const std::vector<std::string> base{
+      "check",  example("infeasible-4-4.toml"), "--semantics", "async", "--reduce", "none",
+      "--quiet"};
+  const auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), more.begin(), more.end());
+    return run(args);
+  };
+  const auto whole = with({});
+  ASSERT_EQ(whole.exit, 1) << whole.err;
+  const std::string file = (temp_dir() / "check.checkpoint").string();
+  const auto stopped = with({"--time-limit", "0.5", "--checkpoint", file});
+  ASSERT_EQ(stopped.exit, 3) << stopped.err;
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const auto resumed = with({"--resume", file});
+  EXPECT_EQ(resumed.exit, 1) << resumed.err;
+  // The same trace and counts; only the timings differ.
+  const auto untimed = [](const std::string& out) {
+    std::string kept;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);)
+      if (!line.starts_with("seconds:") && !line.starts_with("states_per_second:") &&
+          !line.starts_with("peak_memory_mb:"))
+        kept += line + "\n";
+    return kept;
+  };
+  EXPECT_EQ(untimed(resumed.out), untimed(whole.out));
+  // Another search's checkpoint is refused.
+  const auto other = run({"check", example("infeasible-4-4.toml"), "--quiet", "--resume", file});
+  EXPECT_EQ(other.exit, 2);
+  EXPECT_NE(other.err.find("a checkpoint of another search"), std::string::npos) << other.err;
 }
 
 }  // namespace
