@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -20,21 +21,19 @@ namespace sortcheck::cli {
 }
 
 /// `job(j)` for every j < jobs on `threads` threads (this one among them), each taking the
-/// next j in turn; the results are kept by j, so what is made of them does not depend on
-/// the order they finish in. The first exception a job throws stops the others and is
-/// rethrown.
+/// next j in turn, keeping nothing: what is made of a job is the job's to keep (a sweep
+/// tallies as it goes, so that its memory does not grow with the jobs). The first
+/// exception a job throws stops the others and is rethrown.
 template <class Job>
-[[nodiscard]] auto map_jobs(std::size_t jobs, unsigned threads, Job job)
-    -> std::vector<std::invoke_result_t<Job&, std::size_t>> {
-  std::vector<std::invoke_result_t<Job&, std::size_t>> results(jobs);
-  std::atomic<std::size_t> next = 0;
+void for_jobs(std::uint64_t jobs, unsigned threads, Job job) {
+  std::atomic<std::uint64_t> next = 0;
   std::atomic<bool> stop = false;
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&] {
-    for (std::size_t j; !stop && (j = next++) < jobs;) {
+    for (std::uint64_t j; !stop && (j = next++) < jobs;) {
       try {
-        results[j] = job(j);
+        job(j);
       } catch (...) {
         const std::lock_guard lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -48,6 +47,15 @@ template <class Job>
     work();  // The pool joins at the end of the block.
   }
   if (error) std::rethrow_exception(error);
+}
+
+/// for_jobs with the results kept by j, so that what is made of them does not depend on
+/// the order they finish in.
+template <class Job>
+[[nodiscard]] auto map_jobs(std::size_t jobs, unsigned threads, Job job)
+    -> std::vector<std::invoke_result_t<Job&, std::size_t>> {
+  std::vector<std::invoke_result_t<Job&, std::size_t>> results(jobs);
+  for_jobs(jobs, threads, [&](std::uint64_t j) { results[j] = job(static_cast<std::size_t>(j)); });
   return results;
 }
 

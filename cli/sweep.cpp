@@ -35,11 +35,11 @@ using checker::Verdict;
 struct Cell {
   std::string strategy, property;
   std::size_t reading = 0;  ///< Index into config::Family::readings.
-  std::size_t checked = 0, failing = 0, incomplete = 0;
+  std::uint64_t checked = 0, failing = 0, incomplete = 0;
   std::uint64_t states = 0;
   double seconds = 0;
-  std::optional<std::size_t> smallest;  ///< Index of the first (smallest) failing scenario.
-  std::string file;                     ///< Where it was written.
+  std::optional<std::uint64_t> smallest;  ///< Index of the first (smallest) failing scenario.
+  std::string file;                       ///< Where it was written.
   [[nodiscard]] Verdict verdict() const {
     return failing > 0 ? Verdict::Violated : incomplete > 0 ? Verdict::Incomplete : Verdict::Holds;
   }
@@ -108,35 +108,39 @@ void override_family(config::Family& f, const SweepRequest& req) {
   if (req.seed) f.seed = *req.seed;
 }
 
-/// The scenarios a sweep checks: the whole family, or a sample of it.
+/// The scenarios a sweep checks: the whole family, each made from its index when a check
+/// needs it (memory does not grow with the family), or a sample of it.
 struct Plan {
-  std::vector<model::Scenario> scenarios;
+  std::optional<config::FamilyScenarios> family;  ///< All of it; else `sample`.
+  std::vector<model::Scenario> sample;
+  std::uint64_t count = 0;            ///< The scenarios checked.
   std::optional<std::uint64_t> size;  ///< The family's; none: more than 2^64 - 1.
   bool sampled = false;               ///< A sample: a cell that holds holds on it only.
+  [[nodiscard]] model::Scenario at(std::uint64_t i) const {
+    return family ? (*family)[i] : sample[i];
+  }
 };
 
 [[nodiscard]] Plan plan_of(const config::Family& f) {
   const auto size = config::family_size(f);
   // A sample as large as the family is the family: check all of it (the output says so).
-  if (f.sample == 0 || (size && f.sample >= *size)) return {config::scenarios_of(f), size, false};
-  return {config::sample_of(f, f.sample, f.seed), size, true};
+  if (f.sample == 0 || (size && f.sample >= *size))
+    return {.family = config::FamilyScenarios(f),
+            .count = size.value_or(std::numeric_limits<std::uint64_t>::max()),
+            .size = size};
+  Plan plan{.sample = config::sample_of(f, f.sample, f.seed), .size = size, .sampled = true};
+  plan.count = plan.sample.size();
+  return plan;
 }
-
-/// One check of the matrix: scenario i under cell c is job i * cells + c.
-struct Outcome {
-  Verdict verdict = Verdict::Holds;
-  std::uint64_t states = 0;
-  double seconds = 0;
-};
 
 /// The progress line on stderr, about once a second, from whichever worker passes by.
 class Progress {
  public:
-  Progress(std::ostream* err, std::size_t scenarios, std::size_t checks, unsigned threads)
+  Progress(std::ostream* err, std::uint64_t scenarios, std::uint64_t checks, unsigned threads)
       : err_(err), scenarios_(scenarios), checks_(checks), threads_(threads) {}
 
   /// A check of scenario `scenario` (0-based) is done.
-  void done(std::size_t scenario) {
+  void done(std::uint64_t scenario) {
     const std::lock_guard lock(mutex_);
     ++done_;
     const auto now = Clock::now();
@@ -153,7 +157,7 @@ class Progress {
 
  private:
   std::ostream* err_;
-  std::size_t scenarios_, checks_, done_ = 0;
+  std::uint64_t scenarios_, checks_, done_ = 0;
   unsigned threads_;
   Clock::time_point start_ = Clock::now(), last_ = start_;
   std::mutex mutex_;
@@ -176,7 +180,7 @@ class Progress {
   return fmt::format(
       "sampled: {} of {} scenarios (seed {}); holds means none of them fails, "
       "not that the family holds\n",
-      plan.scenarios.size(), size_name(plan), f.seed);
+      plan.count, size_name(plan), f.seed);
 }
 
 /// JSON `sample`: what was asked and drawn, and what a cell that holds means then.
@@ -189,7 +193,7 @@ class Progress {
                          ? fmt::format(
                                "no counterexample among the {} sampled scenarios, not that "
                                "the family holds",
-                               plan.scenarios.size())
+                               plan.count)
                          : std::string(
                                "on every scenario of the family: the sample was not "
                                "smaller than the family, so all of them were checked");
@@ -201,8 +205,7 @@ class Progress {
   override_family(family, req);
   if (req.seed && family.sample == 0)
     err << "note: --seed without a sample (--sample or family sample): every scenario is checked\n";
-  const Plan plan = plan_of(family);
-  const auto& scenarios = plan.scenarios;
+  Plan plan = plan_of(family);
   // One configuration per cell, validated before any check runs; each check on one thread.
   std::vector<Cell> cells;
   std::vector<config::RunConfig> configs;
@@ -228,33 +231,46 @@ class Progress {
         for (const auto& note : configs.back().notes)
           if (said.insert(note).second) err << "note: " << note << "\n";
       }
-  const std::size_t total = scenarios.size() * cells.size();
+  // Past 2^64 - 1 checks, the first scenarios that fit (more than any sweep gets through).
+  if (plan.count > std::numeric_limits<std::uint64_t>::max() / cells.size()) {
+    plan.count = std::numeric_limits<std::uint64_t>::max() / cells.size();
+    err << fmt::format("note: the family has {} scenarios; this sweep checks the first {}\n",
+                       size_name(plan), plan.count);
+  }
+  const std::uint64_t total = plan.count * cells.size();
   const unsigned threads = worker_count(req.threads, total);
   const auto start = Clock::now();
-  Progress progress(req.progress ? &err : nullptr, scenarios.size(), total, threads);
-  // Each check on one thread; the checks of the matrix `threads` at a time.
-  const auto outcomes = map_jobs(total, threads, [&](std::size_t j) {
-    const std::size_t i = j / cells.size(), cell = j % cells.size();
-    const auto& c = configs[cell];
-    const auto r = checker::explore(c.build(scenarios[i]), c.properties(), c.search);
+  Progress progress(req.progress ? &err : nullptr, plan.count, total, threads);
+  // Each check on one thread, the checks of the matrix `threads` at a time: scenario i under
+  // cell c is job i * cells + c. Each is tallied into its cell as it ends, so that nothing
+  // is kept per check; sums and the least failing index do not depend on the order checks
+  // end in, so neither does the matrix (but for its timing).
+  std::mutex tally;
+  for_jobs(total, threads, [&](std::uint64_t j) {
+    const std::uint64_t i = j / cells.size();
+    const std::size_t c = j % cells.size();
+    const auto r =
+        checker::explore(configs[c].build(plan.at(i)), configs[c].properties(), configs[c].search);
+    {
+      const std::lock_guard lock(tally);
+      Cell& cell = cells[c];
+      ++cell.checked;
+      cell.states += r.stats.states;
+      cell.seconds += r.stats.seconds;
+      if (r.verdict == Verdict::Incomplete) ++cell.incomplete;
+      if (r.verdict == Verdict::Violated) {
+        ++cell.failing;
+        cell.smallest = std::min(cell.smallest.value_or(i), i);  // The first in order.
+      }
+    }
     progress.done(i);
-    return Outcome{r.verdict, r.stats.states, r.stats.seconds};
   });
-  for (std::size_t j = 0; j < total; ++j) {  // In scenario order: the first failure is smallest.
-    Cell& cell = cells[j % cells.size()];
-    const Outcome& o = outcomes[j];
-    ++cell.checked;
-    cell.states += o.states;
-    cell.seconds += o.seconds;
-    if (o.verdict == Verdict::Incomplete) ++cell.incomplete;
-    if (o.verdict == Verdict::Violated && cell.failing++ == 0) cell.smallest = j / cells.size();
-  }
   const bool axis = family.readings.size() > 1;  // A readings axis: one more column.
   // The smallest failing scenario of every failing cell, as a file `check` reproduces.
   for (Cell& cell : cells) {
     if (!cell.smallest) continue;
     std::filesystem::create_directories(req.out_dir);
-    model::Scenario s = scenarios[*cell.smallest];
+    model::Scenario s = plan.at(*cell.smallest);
     s.readings = family.readings[cell.reading].readings;  // The file keeps its reading.
     cell.file = (std::filesystem::path(req.out_dir) /
                  fmt::format("{}.{}.{}{}.toml", family.name, cell.strategy, cell.property,
@@ -277,7 +293,7 @@ class Progress {
   nlohmann::json rows = nlohmann::json::array();
   std::string table = fmt::format(
       "family {}: {} scenarios ({} objects, n_i {}..{}, to {}), {}{}, {} checks in {}\n",
-      family.name, scenarios.size(), fmt::join(family.object_counts, " or "), family.need_min,
+      family.name, plan.count, fmt::join(family.object_counts, " or "), family.need_min,
       family.need_max, model::cell_name(family.to), family.semantics,
       family.latency > 1 ? fmt::format(" latency {}", family.latency) : "", total, duration(secs));
   table += sample_line(family, plan) + "\n";
@@ -312,9 +328,8 @@ class Progress {
   }
   const char* result = violated ? "violated" : incomplete ? "incomplete" : "holds";
   if (req.json) {
-    nlohmann::json summary{
-        {"family", family.name},   {"result", result}, {"scenarios", scenarios.size()},
-        {"sampled", plan.sampled}, {"seconds", secs},  {"cells", rows}};
+    nlohmann::json summary{{"family", family.name},   {"result", result}, {"scenarios", plan.count},
+                           {"sampled", plan.sampled}, {"seconds", secs},  {"cells", rows}};
     if (family.sample != 0) summary["sample"] = sample_json(family, plan);
     out << summary.dump() << "\n";
   } else {
@@ -323,7 +338,7 @@ class Progress {
     out << "\nresult: " << result;
     // A counterexample in a sample is one in the family; "holds" is only about the sample.
     if (plan.sampled && !violated)
-      out << fmt::format(" on the {} sampled scenarios only, not the family", scenarios.size());
+      out << fmt::format(" on the {} sampled scenarios only, not the family", plan.count);
     out << "\n";
   }
   return violated ? exit_violated : incomplete ? exit_incomplete : exit_holds;

@@ -8,8 +8,10 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <ranges>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "checker/random.hpp"
 #include "config/scenario_file.hpp"
@@ -45,21 +47,26 @@ namespace {
   return out;
 }
 
-/// Every cell but the destination, in the order scenarios are listed: row by row.
-[[nodiscard]] std::vector<model::Cell> free_cells(const Family& f) {
-  std::vector<model::Cell> free;
-  for (int y = 0; y < f.layout.height; ++y)
-    for (int x = 0; x < f.layout.width; ++x)
-      if (model::Cell{x, y} != f.to) free.push_back({x, y});
-  return free;
+/// The cells but the destination, in the order scenarios are listed (row by row): how
+/// many, and the i-th.
+[[nodiscard]] std::uint64_t free_count(const Family& f) {
+  return static_cast<std::uint64_t>(f.layout.width) * static_cast<std::uint64_t>(f.layout.height) -
+         1;
+}
+[[nodiscard]] model::Cell free_cell(const Family& f, std::size_t i) {
+  const auto to = static_cast<std::size_t>(f.to.y) * static_cast<std::size_t>(f.layout.width) +
+                  static_cast<std::size_t>(f.to.x);
+  const std::size_t at = i < to ? i : i + 1;
+  const auto width = static_cast<std::size_t>(f.layout.width);
+  return {static_cast<int>(at % width), static_cast<int>(at / width)};
 }
 
-/// The family's scenario with objects on free[at[i]], each needing need[i] agents.
-[[nodiscard]] model::Scenario scenario(const Family& f, const std::vector<model::Cell>& free,
-                                       const std::vector<std::size_t>& at,
+/// The family's scenario with objects on the free cells at[i], each needing need[i] agents.
+[[nodiscard]] model::Scenario scenario(const Family& f, const std::vector<std::size_t>& at,
                                        const std::vector<int>& need, std::string name) {
   model::Scenario s = f.layout;
-  for (std::size_t i = 0; i < at.size(); ++i) s.objects.push_back({free[at[i]], f.to, need[i]});
+  for (std::size_t i = 0; i < at.size(); ++i)
+    s.objects.push_back({free_cell(f, at[i]), f.to, need[i]});
   s.name = std::move(name);
   return s;
 }
@@ -74,9 +81,11 @@ namespace {
 /// Counting saturates: none stands for "more than 2^64 - 1".
 constexpr std::uint64_t no_more = std::numeric_limits<std::uint64_t>::max();
 
-[[nodiscard]] std::optional<std::uint64_t> times(std::optional<std::uint64_t> a, std::uint64_t b) {
-  if (!a || (b != 0 && *a > no_more / b)) return std::nullopt;
-  return *a * b;
+[[nodiscard]] std::optional<std::uint64_t> times(std::optional<std::uint64_t> a,
+                                                 std::optional<std::uint64_t> b) {
+  if (a == 0 || b == 0) return 0;
+  if (!a || !b || *a > no_more / *b) return std::nullopt;
+  return *a * *b;
 }
 
 [[nodiscard]] std::optional<std::uint64_t> plus(std::optional<std::uint64_t> a,
@@ -85,25 +94,38 @@ constexpr std::uint64_t no_more = std::numeric_limits<std::uint64_t>::max();
   return *a + *b;
 }
 
-/// The family's scenarios with k objects among `cells` free cells: C(cells, k) * R^k.
-[[nodiscard]] std::optional<std::uint64_t> scenarios_with(const Family& f, std::uint64_t cells,
-                                                          int k) {
-  // C(cells, i + 1) = C(cells, i) * (cells - i) / (i + 1), divided before multiplying
-  // so that it overflows only when the result does: (i + 1) / gcd divides (cells - i).
-  std::optional<std::uint64_t> n = 1;
-  for (std::uint64_t i = 0; n && i < static_cast<std::uint64_t>(k); ++i) {
-    const std::uint64_t g = std::gcd(*n, i + 1);
-    n = times(*n / g, (cells - i) / ((i + 1) / g));
+/// C(n, m), saturating.
+[[nodiscard]] std::optional<std::uint64_t> choose(std::uint64_t n, std::uint64_t m) {
+  if (m > n) return 0;
+  // C(n, i + 1) = C(n, i) * (n - i) / (i + 1), divided before multiplying so that it
+  // overflows only when the result does: (i + 1) / gcd divides (n - i).
+  std::optional<std::uint64_t> c = 1;
+  for (std::uint64_t i = 0; c && i < m; ++i) {
+    const std::uint64_t g = std::gcd(*c, i + 1);
+    c = times(*c / g, (n - i) / ((i + 1) / g));
   }
-  for (int i = 0; i < k; ++i) n = times(n, static_cast<std::uint64_t>(f.need_max - f.need_min + 1));
+  return c;
+}
+
+/// R^k, R values of n_i: the n_i of k objects.
+[[nodiscard]] std::optional<std::uint64_t> needs_of(const Family& f, std::uint64_t k) {
+  std::optional<std::uint64_t> n = 1;
+  for (std::uint64_t i = 0; i < k; ++i)
+    n = times(n, static_cast<std::uint64_t>(f.need_max - f.need_min + 1));
   return n;
+}
+
+/// The family's scenarios with k objects: C(F, k) * R^k.
+[[nodiscard]] std::optional<std::uint64_t> scenarios_with(const Family& f, int k) {
+  const auto objects = static_cast<std::uint64_t>(k);
+  return times(choose(free_count(f), objects), needs_of(f, objects));
 }
 
 /// A drawn scenario as a set of placements, ordered as scenarios_of lists the family:
 /// fewer objects, then the lower total of n_i, then the cells, then the n_i.
 struct Placement {
   int objects = 0, total = 0;
-  std::vector<std::size_t> cells;  ///< Indices into free_cells, ascending.
+  std::vector<std::size_t> cells;  ///< Free cells (free_cell), ascending.
   std::vector<int> need;           ///< need[i] for cells[i].
   friend auto operator<=>(const Placement&, const Placement&) = default;
 };
@@ -131,8 +153,14 @@ Family load_family(const std::string& path) {
     if (k == "objects") {
       const toml::array* a = node.as_array();
       if (a == nullptr || a->empty()) fail(path, node, "family.objects must be a non-empty array");
-      for (const toml::node& e : *a)
-        f.object_counts.push_back(static_cast<int>(integer(path, e, "family.objects", 1, 8)));
+      for (const toml::node& e : *a) {
+        const int count = static_cast<int>(integer(path, e, "family.objects", 1, 8));
+        // Listed twice, a count's scenarios would be checked twice.
+        if (std::find(f.object_counts.begin(), f.object_counts.end(), count) !=
+            f.object_counts.end())
+          fail(path, e, fmt::format("family.objects lists {} twice", count));
+        f.object_counts.push_back(count);
+      }
     } else if (k == "agents_needed") {
       const toml::array* a = node.as_array();
       if (a == nullptr || a->size() != 2)
@@ -222,47 +250,109 @@ Family load_family(const std::string& path) {
   return f;
 }
 
-std::vector<model::Scenario> scenarios_of(const Family& f) {
-  const std::vector<model::Cell> free = free_cells(f);
-  struct Keyed {
-    int objects, total;
-    std::size_t order;
-    model::Scenario s;
-  };
-  std::vector<Keyed> all;
-  for (const int k : f.object_counts) {
-    // Every k-subset of the free cells (as a selection mask) ...
-    std::vector<bool> pick(free.size(), false);
-    std::fill(pick.begin(), pick.begin() + k, true);
-    do {
-      std::vector<std::size_t> at;
-      for (std::size_t i = 0; i < free.size(); ++i)
-        if (pick[i]) at.push_back(i);
-      // ... with every n_i in range, as an odometer.
-      std::vector<int> need(static_cast<std::size_t>(k), f.need_min);
-      for (;;) {
-        const int total = std::accumulate(need.begin(), need.end(), 0);
-        all.push_back({k, total, all.size(),
-                       scenario(f, free, at, need, fmt::format("{}-{}", f.name, all.size() + 1))});
-        int i = k - 1;
-        while (i >= 0 && need[i] == f.need_max) need[i--] = f.need_min;
-        if (i < 0) break;
-        ++need[i];
-      }
-    } while (std::prev_permutation(pick.begin(), pick.end()));
+FamilyScenarios::FamilyScenarios(const Family& f)
+    : f_(f),
+      free_(free_count(f)),
+      range_(static_cast<std::uint64_t>(f.need_max - f.need_min + 1)),
+      counts_(distinct_counts(f)),
+      size_(family_size(f)) {
+  for (const int k : counts_) {
+    std::optional<std::uint64_t> first = 0;
+    for (const int listed : f.object_counts) {
+      if (listed == k) break;
+      first = plus(first, scenarios_with(f, listed));
+    }
+    listed_first_.push_back(first);
   }
-  std::stable_sort(all.begin(), all.end(), [](const Keyed& a, const Keyed& b) {
-    return std::tie(a.objects, a.total, a.order) < std::tie(b.objects, b.total, b.order);
-  });
+  // ways(m, t) = the sum over the first value v of ways(m - 1, t - v).
+  ways_.push_back({1});
+  for (int m = 1; !counts_.empty() && m <= counts_.back(); ++m) {
+    const auto& shorter = ways_.back();
+    std::vector<std::optional<std::uint64_t>> row(shorter.size() + range_ - 1, 0);
+    for (std::size_t t = 0; t < shorter.size(); ++t)
+      for (std::size_t v = 0; v < range_; ++v) row[t + v] = plus(row[t + v], shorter[t]);
+    ways_.push_back(std::move(row));
+  }
+}
+
+std::optional<std::uint64_t> FamilyScenarios::ways(std::size_t m, std::uint64_t t) const {
+  return t < ways_[m].size() ? ways_[m][t] : 0;
+}
+
+model::Scenario FamilyScenarios::operator[](std::uint64_t index) const {
+  // Count by count, total by total: the block of scenarios with k objects and n_i
+  // summing to k * need_min + t holds C(F, k) * ways(k, t), combination by combination
+  // (lexicographic), each with its n_i in lexicographic order. Saturated blocks hold
+  // every index left, as they are larger than any.
+  std::uint64_t r = index;
+  for (std::size_t c = 0; c < counts_.size(); ++c) {
+    const auto k = static_cast<std::size_t>(counts_[c]);
+    const auto combinations = choose(free_, k);
+    for (std::uint64_t t = 0; t < ways_[k].size(); ++t) {
+      const auto block = times(combinations, ways_[k][t]);
+      if (block && r >= *block) {
+        r -= *block;
+        continue;
+      }
+      const auto per = ways_[k][t];
+      const std::uint64_t combination = per ? r / *per : 0;
+      std::uint64_t rank = combination, need_rank = per ? r % *per : r;
+      // The combination of rank `rank`: each cell the last c with at most `rank` of the
+      // combinations left starting before it, C(F - lo, m) - C(F - c, m) (the combinatorial
+      // number system, Knuth, TAOCP 7.2.1.3), found by bisection while C(F - lo, m) fits,
+      // else one c at a time, each skipping the C(F - 1 - c, m - 1) starting at c.
+      std::vector<std::size_t> cells;
+      for (std::uint64_t lo = 0, m = k; m > 0; --m) {
+        std::uint64_t at = lo;
+        if (const auto all = choose(free_ - lo, m)) {
+          const auto keeps = [&](std::uint64_t first) {
+            return *choose(free_ - first, m) >= *all - rank;
+          };
+          at = *std::ranges::partition_point(std::views::iota(lo + 1, free_ - m + 1), keeps) - 1;
+          rank -= *all - *choose(free_ - at, m);
+        } else {
+          for (auto skip = choose(free_ - 1 - at, m - 1); skip && *skip <= rank;
+               skip = choose(free_ - 1 - at, m - 1)) {
+            rank -= *skip;
+            ++at;
+          }
+        }
+        cells.push_back(at);
+        lo = at + 1;
+      }
+      // The n_i likewise: each the least value v with need_rank below the vectors that
+      // start with at most v, ways(k - 1 - i, left - v) starting with v.
+      std::vector<int> need;
+      std::optional<std::uint64_t> odometer = 0;  // The n_i as digits base R.
+      for (std::uint64_t i = 0, left = t; i < k; ++i) {
+        std::uint64_t v = 0;
+        for (auto w = ways(k - 1 - i, left); w && *w <= need_rank; w = ways(k - 1 - i, left - ++v))
+          need_rank -= *w;
+        left -= v;
+        need.push_back(f_.need_min + static_cast<int>(v));
+        odometer = plus(times(odometer, range_), v);
+      }
+      const auto listed =
+          plus(plus(listed_first_[c], times(combination, needs_of(f_, k))), odometer);
+      return scenario(f_, cells, need,
+                      listed ? fmt::format("{}-{}", f_.name, *listed + 1)
+                             : fmt::format("{}-sorted-{}", f_.name, index + 1));
+    }
+  }
+  throw std::out_of_range(fmt::format("{}: no scenario {} in the family", f_.name, index));
+}
+
+std::vector<model::Scenario> scenarios_of(const Family& f) {
+  const FamilyScenarios all(f);
+  if (!all.size()) throw std::length_error(f.name + ": more than 2^64 - 1 scenarios to list");
   std::vector<model::Scenario> out;
-  for (auto& k : all) out.push_back(std::move(k.s));
+  for (std::uint64_t i = 0; i < *all.size(); ++i) out.push_back(all[i]);
   return out;
 }
 
 std::optional<std::uint64_t> family_size(const Family& f) {
-  const std::uint64_t cells = free_cells(f).size();
   std::optional<std::uint64_t> total = 0;
-  for (const int k : distinct_counts(f)) total = plus(total, scenarios_with(f, cells, k));
+  for (const int k : distinct_counts(f)) total = plus(total, scenarios_with(f, k));
   return total;
 }
 
@@ -270,12 +360,12 @@ std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::ui
   const auto size = family_size(f);
   if (size && k >= *size)
     throw std::logic_error("sample_of: the sample must be smaller than the family");
-  const std::vector<model::Cell> free = free_cells(f);
+  const std::uint64_t free = free_count(f);
   const std::vector<int> counts = distinct_counts(f);
   // Weights: the scenarios of each count. Past 2^64 - 1 in all, a count with more than that
   // weighs as if it had that many, each weight divided by the number of counts to fit.
   std::vector<std::uint64_t> weight;
-  for (const int c : counts) weight.push_back(scenarios_with(f, free.size(), c).value_or(no_more));
+  for (const int c : counts) weight.push_back(scenarios_with(f, c).value_or(no_more));
   if (!size)
     for (auto& w : weight) w /= counts.size();
   const std::uint64_t all = std::accumulate(weight.begin(), weight.end(), std::uint64_t{0});
@@ -289,7 +379,7 @@ std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::ui
     const auto n = static_cast<std::size_t>(counts[c]);
     Placement p{.objects = counts[c]};
     while (p.cells.size() < n) {  // n distinct free cells, as a set: sorted.
-      const std::size_t cell = rng.below(free.size());
+      const std::size_t cell = rng.below(free);
       if (std::find(p.cells.begin(), p.cells.end(), cell) == p.cells.end()) p.cells.push_back(cell);
     }
     std::sort(p.cells.begin(), p.cells.end());
@@ -302,8 +392,8 @@ std::vector<model::Scenario> sample_of(const Family& f, std::uint64_t k, std::ui
   }
   std::vector<model::Scenario> out;
   for (const Placement& p : drawn)
-    out.push_back(scenario(f, free, p.cells, p.need,
-                           fmt::format("{}-seed{}-{}", f.name, seed, out.size() + 1)));
+    out.push_back(
+        scenario(f, p.cells, p.need, fmt::format("{}-seed{}-{}", f.name, seed, out.size() + 1)));
   return out;
 }
 

@@ -44,14 +44,42 @@ struct Family {
 /// Loads a family file. Throws ScenarioError ("FILE:LINE: message").
 [[nodiscard]] Family load_family(const std::string& path);
 
-/// Every scenario of the family, smallest first: fewer objects, then the lower total of
-/// n_i, then placements in cell order. Objects are placed as sets of cells (never as
-/// permutations, so relabelled duplicates do not arise), each with every n_i in range.
+/// The scenarios of a family, smallest first: fewer objects, then the lower total of n_i,
+/// then placements in cell order (a placement's cells ascending, compared as a sequence;
+/// then its n_i, likewise). Objects are placed as sets of cells (never as permutations, so
+/// relabelled duplicates do not arise), each with every n_i in range. Each scenario is
+/// made from its index (unranking, by the combinatorial number system), so neither listing
+/// nor walking the family is needed: memory grows with the area and the objects, never
+/// with the family, and any index is reached at once (a sweep's workers take any).
+class FamilyScenarios {
+ public:
+  explicit FamilyScenarios(const Family& f);
+  /// family_size(f).
+  [[nodiscard]] std::optional<std::uint64_t> size() const { return size_; }
+  /// The scenario at `index` (0-based), named FAMILY-N as it was when the family was
+  /// listed count by count in `objects` order, then placement by placement, then n_i by
+  /// n_i (FAMILY-sorted-N, N = index + 1, past 2^64 - 1). Throws std::out_of_range past
+  /// the last.
+  [[nodiscard]] model::Scenario operator[](std::uint64_t index) const;
+
+ private:
+  Family f_;
+  std::uint64_t free_ = 0, range_ = 0;  ///< F free cells, R values of n_i.
+  std::vector<int> counts_;             ///< The counts of objects, ascending.
+  /// FAMILY-N's N - 1 of each count's first scenario, as listed in `objects`.
+  std::vector<std::optional<std::uint64_t>> listed_first_;
+  /// ways_[m][t]: the m values of n_i - need_min (each below R) that sum to t.
+  std::vector<std::vector<std::optional<std::uint64_t>>> ways_;
+  std::optional<std::uint64_t> size_;
+  [[nodiscard]] std::optional<std::uint64_t> ways(std::size_t m, std::uint64_t t) const;
+};
+
+/// Every scenario of the family in FamilyScenarios's order, as one vector: for small
+/// families (throws std::length_error past 2^64 - 1 scenarios).
 [[nodiscard]] std::vector<model::Scenario> scenarios_of(const Family& f);
 
-/// How many distinct scenarios the family has (a count listed twice in `objects` counts
-/// once): the sum over counts k of C(F, k) * R^k, F free cells and R values of n_i. None
-/// when that is more than 2^64 - 1.
+/// How many scenarios the family has: the sum over counts k of C(F, k) * R^k, F free
+/// cells and R values of n_i. None when that is more than 2^64 - 1.
 [[nodiscard]] std::optional<std::uint64_t> family_size(const Family& f);
 
 /// `k` distinct scenarios of the family drawn at random from `seed`, smallest first as
