@@ -2,6 +2,7 @@
 add_executable(config_tests
   scenario_file_test.cpp
   run_config_test.cpp
+  family_test.cpp
 )
 target_include_directories(config_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(config_tests PRIVATE sortcheck_config GTest::gtest_main)
