@@ -1,15 +1,23 @@
 /// `sortcheck sweep`: a family's matrix, its exit status, the smallest failing scenario
 /// written out and reproduced by `check`, and bad family files rejected with their line.
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "binary.hpp"
@@ -120,7 +128,10 @@ INSTANTIATE_TEST_SUITE_P(
                              "to = [1, 0]\nstrategies = [\"nearest\"]\n",
                   18},
         BadFamily{"ObjectsInTheScenarioPart", layout() + "[[object]]\nat = [0, 0]\nto = [1, 0]\n",
-                  14}),
+                  14},
+        BadFamily{"ObjectsListedTwice",
+                  layout() + "[family]\nobjects = [1, 1]\nagents_needed = [1, 2]\nto = [1, 0]\n",
+                  15}),
     [](const auto& p) { return p.param.name; });
 
 }  // namespace
@@ -507,5 +518,119 @@ INSTANTIATE_TEST_SUITE_P(
                              "time_limit = \"long\"\n",
                   18}),
     [](const auto& p) { return p.param.name; });
+
+}  // namespace
+
+// Issue 11 item 2: families of any size, made scenario by scenario from their index.
+namespace {
+
+TEST(SweepFamily, ACountListedTwiceIsRejectedNamingItsLine) {
+  const auto file = temp_dir() / "twice.toml";
+  write_text(file,
+             layout() + "[family]\nobjects = [2, 1, 2]\nagents_needed = [1, 2]\nto = [1, 0]\n");
+  const auto r = run({"sweep", file.string(), "--quiet"});
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_EQ(r.err, fmt::format("sortcheck: {}:15: family.objects lists 2 twice\n", file.string()));
+  EXPECT_EQ(r.out, "");
+}
+
+/// A run of the binary with its peak resident set size, stopped (SIGTERM) after `stop`
+/// if it has not ended by then.
+struct Measured {
+  int exit = -1;  ///< -1 if it did not exit normally (stopped).
+  std::string out, err;
+  long peak_mib = 0;
+};
+
+[[nodiscard]] Measured measured(const std::vector<std::string>& args,
+                                std::optional<std::chrono::seconds> stop = std::nullopt) {
+  const auto out = temp_dir() / "measured-stdout.txt", err = temp_dir() / "measured-stderr.txt";
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> words{SORTCHECK_BINARY};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, SORTCHECK_BINARY, &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (spawned != 0) throw std::runtime_error("cannot run " SORTCHECK_BINARY);
+  if (stop) {
+    std::this_thread::sleep_for(*stop);
+    ::kill(pid, SIGTERM);  // Harmless if it has ended: not waited for, the pid is still its.
+  }
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  return {.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+          .out = read_text(out),
+          .err = read_text(err),
+          .peak_mib = usage.ru_maxrss / 1024};  // Linux: KiB.
+}
+
+/// The 305 M family: 10x10, four agents, four objects each needing 1 to 3 of them, checked
+/// under every strategy set for safety, deadlock and stuck (12 cells).
+[[nodiscard]] std::string ten_by_ten() {
+  const auto file = temp_dir() / "quadrants-10x10.toml";
+  write_text(file, R"(name = "quadrants-10x10"
+[area]
+width = 10
+height = 10
+[[agent]]
+subarea = [0, 0, 4, 4]
+[[agent]]
+subarea = [5, 0, 9, 4]
+[[agent]]
+subarea = [0, 5, 4, 9]
+[[agent]]
+subarea = [5, 5, 9, 9]
+[family]
+objects = [4]
+agents_needed = [1, 3]
+to = [0, 9]
+)");
+  return file.string();
+}
+
+/// Listed, the family would take tens of gigabytes (before it was lazy, it died of
+/// bad_alloc); a sweep of it takes a few megabytes. Sanitizers add their own.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr long max_peak_mib = 1024;
+#else
+constexpr long max_peak_mib = 64;
+#endif
+
+TEST(SweepFamily, ASampleOfA305MillionFamilyRunsInBoundedMemory) {
+  const auto out = temp_dir() / "sweep-ten-by-ten";
+  const auto r = measured({"sweep", ten_by_ten(), "--sample", "5", "--out", out.string(), "--quiet",
+                           "--json", "--threads", "2"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  const json m = json::parse(r.out);
+  EXPECT_EQ(m["sample"]["of"], 304'914'456);
+  EXPECT_EQ(m["scenarios"], 5);
+  EXPECT_EQ(m["cells"].size(), 12u);
+  for (const auto& c : m["cells"]) EXPECT_EQ(c["scenarios"], 5) << c;
+  EXPECT_LT(r.peak_mib, max_peak_mib);
+  // max_states still applies per check: one state each, every check is incomplete.
+  const auto bounded = measured({"sweep", ten_by_ten(), "--sample", "5", "--max-states", "1",
+                                 "--out", out.string(), "--quiet", "--json"});
+  ASSERT_EQ(bounded.exit, 3) << bounded.err;
+  for (const auto& c : json::parse(bounded.out)["cells"]) EXPECT_EQ(c["incomplete"], 5) << c;
+}
+
+TEST(SweepFamily, TheWhole305MillionFamilyStartsAndShowsProgressInBoundedMemory) {
+  // Days of checks: stopped after a few seconds, by when the progress line has come.
+  const auto r = measured(
+      {"sweep", ten_by_ten(), "--out", (temp_dir() / "sweep-all").string(), "--threads", "2"},
+      std::chrono::seconds(4));
+  EXPECT_EQ(r.exit, -1) << r.err;  // Still running when stopped.
+  EXPECT_NE(r.err.find("sweep: scenario "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/304914456, "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/3658973472 checks (0%) on 2 threads"), std::string::npos) << r.err;
+  EXPECT_LT(r.peak_mib, max_peak_mib);
+}
 
 }  // namespace
