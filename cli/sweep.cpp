@@ -232,8 +232,9 @@ class Progress {
           if (said.insert(note).second) err << "note: " << note << "\n";
       }
   // Past 2^64 - 1 checks, the first scenarios that fit (more than any sweep gets through).
-  if (plan.count > std::numeric_limits<std::uint64_t>::max() / cells.size()) {
-    plan.count = std::numeric_limits<std::uint64_t>::max() / cells.size();
+  if (const auto most = std::numeric_limits<std::uint64_t>::max() / cells.size();
+      !plan.sampled && (!plan.size || plan.count > most)) {
+    plan.count = std::min(plan.count, most);
     err << fmt::format("note: the family has {} scenarios; this sweep checks the first {}\n",
                        size_name(plan), plan.count);
   }

@@ -633,4 +633,30 @@ TEST(SweepFamily, TheWhole305MillionFamilyStartsAndShowsProgressInBoundedMemory)
   EXPECT_LT(r.peak_mib, max_peak_mib);
 }
 
+TEST(SweepFamily, AFamilyPastTwoToTheSixtyFourSaysHowFarItsSweepGoes) {
+  const auto family = temp_dir() / "past-64.toml";
+  write_text(family, R"(name = "big"
+[area]
+width = 1000
+height = 1000
+[[agent]]
+subarea = [0, 0, 999, 999]
+[family]
+objects = [8]
+agents_needed = [1, 1]
+to = [0, 0]
+strategies = ["base"]
+properties = ["safety"]
+max_states = 100
+)");
+  const auto r = measured(
+      {"sweep", family.string(), "--out", (temp_dir() / "sweep-64").string(), "--threads", "1"},
+      std::chrono::seconds(2));
+  EXPECT_TRUE(
+      r.err.starts_with("note: the family has more than 18446744073709551615 scenarios; "
+                        "this sweep checks the first 18446744073709551615\n"))
+      << r.err;
+  EXPECT_LT(r.peak_mib, max_peak_mib);
+}
+
 }  // namespace
