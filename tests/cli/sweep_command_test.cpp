@@ -618,7 +618,8 @@ TEST(SweepFamily, ASampleOfA305MillionFamilyRunsInBoundedMemory) {
   const auto bounded = measured({"sweep", ten_by_ten(), "--sample", "5", "--max-states", "1",
                                  "--out", out.string(), "--quiet", "--json"});
   ASSERT_EQ(bounded.exit, 3) << bounded.err;
-  for (const auto& c : json::parse(bounded.out)["cells"]) EXPECT_EQ(c["incomplete"], 5) << c;
+  const json b = json::parse(bounded.out);
+  for (const auto& c : b["cells"]) EXPECT_EQ(c["incomplete"], 5) << c;
 }
 
 TEST(SweepFamily, TheWhole305MillionFamilyStartsAndShowsProgressInBoundedMemory) {
