@@ -534,8 +534,8 @@ TEST(SweepFamily, ACountListedTwiceIsRejectedNamingItsLine) {
   EXPECT_EQ(r.out, "");
 }
 
-/// A run of the binary with its peak resident set size, stopped (SIGTERM) after `stop`
-/// if it has not ended by then.
+/// A run of the binary with its peak resident set size, killed (SIGKILL, which no handler delays)
+/// after `stop` if it has not ended by then.
 struct Measured {
   int exit = -1;  ///< -1 if it did not exit normally (stopped).
   std::string out, err;
@@ -560,7 +560,7 @@ struct Measured {
   if (spawned != 0) throw std::runtime_error("cannot run " SORTCHECK_BINARY);
   if (stop) {
     std::this_thread::sleep_for(*stop);
-    ::kill(pid, SIGTERM);  // Harmless if it has ended: not waited for, the pid is still its.
+    ::kill(pid, SIGKILL);  // Harmless if it has ended: not waited for, the pid is still its.
   }
   int status = 0;
   rusage usage{};
