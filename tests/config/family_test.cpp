@@ -99,10 +99,13 @@ void expect_same(const std::vector<Scenario>& expected, const FamilyScenarios& l
   EXPECT_THROW((void)lazy[expected.size()], std::out_of_range) << what;
 }
 
-[[nodiscard]] fs::path write_family(const std::string& name, const std::string& text) {
+/// The family of a family file's text, by way of a temporary file.
+[[nodiscard]] Family family_of(const std::string& name, const std::string& text) {
   const fs::path file = fs::temp_directory_path() / ("sortcheck-family-test-" + name + ".toml");
   std::ofstream(file, std::ios::binary) << text;
-  return file;
+  Family f = sortcheck::config::load_family(file.string());
+  fs::remove(file);
+  return f;
 }
 
 TEST(FamilyScenarios, EveryExampleFamilyIsTheEagerList) {
@@ -173,8 +176,7 @@ to = [0, 9]
 }
 
 TEST(FamilyScenarios, A305MillionFamilyIsCountedAndReachedByIndex) {
-  const Family f =
-      sortcheck::config::load_family(write_family("ten-by-ten", ten_by_ten()).string());
+  const Family f = family_of("ten-by-ten", ten_by_ten());
   const FamilyScenarios all(f);
   // C(99, 4) placements on the 99 free cells, times 3^4 values of the n_i.
   constexpr std::uint64_t placements_of_four = 3'764'376, size = placements_of_four * 81;
@@ -239,8 +241,7 @@ subarea = [0, 0, 999, 999]
 agents_needed = [1, 1]
 to = [0, 0]
 )";
-  const Family f =
-      sortcheck::config::load_family(write_family("past-64", layout + "objects = [8]\n").string());
+  const Family f = family_of("past-64", layout + "objects = [8]\n");
   const FamilyScenarios all(f);
   EXPECT_EQ(all.size(), std::nullopt);
   // Free cell i is (i + 1) % 1000, (i + 1) / 1000: (0,0) is the destination.
@@ -270,8 +271,7 @@ to = [0, 0]
 
   // Listed after the eight objects, one object's scenarios come first but have no number
   // FAMILY-N in 64 bits: named by their place in the order.
-  const Family late = sortcheck::config::load_family(
-      write_family("past-64-late", layout + "objects = [8, 1]\n").string());
+  const Family late = family_of("past-64-late", layout + "objects = [8, 1]\n");
   const Scenario first = FamilyScenarios(late)[0];
   EXPECT_EQ(cells(first), std::vector<int>{0});
   EXPECT_EQ(first.name, "big-sorted-1");
