@@ -11,6 +11,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "checker/bounds.hpp"
+
 namespace sortcheck::cli {
 
 /// Worker threads for `requested` (0 = every core), never more than `jobs` (at least one).
@@ -31,7 +33,8 @@ void for_jobs(std::uint64_t jobs, unsigned threads, Job job) {
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&] {
-    for (std::uint64_t j; !stop && (j = next++) < jobs;) {
+    // An interrupt (SIGINT, SIGTERM) stops the taking of jobs; those running end as they do.
+    for (std::uint64_t j; !stop && !checker::interrupted() && (j = next++) < jobs;) {
       try {
         job(j);
       } catch (...) {

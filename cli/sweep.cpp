@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 
+#include "checker/bounds.hpp"
 #include "checker/explorer.hpp"
 #include "cli/commands.hpp"
 #include "cli/parallel.hpp"
@@ -202,6 +203,7 @@ class Progress {
 
 [[nodiscard]] int sweep(const SweepRequest& req, std::ostream& out, std::ostream& err) {
   config::Family family = config::load_family(req.family);
+  check_output_dir("--out", req.out_dir);
   override_family(family, req);
   if (req.seed && family.sample == 0)
     err << "note: --seed without a sample (--sample or family sample): every scenario is checked\n";
@@ -247,7 +249,9 @@ class Progress {
   // is kept per check; sums and the least failing index do not depend on the order checks
   // end in, so neither does the matrix (but for its timing).
   std::mutex tally;
+  std::uint64_t done = 0;  // Checks ended (an interrupt leaves the rest undone).
   for_jobs(total, threads, [&](std::uint64_t j) {
+    if (checker::interrupted()) return;  // SIGINT, SIGTERM: no new check starts.
     const std::uint64_t i = j / cells.size();
     const std::size_t c = j % cells.size();
     const auto r =
@@ -255,6 +259,7 @@ class Progress {
     {
       const std::lock_guard lock(tally);
       Cell& cell = cells[c];
+      ++done;
       ++cell.checked;
       cell.states += r.stats.states;
       cell.seconds += r.stats.seconds;
@@ -266,8 +271,10 @@ class Progress {
     }
     progress.done(i);
   });
+  const bool interrupted = checker::interrupted();
   const bool axis = family.readings.size() > 1;  // A readings axis: one more column.
-  // The smallest failing scenario of every failing cell, as a file `check` reproduces.
+  // The smallest failing scenario of every failing cell, as a file `check` reproduces (after
+  // an interrupt: the smallest found so far).
   for (Cell& cell : cells) {
     if (!cell.smallest) continue;
     std::filesystem::create_directories(req.out_dir);
@@ -281,12 +288,13 @@ class Progress {
         "sortcheck check {} --strategy {} --semantics {}{} --property {}", cell.file, cell.strategy,
         family.semantics, family.latency > 1 ? fmt::format(" --latency {}", family.latency) : "",
         cell.property);
-    std::ofstream file(cell.file, std::ios::binary);
-    file << "# The smallest " << (plan.sampled ? "sampled " : "") << "scenario of family "
-         << family.name << " on which " << cell.property << " fails under " << cell.strategy
-         << ". Reproduce:\n#   " << cmd << "\n"
-         << config::scenario_toml(s, "smallest failing scenario of " + family.name + ": " + cmd);
-    if (!file) throw std::runtime_error(cell.file + ": cannot write");
+    write_file(
+        cell.file,
+        fmt::format("# The smallest {}scenario of family {} on which {} fails under {}{}. "
+                    "Reproduce:\n#   {}\n",
+                    plan.sampled ? "sampled " : "", family.name, cell.property, cell.strategy,
+                    interrupted ? " found before the interrupt" : "", cmd) +
+            config::scenario_toml(s, "smallest failing scenario of " + family.name + ": " + cmd));
   }
 
   const double secs = std::chrono::duration<double>(Clock::now() - start).count();
@@ -298,6 +306,10 @@ class Progress {
       family.need_max, model::cell_name(family.to), family.semantics,
       family.latency > 1 ? fmt::format(" latency {}", family.latency) : "", total, duration(secs));
   table += sample_line(family, plan) + "\n";
+  if (interrupted)
+    table += fmt::format(
+        "interrupted: {} of {} checks done; a failing scenario is the smallest found so far\n",
+        done, total);
   table += fmt::format(
       "| strategy | property | {}result | scenarios | failing | incomplete | states | seconds | "
       "smallest failing |\n",
@@ -327,11 +339,16 @@ class Progress {
          {"seconds", c.seconds},
          {"smallest_failing", c.file.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.file)}});
   }
+  incomplete = incomplete || interrupted;
   const char* result = violated ? "violated" : incomplete ? "incomplete" : "holds";
   if (req.json) {
     nlohmann::json summary{{"family", family.name},   {"result", result}, {"scenarios", plan.count},
                            {"sampled", plan.sampled}, {"seconds", secs},  {"cells", rows}};
     if (family.sample != 0) summary["sample"] = sample_json(family, plan);
+    if (interrupted) {
+      summary["bound"] = "interrupted";
+      summary["checks_done"] = done;
+    }
     out << summary.dump() << "\n";
   } else {
     out << table;

@@ -661,3 +661,34 @@ max_states = 100
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SweepFamily, AnInterruptPrintsThePartialMatrixAndExitsThree) {
+  const auto out = temp_dir() / "interrupted-sweep.txt";
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
+  std::vector<std::string> words{SORTCHECK_BINARY, "sweep",
+                                 ten_by_ten(),     "--quiet",
+                                 "--out",          (temp_dir() / "interrupted-out").string()};
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, SORTCHECK_BINARY, &files, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&files);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal";
+  const std::string matrix = read_text(out);
+  // Base fails in the first scenarios already: violated (exit 1) with what was found.
+  EXPECT_TRUE(WEXITSTATUS(status) == 1 || WEXITSTATUS(status) == 3) << matrix;
+  EXPECT_NE(matrix.find("interrupted: "), std::string::npos) << matrix;
+  EXPECT_NE(matrix.find("| base | safety |"), std::string::npos) << matrix;
+}
+
+}  // namespace
