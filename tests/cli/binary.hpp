@@ -17,6 +17,15 @@ struct Run {
 /// Runs SORTCHECK_BINARY with `args` (no shell interpretation) and captures both streams.
 [[nodiscard]] Run run(const std::vector<std::string>& args);
 
+/// Starts SORTCHECK_BINARY with `args`, its stdout to `out` and stderr to `err`; returns
+/// its pid. Throws if it cannot be started.
+[[nodiscard]] int start(const std::vector<std::string>& args, const std::filesystem::path& out,
+                        const std::filesystem::path& err = "/dev/null");
+
+/// Sends `signal` to the process `pid` after `delay_ms` and waits for it: its exit status,
+/// or -1 if the signal (or another) ended it.
+[[nodiscard]] int signal_after(int pid, int signal, int delay_ms);
+
 /// A directory under the system temporary directory, fresh for this process and removed
 /// when it ends.
 [[nodiscard]] const std::filesystem::path& temp_dir();

@@ -2,50 +2,27 @@
 /// run with its summary, a bound covers the whole command, the loader refuses what toml++
 /// cannot take, and no scenario it accepts crashes a store.
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "binary.hpp"
-
-extern char** environ;
 
 namespace {
 
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::read_text;
 using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::signal_after;
+using sortcheck::cli::testing::start;
 using sortcheck::cli::testing::temp_dir;
 using sortcheck::cli::testing::write_text;
-
-/// Starts the binary with `args`, stdout to `out`, stderr to /dev/null; returns its pid.
-[[nodiscard]] pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& out) {
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
-  std::vector<std::string> words{SORTCHECK_BINARY};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int error = posix_spawn(&pid, SORTCHECK_BINARY, &files, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  return error == 0 ? pid : -1;
-}
 
 /// The summary: the last line of `out`, one JSON object.
 [[nodiscard]] nlohmann::json summary_of(const std::string& out) {
@@ -64,14 +41,7 @@ class Interrupt : public ::testing::TestWithParam<int> {};
 
 TEST_P(Interrupt, EndsTheSearchWithItsSummaryIncompleteAndExitThree) {
   const auto out = temp_dir() / fmt::format("interrupted-{}.txt", GetParam());
-  const pid_t pid = spawn(long_check, out);
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_EQ(kill(pid, GetParam()), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
-  EXPECT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_EQ(signal_after(start(long_check, out), GetParam(), 1500), 3);
   const std::string summary = read_text(out);
   EXPECT_NE(summary.find("result: incomplete"), std::string::npos) << summary;
   EXPECT_NE(summary.find("bound: interrupted"), std::string::npos) << summary;
@@ -82,17 +52,10 @@ INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM))
 
 TEST(Interrupt, EndsASimulationWithTheRunsDoneSoFar) {
   const auto out = temp_dir() / "simulate-interrupted.txt";
-  const pid_t pid =
-      spawn({"simulate", example("random/figure2.toml"), "--runs", "1000", "--threads", "1",
-             "--quiet", "--out", (temp_dir() / "simulate-out").string()},
-            out);
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
-  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const int pid = start({"simulate", example("random/figure2.toml"), "--runs", "1000", "--threads",
+                         "1", "--quiet", "--out", (temp_dir() / "simulate-out").string()},
+                        out);
+  EXPECT_EQ(signal_after(pid, SIGINT, 1500), 3);
   const std::string summary = read_text(out);
   EXPECT_NE(summary.find("result: incomplete"), std::string::npos) << summary;
   EXPECT_NE(summary.find("bound: interrupted, "), std::string::npos) << summary;

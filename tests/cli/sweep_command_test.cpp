@@ -1,10 +1,8 @@
 /// `sortcheck sweep`: a family's matrix, its exit status, the smallest failing scenario
 /// written out and reproduced by `check`, and bad family files rejected with their line.
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,6 +28,8 @@ using sortcheck::cli::testing::data_file;
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::read_text;
 using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::signal_after;
+using sortcheck::cli::testing::start;
 using sortcheck::cli::testing::temp_dir;
 using sortcheck::cli::testing::write_text;
 
@@ -545,19 +545,7 @@ struct Measured {
 [[nodiscard]] Measured measured(const std::vector<std::string>& args,
                                 std::optional<std::chrono::seconds> stop = std::nullopt) {
   const auto out = temp_dir() / "measured-stdout.txt", err = temp_dir() / "measured-stderr.txt";
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> words{SORTCHECK_BINARY};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, SORTCHECK_BINARY, &files, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  if (spawned != 0) throw std::runtime_error("cannot run " SORTCHECK_BINARY);
+  const int pid = start(args, out, err);
   if (stop) {
     std::this_thread::sleep_for(*stop);
     ::kill(pid, SIGKILL);  // Harmless if it has ended: not waited for, the pid is still its.
@@ -666,27 +654,13 @@ namespace {
 
 TEST(SweepFamily, AnInterruptPrintsThePartialMatrixAndExitsThree) {
   const auto out = temp_dir() / "interrupted-sweep.txt";
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
-  std::vector<std::string> words{SORTCHECK_BINARY, "sweep",
-                                 ten_by_ten(),     "--quiet",
-                                 "--out",          (temp_dir() / "interrupted-out").string()};
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, SORTCHECK_BINARY, &files, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&files);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal";
+  const int status = signal_after(
+      start({"sweep", ten_by_ten(), "--quiet", "--out", (temp_dir() / "interrupted-out").string()},
+            out),
+      SIGINT, 2000);
   const std::string matrix = read_text(out);
   // Base fails in the first scenarios already: violated (exit 1) with what was found.
-  EXPECT_TRUE(WEXITSTATUS(status) == 1 || WEXITSTATUS(status) == 3) << matrix;
+  EXPECT_TRUE(status == 1 || status == 3) << status << matrix;
   EXPECT_NE(matrix.find("interrupted: "), std::string::npos) << matrix;
   EXPECT_NE(matrix.find("| base | safety |"), std::string::npos) << matrix;
 }
