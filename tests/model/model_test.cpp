@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -164,6 +165,43 @@ TEST(Scale, PaperSimulationSizeRunsUnderABound) {
     EXPECT_EQ(r.verdict, checker::Verdict::Incomplete);
     EXPECT_EQ(r.stats.states, 2000u);
   }
+}
+
+}  // namespace
+}  // namespace sortcheck::testing
+
+// Issue 11, sound counters: every bounded field of a state holds every value a scenario the
+// loader accepts can give it (config/scenario_file.hpp's limits).
+namespace sortcheck::testing {
+namespace {
+
+using config::max_agents;
+using config::max_cells;
+using config::max_objects;
+
+// Agent and object ids keep a value for "none" above the largest id.
+static_assert(max_agents - 1 < no_agent);
+static_assert(max_objects - 1 < no_object);
+// Partners and blocked messages heard count agents; the sweep index counts cells.
+static_assert(max_agents <= std::numeric_limits<decltype(AgentState::partners)>::max());
+static_assert(max_agents <= std::numeric_limits<decltype(AgentState::heard)>::max());
+static_assert(max_cells <= std::numeric_limits<decltype(AgentState::sweep)>::max());
+// Time units with a large find, and |W_b|, count objects and agents (Monitors).
+static_assert(max_objects <= std::numeric_limits<decltype(Monitors::batches)>::max());
+static_assert(max_agents <= std::numeric_limits<decltype(Monitors::w_size)::value_type>::max());
+
+TEST(Limits, TheLongestDetectionTimeoutTheLoaderAllowsFitsTheWaitCounters) {
+  // 2(N-1)MTT is largest for the most agents on the longest line: 1000 agents, 10^6 cells.
+  std::string text = fmt::format("[area]\nwidth = {}\nheight = 1\n", max_cells);
+  const long per = max_cells / max_agents;
+  for (long a = 0; a < max_agents; ++a)
+    text += fmt::format("[[agent]]\nsubarea = [{}, 0, {}, 0]\n", a * per, (a + 1) * per - 1);
+  const World world(config::parse_scenario(text, "longest.toml"));
+  const std::uint64_t exact = 2 * std::uint64_t{max_agents - 1} * std::uint64_t{max_cells - 1};
+  EXPECT_EQ(world.deadlock_timeout(), exact);
+  EXPECT_LE(exact, std::numeric_limits<decltype(AgentState::waited)>::max());
+  EXPECT_LE(exact, std::numeric_limits<decltype(Monitors::waited)::value_type>::max());
+  EXPECT_LE(exact, std::numeric_limits<decltype(Monitors::w_steady)::value_type>::max());
 }
 
 }  // namespace
