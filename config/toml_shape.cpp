@@ -63,6 +63,15 @@ class Shape {
         if (!multi) return;  // toml++ reports the unterminated string.
       }
       if (c == '\\' && quote == '"') {
+        // After a backslash in a multi-line string toml++ asks whether what follows is
+        // whitespace, and reaches undefined behaviour on some non-ASCII characters.
+        std::size_t next = i_ + 1;
+        while (multi && next < text_.size() &&
+               std::string_view(" \t\r\n").find(text_[next]) != std::string_view::npos)
+          ++next;
+        if (multi && next < text_.size() && static_cast<unsigned char>(text_[next]) >= 0x80)
+          throw ScenarioError(origin_, line_,
+                              "a non-ASCII character after a backslash in a multi-line string");
         if (i_ + 1 < text_.size() && text_[i_ + 1] == '\n') ++line_;
         i_ += 2;
         continue;

@@ -15,7 +15,8 @@ inline constexpr std::size_t max_file_bytes = std::size_t{16} << 20;
 inline constexpr int max_toml_nesting = 32;
 
 /// Throws ScenarioError ("ORIGIN:LINE: ...") for a file too large, nested too deep, a dotted
-/// key of too many parts, or a non-ASCII character outside a string or a comment.
+/// key of too many parts, a non-ASCII character outside a string or a comment, or one after
+/// a backslash in a multi-line basic string (what toml++ 3.3 cannot read safely).
 void check_toml_shape(std::string_view text, const std::string& origin);
 
 }  // namespace sortcheck::config

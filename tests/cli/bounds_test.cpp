@@ -139,6 +139,8 @@ TEST(Loader, RefusesWhatTomlPlusPlusCannotTakeBeforeItReadsIt) {
   expect_refused("cyrillic.toml", "x = 1\xD0\xA2\n",
                  "cyrillic.toml:1: a non-ASCII character outside a string or a comment");
   expect_refused("big.toml", std::string(17 << 20, '#'), "files of at most");
+  expect_refused("backslash.toml", "name = \"\"\"a\\\n  \xD0\xA2\"\"\"\n",
+                 "backslash.toml:1: a non-ASCII character after a backslash");
   // Non-ASCII where TOML allows it is read as before.
   expect_refused("in-string.toml", "name = \"\xD0\xA2\" # \xD0\xA2\n", "needs 'area'");
 }
