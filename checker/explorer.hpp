@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "checker/bounds.hpp"
+#include "checker/checkpoint.hpp"
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
@@ -28,7 +30,7 @@ namespace sortcheck::checker {
 
 namespace detail {
 
-using Clock = std::chrono::steady_clock;
+using checker::Clock;
 
 /// Prints "states, states/s, depth, frontier, memory" about once a second, as SPIN and TLC
 /// do, and says when the search gives way to the termination analysis.
@@ -82,6 +84,33 @@ class Frontier {
   [[nodiscard]] std::size_t size() const {
     return order_ == SearchOrder::Dfs ? stack_.size() : pushed_ - head_;
   }
+  /// The frontier as a checkpoint keeps it.
+  void save(CheckpointWriter& w) const {
+    w.number(head_);
+    w.number(pushed_);
+    w.number(level_);
+    for (const auto* list : {&levels_, &stack_}) {
+      w.number(list->size());
+      for (const auto& [id, depth] : *list) {
+        w.number(id);
+        w.number(depth);
+      }
+    }
+  }
+  /// Restores what save() wrote, for a store of `states` states.
+  void restore(CheckpointReader& r, std::uint64_t states) {
+    head_ = static_cast<StateId>(r.number_below(states + 1));
+    pushed_ = static_cast<StateId>(r.number_below(states + 1));
+    level_ = r.number();
+    for (auto* list : {&levels_, &stack_}) {
+      list->resize(r.number_below(states + 1));
+      for (auto& [id, depth] : *list) {
+        id = static_cast<StateId>(r.number_below(states));
+        depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+      }
+    }
+    if (head_ > pushed_ || (!levels_.empty() && level_ >= levels_.size())) r.fail();
+  }
   std::pair<StateId, std::uint32_t> pop() {
     if (order_ == SearchOrder::Dfs) {
       auto top = stack_.back();
@@ -121,7 +150,7 @@ void fill_final_stats(Stats& stats, const Store& store, Clock::time_point start)
 /// The memory the termination analysis may take: what is left under `--memory-limit`.
 [[nodiscard]] inline std::size_t termination_budget(const CheckOptions& options) {
   if (options.memory_limit_mb == 0) return SIZE_MAX;
-  const std::size_t limit = options.memory_limit_mb * 1024 * 1024, used = current_rss_bytes();
+  const std::size_t limit = mib_to_bytes(options.memory_limit_mb), used = current_rss_bytes();
   return used < limit ? limit - used : 0;
 }
 
@@ -257,16 +286,20 @@ void report_termination(CheckResult& result, const Store& store, const Terminati
 /// pass the limit) or `Violated` (with the counterexample in `result`), or nothing when
 /// termination holds.
 template <class Store>
-[[nodiscard]] std::optional<Verdict> judge_termination(CheckResult& result, const Store& store,
-                                                       std::span<const Edge> edges,
-                                                       std::span<const StateId> ends,
-                                                       const CheckOptions& options,
-                                                       const Progress& progress,
-                                                       std::string_view name) {
+[[nodiscard]] std::optional<Verdict> judge_termination(
+    CheckResult& result, const Store& store, std::span<const Edge> edges,
+    std::span<const StateId> ends, const CheckOptions& options, Clock::time_point start,
+    const Progress& progress, std::string_view name) {
   progress.termination(store.size(), edges.size());
-  const auto outcome = check_termination(store.size(), edges, ends, termination_budget(options));
-  if (outcome.out_of_memory) {
-    result.incomplete_reason = "memory-limit";
+  Bounds bounds(options, start);
+  Bound bound = Bound::None;
+  const auto outcome =
+      check_termination(store.size(), edges, ends, termination_budget(options), [&] {
+        bound = bounds.passed();
+        return bound != Bound::None;
+      });
+  if (outcome.out_of_memory || outcome.stopped) {
+    result.incomplete_reason = outcome.stopped ? bound_name(bound) : "memory-limit";
     return Verdict::Incomplete;
   }
   if (outcome.violation) {
@@ -288,7 +321,8 @@ template <StorableSystem M>
 [[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
                                                          std::span<const Property<M>> properties,
                                                          const CheckOptions& options = {}) {
-  if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr)
+  if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr &&
+      options.checkpoint.empty() && options.resume.empty())
     return detail::explore_parallel(model, properties, options);
   using State = typename M::State;
   const auto start = detail::Clock::now();
@@ -309,7 +343,7 @@ template <StorableSystem M>
   // property or a drawing asks for it: the plain safety search keeps no edges.
   std::vector<Edge> edges;
   std::vector<StateId> ends;
-  const bool keep_edges = terminates != nullptr || options.graph != nullptr;
+  bool keep_edges = terminates != nullptr || options.graph != nullptr;
   // Partial-order reduction: the properties say what they read; the model says whether it
   // can keep that invisible.
   std::uint32_t reads = 0;
@@ -333,6 +367,8 @@ template <StorableSystem M>
     if (first_end != no_state) result.end_path = full_path(detail::path_to(store, first_end));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
     detail::fill_final_stats(result.stats, store, start);
+    // The state past the bound was stored, never examined: it does not count.
+    if (result.incomplete_reason == "max-states") result.stats.states = options.max_states;
     return result;
   };
   auto violated = [&](const Property<M>& p, StateId id) {
@@ -351,41 +387,110 @@ template <StorableSystem M>
     result.incomplete_reason = "max-states";
     return true;
   };
-  auto out_of_bounds = [&](std::uint64_t expanded, std::uint32_t depth) {
+  Bounds bounds(options, start);
+  auto out_of_bounds = [&](std::uint32_t depth) {
     const auto now = detail::Clock::now();  // Every expansion: one can be slow at scale.
     progress.maybe_print(now, store.size(), depth, frontier.size());
-    if (options.time_limit_seconds > 0 &&
-        std::chrono::duration<double>(now - start).count() >= options.time_limit_seconds) {
-      result.incomplete_reason = "time-limit";
-      return true;
-    }
-    if (options.memory_limit_mb != 0 && expanded % 1024 == 0 &&
-        current_rss_bytes() >= options.memory_limit_mb * 1024 * 1024) {
-      result.incomplete_reason = "memory-limit";
-      return true;
-    }
-    return false;
+    if (const Bound b = bounds.passed(now); b != Bound::None)
+      result.incomplete_reason = bound_name(b);
+    return !result.incomplete_reason.empty();
   };
 
-  std::vector<State> initial;
-  model.init_states(initial);
-  for (std::uint32_t i = 0; i < initial.size(); ++i) {
-    store.encode(initial[i], bytes);
-    const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
-    if (!fresh) continue;
-    if (over_max_states()) return finish(Verdict::Incomplete);
-    if (model.is_valid_end(initial[i])) {
-      if (first_end == no_state) first_end = id;
-      if (terminates != nullptr) ends.push_back(id);
+  std::uint32_t expanding_depth = 0;
+  StateId next_level_first = 0;
+  // A checkpoint (checker/checkpoint.hpp): the store in id order with parents, the frontier,
+  // the ends and edges so far, the counters. Written only between two expansions.
+  auto save = [&] {
+    CheckpointWriter w(options.checkpoint, options.fingerprint);
+    std::vector<std::uint8_t> held;
+    w.number(store.size());
+    for (StateId v = 0; v < store.size(); ++v) {
+      const Parent p = store.parent(v);
+      w.number(p.parent == no_state ? 0 : std::uint64_t{p.parent} + 1);
+      w.number(p.action);
+      store.read(v, held);
+      w.bytes(held);
     }
-    if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
-    frontier.push(id, 0);
+    frontier.save(w);
+    w.number(first_end == no_state ? 0 : std::uint64_t{first_end} + 1);
+    w.number(ends.size());
+    for (const StateId e : ends) w.number(e);
+    w.number(edges.size());
+    for (const Edge& e : edges) {
+      w.number(e.from);
+      w.number(e.to);
+      w.number(e.action);
+    }
+    for (const std::uint64_t v :
+         {std::uint64_t{result.stats.transitions}, std::uint64_t{result.stats.depth},
+          result.stats.expanded, result.stats.reduced_expanded, std::uint64_t{expanding_depth},
+          std::uint64_t{next_level_first}})
+      w.number(v);
+    w.commit();
+  };
+  auto last_save = start;
+  if (!options.resume.empty()) {
+    CheckpointReader r(options.resume, options.fingerprint);
+    const std::uint64_t n = r.number_below(no_state);
+    std::vector<std::uint8_t> held;
+    for (std::uint64_t v = 0; v < n; ++v) {
+      const std::uint64_t parent = r.number_below(v + 1);  // Parents come first.
+      const auto action = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+      r.bytes(held);
+      // The store splits a state as `encode` leaves it: decoded and encoded again.
+      decode_state(model, held, s);
+      store.encode(s, bytes);
+      if (bytes != held) r.fail();
+      const auto [id, fresh] = store.insert(
+          bytes, Parent{parent == 0 ? no_state : static_cast<StateId>(parent - 1), action});
+      if (!fresh || id != v) r.fail();
+    }
+    frontier.restore(r, n);
+    const std::uint64_t end = r.number_below(n + 1);
+    first_end = end == 0 ? no_state : static_cast<StateId>(end - 1);
+    ends.resize(r.number_below(n + 1));
+    for (StateId& e : ends) e = static_cast<StateId>(r.number_below(n));
+    edges.resize(r.number_below(std::uint64_t{1} << 40));
+    for (Edge& e : edges)
+      e = {static_cast<StateId>(r.number_below(n)), static_cast<StateId>(r.number_below(n)),
+           static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32))};
+    result.stats.transitions = r.number();
+    result.stats.depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+    result.stats.expanded = r.number();
+    result.stats.reduced_expanded = r.number();
+    expanding_depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
+    next_level_first = static_cast<StateId>(r.number_below(n + 1));
+    r.end();
+  } else {
+    std::vector<State> initial;
+    model.init_states(initial);
+    for (std::uint32_t i = 0; i < initial.size(); ++i) {
+      store.encode(initial[i], bytes);
+      const auto [id, fresh] = store.insert(bytes, Parent{no_state, i});
+      if (!fresh) continue;
+      if (over_max_states()) return finish(Verdict::Incomplete);
+      if (model.is_valid_end(initial[i])) {
+        if (first_end == no_state) first_end = id;
+        if (terminates != nullptr) ends.push_back(id);
+      }
+      if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
+      frontier.push(id, 0);
+    }
+    next_level_first = static_cast<StateId>(store.size());
   }
 
-  std::uint64_t expanded = 0;
-  std::uint32_t expanding_depth = 0;
-  StateId next_level_first = static_cast<StateId>(store.size());
   while (!frontier.empty()) {
+    // Bounds and checkpoints between two expansions, where the search can go on from.
+    if (out_of_bounds(expanding_depth)) {
+      if (!options.checkpoint.empty()) save();
+      return finish(Verdict::Incomplete);
+    }
+    if (!options.checkpoint.empty() &&
+        std::chrono::duration<double>(detail::Clock::now() - last_save).count() >=
+            options.checkpoint_seconds) {
+      save();
+      last_save = detail::Clock::now();
+    }
     // Variables, not structured bindings: the lambdas below capture them (clang before 16
     // rejects captured bindings).
     const auto entry = frontier.pop();
@@ -396,7 +501,6 @@ template <StorableSystem M>
       next_level_first = static_cast<StateId>(store.size());
     }
     result.stats.depth = std::max(result.stats.depth, depth);
-    if (out_of_bounds(++expanded, depth)) return finish(Verdict::Incomplete);
     store.read(id, current_bytes);
     decode_state(model, current_bytes, s);
     bool terminal = true;
@@ -423,8 +527,15 @@ template <StorableSystem M>
     };
     auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
     auto record = [&](StateId from, StateId to, std::uint32_t code) {
-      if (to == from) return;
-      if (keep_edges) edges.push_back({from, to, code});
+      if (to == from || !keep_edges) return;
+      // A drawing past its size is not drawn: unless termination needs them, edges go.
+      if (terminates == nullptr && options.graph->max_states != 0 &&
+          store.size() > options.graph->max_states) {
+        keep_edges = false;
+        edges = {};
+        return;
+      }
+      edges.push_back({from, to, code});
     };
     ++result.stats.expanded;
     const bool kept = detail::expand_state(
@@ -441,7 +552,7 @@ template <StorableSystem M>
       if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
-    if (const auto verdict = detail::judge_termination(result, store, edges, ends, options,
+    if (const auto verdict = detail::judge_termination(result, store, edges, ends, options, start,
                                                        progress, terminates->name))
       return finish(*verdict);
   }

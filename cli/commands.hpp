@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/files.hpp"
 #include "config/run_config.hpp"
 #include "model/strategies/strategy_set.hpp"
 
@@ -19,18 +20,18 @@ enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_in
 /// Bad usage or a setting that cannot be used: reported with exit 2.
 using UsageError = config::ConfigError;
 
-// ---- shared by the commands; each throws UsageError ----
-[[nodiscard]] std::string read_file(const std::string& path);
-void write_file(const std::string& path, const std::string& text);
-
 struct CheckRequest {
   std::string scenario;
   /// Strategy ("all": one table comparing every set), semantics, readings, properties,
   /// bounds. One worker thread by default: on a 2-core machine the parallel search does not
   /// yet pay (docs/cli-extensions.md).
   config::RunSettings run;
-  std::string reduce;      ///< none|por; "" = por where it preserves every selected property.
-  bool audit = false;      ///< Also run unreduced and compare verdicts.
+  std::string reduce;  ///< none|por; "" = por where it preserves every selected property.
+  bool audit = false;  ///< Also run unreduced and compare verdicts.
+  /// Save the search here periodically and when a bound or an interrupt stops it; go on
+  /// from `resume_file` (docs/cli-extensions.md "Checkpoints"). One thread.
+  std::string checkpoint_file, resume_file;
+  double checkpoint_seconds = 60;
   std::string trace_file;  ///< "" = stdout.
   std::string trace_json_file;
   std::string graph_file;  ///< "" = none; else the explored graph as DOT (small spaces).
