@@ -8,7 +8,6 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
-#include <ranges>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -308,7 +307,19 @@ model::Scenario FamilyScenarios::operator[](std::uint64_t index) const {
           const auto keeps = [&](std::uint64_t first) {
             return *choose(free_ - first, m) >= *all - rank;
           };
-          at = *std::ranges::partition_point(std::views::iota(lo + 1, free_ - m + 1), keeps) - 1;
+          // partition_point over [lo + 1, free_ - m + 1), by hand: clang 14 cannot use
+          // libstdc++ 12's views::iota with the ranges algorithms.
+          std::uint64_t first = lo + 1;
+          for (std::uint64_t count = free_ - m + 1 - first; count > 0;) {
+            const std::uint64_t half = count / 2;
+            if (keeps(first + half)) {
+              first += half + 1;
+              count -= half + 1;
+            } else {
+              count = half;
+            }
+          }
+          at = first - 1;
           rank -= *all - *choose(free_ - at, m);
         } else {
           for (auto skip = choose(free_ - 1 - at, m - 1); skip && *skip <= rank;
