@@ -8,7 +8,6 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
-#include <ranges>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -308,7 +307,17 @@ model::Scenario FamilyScenarios::operator[](std::uint64_t index) const {
           const auto keeps = [&](std::uint64_t first) {
             return *choose(free_ - first, m) >= *all - rank;
           };
-          at = *std::ranges::partition_point(std::views::iota(lo + 1, free_ - m + 1), keeps) - 1;
+          // The first c in (lo, F - m] that keeps not (by hand: clang 14 cannot take
+          // libstdc++ 12's iota_view into partition_point).
+          std::uint64_t first = lo + 1, last = free_ - m + 1;
+          while (first < last) {
+            const std::uint64_t mid = first + (last - first) / 2;
+            if (keeps(mid))
+              first = mid + 1;
+            else
+              last = mid;
+          }
+          at = first - 1;
           rank -= *all - *choose(free_ - at, m);
         } else {
           for (auto skip = choose(free_ - 1 - at, m - 1); skip && *skip <= rank;
