@@ -17,6 +17,9 @@ packages=(
   jq                   # scripts/update-pins.sh and findings-table.sh read the JSON summaries
   chromium             # tests/cli/html_view_test.py renders the HTML viewer headless
   graphviz             # renders --graph output (dot -Tsvg), tested
+  clang-14             # the second compiler CI builds with, and the fuzzers' (scripts/fuzz.sh)
+  libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang
+  llvm-14              # llvm-symbolizer, for the fuzzers' stack traces
 )
 
 missing=()
