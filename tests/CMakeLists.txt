@@ -3,6 +3,8 @@ include(GoogleTest)
 
 # Where the examples live, for tests that load them.
 set(SORTCHECK_EXAMPLES_DIR ${PROJECT_SOURCE_DIR}/examples)
+# Inputs several test folders share.
+set(SORTCHECK_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/tests/data)
 
 add_subdirectory(checker)
 add_subdirectory(model)

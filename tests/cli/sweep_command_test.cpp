@@ -562,25 +562,7 @@ struct Measured {
 /// The 305 M family: 10x10, four agents, four objects each needing 1 to 3 of them, checked
 /// under every strategy set for safety, deadlock and stuck (12 cells).
 [[nodiscard]] std::string ten_by_ten() {
-  const auto file = temp_dir() / "quadrants-10x10.toml";
-  write_text(file, R"(name = "quadrants-10x10"
-[area]
-width = 10
-height = 10
-[[agent]]
-subarea = [0, 0, 4, 4]
-[[agent]]
-subarea = [5, 0, 9, 4]
-[[agent]]
-subarea = [0, 5, 4, 9]
-[[agent]]
-subarea = [5, 5, 9, 9]
-[family]
-objects = [4]
-agents_needed = [1, 3]
-to = [0, 9]
-)");
-  return file.string();
+  return std::string(SORTCHECK_TEST_DATA_DIR) + "/quadrants-10x10.toml";
 }
 
 /// Listed, the family would take tens of gigabytes (before it was lazy, it died of

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -154,25 +155,12 @@ TEST(FamilyScenarios, FamiliesOfEveryShapeAreTheEagerList) {
   }
 }
 
-/// 10x10, four agents, every placement of four objects each needing 1 to 3 of them.
+/// tests/data/quadrants-10x10.toml: the 305 M family.
 [[nodiscard]] std::string ten_by_ten() {
-  return R"(name = "quadrants-10x10"
-[area]
-width = 10
-height = 10
-[[agent]]
-subarea = [0, 0, 4, 4]
-[[agent]]
-subarea = [5, 0, 9, 4]
-[[agent]]
-subarea = [0, 5, 4, 9]
-[[agent]]
-subarea = [5, 5, 9, 9]
-[family]
-objects = [4]
-agents_needed = [1, 3]
-to = [0, 9]
-)";
+  std::ifstream in(std::string(SORTCHECK_TEST_DATA_DIR) + "/quadrants-10x10.toml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 TEST(FamilyScenarios, A305MillionFamilyIsCountedAndReachedByIndex) {
