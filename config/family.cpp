@@ -307,17 +307,15 @@ model::Scenario FamilyScenarios::operator[](std::uint64_t index) const {
           const auto keeps = [&](std::uint64_t first) {
             return *choose(free_ - first, m) >= *all - rank;
           };
-          // partition_point over [lo + 1, free_ - m + 1), by hand: clang 14 cannot use
-          // libstdc++ 12's views::iota with the ranges algorithms.
-          std::uint64_t first = lo + 1;
-          for (std::uint64_t count = free_ - m + 1 - first; count > 0;) {
-            const std::uint64_t half = count / 2;
-            if (keeps(first + half)) {
-              first += half + 1;
-              count -= half + 1;
-            } else {
-              count = half;
-            }
+          // The first c in (lo, F - m] that keeps not (by hand: clang 14 cannot take
+          // libstdc++ 12's iota_view into partition_point).
+          std::uint64_t first = lo + 1, last = free_ - m + 1;
+          while (first < last) {
+            const std::uint64_t mid = first + (last - first) / 2;
+            if (keeps(mid))
+              first = mid + 1;
+            else
+              last = mid;
           }
           at = first - 1;
           rank -= *all - *choose(free_ - at, m);
