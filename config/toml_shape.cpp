@@ -18,7 +18,12 @@ class Shape {
     while (i_ < text_.size()) {
       const char c = text_[i_];
       if (c == '"' || c == '\'') {
+        // TOML opens a string only where a key or a value begins; elsewhere (`a = 2"x`) toml++
+        // reads on as a bare value and asks of each character whether it is whitespace.
+        if (std::string_view("\n=[,{.").find(last_) == std::string_view::npos)
+          throw ScenarioError(origin_, line_, "a quote where no key or value begins");
         skip_string(c);
+        last_ = c;
         continue;
       }
       if (c == '#') {
@@ -42,6 +47,7 @@ class Shape {
       // undefined behaviour on some (`x = 1` followed by a Cyrillic letter).
       if (static_cast<unsigned char>(c) >= 0x80)
         throw ScenarioError(origin_, line_, "a non-ASCII character outside a string or a comment");
+      if (c != ' ' && c != '\t' && c != '\r') last_ = c;
       ++i_;
     }
   }
@@ -59,8 +65,8 @@ class Shape {
     while (i_ < text_.size()) {
       const char c = text_[i_];
       if (c == '\n') {
-        ++line_;
         if (!multi) return;  // toml++ reports the unterminated string.
+        ++line_;
       }
       if (c == '\\' && quote == '"') {
         // After a backslash in a multi-line string toml++ asks whether what follows is
@@ -92,6 +98,7 @@ class Shape {
   long line_ = 1;
   int depth_ = 0;
   int dots_ = 0;
+  char last_ = '\n';  // The last byte outside strings but blanks: whether a string may open.
 };
 
 }  // namespace

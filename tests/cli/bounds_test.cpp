@@ -141,8 +141,16 @@ TEST(Loader, RefusesWhatTomlPlusPlusCannotTakeBeforeItReadsIt) {
   expect_refused("big.toml", std::string(17 << 20, '#'), "files of at most");
   expect_refused("backslash.toml", "name = \"\"\"a\\\n  \xD0\xA2\"\"\"\n",
                  "backslash.toml:1: a non-ASCII character after a backslash");
-  // Non-ASCII where TOML allows it is read as before.
+  // A quote inside a bare value opens no string: toml++ reads on and asks about the `§`.
+  expect_refused("quote-in-value.toml", "a=2\"\xC2\xA7\n",
+                 "quote-in-value.toml:1: a quote where no key or value begins");
+  expect_refused("quote-in-key.toml", "\n\nh'\xD2\x90' = 1\n", "quote-in-key.toml:3: a quote where");
+  // Non-ASCII where TOML allows it is read as before, and quotes wherever keys and values begin.
   expect_refused("in-string.toml", "name = \"\xD0\xA2\" # \xD0\xA2\n", "needs 'area'");
+  expect_refused("quotes.toml",
+                 "\"name\" = 'a'\nx . \"y\" = [\"a\", 'b', \"\"\"c\"\"\"]\n"
+                 "z = { \"k\" = \"v\", 'l' = '''w''' }\n[\"t\".'u']\n",
+                 "quotes.toml:4: unknown key 't'");
 }
 
 TEST(Loader, ADeepTableInsideATraceIsRefusedToo) {

@@ -1,7 +1,6 @@
 /// libFuzzer target: the family loaders, config::load_family on the input written to a file
 /// (and family_size on what it loads) and config::parse_random_family on the input as text.
 /// A ScenarioError or ConfigError is a rejection; any other exception escapes and crashes.
-/// Skips the known toml++ bugs (known_toml_bugs.hpp).
 
 #include <cstddef>
 #include <cstdint>
@@ -11,11 +10,9 @@
 #include "config/run_config.hpp"
 #include "config/scenario_file.hpp"
 #include "tests/fuzz/input_file.hpp"
-#include "tests/fuzz/known_toml_bugs.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  if (sortcheck::fuzz::hits_known_toml_bug(text)) return -1;  // Not kept in the corpus.
   using namespace sortcheck::config;
   try {
     const Family f = load_family(sortcheck::fuzz::input_file(data, size, ".toml"));

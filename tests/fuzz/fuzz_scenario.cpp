@@ -1,6 +1,6 @@
 /// libFuzzer target: config::parse_scenario on the input as TOML text, as a scenario and as
 /// a family's layout. A ScenarioError or ConfigError is a rejection; any other exception
-/// escapes and crashes, as a finding. Skips the known toml++ bugs (known_toml_bugs.hpp).
+/// escapes and crashes, as a finding.
 
 #include <cstddef>
 #include <cstdint>
@@ -8,11 +8,9 @@
 
 #include "config/run_config.hpp"
 #include "config/scenario_file.hpp"
-#include "tests/fuzz/known_toml_bugs.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  if (sortcheck::fuzz::hits_known_toml_bug(text)) return -1;  // Not kept in the corpus.
   using namespace sortcheck::config;
   for (const bool family : {false, true}) {
     try {
