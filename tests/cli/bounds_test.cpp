@@ -73,6 +73,41 @@ TEST(Bounds, MaxStatesExploresExactlyThatMany) {
   }
 }
 
+TEST(Counters, TheDetectionLineGivesOneVerdictAtThirtyAndFortyThousandCells) {
+  // Two agents halving a W x 1 line find objects (n = 2) at once; detection's timeout
+  // 2(N-1)MTT passes 65,535 at W = 40000. A 16-bit wait counter wrapped there and made
+  // `termination` find a cycle at depth 65,538: a wrong verdict.
+  for (const int width : {30'000, 40'000}) {
+    const int half = width / 2;
+    const auto file = temp_dir() / fmt::format("detection-line-{}.toml", width);
+    write_text(file, fmt::format(R"(name = "detection-line"
+[area]
+width = {0}
+height = 1
+[[agent]]
+subarea = [0, 0, {1}, 0]
+[[agent]]
+subarea = [{2}, 0, {3}, 0]
+[[object]]
+at = [1, 0]
+to = [0, 0]
+agents = 2
+[[object]]
+at = [{4}, 0]
+to = [0, 0]
+agents = 2
+)",
+                                 width, half - 1, half, width - 1, half + 1));
+    const auto r = run({"check", file.string(), "--strategy", "detection", "--property",
+                        "termination", "--json", "--quiet"});
+    ASSERT_EQ(r.exit, 0) << width << ": " << r.err;
+    const auto j = summary_of(r.out);
+    EXPECT_EQ(j["result"], "holds") << width;
+    // One run: the sweep to the object, the timeout, and the resolution, a state a step.
+    EXPECT_EQ(j["states"], width * 9 / 2 + 9) << width;
+  }
+}
+
 TEST(Bounds, ATimeLimitCoversTheWholeCommandNotJustTheSearch) {
   // A million-cell line: the search is quick, its shortest finishing run a million steps.
   const auto line = temp_dir() / "million-line.toml";
