@@ -10,6 +10,7 @@ sortcheck_library(cli
   msc.cpp
   html_view.cpp
   api.cpp
+  check_command.cpp
 )
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
 # Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file
@@ -20,7 +21,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 target_link_libraries(sortcheck_cli PUBLIC
   sortcheck_config sortcheck_properties sortcheck_model sortcheck_checker
-  fmt::fmt nlohmann_json::nlohmann_json Boost::headers)
+  fmt::fmt nlohmann_json::nlohmann_json Boost::headers CLI11::CLI11)
 
 add_executable(sortcheck main.cpp)
 target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)

@@ -247,7 +247,8 @@ struct Loaded {
   options.progress = req.progress ? stderr : nullptr;
   options.graph = req.graph_file.empty() ? nullptr : &graph;
   options.reduce = o.reduction.name == "por";
-  o.result = checker::explore(m, c.properties(), options);
+  o.result = req.explorer ? req.explorer(m, c.properties(), options)
+                         : checker::explore(m, c.properties(), options);
   const auto& result = o.result;
   if (req.audit) audit(m, c, options, result, o.reduction, err);
 

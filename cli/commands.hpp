@@ -2,12 +2,14 @@
 /// The `check` and `replay` commands (cli.md). Each returns the process exit status.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "checker/options.hpp"
 #include "cli/files.hpp"
 #include "config/run_config.hpp"
 #include "model/strategies/strategy_set.hpp"
@@ -19,6 +21,12 @@ enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_in
 
 /// Bad usage or a setting that cannot be used: reported with exit 2.
 using UsageError = config::ConfigError;
+
+/// The search `check` runs on a built model: `checker::explore` unless the caller gives
+/// another (the distributed search of `sortcheck-mpi`).
+using Explorer = std::function<checker::CheckResult(
+    const model::ObjectSortingModel&, std::span<const properties::Property>,
+    const checker::CheckOptions&)>;
 
 struct CheckRequest {
   std::string scenario;
@@ -40,6 +48,7 @@ struct CheckRequest {
   bool json = false;
   bool witness = false;  ///< On holds, print a shortest run that finishes the task.
   bool progress = true;
+  Explorer explorer;  ///< Empty: `checker::explore`.
 };
 
 [[nodiscard]] int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err);

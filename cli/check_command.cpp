@@ -1,0 +1,102 @@
+#include "cli/check_command.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "config/family.hpp"
+#include "model/strategies/registry.hpp"
+
+namespace sortcheck::cli {
+
+CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
+  auto* check =
+      app.add_subcommand("check", "explore a scenario's reachable states and check properties");
+  check->add_option("scenario", req.scenario, "scenario file (TOML)")->required();
+  std::vector<std::string> strategy_choices{"all"};
+  for (const auto& s : model::AllStrategySets::tables) strategy_choices.emplace_back(s.name);
+  check
+      ->add_option(
+          "--strategy", req.run.strategy,
+          "strategy set: " + model::strategy_names() + ", or all (one table comparing every set)")
+      ->check(CLI::IsMember(strategy_choices))
+      ->capture_default_str();
+  check->add_option("--semantics", req.run.semantics, "sync|async")
+      ->check(CLI::IsMember({"sync", "async"}))
+      ->capture_default_str();
+  check
+      ->add_option("--latency", req.run.latency,
+                   "sync only: messages arrive 1..D time units after sending")
+      ->check(CLI::Range(1, 255))
+      ->capture_default_str();
+  check
+      ->add_option("--detection", req.run.detection,
+                   "--strategy detection only: timeout (2(N-1)MTT) or probe (is-blocked)")
+      ->check(CLI::IsMember({"timeout", "probe"}))
+      ->capture_default_str();
+  check
+      ->add_option("--variant", req.run.variants,
+                   "KEY=VALUE, repeatable: a reading of an open rule of the paper, over the "
+                   "scenario's [variants] ('sortcheck variants' lists them)")
+      ->take_all()
+      ->allow_extra_args(false);
+  check
+      ->add_option(
+          "--property", req.run.properties,
+          "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
+      ->capture_default_str();
+  check->add_option("--search", req.run.search, "bfs|dfs (bfs gives shortest counterexamples)")
+      ->check(CLI::IsMember({"bfs", "dfs"}))
+      ->capture_default_str();
+  check->add_option("--threads", req.run.threads, "worker threads (0 = all cores)")
+      ->capture_default_str();
+  check
+      ->add_option("--reduce", req.reduce,
+                   "async only: none, or por (partial-order reduction; the default wherever "
+                   "every selected property is preserved)")
+      ->check(CLI::IsMember({"none", "por"}));
+  check->add_flag("--audit", req.audit,
+                  "also run the unreduced search and compare verdicts (exit 1 if they differ)");
+  check->add_option("--max-states", req.run.max_states, "stop after this many states: incomplete")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  check->add_option("--time-limit", req.run.time_limit, "stop after this many seconds: incomplete")
+      ->check(CLI::Range(0.001, config::max_time_limit));
+  check
+      ->add_option("--memory-limit", req.run.memory_limit_mb,
+                   "stop at this resident memory (MB): incomplete")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
+  check
+      ->add_option("--inbox-capacity", req.run.inbox_capacity,
+                   "messages in flight to one agent (default: scenario's)")
+      ->check(CLI::Range(1, 1'000'000));
+  check->add_option("--trace", req.trace_file,
+                    "write the readable counterexample here (default stdout)");
+  check->add_option("--trace-json", req.trace_json_file,
+                    "write the counterexample as JSON for replay");
+  check->add_option("--graph", req.graph_file,
+                    "write the explored state graph as Graphviz DOT (up to 5000 states)");
+  check->add_option("--msc", req.msc_file,
+                    "write the counterexample (else a shortest finishing run) as a "
+                    "message-sequence chart, SVG");
+  check->add_option("--html", req.html_file,
+                    "write the counterexample (else a shortest finishing run) as a self-contained "
+                    "HTML viewer: the chart and a step slider over the area");
+  check->add_option("--checkpoint", req.checkpoint_file,
+                    "save the search here every --checkpoint-every seconds and when a bound or "
+                    "an interrupt stops it (one thread)");
+  check->add_option("--checkpoint-every", req.checkpoint_seconds, "seconds between checkpoints")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  check
+      ->add_option("--resume", req.resume_file,
+                   "go on from a checkpoint of the same check (same scenario, settings and "
+                   "properties) to its verdict")
+      ->check(CLI::ExistingFile);
+  check->add_flag("--witness", req.witness,
+                  "when the result holds, print a shortest run that finishes the task");
+  check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");
+  check->add_flag("--quiet", quiet, "no progress line on stderr");
+  return check;
+}
+
+}  // namespace sortcheck::cli

@@ -1,0 +1,20 @@
+#pragma once
+/// The `check` subcommand's command line (cli.md), shared by `sortcheck` and the
+/// distributed `sortcheck-mpi`, so that both take the same options.
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.hpp"
+
+namespace sortcheck::cli {
+
+/// The exit statuses, as `--help` prints them.
+inline constexpr const char* exit_status_text =
+    "Exit status: 0 every checked property holds (simulate: no run violated one); 1 a property "
+    "is violated, the trace is printed; 2 bad usage or an invalid file, the message names the "
+    "file and line; 3 a bound stopped the search first (incomplete, never holds).";
+
+/// Adds `check` to `app`, its options filling `req`; `--quiet` sets `quiet`.
+CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet);
+
+}  // namespace sortcheck::cli
