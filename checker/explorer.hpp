@@ -309,6 +309,12 @@ template <class Store>
   return std::nullopt;
 }
 
+/// The approximate searches (checker/approximate_explorer.hpp), for `options.store`.
+template <StorableSystem M>
+[[nodiscard]] CheckResult explore_approximate(const M& model,
+                                              std::span<const Property<M>> properties,
+                                              const CheckOptions& options);
+
 /// The parallel BFS (checker/parallel_explorer.hpp), for `options.threads > 1`.
 template <StorableSystem M>
 [[nodiscard]] CheckResult explore_parallel(const M& model, std::span<const Property<M>> properties,
@@ -321,6 +327,7 @@ template <StorableSystem M>
 [[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
                                                          std::span<const Property<M>> properties,
                                                          const CheckOptions& options = {}) {
+  if (options.store != StoreKind::Exact) return detail::explore_approximate(model, properties, options);
   if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr &&
       options.checkpoint.empty() && options.resume.empty())
     return detail::explore_parallel(model, properties, options);
@@ -561,4 +568,5 @@ template <StorableSystem M>
 
 }  // namespace sortcheck::checker
 
+#include "checker/approximate_explorer.hpp"
 #include "checker/parallel_explorer.hpp"

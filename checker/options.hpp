@@ -12,6 +12,19 @@ namespace sortcheck::checker {
 
 enum class SearchOrder { Bfs, Dfs };
 
+/// The visited set. `Exact` keeps every state; the others keep a hash of each and may miss
+/// states (checker/approximate_store.hpp): their searches never report `Holds`.
+enum class StoreKind { Exact, HashCompaction, Bitstate };
+
+[[nodiscard]] constexpr const char* store_name(StoreKind k) {
+  switch (k) {
+    case StoreKind::Exact: return "exact";
+    case StoreKind::HashCompaction: return "hash-compaction";
+    case StoreKind::Bitstate: return "bitstate";
+  }
+  return "?";
+}
+
 /// An explored state graph (CheckOptions::graph).
 struct Graph {
   std::vector<std::vector<std::uint8_t>> states;  ///< Encoded, by state id.
@@ -54,6 +67,13 @@ struct CheckOptions {
   /// BFS (checker/parallel_explorer.hpp), with the same verdict and, on a complete search,
   /// the same state count. DFS and `graph` always run on one thread.
   unsigned threads = 0;
+  /// An approximate store searches depth first on one thread (checker/approximate_explorer.hpp).
+  StoreKind store = StoreKind::Exact;
+  unsigned bitstate_log2_bits = 30;  ///< Bitstate: 2^K bits (128 MiB at 30).
+  /// Swarm: this many bitstate workers, each a depth-first search with its own seed (hash
+  /// and successor order), run again with new seeds until a violation or a bound.
+  unsigned swarm = 0;
+  std::uint64_t seed = 1;  ///< The approximate searches' seed.
 };
 
 enum class Verdict { Holds, Violated, Incomplete };
@@ -84,6 +104,22 @@ struct Stats {
   }
 };
 
+/// What an approximate search may have missed (CheckResult::approximation).
+struct Approximation {
+  StoreKind store = StoreKind::HashCompaction;
+  unsigned log2_bits = 0;     ///< Bitstate: the bit array's size, 2^K bits.
+  unsigned hash_count = 0;    ///< Bitstate: bits set per state.
+  double fill = 0;            ///< Bitstate: the fraction of bits set (of the last worker's).
+  /// Expected states missed: for hash compaction an upper bound, n(n-1)/2^65; for bitstate
+  /// an estimate from the fill at each insertion. Summed over a swarm's runs.
+  double expected_omitted = 0;
+  /// The probability that any state was missed, at most `expected_omitted` (capped at 1).
+  [[nodiscard]] double omission_probability() const { return expected_omitted < 1 ? expected_omitted : 1; }
+  unsigned swarm = 0;             ///< Workers, for a swarm; 0 otherwise.
+  std::uint64_t swarm_runs = 0;   ///< Searches the workers started.
+  double covered_states = 0;      ///< A swarm: distinct states its runs covered (estimate).
+};
+
 /// The outcome of one exploration. On a violation, `path` holds the index of the initial
 /// state and then one action index per step to the violating state.
 struct CheckResult {
@@ -99,6 +135,8 @@ struct CheckResult {
   std::optional<std::size_t> cycle_start;
   std::string detail;  ///< A sentence on how a whole-graph property failed, if one did.
   Stats stats;
+  /// Set by an approximate search, whose verdict is then never `Holds`.
+  std::optional<Approximation> approximation;
 };
 
 }  // namespace sortcheck::checker

@@ -22,14 +22,20 @@ Report check(const Check& c) {
                                                    .latency = c.latency,
                                                    .properties = c.properties,
                                                    .max_states = c.max_states,
-                                                   .time_limit = c.time_limit_seconds});
+                                                   .time_limit = c.time_limit_seconds,
+                                                   .memory_limit_mb = c.memory_limit_mb,
+                                                   .store = c.store,
+                                                   .bits = c.bits,
+                                                   .swarm = c.swarm,
+                                                   .seed = c.seed});
   const model::ObjectSortingModel m = run.build();
   // No reduction: the verdict is the plain search's.
   const auto result = checker::explore(m, run.properties(), run.search);
   Report r{.verdict = result.verdict,
            .property = result.property,
            .states = result.stats.states,
-           .transitions = result.stats.transitions};
+           .transitions = result.stats.transitions,
+           .approximation = result.approximation};
   const bool violated = result.verdict == Verdict::Violated;
   if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
     std::string why;
@@ -40,7 +46,7 @@ Report check(const Check& c) {
                                   {.scenario_file = c.scenario.name,
                                    .property = result.property,
                                    .property_cite = p != nullptr ? std::string(p->cite) : "",
-                                   .search = "bfs",
+                                   .search = c.store == "exact" ? "bfs" : "dfs",
                                    .cycle_start = result.cycle_start,
                                    .detail = result.detail});
   }

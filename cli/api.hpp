@@ -34,6 +34,13 @@ struct Check {
   std::string properties = "safety,stuck";  ///< As `--property`.
   std::uint64_t max_states = 0;             ///< 0: none. Reaching it is Incomplete.
   double time_limit_seconds = 0;            ///< 0: none.
+  std::uint64_t memory_limit_mb = 0;        ///< 0: none.
+  /// As `--store`, `--bits`, `--swarm`, `--seed` (docs/approximate.md): an approximate
+  /// store never reports Holds; a violation it finds is real.
+  std::string store = "exact";
+  unsigned bits = 0;
+  unsigned swarm = 0;
+  std::uint64_t seed = 1;
 };
 
 /// What it found.
@@ -45,6 +52,8 @@ struct Report {
   std::optional<checker::Path<model::ObjectSortingModel>> run;
   std::string trace;    ///< The readable trace of `run` (cli.md), "" if there is none.
   std::string summary;  ///< One line: verdict, property, states.
+  /// What an approximate store may have missed; unset for the exact one.
+  std::optional<checker::Approximation> approximation;
 };
 
 /// Loads a scenario file (cli.md "Scenario files"). Throws config::ScenarioError.

@@ -92,6 +92,25 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
                    "go on from a checkpoint of the same check (same scenario, settings and "
                    "properties) to its verdict")
       ->check(CLI::ExistingFile);
+  check
+      ->add_option("--store", req.run.store,
+                   "exact, or an approximate visited set that may miss states and so never "
+                   "reports holds: hash-compaction (64-bit hashes) or bitstate (--bits); both "
+                   "search depth first")
+      ->check(CLI::IsMember({"exact", "hash-compaction", "bitstate"}))
+      ->capture_default_str();
+  check
+      ->add_option("--bits", req.run.bits,
+                   "bitstate and swarm: the bit array holds 2^K bits (default 30: 128 MiB)")
+      ->check(CLI::Range(10u, 36u));
+  check
+      ->add_option("--swarm", req.run.swarm,
+                   "W bitstate workers, each with its own seed and successor order, until one "
+                   "finds a violation or --time-limit passes (needs --time-limit)")
+      ->check(CLI::Range(1u, 256u));
+  check->add_option("--seed", req.run.seed, "the approximate searches' seed (hashes, orders)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 62))
+      ->capture_default_str();
   check->add_flag("--witness", req.witness,
                   "when the result holds, print a shortest run that finishes the task");
   check->add_flag("--json", req.json, "print the summary as one JSON object on the last line");

@@ -96,6 +96,18 @@ struct Outcome {
   if (!r.property.empty()) j["rule"] = r.property;
   if (!r.detail.empty()) j["detail"] = r.detail;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
+  if (const auto& a = r.approximation) {
+    j["approximate"] = true;
+    j["store"] = checker::store_name(a->store);
+    j["expected_omitted"] = a->expected_omitted;
+    j["omission_probability"] = a->omission_probability();
+    j["store_bytes"] = st.store_bytes;
+    if (a->store == checker::StoreKind::Bitstate)
+      j["bitstate"] = {{"bits", a->log2_bits}, {"hash_functions", a->hash_count}, {"fill", a->fill}};
+    if (a->swarm > 0)
+      j["swarm"] = {{"workers", a->swarm}, {"runs", a->swarm_runs},
+                    {"covered_states", a->covered_states}};
+  }
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
   const bool detection = c.strategy.handling == model::DeadlockHandling::Detection;
   if (detection) j["detection"] = model::variant_value(c.model.readings, "detection");
@@ -125,8 +137,23 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
                      r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
   if (!r.property.empty()) out << fmt::format("rule: {}\n", r.property);
   if (!r.detail.empty()) out << fmt::format("detail: {}\n", r.detail);
-  if (r.verdict == checker::Verdict::Incomplete)
+  if (r.verdict == checker::Verdict::Incomplete && r.incomplete_reason == "approximate")
+    out << "bound: approximate (the search found nothing, but its store may have missed "
+           "states: no verdict)\n";
+  else if (r.verdict == checker::Verdict::Incomplete)
     out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
+  if (const auto& a = r.approximation) {
+    out << fmt::format("approximate: true\nstore: {}\n", checker::store_name(a->store));
+    if (a->store == checker::StoreKind::Bitstate)
+      out << fmt::format("bitstate: 2^{} bits, {} hash functions, {:.4f} full\n", a->log2_bits,
+                         a->hash_count, a->fill);
+    out << fmt::format("expected_omitted: {:.3g} states (omission probability at most {:.3g})\n",
+                       a->expected_omitted, a->omission_probability());
+    if (a->swarm > 0)
+      out << fmt::format("swarm: {} workers, {} runs, about {:.0f} distinct states covered\n",
+                         a->swarm, a->swarm_runs, a->covered_states);
+    out << fmt::format("store_bytes: {}\n", st.store_bytes);
+  }
   out << fmt::format("checked: {}\n", fmt::join(sel.groups, ","));
   if (!sel.not_checked.empty())
     out << fmt::format("not checked: {}\n", fmt::join(sel.not_checked, ","));
@@ -175,6 +202,19 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
                        checker::verdict_name(reduced.verdict), report.audit_detail);
 }
 
+/// What an approximate search (docs/approximate.md) cannot do besides what configure()
+/// refuses: the outputs and audits that need the exact store.
+void refuse_with_approximate(const CheckRequest& req, const checker::CheckOptions& options) {
+  if (options.store == checker::StoreKind::Exact) return;
+  const std::string mode = options.swarm > 0 ? "--swarm" : "--store " + req.run.store;
+  const auto refuse = [&](bool given, const char* option) {
+    if (given) throw UsageError(fmt::format("{} does not take {}", mode, option));
+  };
+  refuse(!req.checkpoint_file.empty() || !req.resume_file.empty(), "--checkpoint or --resume");
+  refuse(!req.graph_file.empty(), "--graph");
+  refuse(req.audit, "--audit");
+}
+
 /// The scenario file and its text, loaded once for every set a request names.
 struct Loaded {
   std::string text;
@@ -198,6 +238,7 @@ struct Loaded {
     err << fmt::format("note: not checked: {}\n", fmt::join(c.selection.not_checked, ", "));
   checker::CheckOptions options = c.search;
   options.time_origin = origin;
+  refuse_with_approximate(req, options);
   if (!req.checkpoint_file.empty() || !req.resume_file.empty()) {
     if (options.threads > 1)
       err << "note: --checkpoint and --resume run the search on one thread\n";
@@ -284,7 +325,9 @@ struct Loaded {
                            .scenario_text = text,
                            .property = failed != nullptr ? result.property : std::string(),
                            .property_cite = failed != nullptr ? std::string(failed->cite) : "",
-                           .search = req.run.search,
+                           .search = options.store == checker::StoreKind::Exact
+                                         ? req.run.search
+                                         : std::string("dfs"),
                            .cycle_start = result.cycle_start,
                            .detail = result.detail};
   const auto write_trace = [&](const std::string& trace) {

@@ -49,6 +49,7 @@ struct CheckRequest {
   bool witness = false;  ///< On holds, print a shortest run that finishes the task.
   bool progress = true;
   Explorer explorer;  ///< Empty: `checker::explore`.
+
 };
 
 [[nodiscard]] int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err);

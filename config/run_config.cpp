@@ -62,6 +62,50 @@ namespace {
   return r;
 }
 
+/// The approximate store `s` names, into `c.search`: refused where it cannot answer.
+void approximate(const RunSettings& s, RunConfig& c) {
+  using checker::StoreKind;
+  if (s.store != "exact" && s.store != "hash-compaction" && s.store != "bitstate")
+    throw ConfigError(fmt::format(
+        "unknown store '{}' (expected exact|hash-compaction|bitstate)", s.store));
+  if (s.swarm > 256) throw ConfigError("--swarm must be between 1 and 256 workers");
+  if (s.swarm > 0 && s.store == "hash-compaction")
+    throw ConfigError("--swarm runs bitstate workers: it takes --store bitstate or no --store");
+  const StoreKind store = s.swarm > 0 || s.store == "bitstate" ? StoreKind::Bitstate
+                          : s.store == "hash-compaction"        ? StoreKind::HashCompaction
+                                                                : StoreKind::Exact;
+  if (store != StoreKind::Bitstate && s.bits != 0)
+    throw ConfigError("--bits sizes the bitstate store: it takes --store bitstate or --swarm");
+  if (s.bits != 0 && (s.bits < 10 || s.bits > 36))
+    throw ConfigError("--bits must be between 10 and 36");
+  if (store == StoreKind::Exact) return;
+  const std::string mode = s.swarm > 0 ? "--swarm" : "--store " + s.store;
+  const bool termination =
+      std::any_of(c.selection.properties.begin(), c.selection.properties.end(),
+                  [](const auto& p) { return p.expectation == checker::Expectation::Terminates; });
+  if (termination && !c.selection.all)
+    throw ConfigError(mode + " cannot check termination: it needs the whole state graph, "
+                             "which an approximate store does not keep");
+  if (termination) {
+    c.notes.push_back("termination needs the whole state graph: not checked by " + mode);
+    c.selection.drop({"termination"});
+  }
+  if (s.swarm > 0 && s.time_limit == 0)
+    throw ConfigError("--swarm runs until a violation or --time-limit: give --time-limit");
+  c.search.store = store;
+  c.search.bitstate_log2_bits = s.bits != 0 ? s.bits : 30;
+  c.search.swarm = s.swarm;
+  c.search.seed = s.seed;
+  if (s.swarm == 0) {
+    if (s.search == "bfs") c.notes.push_back(mode + " searches depth first");
+    if (c.search.threads > 1 && s.threads > 1)
+      c.notes.push_back(mode + " runs on one thread; --swarm W runs W workers");
+    c.search.threads = 1;
+  } else {
+    c.search.threads = s.swarm;
+  }
+}
+
 }  // namespace
 
 RunConfig configure(model::Scenario scenario, const RunSettings& s,
@@ -117,6 +161,7 @@ RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, con
               .time_limit_seconds = s.time_limit,
               .memory_limit_mb = s.memory_limit_mb,
               .threads = threads};
+  approximate(s, c);
   return c;
 }
 

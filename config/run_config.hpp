@@ -46,6 +46,13 @@ struct RunSettings {
   double time_limit = 0;  ///< Seconds.
   std::uint64_t memory_limit_mb = 0;
   unsigned threads = 1;  ///< 0 = all cores; DFS runs on one.
+  /// The visited set: exact|hash-compaction|bitstate (docs/approximate.md); `swarm` > 0
+  /// runs that many bitstate workers (and needs a time limit); `bits`: bitstate's array
+  /// holds 2^bits bits (0 = 30); `seed`: the approximate searches' hashes and orders.
+  std::string store = "exact";
+  unsigned bits = 0;
+  unsigned swarm = 0;
+  std::uint64_t seed = 1;
 };
 
 /// A validated run: everything a model, its properties and a search are built from.

@@ -15,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "cli/simulate.hpp"
 #include "model/strategies/base.hpp"
+#include "tests/properties/broken_sets.hpp"
 
 namespace {
 
@@ -86,18 +87,7 @@ TEST(SimulateCommand, ASetsRunsDoNotDependOnWhichOtherSetsRun) {
   EXPECT_EQ(text.substr(text.find('\n') + 1), priority_rows);
 }
 
-// A test-only set: select-partner takes every offer, however many slots are left. The
-// checker must catch it (Lin & Hsu §3, strategy 3: exactly n_i - 1 partners).
-struct TakesEveryOffer : model::Base {
-  static constexpr std::string_view name = "takes-every-offer";
-  static constexpr std::string_view summary = "broken on purpose: accepts every will-help";
-  static model::PartnerChoice select_partners(const model::LocalView&,
-                                              std::span<const model::Offer> offers, int) {
-    std::vector<std::uint16_t> all;
-    for (std::size_t i = 0; i < offers.size(); ++i) all.push_back(static_cast<std::uint16_t>(i));
-    return {{all}, "every offer"};
-  }
-};
+using sortcheck::testing::TakesEveryOffer;
 
 TEST(SimulateCommand, CatchesABrokenSetOnAScenarioTooLargeToExploreAndTheTraceReplays) {
   const std::string family = family_file("thirty-broken.toml", thirty_agents);

@@ -1,0 +1,302 @@
+#pragma once
+/// The approximate searches (`CheckOptions::store` other than `Exact`): a depth-first
+/// search over a visited set of hashes (checker/approximate_store.hpp), and a swarm of
+/// them (`CheckOptions::swarm`, after Holzmann, Joshi and Groce, "Swarm verification").
+///
+/// The visited set may take a new state for one seen before, so part of the space may be
+/// missed: a search that finds nothing ends `Incomplete` with its omission estimate, never
+/// `Holds`. A violation found is real: its path is on the stack, and `check` replays it.
+///
+/// The stack holds, per level, the state's encoding and the successors it found new, each
+/// with its action code; the path to the top is the codes along the stack. Properties are
+/// judged as by the exact search: `Always` on every new state, `AtTerminal` on states with
+/// no successor but themselves. Partial-order reduction keeps a stubborn set only when
+/// every successor is new (the depth-first cycle proviso of checker/explorer.hpp); a state
+/// wrongly taken for seen only makes a set fail it, which expands in full.
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <numeric>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include "checker/approximate_store.hpp"
+#include "checker/explorer.hpp"
+#include "checker/random.hpp"
+
+namespace sortcheck::checker::detail {
+
+/// One level of the depth-first stack.
+struct DfsFrame {
+  std::uint32_t code = 0;            ///< The action that reached this state from the one below.
+  std::vector<std::uint8_t> bytes;   ///< This state's encoding.
+  std::vector<std::uint8_t> pool;    ///< The new successors' encodings, back to back.
+  struct Child {
+    std::uint32_t code, offset, size;
+  };
+  std::vector<Child> children;  ///< The new successors, in the order they are entered.
+  std::size_t next = 0;         ///< The next child to enter.
+};
+
+/// What one approximate depth-first search shares with the others of a swarm.
+struct SwarmShared {
+  std::atomic<bool> stop{false};  ///< A violation or a bound: every worker stops.
+  CoverageBits* coverage = nullptr;
+};
+
+/// One depth-first search over `visited`. `order` (if set) shuffles each state's new
+/// successors before they are entered. Fills `result` (verdict, path, stats).
+template <StorableSystem M, class Visited>
+void approximate_dfs(const M& model, std::span<const Property<M>> properties,
+                     const CheckOptions& options, Visited& visited, Random* order,
+                     SwarmShared* shared, Clock::time_point start, Progress& progress,
+                     CheckResult& result) {
+  using State = typename M::State;
+  std::uint32_t reads = 0;
+  for (const auto& p : properties) reads |= p.reads;
+  bool reduce = false;
+  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
+  result.stats.reduced = reduce;
+  Bounds bounds(options, start);
+  std::vector<DfsFrame> stack;  // Frames above `depth` are kept for their storage.
+  std::size_t height = 0;
+  std::vector<std::pair<StateId, std::uint32_t>> arcs;
+  std::vector<std::uint8_t> bytes;
+  State s;
+
+  const auto path_with = [&](std::uint32_t code) {
+    std::vector<std::uint32_t> path;
+    for (std::size_t k = 1; k < height; ++k) path.push_back(stack[k].code);  // [0]: the root.
+    path.push_back(code);
+    return reduce ? full_indices(model, std::move(path), reads) : path;
+  };
+  const auto failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
+    for (const auto& p : properties)
+      if (p.expectation == kind && !p.holds(model, candidate)) return &p;
+    return nullptr;
+  };
+  const auto stop_all = [&] {
+    if (shared != nullptr) shared->stop.store(true, std::memory_order_relaxed);
+  };
+  const Property<M>* failed = nullptr;
+  std::vector<std::uint32_t> failed_path;
+  // A state taken for new, reached from the top of the stack (or an initial state) by
+  // `code`: counted, judged, and kept as a child of `into`.
+  const auto admit = [&](const State& next, std::uint32_t code, DfsFrame& into) {
+    const std::uint64_t h = hash_bytes(bytes);
+    if (!visited.insert(h)) return false;
+    ++result.stats.states;
+    if (shared != nullptr && shared->coverage != nullptr) shared->coverage->add(h);
+    if ((failed = failing(next, Expectation::Always)) != nullptr) {
+      failed_path = path_with(code);
+      // Frame k holds a state of depth k - 1; this one is a child of the top.
+      result.stats.depth =
+          std::max(result.stats.depth, static_cast<std::uint32_t>(height - 1));
+      return true;
+    }
+    into.children.push_back({code, static_cast<std::uint32_t>(into.pool.size()),
+                             static_cast<std::uint32_t>(bytes.size())});
+    into.pool.insert(into.pool.end(), bytes.begin(), bytes.end());
+    return true;
+  };
+  const auto stopped = [&] {
+    if (failed != nullptr || !result.incomplete_reason.empty()) return true;
+    if (options.max_states != 0 && result.stats.states >= options.max_states) {
+      result.incomplete_reason = "max-states";
+      return true;
+    }
+    if (shared != nullptr && shared->stop.load(std::memory_order_relaxed)) {
+      result.incomplete_reason = "stopped";  // Another worker's violation or bound.
+      return true;
+    }
+    return false;
+  };
+  const auto push = [&]() -> DfsFrame& {
+    if (stack.size() == height) stack.emplace_back();
+    DfsFrame& f = stack[height++];
+    f.pool.clear();
+    f.children.clear();
+    f.next = 0;
+    return f;
+  };
+
+  // A root below the initial states: its children are they, by index.
+  {
+    DfsFrame& root = push();
+    std::vector<State> initial;
+    model.init_states(initial);
+    for (std::uint32_t i = 0; i < initial.size() && !stopped(); ++i) {
+      encode_state(model, initial[i], bytes);
+      admit(initial[i], i, root);  // Its path is [i], the initial state's index.
+    }
+  }
+  while (height > 0 && !stopped()) {
+    const auto now = Clock::now();
+    progress.maybe_print(now, result.stats.states, static_cast<std::uint32_t>(height),
+                         stack[height - 1].children.size() - stack[height - 1].next);
+    if (const Bound b = bounds.passed(now); b != Bound::None) {
+      result.incomplete_reason = bound_name(b);
+      break;
+    }
+    DfsFrame& top = stack[height - 1];
+    if (top.next == top.children.size()) {
+      --height;
+      continue;
+    }
+    const DfsFrame::Child child = top.children[top.next++];
+    DfsFrame& f = push();
+    // `top` may have moved: read the child from the frame below by index.
+    const DfsFrame& below = stack[height - 2];
+    f.code = child.code;
+    f.bytes.assign(below.pool.begin() + child.offset, below.pool.begin() + child.offset + child.size);
+    decode_state(model, f.bytes, s);
+    result.stats.depth = std::max(result.stats.depth, static_cast<std::uint32_t>(height - 2));
+    bool terminal = true;
+    auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
+      ++result.stats.transitions;
+      encode_state(model, next, bytes);
+      if (bytes == f.bytes) return {0, false};  // Time passing changes nothing.
+      terminal = false;
+      return {1, admit(next, code, f)};
+    };
+    ++result.stats.expanded;
+    const bool kept = expand_state(
+        model, s, 0, reduce, reads, terminal, arcs, visit, [](StateId, std::uint32_t) {}, stopped,
+        [](StateId) { return false; });
+    if (kept) ++result.stats.reduced_expanded;
+    if (failed != nullptr) break;
+    if (terminal && !model.is_valid_end(s))
+      if ((failed = failing(s, Expectation::AtTerminal)) != nullptr) {
+        failed_path.clear();
+        for (std::size_t k = 1; k < height; ++k) failed_path.push_back(stack[k].code);
+        if (reduce) failed_path = full_indices(model, std::move(failed_path), reads);
+        break;
+      }
+    if (order != nullptr)
+      for (std::size_t k = f.children.size(); k > 1; --k)
+        std::swap(f.children[k - 1], f.children[order->below(k)]);
+  }
+  if (failed != nullptr) {
+    result.verdict = Verdict::Violated;
+    result.property = failed->name;
+    result.path = std::move(failed_path);
+    result.incomplete_reason.clear();
+    stop_all();
+    return;
+  }
+  result.verdict = Verdict::Incomplete;
+  if (result.incomplete_reason.empty()) result.incomplete_reason = "approximate";
+  if (result.incomplete_reason != "approximate" && result.incomplete_reason != "stopped")
+    stop_all();
+}
+
+/// The approximate search `options.store` names: one depth-first search, or a swarm.
+template <StorableSystem M>
+[[nodiscard]] CheckResult explore_approximate(const M& model,
+                                              std::span<const Property<M>> properties,
+                                              const CheckOptions& options) {
+  const auto start = Clock::now();
+  Progress progress(options.progress, start);
+  CheckResult result;
+  Approximation a{.store = options.store};
+  if (options.swarm == 0) {
+    if (options.store == StoreKind::HashCompaction) {
+      HashCompactionSet visited;
+      approximate_dfs(model, properties, options, visited, nullptr, nullptr, start, progress,
+                      result);
+      a.expected_omitted = visited.expected_omitted();
+      result.stats.store_bytes = visited.memory_bytes();
+    } else {
+      BitstateSet visited(options.bitstate_log2_bits, options.seed);
+      approximate_dfs(model, properties, options, visited, nullptr, nullptr, start, progress,
+                      result);
+      a.log2_bits = options.bitstate_log2_bits;
+      a.hash_count = BitstateSet::hash_count;
+      a.fill = visited.fill();
+      a.expected_omitted = visited.expected_omitted();
+      result.stats.store_bytes = visited.memory_bytes();
+    }
+  } else {
+    // A swarm: each worker runs bitstate searches with seeds seed, seed + W, seed + 2W, ...
+    // until a violation or a bound; the first violation found (lowest seed among those
+    // found before the others stopped) is reported.
+    const unsigned workers = options.swarm;
+    CoverageBits coverage(options.bitstate_log2_bits);
+    SwarmShared shared;
+    shared.coverage = &coverage;
+    struct Worker {
+      CheckResult found;  ///< Its violating run, if any.
+      std::uint64_t found_seed = 0, runs = 0, states = 0, transitions = 0;
+      std::uint32_t depth = 0;
+      double expected_omitted = 0, fill = 0;
+      std::string bound;
+    };
+    std::vector<Worker> done(workers);
+    std::vector<std::thread> threads;
+    for (unsigned w = 0; w < workers; ++w)
+      threads.emplace_back([&, w] {
+        Worker& me = done[w];
+        Progress progress_of(w == 0 ? options.progress : nullptr, start);
+        for (std::uint64_t seed = options.seed + w;; seed += workers) {
+          BitstateSet visited(options.bitstate_log2_bits, seed);
+          Random order(seed);
+          CheckResult run;
+          approximate_dfs(model, properties, options, visited, &order, &shared, start, progress_of,
+                          run);
+          ++me.runs;
+          me.states += run.stats.states;
+          me.transitions += run.stats.transitions;
+          me.depth = std::max(me.depth, run.stats.depth);
+          me.expected_omitted += visited.expected_omitted();
+          me.fill = visited.fill();
+          if (run.verdict == Verdict::Violated) {
+            me.found = std::move(run);
+            me.found_seed = seed;
+            return;
+          }
+          if (run.incomplete_reason != "approximate") {
+            me.bound = run.incomplete_reason;
+            return;
+          }
+        }
+      });
+    for (auto& t : threads) t.join();
+    result.verdict = Verdict::Incomplete;
+    const Worker* winner = nullptr;
+    for (const Worker& w : done) {
+      result.stats.states += w.states;
+      result.stats.transitions += w.transitions;
+      result.stats.depth = std::max(result.stats.depth, w.depth);
+      a.swarm_runs += w.runs;
+      a.expected_omitted += w.expected_omitted;
+      a.fill = std::max(a.fill, w.fill);
+      if (w.found.verdict == Verdict::Violated && (winner == nullptr || w.found_seed < winner->found_seed))
+        winner = &w;
+      if (result.incomplete_reason.empty() && !w.bound.empty() && w.bound != "stopped")
+        result.incomplete_reason = w.bound;
+    }
+    if (winner != nullptr) {
+      result.verdict = Verdict::Violated;
+      result.property = winner->found.property;
+      result.path = winner->found.path;
+      result.incomplete_reason.clear();
+    }
+    if (result.verdict == Verdict::Incomplete && result.incomplete_reason.empty())
+      result.incomplete_reason = "approximate";
+    a.log2_bits = options.bitstate_log2_bits;
+    a.hash_count = BitstateSet::hash_count;
+    a.swarm = workers;
+    a.covered_states = coverage.estimated_states();
+    result.stats.threads = workers;
+    result.stats.store_bytes =
+        workers * ((std::size_t{1} << options.bitstate_log2_bits) / 8) + coverage.memory_bytes();
+  }
+  result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+  result.approximation = a;
+  return result;
+}
+
+}  // namespace sortcheck::checker::detail

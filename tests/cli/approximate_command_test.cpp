@@ -1,0 +1,100 @@
+/// `check --store hash-compaction|bitstate` and `--swarm` from the command line
+/// (docs/approximate.md): exit 3 and the omission estimate when nothing is found, exit 1
+/// and a trace that `replay` confirms when a violation is, exit 2 for what they cannot do.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "binary.hpp"
+
+namespace {
+
+using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::temp_dir;
+
+[[nodiscard]] nlohmann::json last_line_json(const std::string& out) {
+  const std::string text = out.substr(0, out.find_last_not_of('\n') + 1);
+  return nlohmann::json::parse(text.substr(text.rfind('\n') + 1));
+}
+
+TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
+  const std::string s = example("paper-section4.toml");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--swarm", "2"}, "give --time-limit"},
+      {{"--bits", "20"}, "--bits sizes the bitstate store"},
+      {{"--store", "bitstate", "--property", "termination"}, "cannot check termination"},
+      {{"--store", "hash-compaction", "--graph", (temp_dir() / "g.dot").string()},
+       "does not take --graph"},
+      {{"--store", "bitstate", "--checkpoint", (temp_dir() / "cp").string()},
+       "does not take --checkpoint"},
+      {{"--store", "bitstate", "--semantics", "async", "--audit"}, "does not take --audit"},
+      {{"--swarm", "2", "--store", "hash-compaction", "--time-limit", "5"}, "bitstate workers"},
+      {{"--store", "bitstate", "--bits", "5"}, "--bits"},
+      {{"--store", "approximate"}, "--store"},
+      {{"--swarm", "0", "--time-limit", "5"}, "--swarm"},
+  };
+  for (const auto& [extra, fragment] : cases) {
+    std::vector<std::string> args = {"check", s, "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run(args);
+    EXPECT_EQ(r.exit, 2) << extra.front() << ": " << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << extra.front() << ": " << r.err;
+  }
+}
+
+TEST(ApproximateCommand, FindingNothingIsIncompleteWithTheOmissionEstimateNeverHolds) {
+  for (const char* store : {"hash-compaction", "bitstate"}) {
+    const auto r = run(
+        {"check", example("small-objects.toml"), "--store", store, "--json", "--quiet"});
+    ASSERT_EQ(r.exit, 3) << store << ": " << r.err;
+    const auto j = last_line_json(r.out);
+    EXPECT_EQ(j["result"], "incomplete");
+    EXPECT_EQ(j["bound"], "approximate");
+    EXPECT_EQ(j["approximate"], true);
+    EXPECT_EQ(j["store"], store);
+    EXPECT_EQ(j["states"], 11);  // As the exact search's, which holds.
+    EXPECT_LT(j["expected_omitted"].get<double>(), 1e-12);
+    EXPECT_LE(j["omission_probability"].get<double>(), j["expected_omitted"].get<double>());
+    EXPECT_EQ(j.contains("bitstate"), std::string(store) == "bitstate");
+  }
+  const auto text = run({"check", example("small-objects.toml"), "--store", "bitstate"});
+  EXPECT_NE(text.out.find("bound: approximate (the search found nothing, but its store may have "
+                          "missed states: no verdict)"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.err.find("note: --store bitstate searches depth first"), std::string::npos);
+}
+
+TEST(ApproximateCommand, AViolationFoundIsReplayedAndItsTraceReplays) {
+  const struct {
+    std::vector<std::string> options;
+    const char* name;
+  } cases[] = {
+      {{"--store", "hash-compaction"}, "hc"},
+      {{"--store", "bitstate", "--bits", "24"}, "bitstate"},
+      {{"--semantics", "async", "--swarm", "2", "--bits", "24", "--time-limit", "120"}, "swarm"},
+  };
+  for (const auto& c : cases) {
+    const auto trace = (temp_dir() / (std::string(c.name) + ".trace.json")).string();
+    std::vector<std::string> args = {"check", example("paper-section4.toml"), "--json",
+                                     "--quiet", "--trace-json", trace};
+    args.insert(args.end(), c.options.begin(), c.options.end());
+    const auto r = run(args);
+    ASSERT_EQ(r.exit, 1) << c.name << ": " << r.err;
+    const auto j = last_line_json(r.out);
+    EXPECT_EQ(j["result"], "violated") << c.name;
+    EXPECT_EQ(j["property"], "stuck") << c.name;
+    EXPECT_EQ(j["approximate"], true) << c.name;
+    if (std::string(c.name) == "swarm") {
+      EXPECT_EQ(j["swarm"]["workers"], 2);
+    }
+    const auto replayed = run({"replay", trace});
+    EXPECT_EQ(replayed.exit, 0) << c.name << ": " << replayed.err << replayed.out;
+  }
+}
+
+}  // namespace
