@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <exception>
 #include <optional>
@@ -293,6 +294,62 @@ void explore_threads_1_vs_2(benchmark::State& state) {
   benchmark::RegisterBenchmark(
       "explore_threads/paper-section4/async/safety/max_states:2000000/1_vs_2",
       explore_threads_1_vs_2)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(3);
+  return true;
+}();
+
+}  // namespace
+
+// ---- The visited sets (CheckOptions::store): exact, hash compaction, bitstate ----
+
+namespace {
+
+/// The async §4 case up to 2 M states with each store, each iteration: states/s and bytes
+/// per state side by side. The exact store is breadth first, the approximate ones depth
+/// first (docs/approximate.md), so each stores 2 M states, not the same ones.
+void explore_stores(benchmark::State& state) {
+  using sortcheck::checker::StoreKind;
+  const Case c{.scenario = "examples/paper-section4.toml",
+               .semantics = Semantics::Async,
+               .properties = "safety",
+               .max_states = 2'000'000,
+               .expected = Verdict::Incomplete};
+  auto loaded = load_case(state, c);
+  if (!loaded) return;
+  const std::span<const sortcheck::properties::Property> properties(loaded->config.properties());
+  constexpr std::array<std::pair<StoreKind, const char*>, 3> stores{
+      {{StoreKind::Exact, "exact"},
+       {StoreKind::HashCompaction, "hash_compaction"},
+       {StoreKind::Bitstate, "bitstate"}}};
+  std::array<std::vector<double>, 3> rates;
+  std::array<double, 3> bytes{};
+  for (auto _ : state)
+    for (std::size_t k = 0; k < stores.size(); ++k) {
+      // 2^27 bits (16 MiB) for 2 M states: 64 bits a state, about 9% full at the end.
+      const auto r = sortcheck::checker::explore(
+          loaded->model, properties,
+          {.max_states = c.max_states, .store = stores[k].first, .bitstate_log2_bits = 27});
+      if (r.verdict != c.expected || r.stats.states != c.max_states) {
+        state.SkipWithError(("unexpected verdict: " + label_of(c, r)).c_str());
+        return;
+      }
+      rates[k].push_back(r.stats.states_per_second());
+      bytes[k] = static_cast<double>(r.stats.store_bytes) / static_cast<double>(r.stats.states);
+    }
+  for (std::size_t k = 0; k < stores.size(); ++k) {
+    std::sort(rates[k].begin(), rates[k].end());
+    const std::string name = stores[k].second;
+    state.counters["states_per_second_" + name] = benchmark::Counter(rates[k][rates[k].size() / 2]);
+    state.counters["bytes_per_state_" + name] = benchmark::Counter(bytes[k]);
+  }
+  state.SetLabel("bounded (max-states) max_states=2000000; medians; bitstate 2^27 bits");
+}
+
+[[maybe_unused]] const bool stores_registered = [] {
+  benchmark::RegisterBenchmark("explore_stores/paper-section4/async/safety/max_states:2000000",
+                               explore_stores)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->Iterations(3);
