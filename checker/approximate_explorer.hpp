@@ -103,6 +103,12 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
   };
   const auto stopped = [&] {
     if (failed != nullptr || !result.incomplete_reason.empty()) return true;
+    if constexpr (requires { visited.full(); }) {
+      if (visited.full()) {
+        result.incomplete_reason = "memory-limit";  // The table cannot grow within it.
+        return true;
+      }
+    }
     if (options.max_states != 0 && result.stats.states >= options.max_states) {
       result.incomplete_reason = "max-states";
       return true;
@@ -203,7 +209,7 @@ template <StorableSystem M>
   Approximation a{.store = options.store};
   if (options.swarm == 0) {
     if (options.store == StoreKind::HashCompaction) {
-      HashCompactionSet visited;
+      HashCompactionSet visited(mib_to_bytes(options.memory_limit_mb));
       approximate_dfs(model, properties, options, visited, nullptr, nullptr, start, progress,
                       result);
       a.expected_omitted = visited.expected_omitted();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "checker/hash.hpp"
+#include "checker/process_memory.hpp"
 
 namespace sortcheck::checker {
 
@@ -43,16 +44,22 @@ class ZeroedWords {
 /// probing, grown at 3/4 full. Two states are confused only when their hashes are equal.
 class HashCompactionSet {
  public:
-  HashCompactionSet() : slots_(std::size_t{1} << 16, 0) {}
+  /// `memory_limit` (bytes of the process's resident set, 0 for none): the table does not
+  /// grow past it, it says full() instead.
+  explicit HashCompactionSet(std::uint64_t memory_limit = 0)
+      : slots_(std::size_t{1} << 16, 0), memory_limit_(memory_limit) {}
 
-  /// Adds `hash`; true if it was not there (the state is taken for new).
+  /// Adds `hash`; true if it was not there (the state is taken for new). Once full(), adds
+  /// nothing and returns false.
   bool insert(std::uint64_t hash) {
     if (hash == 0) hash = 1;  // 0 marks an empty slot.
-    if (4 * (size_ + 1) > 3 * slots_.size()) grow();
+    if (4 * (size_ + 1) > 3 * slots_.size() && !grow()) return false;
     if (!place(slots_, hash)) return false;
     ++size_;
     return true;
   }
+  /// Growing the table would pass the memory limit: the search must stop.
+  [[nodiscard]] bool full() const { return full_; }
   [[nodiscard]] std::uint64_t size() const { return size_; }
   [[nodiscard]] std::size_t memory_bytes() const { return slots_.size() * sizeof(std::uint64_t); }
   /// The expected number of states missed, an upper bound: the i-th new state is taken for
@@ -74,15 +81,25 @@ class HashCompactionSet {
       }
     }
   }
-  void grow() {
+  /// Doubles the table, unless the old and the new one together would pass the limit.
+  bool grow() {
+    if (full_) return false;
+    const std::uint64_t more = 2 * memory_bytes();
+    if (memory_limit_ != 0 && current_rss_bytes() + more > memory_limit_) {
+      full_ = true;
+      return false;
+    }
     std::vector<std::uint64_t> bigger(slots_.size() * 2, 0);
     for (const std::uint64_t h : slots_)
       if (h != 0) place(bigger, h);
     slots_ = std::move(bigger);
+    return true;
   }
 
   std::vector<std::uint64_t> slots_;
   std::uint64_t size_ = 0;
+  std::uint64_t memory_limit_;
+  bool full_ = false;
 };
 
 /// Bitstate hashing: 2^log2_bits bits; a state sets `hash_count` of them, chosen from two

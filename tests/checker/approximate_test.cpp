@@ -37,6 +37,24 @@ TEST(HashCompactionSet, KeepsEveryHashThroughGrowthAndBoundsWhatItMayMiss) {
   EXPECT_FALSE(set.insert(1));
 }
 
+TEST(HashCompactionSet, DoesNotGrowPastItsMemoryLimitButSaysFull) {
+  HashCompactionSet set(1);  // One byte: the first growth would pass it.
+  std::uint64_t fresh = 0;
+  for (std::uint64_t i = 1; i <= 100'000; ++i) fresh += set.insert(mix64(i)) ? 1 : 0;
+  EXPECT_TRUE(set.full());
+  EXPECT_EQ(fresh, set.size());
+  EXPECT_EQ(set.size(), (std::uint64_t{1} << 16) * 3 / 4);
+}
+
+TEST(ApproximateSearch, AHashTableThatCannotGrowStopsTheSearchAtItsMemoryLimit) {
+  const GridWalk walk{.width = 400, .height = 400};
+  const std::array props{Property<GridWalk>{"anywhere", "test", Expectation::Always, &anywhere}};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>(props),
+                         {.memory_limit_mb = 1, .store = StoreKind::HashCompaction});
+  EXPECT_EQ(r.verdict, Verdict::Incomplete);
+  EXPECT_EQ(r.incomplete_reason, "memory-limit");
+}
+
 TEST(BitstateSet, ATooSmallArrayTakesNewStatesForSeenAndEstimatesHowMany) {
   BitstateSet roomy(30, 1), tiny(10, 1);
   std::uint64_t tiny_fresh = 0;
