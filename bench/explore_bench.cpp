@@ -289,16 +289,18 @@ void explore_threads_1_vs_2(benchmark::State& state) {
   state.SetLabel("bounded (max-states) max_states=2000000, threads 1 vs 2");
 }
 
-/// Registered at start-up, so `main` needs no change.
-[[maybe_unused]] const bool threads_registered = [] {
-  benchmark::RegisterBenchmark(
-      "explore_threads/paper-section4/async/safety/max_states:2000000/1_vs_2",
-      explore_threads_1_vs_2)
+/// Registers a whole-run case of three iterations at start-up, so `main` needs no change.
+bool register_three_runs(const char* name, void (*run)(benchmark::State&)) {
+  benchmark::RegisterBenchmark(name, run)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->Iterations(3);
   return true;
-}();
+}
+
+[[maybe_unused]] const bool threads_registered =
+    register_three_runs("explore_threads/paper-section4/async/safety/max_states:2000000/1_vs_2",
+                        explore_threads_1_vs_2);
 
 }  // namespace
 
@@ -347,13 +349,7 @@ void explore_stores(benchmark::State& state) {
   state.SetLabel("bounded (max-states) max_states=2000000; medians; bitstate 2^27 bits");
 }
 
-[[maybe_unused]] const bool stores_registered = [] {
-  benchmark::RegisterBenchmark("explore_stores/paper-section4/async/safety/max_states:2000000",
-                               explore_stores)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime()
-      ->Iterations(3);
-  return true;
-}();
+[[maybe_unused]] const bool stores_registered = register_three_runs(
+    "explore_stores/paper-section4/async/safety/max_states:2000000", explore_stores);
 
 }  // namespace

@@ -30,9 +30,9 @@ namespace sortcheck::checker::detail {
 
 /// One level of the depth-first stack.
 struct DfsFrame {
-  std::uint32_t code = 0;            ///< The action that reached this state from the one below.
-  std::vector<std::uint8_t> bytes;   ///< This state's encoding.
-  std::vector<std::uint8_t> pool;    ///< The new successors' encodings, back to back.
+  std::uint32_t code = 0;           ///< The action that reached this state from the one below.
+  std::vector<std::uint8_t> bytes;  ///< This state's encoding.
+  std::vector<std::uint8_t> pool;   ///< The new successors' encodings, back to back.
   struct Child {
     std::uint32_t code, offset, size;
   };
@@ -92,8 +92,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     if ((failed = failing(next, Expectation::Always)) != nullptr) {
       failed_path = path_with(code);
       // Frame k holds a state of depth k - 1; this one is a child of the top.
-      result.stats.depth =
-          std::max(result.stats.depth, static_cast<std::uint32_t>(height - 1));
+      result.stats.depth = std::max(result.stats.depth, static_cast<std::uint32_t>(height - 1));
       return true;
     }
     into.children.push_back({code, static_cast<std::uint32_t>(into.pool.size()),
@@ -156,7 +155,8 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     // `top` may have moved: read the child from the frame below by index.
     const DfsFrame& below = stack[height - 2];
     f.code = child.code;
-    f.bytes.assign(below.pool.begin() + child.offset, below.pool.begin() + child.offset + child.size);
+    f.bytes.assign(below.pool.begin() + child.offset,
+                   below.pool.begin() + child.offset + child.size);
     decode_state(model, f.bytes, s);
     result.stats.depth = std::max(result.stats.depth, static_cast<std::uint32_t>(height - 2));
     bool terminal = true;
@@ -278,7 +278,8 @@ template <StorableSystem M>
       a.swarm_runs += w.runs;
       a.expected_omitted += w.expected_omitted;
       a.fill = std::max(a.fill, w.fill);
-      if (w.found.verdict == Verdict::Violated && (winner == nullptr || w.found_seed < winner->found_seed))
+      if (w.found.verdict == Verdict::Violated &&
+          (winner == nullptr || w.found_seed < winner->found_seed))
         winner = &w;
       if (result.incomplete_reason.empty() && !w.bound.empty() && w.bound != "stopped")
         result.incomplete_reason = w.bound;

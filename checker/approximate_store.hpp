@@ -110,7 +110,8 @@ class BitstateSet {
   static constexpr unsigned hash_count = 3;  // SPIN's default (-k3).
 
   BitstateSet(unsigned log2_bits, std::uint64_t seed)
-      : log2_bits_(log2_bits), seed_(mix64(seed ^ 0x5bd1e9955bd1e995ULL)),
+      : log2_bits_(log2_bits),
+        seed_(mix64(seed ^ 0x5bd1e9955bd1e995ULL)),
         words_((std::size_t{1} << log2_bits) / 64 + 1) {}
 
   bool insert(std::uint64_t hash) {
@@ -161,8 +162,8 @@ class CoverageBits {
       : log2_bits_(log2_bits), words_((std::size_t{1} << log2_bits) / 64 + 1) {}
 
   void add(std::uint64_t hash) {
-    const std::uint64_t bit = mix64(hash ^ 0x2545f4914f6cdd1dULL) &
-                              ((std::uint64_t{1} << log2_bits_) - 1);
+    const std::uint64_t bit =
+        mix64(hash ^ 0x2545f4914f6cdd1dULL) & ((std::uint64_t{1} << log2_bits_) - 1);
     std::atomic_ref<std::uint64_t>(words_[bit / 64])
         .fetch_or(std::uint64_t{1} << (bit % 64), std::memory_order_relaxed);
   }

@@ -107,17 +107,19 @@ struct Stats {
 /// What an approximate search may have missed (CheckResult::approximation).
 struct Approximation {
   StoreKind store = StoreKind::HashCompaction;
-  unsigned log2_bits = 0;     ///< Bitstate: the bit array's size, 2^K bits.
-  unsigned hash_count = 0;    ///< Bitstate: bits set per state.
-  double fill = 0;            ///< Bitstate: the fraction of bits set (of the last worker's).
+  unsigned log2_bits = 0;   ///< Bitstate: the bit array's size, 2^K bits.
+  unsigned hash_count = 0;  ///< Bitstate: bits set per state.
+  double fill = 0;          ///< Bitstate: the fraction of bits set (of the last worker's).
   /// Expected states missed: for hash compaction an upper bound, n(n-1)/2^65; for bitstate
   /// an estimate from the fill at each insertion. Summed over a swarm's runs.
   double expected_omitted = 0;
   /// The probability that any state was missed, at most `expected_omitted` (capped at 1).
-  [[nodiscard]] double omission_probability() const { return expected_omitted < 1 ? expected_omitted : 1; }
-  unsigned swarm = 0;             ///< Workers, for a swarm; 0 otherwise.
-  std::uint64_t swarm_runs = 0;   ///< Searches the workers started.
-  double covered_states = 0;      ///< A swarm: distinct states its runs covered (estimate).
+  [[nodiscard]] double omission_probability() const {
+    return expected_omitted < 1 ? expected_omitted : 1;
+  }
+  unsigned swarm = 0;            ///< Workers, for a swarm; 0 otherwise.
+  std::uint64_t swarm_runs = 0;  ///< Searches the workers started.
+  double covered_states = 0;     ///< A swarm: distinct states its runs covered (estimate).
 };
 
 /// The outcome of one exploration. On a violation, `path` holds the index of the initial

@@ -103,10 +103,11 @@ struct Outcome {
     j["omission_probability"] = a->omission_probability();
     j["store_bytes"] = st.store_bytes;
     if (a->store == checker::StoreKind::Bitstate)
-      j["bitstate"] = {{"bits", a->log2_bits}, {"hash_functions", a->hash_count}, {"fill", a->fill}};
+      j["bitstate"] = {
+          {"bits", a->log2_bits}, {"hash_functions", a->hash_count}, {"fill", a->fill}};
     if (a->swarm > 0)
-      j["swarm"] = {{"workers", a->swarm}, {"runs", a->swarm_runs},
-                    {"covered_states", a->covered_states}};
+      j["swarm"] = {
+          {"workers", a->swarm}, {"runs", a->swarm_runs}, {"covered_states", a->covered_states}};
   }
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
   const bool detection = c.strategy.handling == model::DeadlockHandling::Detection;
@@ -289,7 +290,7 @@ struct Loaded {
   options.graph = req.graph_file.empty() ? nullptr : &graph;
   options.reduce = o.reduction.name == "por";
   o.result = req.explorer ? req.explorer(m, c.properties(), options)
-                         : checker::explore(m, c.properties(), options);
+                          : checker::explore(m, c.properties(), options);
   const auto& result = o.result;
   if (req.audit) audit(m, c, options, result, o.reduction, err);
 
@@ -321,15 +322,14 @@ struct Loaded {
   }
   // One header for every output of the run; a finishing run (a witness) names no property.
   const auto* failed = violated ? properties::find(result.property) : nullptr;
-  const TraceHeader header{.scenario_file = req.scenario,
-                           .scenario_text = text,
-                           .property = failed != nullptr ? result.property : std::string(),
-                           .property_cite = failed != nullptr ? std::string(failed->cite) : "",
-                           .search = options.store == checker::StoreKind::Exact
-                                         ? req.run.search
-                                         : std::string("dfs"),
-                           .cycle_start = result.cycle_start,
-                           .detail = result.detail};
+  const TraceHeader header{
+      .scenario_file = req.scenario,
+      .scenario_text = text,
+      .property = failed != nullptr ? result.property : std::string(),
+      .property_cite = failed != nullptr ? std::string(failed->cite) : "",
+      .search = options.store == checker::StoreKind::Exact ? req.run.search : std::string("dfs"),
+      .cycle_start = result.cycle_start,
+      .detail = result.detail};
   const auto write_trace = [&](const std::string& trace) {
     if (req.trace_file.empty())
       out << trace;

@@ -66,14 +66,14 @@ namespace {
 void approximate(const RunSettings& s, RunConfig& c) {
   using checker::StoreKind;
   if (s.store != "exact" && s.store != "hash-compaction" && s.store != "bitstate")
-    throw ConfigError(fmt::format(
-        "unknown store '{}' (expected exact|hash-compaction|bitstate)", s.store));
+    throw ConfigError(
+        fmt::format("unknown store '{}' (expected exact|hash-compaction|bitstate)", s.store));
   if (s.swarm > 256) throw ConfigError("--swarm must be between 1 and 256 workers");
   if (s.swarm > 0 && s.store == "hash-compaction")
     throw ConfigError("--swarm runs bitstate workers: it takes --store bitstate or no --store");
   const StoreKind store = s.swarm > 0 || s.store == "bitstate" ? StoreKind::Bitstate
-                          : s.store == "hash-compaction"        ? StoreKind::HashCompaction
-                                                                : StoreKind::Exact;
+                          : s.store == "hash-compaction"       ? StoreKind::HashCompaction
+                                                               : StoreKind::Exact;
   if (store != StoreKind::Bitstate && s.bits != 0)
     throw ConfigError("--bits sizes the bitstate store: it takes --store bitstate or --swarm");
   if (s.bits != 0 && (s.bits < 10 || s.bits > 36))
@@ -84,8 +84,9 @@ void approximate(const RunSettings& s, RunConfig& c) {
       std::any_of(c.selection.properties.begin(), c.selection.properties.end(),
                   [](const auto& p) { return p.expectation == checker::Expectation::Terminates; });
   if (termination && !c.selection.all)
-    throw ConfigError(mode + " cannot check termination: it needs the whole state graph, "
-                             "which an approximate store does not keep");
+    throw ConfigError(mode +
+                      " cannot check termination: it needs the whole state graph, "
+                      "which an approximate store does not keep");
   if (termination) {
     c.notes.push_back("termination needs the whole state graph: not checked by " + mode);
     c.selection.drop({"termination"});

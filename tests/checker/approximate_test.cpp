@@ -3,12 +3,11 @@
 /// small misses states and says so, a violation they find replays, and on spaces they
 /// cover they count what the exact search counts.
 
-#include "checker/approximate_store.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
 
+#include "checker/approximate_store.hpp"
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "tests/checker/toy_systems.hpp"

@@ -13,13 +13,9 @@
 namespace {
 
 using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::last_line_json;
 using sortcheck::cli::testing::run;
 using sortcheck::cli::testing::temp_dir;
-
-[[nodiscard]] nlohmann::json last_line_json(const std::string& out) {
-  const std::string text = out.substr(0, out.find_last_not_of('\n') + 1);
-  return nlohmann::json::parse(text.substr(text.rfind('\n') + 1));
-}
 
 TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
   const std::string s = example("paper-section4.toml");
@@ -48,8 +44,8 @@ TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
 
 TEST(ApproximateCommand, FindingNothingIsIncompleteWithTheOmissionEstimateNeverHolds) {
   for (const char* store : {"hash-compaction", "bitstate"}) {
-    const auto r = run(
-        {"check", example("small-objects.toml"), "--store", store, "--json", "--quiet"});
+    const auto r =
+        run({"check", example("small-objects.toml"), "--store", store, "--json", "--quiet"});
     ASSERT_EQ(r.exit, 3) << store << ": " << r.err;
     const auto j = last_line_json(r.out);
     EXPECT_EQ(j["result"], "incomplete");
@@ -80,8 +76,8 @@ TEST(ApproximateCommand, AViolationFoundIsReplayedAndItsTraceReplays) {
   };
   for (const auto& c : cases) {
     const auto trace = (temp_dir() / (std::string(c.name) + ".trace.json")).string();
-    std::vector<std::string> args = {"check", example("paper-section4.toml"), "--json",
-                                     "--quiet", "--trace-json", trace};
+    std::vector<std::string> args = {
+        "check", example("paper-section4.toml"), "--json", "--quiet", "--trace-json", trace};
     args.insert(args.end(), c.options.begin(), c.options.end());
     const auto r = run(args);
     ASSERT_EQ(r.exit, 1) << c.name << ": " << r.err;

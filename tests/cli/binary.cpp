@@ -123,4 +123,9 @@ std::string data_file(const std::string& name) {
   return (fs::path(SORTCHECK_DATA_DIR) / name).string();
 }
 
+nlohmann::json last_line_json(const std::string& out) {
+  const std::string body = out.substr(0, out.find_last_not_of('\n') + 1);
+  return nlohmann::json::parse(body.substr(body.rfind('\n') + 1));
+}
+
 }  // namespace sortcheck::cli::testing

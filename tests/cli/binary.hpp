@@ -3,6 +3,7 @@
 /// directory, and the paths of the examples and the bad inputs in tests/cli/data/.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ struct Run {
 
 /// Runs SORTCHECK_BINARY with `args` (no shell interpretation) and captures both streams.
 [[nodiscard]] Run run(const std::vector<std::string>& args);
+
+/// The last line of `out` parsed as JSON: the summary `--json` prints.
+[[nodiscard]] nlohmann::json last_line_json(const std::string& out);
 
 /// Starts SORTCHECK_BINARY with `args`, its stdout to `out` and stderr to `err`; returns
 /// its pid. Throws if it cannot be started.

@@ -17,18 +17,13 @@
 namespace {
 
 using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::last_line_json;
 using sortcheck::cli::testing::read_text;
 using sortcheck::cli::testing::run;
 using sortcheck::cli::testing::signal_after;
 using sortcheck::cli::testing::start;
 using sortcheck::cli::testing::temp_dir;
 using sortcheck::cli::testing::write_text;
-
-/// The summary: the last line of `out`, one JSON object.
-[[nodiscard]] nlohmann::json summary_of(const std::string& out) {
-  const std::string text = out.substr(0, out.find_last_not_of('\n') + 1);
-  return nlohmann::json::parse(text.substr(text.rfind('\n') + 1));
-}
 
 /// A search far longer than the test: priority on infeasible-4-4 under async, unreduced.
 const std::vector<std::string> long_check = {"check",       example("infeasible-4-4.toml"),
@@ -67,7 +62,7 @@ TEST(Bounds, MaxStatesExploresExactlyThatMany) {
         run({"check", example("paper-section4.toml"), "--semantics", "async", "--property",
              "safety", "--max-states", "1000", "--threads", threads, "--json", "--quiet"});
     ASSERT_EQ(r.exit, 3) << r.err;
-    const auto j = summary_of(r.out);
+    const auto j = last_line_json(r.out);
     EXPECT_EQ(j["states"], 1000) << threads;
     EXPECT_EQ(j["bound"], "max-states");
   }
@@ -101,7 +96,7 @@ agents = 2
     const auto r = run({"check", file.string(), "--strategy", "detection", "--property",
                         "termination", "--json", "--quiet"});
     ASSERT_EQ(r.exit, 0) << width << ": " << r.err;
-    const auto j = summary_of(r.out);
+    const auto j = last_line_json(r.out);
     EXPECT_EQ(j["result"], "holds") << width;
     // One run: the sweep to the object, the timeout, and the resolution, a state a step.
     EXPECT_EQ(j["states"], width * 9 / 2 + 9) << width;
@@ -127,7 +122,7 @@ agents = 1
   const auto r = run(
       {"check", line.string(), "--time-limit", "1", "--memory-limit", "300", "--json", "--quiet"});
   ASSERT_TRUE(r.exit == 0 || r.exit == 3) << r.err;
-  const auto j = summary_of(r.out);
+  const auto j = last_line_json(r.out);
   // Whatever the search finished, nothing after it ran past the bound: the summary's
   // seconds are the whole command's.
   EXPECT_LT(j["seconds"].get<double>(), 1.5) << r.out;
@@ -179,7 +174,8 @@ TEST(Loader, RefusesWhatTomlPlusPlusCannotTakeBeforeItReadsIt) {
   // A quote inside a bare value opens no string: toml++ reads on and asks about the `§`.
   expect_refused("quote-in-value.toml", "a=2\"\xC2\xA7\n",
                  "quote-in-value.toml:1: a quote where no key or value begins");
-  expect_refused("quote-in-key.toml", "\n\nh'\xD2\x90' = 1\n", "quote-in-key.toml:3: a quote where");
+  expect_refused("quote-in-key.toml", "\n\nh'\xD2\x90' = 1\n",
+                 "quote-in-key.toml:3: a quote where");
   // Non-ASCII where TOML allows it is read as before, and quotes wherever keys and values begin.
   expect_refused("in-string.toml", "name = \"\xD0\xA2\" # \xD0\xA2\n", "needs 'area'");
   expect_refused("quotes.toml",

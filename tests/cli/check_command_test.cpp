@@ -18,6 +18,7 @@ namespace {
 
 using sortcheck::cli::testing::data_file;
 using sortcheck::cli::testing::example;
+using sortcheck::cli::testing::last_line_json;
 using sortcheck::cli::testing::run;
 using sortcheck::cli::testing::temp_dir;
 
@@ -155,11 +156,6 @@ TEST(CheckCommand, MaxStatesBoundGivesIncompleteWithExitThree) {
   EXPECT_TRUE(contains(r.out, "result: incomplete\n")) << r.out;
 }
 
-/// The last line of `out`, parsed as JSON.
-[[nodiscard]] nlohmann::json last_line_json(const std::string& out) {
-  const std::string body = out.substr(0, out.find_last_not_of('\n') + 1);
-  return nlohmann::json::parse(body.substr(body.rfind('\n') + 1));
-}
 
 TEST(CheckCommand, JsonSummaryIsOneObjectOnTheLastLine) {
   const auto r = run({"check", example("paper-section4.toml"), "--json", "--quiet"});
