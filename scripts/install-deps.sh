@@ -20,6 +20,8 @@ packages=(
   clang-14             # the second compiler CI builds with, and the fuzzers' (scripts/fuzz.sh)
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang
   llvm-14              # llvm-symbolizer, for the fuzzers' stack traces
+  openmpi-bin          # mpirun, for sortcheck-mpi and its tests (docs/distributed.md)
+  libopenmpi-dev       # MPI headers and libraries; sortcheck-mpi is built only when found
 )
 
 missing=()
