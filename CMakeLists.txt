@@ -49,6 +49,12 @@ else()
 endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# The distributed search, sortcheck-mpi (docs/distributed.md), is built only where MPI is
+# found; nothing else needs it.
+find_package(MPI COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(STATUS "MPI (C++) not found: sortcheck-mpi is not built (docs/distributed.md)")
+endif()
 
 include(GNUInstallDirs)
 # One library per folder (style.md "The shape"): the source root on its include path while

@@ -9,3 +9,9 @@ sortcheck_library(checker
 )
 find_package(Threads REQUIRED)
 target_link_libraries(sortcheck_checker PUBLIC Threads::Threads PRIVATE Boost::headers)
+# The distributed search's transport over MPI, for sortcheck-mpi alone (the search itself,
+# distributed_explorer.hpp, is a header over checker/transport.hpp and needs no MPI).
+if(MPI_CXX_FOUND)
+  add_library(sortcheck_checker_mpi STATIC mpi/mpi_transport.cpp)
+  target_link_libraries(sortcheck_checker_mpi PUBLIC sortcheck_checker PRIVATE MPI::MPI_CXX)
+endif()

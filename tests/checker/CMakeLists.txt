@@ -5,6 +5,7 @@ add_executable(checker_tests
   parallel_explorer_test.cpp
   termination_test.cpp
   checkpoint_test.cpp
+  distributed_explorer_test.cpp
 )
 target_include_directories(checker_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(checker_tests PRIVATE sortcheck_checker GTest::gtest_main)
