@@ -27,3 +27,11 @@ add_executable(sortcheck main.cpp)
 target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)
 target_compile_definitions(sortcheck PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
 set_target_properties(sortcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# sortcheck-mpi: check's command line, the distributed search (docs/distributed.md).
+if(MPI_CXX_FOUND)
+  add_executable(sortcheck-mpi mpi_main.cpp)
+  target_link_libraries(sortcheck-mpi PRIVATE sortcheck_cli sortcheck_checker_mpi CLI11::CLI11)
+  target_compile_definitions(sortcheck-mpi PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
+  set_target_properties(sortcheck-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

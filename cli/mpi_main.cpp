@@ -1,0 +1,129 @@
+/// sortcheck-mpi: `sortcheck check` with the distributed exact search, one rank per process
+/// (docs/distributed.md). `mpirun -np R sortcheck-mpi check SCENARIO [options]`.
+///
+/// Every rank parses the same command line and runs the same `run_check`, so that they
+/// take the same branches and meet at the same collectives; rank 0 alone prints and writes
+/// files, the others write to a null stream. Rank 0's summary, trace and exit status are
+/// `sortcheck check`'s.
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <exception>
+#include <iostream>
+#include <ostream>
+
+#include "checker/bounds.hpp"
+#include "checker/distributed_explorer.hpp"
+#include "checker/mpi/mpi_transport.hpp"
+#include "cli/check_command.hpp"
+#include "cli/commands.hpp"
+#include "cli/files.hpp"
+
+namespace {
+
+using namespace sortcheck;
+
+/// What the distributed search does not do, refused on every rank alike (exit 2). Returns
+/// the message, or "" if the request can run.
+[[nodiscard]] std::string refused(const cli::CheckRequest& req) {
+  if (req.run.strategy == "all")
+    return "--strategy all is not distributed: name one strategy set";
+  if (req.audit) return "--audit is not distributed: run sortcheck check --audit";
+  if (req.run.search != "bfs") return "--search dfs: the distributed search is breadth-first";
+  if (req.run.threads != 1)
+    return "--threads: sortcheck-mpi runs one thread per rank; start more ranks instead";
+  if (!req.checkpoint_file.empty() || !req.resume_file.empty())
+    return "--checkpoint and --resume are not distributed: use sortcheck check";
+  if (!req.graph_file.empty())
+    return "--graph needs the whole graph in one process: use sortcheck check";
+  return "";
+}
+
+/// Rank 0 checks its output paths first, as `run_check` will: a refusal there must end
+/// every rank, not leave the others waiting in the search.
+[[nodiscard]] std::string outputs_refused(const cli::CheckRequest& req) {
+  try {
+    cli::check_outputs({{"--trace", req.trace_file},
+                        {"--trace-json", req.trace_json_file},
+                        {"--msc", req.msc_file},
+                        {"--html", req.html_file}},
+                       {req.scenario});
+  } catch (const cli::UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+int run(checker::mpi::Session& session, int argc, char** argv) {
+  const bool lead = session.rank() == 0;
+  std::ostream null_stream(nullptr);  // Writes go nowhere (and set badbit, unread).
+  std::ostream& out = lead ? std::cout : null_stream;
+  std::ostream& err = lead ? std::cerr : null_stream;
+
+  CLI::App app{"sortcheck-mpi: sortcheck check's exact search, distributed over MPI ranks"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sortcheck-mpi " SORTCHECK_VERSION);
+  const std::string exit_status = cli::exit_status_text;
+  app.footer(exit_status);
+  cli::CheckRequest req;
+  bool quiet = false;
+  cli::add_check_command(app, req, quiet)->footer(exit_status);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const bool usage = e.get_exit_code() != 0;
+    if (!lead) return usage ? cli::exit_usage : 0;
+    if (!usage) return app.exit(e);  // --help, --version
+    std::cerr << "sortcheck-mpi: " << e.what() << "\n"
+              << "run 'sortcheck-mpi --help' for usage\n";
+    return cli::exit_usage;
+  }
+
+  checker::mpi::MpiTransport net(session);
+  std::string why = refused(req);  // The same on every rank: they parsed the same line.
+  if (why.empty() && lead) why = outputs_refused(req);
+  if (net.any(!why.empty())) {  // Rank 0's paths are the only ones written.
+    if (lead) std::cerr << "sortcheck-mpi: " << why << "\n";
+    return cli::exit_usage;
+  }
+  if (!lead) {
+    req.trace_file = req.trace_json_file = req.graph_file = req.msc_file = req.html_file = "";
+    req.checkpoint_file = "";
+    // No trace on stdout either: a violation's trace goes to `out`, the null stream.
+  }
+  req.progress = lead && !quiet;
+  req.explorer = [&net](const model::ObjectSortingModel& m,
+                        std::span<const properties::Property> props,
+                        const checker::CheckOptions& options) {
+    for (const auto& p : props)
+      if (p.expectation == checker::Expectation::Terminates)
+        throw cli::UsageError(
+            "--property termination needs the whole state graph in one process: use "
+            "sortcheck check, or leave termination out");
+    return checker::explore_distributed(m, props, options, net);
+  };
+  if (lead) std::cerr << "note: sortcheck-mpi: " << session.size() << " ranks\n";
+  const int status = cli::run_check(req, out, err);
+  if (lead && !cli::flush_stdout()) {
+    std::cerr << "sortcheck-mpi: cannot write standard output\n";
+    return cli::exit_usage;
+  }
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  checker::mpi::Session session(argc, argv);
+  checker::catch_interrupts();    // SIGINT, SIGTERM: every rank ends incomplete at a round's end.
+  std::signal(SIGXFSZ, SIG_IGN);  // A file-size limit: the write fails, and is reported.
+  try {
+    const int status = run(session, argc, argv);
+    session.barrier();  // Every rank leaves run() on the same path.
+    return status;
+  } catch (const std::exception& e) {
+    // One rank alone: the others would wait for it at the next collective.
+    std::cerr << "sortcheck-mpi: rank " << session.rank() << ": " << e.what() << "\n";
+    checker::mpi::Session::abort(cli::exit_usage);
+  }
+}

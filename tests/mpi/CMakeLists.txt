@@ -1,0 +1,14 @@
+# sortcheck-mpi under mpirun on this machine (docs/distributed.md): registered only where
+# MPI is found. Needs jq (scripts/install-deps.sh); as root, Open MPI's allow-run-as-root
+# variables in the environment (.ci/run exports them), else the tests are skipped.
+find_program(SORTCHECK_MPIRUN mpirun REQUIRED)
+find_program(SORTCHECK_JQ jq REQUIRED)
+foreach(part sync async replay bounds refused)
+  add_test(NAME mpi.${part}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:sortcheck>
+            $<TARGET_FILE:sortcheck-mpi> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${part}
+            ${part})
+  # Each runs up to four ranks on this machine's cores: one at a time.
+  set_tests_properties(mpi.${part} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300
+    RUN_SERIAL TRUE)
+endforeach()
