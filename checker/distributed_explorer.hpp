@@ -137,10 +137,33 @@ struct Candidate {
   return {std::move(best), at};
 }
 
-/// Send budget of one round, bytes: every rank then receives at most 1 GiB a round.
+/// A successor message before the encoding: parent's local id, action code, parent's key,
+/// the proviso's question, the encoding's length.
+inline constexpr std::size_t header_bytes = 4 + 4 + 8 + 1 + 4;
+
+/// Appends one successor message to `out`; returns its size.
+inline std::size_t put_message(std::vector<std::uint8_t>& out, std::uint32_t parent,
+                               std::uint32_t code, std::uint64_t key, bool ask,
+                               std::span<const std::uint8_t> bytes) {
+  const std::size_t at = out.size(), size = header_bytes + bytes.size();
+  out.resize(at + size);  // One growth (geometric) per message, not one per field.
+  std::uint8_t* p = out.data() + at;
+  const auto n = static_cast<std::uint32_t>(bytes.size());
+  const std::uint8_t flag = ask ? 1 : 0;
+  std::memcpy(p, &parent, 4);
+  std::memcpy(p + 4, &code, 4);
+  std::memcpy(p + 8, &key, 8);
+  std::memcpy(p + 16, &flag, 1);
+  std::memcpy(p + 17, &n, 4);
+  std::memcpy(p + header_bytes, bytes.data(), n);
+  return size;
+}
+
+/// Send budget of one round, bytes: a few MiB, few enough to stay in cache and that every
+/// rank receives at most 256 MiB a round.
 [[nodiscard]] inline std::size_t round_budget(unsigned ranks) {
-  return std::clamp<std::size_t>((std::size_t{1} << 30) / ranks, std::size_t{1} << 20,
-                                 std::size_t{32} << 20);
+  return std::clamp<std::size_t>((std::size_t{256} << 20) / ranks, std::size_t{1} << 20,
+                                 std::size_t{4} << 20);
 }
 
 }  // namespace distributed
@@ -349,15 +372,7 @@ template <StorableSystem M>
         if (bytes == current) return false;  // Time passing changes nothing.
         terminal = false;
         const unsigned to = distributed::owner(bytes, ranks);
-        auto& o = out[to];
-        const std::size_t before = o.size();
-        put(o, from);
-        put(o, code);
-        put(o, key);
-        put<std::uint8_t>(o, ask ? 1 : 0);
-        put(o, static_cast<std::uint32_t>(bytes.size()));
-        o.insert(o.end(), bytes.begin(), bytes.end());
-        sent += o.size() - before;
+        sent += distributed::put_message(out[to], from, code, key, ask, bytes);
         if (ask) asked[to].push_back(static_cast<std::uint32_t>(pending.size()));
         return true;
       };

@@ -65,15 +65,19 @@ void MpiTransport::exchange(const Outbox& out, Outbox& in) {
     recv_total += static_cast<std::size_t>(recv_counts[r]);
   }
   count_of(recv_total);
-  std::vector<std::uint8_t> send(send_total), recv(recv_total);
+  // Grown, never shrunk: resize() zeroes only what is new.
+  if (send_.size() < send_total) send_.resize(send_total);
+  if (recv_.size() < recv_total) recv_.resize(recv_total);
   for (unsigned r = 0; r < size_; ++r)
-    std::copy(out[r].begin(), out[r].end(), send.begin() + send_displs[r]);
-  check(MPI_Alltoallv(send.data(), send_counts.data(), send_displs.data(), MPI_BYTE, recv.data(),
-                      recv_counts.data(), recv_displs.data(), MPI_BYTE, MPI_COMM_WORLD),
+    std::copy(out[r].begin(), out[r].end(), send_.begin() + send_displs[r]);
+  check(MPI_Alltoallv(send_.data(), send_counts.data(), send_displs.data(), MPI_BYTE,
+                      recv_.data(), recv_counts.data(), recv_displs.data(), MPI_BYTE,
+                      MPI_COMM_WORLD),
         "MPI_Alltoallv failed");
   in.resize(size_);
   for (int r = 0; r < n; ++r)
-    in[r].assign(recv.begin() + recv_displs[r], recv.begin() + recv_displs[r] + recv_counts[r]);
+    in[r].assign(recv_.begin() + recv_displs[r],
+                 recv_.begin() + recv_displs[r] + recv_counts[r]);
 }
 
 void MpiTransport::max(std::span<std::uint64_t> values) {

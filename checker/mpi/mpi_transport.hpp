@@ -2,6 +2,9 @@
 /// `Transport` over MPI's world communicator (docs/distributed.md). Only sortcheck-mpi links
 /// this; <mpi.h> stays in the .cpp, so that nothing including this header needs MPI's.
 
+#include <cstdint>
+#include <vector>
+
 #include "checker/transport.hpp"
 
 namespace sortcheck::checker::mpi {
@@ -43,6 +46,9 @@ class MpiTransport final : public Transport {
 
  private:
   unsigned rank_, size_;
+  /// exchange()'s flat buffers, kept from round to round: a round's batch is megabytes, and
+  /// fresh ones would be zeroed and faulted in every time.
+  std::vector<std::uint8_t> send_, recv_;
 };
 
 }  // namespace sortcheck::checker::mpi
