@@ -7,6 +7,8 @@
 /// `sortcheck check`'s.
 
 #include <CLI/CLI.hpp>
+#include <array>
+#include <cstdint>
 #include <csignal>
 #include <exception>
 #include <iostream>
@@ -103,12 +105,16 @@ int run(checker::mpi::Session& session, int argc, char** argv) {
     return checker::explore_distributed(m, props, options, net);
   };
   if (lead) std::cerr << "note: sortcheck-mpi: " << session.size() << " ranks\n";
-  const int status = cli::run_check(req, out, err);
+  int status = cli::run_check(req, out, err);
   if (lead && !cli::flush_stdout()) {
     std::cerr << "sortcheck-mpi: cannot write standard output\n";
-    return cli::exit_usage;
+    status = cli::exit_usage;
   }
-  return status;
+  // Rank 0's status everywhere: it alone writes, so it alone can fail to (exit 2 after a
+  // verdict), and mpirun reports the first non-zero status of any rank.
+  std::array<std::uint64_t, 1> shared{static_cast<std::uint64_t>(status)};
+  net.broadcast(0, shared);
+  return static_cast<int>(shared[0]);
 }
 
 }  // namespace

@@ -109,8 +109,10 @@ case $part in
   refused)
     # Refused and bad usage: exit 2 on every rank, the reason on stderr, no hang.
     ex=$src/examples/small-objects.toml
-    while IFS='|' read -r name args; do
-      for np in 2 4; do
+    # NAME|RANK COUNTS|ARGUMENTS: -np 4 for one of each kind (the parse, run_check, rank 0's
+    # output paths), -np 2 for the rest (each mpirun start costs most of a second).
+    while IFS='|' read -r name nps args; do
+      for np in $nps; do
         # shellcheck disable=SC2086
         mpi "$np" $args --quiet >/dev/null 2>"$work/refused.err"
         status=$?
@@ -119,17 +121,17 @@ case $part in
       done
       echo "$name: exit 2, $(grep -m1 '^sortcheck' "$work/refused.err")"
     done <<EOF_CASES
-no scenario|check
-unknown option|check $ex --frobnicate
-termination|check $ex --property termination
-dfs|check $ex --search dfs
-threads|check $ex --threads 2
-checkpoint|check $ex --checkpoint $work/c.ckpt
-graph|check $ex --graph $work/g.dot
-audit|check $ex --semantics async --audit
-strategy all|check $ex --strategy all
-unwritable trace|check $ex --trace-json /nonexistent/dir/t.json
-missing scenario|check $work/none.toml
+no scenario|2 4|check
+unknown option|2|check $ex --frobnicate
+termination|2 4|check $ex --property termination
+dfs|2|check $ex --search dfs
+threads|2|check $ex --threads 2
+checkpoint|2|check $ex --checkpoint $work/c.ckpt
+graph|2|check $ex --graph $work/g.dot
+audit|2|check $ex --semantics async --audit
+strategy all|2|check $ex --strategy all
+unwritable trace|2 4|check $ex --trace-json /nonexistent/dir/t.json
+missing scenario|2|check $work/none.toml
 EOF_CASES
     ;;
   *) echo "unknown part $part"; exit 2 ;;
