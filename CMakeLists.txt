@@ -77,6 +77,9 @@ add_subdirectory(cli)
 # (find_package(sortcheck CONFIG)). docs/api.md.
 include(CMakePackageConfigHelpers)
 install(TARGETS sortcheck RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET sortcheck-mpi)
+  install(TARGETS sortcheck-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(TARGETS sortcheck_checker sortcheck_model sortcheck_properties sortcheck_config
   sortcheck_cli
   EXPORT sortcheckTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -11,4 +11,12 @@ foreach(part sync async replay bounds refused)
   # Each runs up to four ranks on this machine's cores: one at a time.
   set_tests_properties(mpi.${part} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300
     RUN_SERIAL TRUE)
+  # Open MPI leaks at MPI_Finalize, in plugins it has unloaded by then (LeakSanitizer sees
+  # "<unknown module>", which no suppression can name): the leak check is off for the
+  # ranks, the address and undefined-behaviour checks stay on. The search itself runs
+  # under LeakSanitizer in checker_tests, over threads.
+  if(SORTCHECK_SANITIZE)
+    set_tests_properties(mpi.${part} PROPERTIES
+      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
 endforeach()
