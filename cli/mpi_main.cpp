@@ -28,8 +28,12 @@ using namespace sortcheck;
 /// What the distributed search does not do, refused on every rank alike (exit 2). Returns
 /// the message, or "" if the request can run.
 [[nodiscard]] std::string refused(const cli::CheckRequest& req) {
-  if (req.run.strategy == "all")
-    return "--strategy all is not distributed: name one strategy set";
+  // run_check's own refusal, made before rank 0 alone keeps its output paths.
+  if (req.run.strategy == "all" &&
+      (!req.trace_file.empty() || !req.trace_json_file.empty() || !req.graph_file.empty() ||
+       !req.msc_file.empty() || !req.html_file.empty() || req.witness))
+    return "--strategy all prints one comparison table; name one set for its trace, graph, "
+           "chart or witness";
   if (req.audit) return "--audit is not distributed: run sortcheck check --audit";
   if (req.run.search != "bfs") return "--search dfs: the distributed search is breadth-first";
   if (req.run.threads != 1)

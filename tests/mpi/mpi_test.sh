@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # sortcheck-mpi under mpirun on this machine, against sortcheck check (docs/distributed.md).
 #   mpi_test.sh SORTCHECK SORTCHECK_MPI SOURCE_DIR WORK_DIR PART
-# PART: sync | async (every example, -np 1, 2, 4) | replay | bounds | refused.
+# PART: sync | async (every example, -np 1, 2, 4; sync: --strategy all too) | replay |
+# bounds | refused.
 # Run as root, Open MPI needs OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in
 # the environment (.ci/run exports them); without them this test is skipped (exit 77).
 set -uo pipefail
@@ -54,8 +55,22 @@ examples() {
   done
 }
 
+# --strategy all: the comparison table of every set, as sortcheck check's (sync: the async
+# table includes a 43.8 M-state space).
+strategy_all() {
+  local rows='[.result, (.comparison[] | [.strategy, .result, .property,
+               (if .result == "holds" then [.states, .transitions, .depth] else null end)])]'
+  local seq got
+  seq=$("$seq_bin" check "$src/examples/paper-section4.toml" --strategy all --json --quiet | tail -1)
+  got=$(mpi 2 check "$src/examples/paper-section4.toml" --strategy all --json --quiet 2>/dev/null | tail -1)
+  [[ $(jq -c "$rows" <<<"$seq") == "$(jq -c "$rows" <<<"$got")" ]] ||
+    fail "--strategy all: $(jq -c "$rows" <<<"$got"), sortcheck check $(jq -c "$rows" <<<"$seq")"
+  echo "strategy all sync: $(jq -c "$rows" <<<"$got")"
+}
+
 case $part in
-  sync | async) examples "$part" ;;
+  sync) examples sync; strategy_all ;;
+  async) examples async ;;
   replay)
     # A counterexample written by rank 0 replays with sortcheck replay; every rank count
     # writes the same trace.
@@ -129,7 +144,7 @@ threads|2|check $ex --threads 2
 checkpoint|2|check $ex --checkpoint $work/c.ckpt
 graph|2|check $ex --graph $work/g.dot
 audit|2|check $ex --semantics async --audit
-strategy all|2|check $ex --strategy all
+strategy all, a trace|2 4|check $ex --strategy all --trace-json $work/t.json
 unwritable trace|2 4|check $ex --trace-json /nonexistent/dir/t.json
 missing scenario|2|check $work/none.toml
 EOF_CASES
