@@ -205,6 +205,7 @@ template <StorableSystem M>
   std::vector<std::uint64_t> keys;    // Parent keys of the level being inserted.
   StateId level_first = 0, next_first = 0;  // Local ids: the frontier, the next level.
   std::uint64_t total = 0;                  // States of every rank, to the last level.
+  std::uint64_t level_states = 0;           // Of every rank, in the level being expanded.
   std::uint64_t transitions = 0, expanded = 0, reduced_expanded = 0;
   Candidate failed, end;
   Bound bound = Bound::None;  // This rank's, until a reduction makes it everyone's.
@@ -285,6 +286,7 @@ template <StorableSystem M>
     std::array<std::uint64_t, 1> added{store.size() - next_first};
     net.sum(added);
     total += added[0];
+    level_states = added[0];
     std::array<std::uint64_t, 1> any_failed{failed.found ? 1u : 0u};
     net.max(any_failed);
     level_first = next_first;
@@ -416,8 +418,9 @@ template <StorableSystem M>
         }
         if (!asking) expand_full(id);
       }
+      // Rank 0's view: every rank's states to this level and its own since; the level's size.
       progress.maybe_print(detail::Clock::now(), known + (store.size() - next_first), depth,
-                           level_end - next);
+                           static_cast<std::size_t>(level_states));
       // The successors to their owners; the proviso's answers back.
       net.exchange(out, in);
       deliver(depth + 1, true);
