@@ -7,7 +7,7 @@ foreach(part sync async replay bounds refused)
   add_test(NAME mpi.${part}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:sortcheck>
             $<TARGET_FILE:sortcheck-mpi> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${part}
-            ${part})
+            ${part} $<BOOL:${SORTCHECK_SANITIZE}>)
   # Each runs up to four ranks on this machine's cores: one at a time.
   set_tests_properties(mpi.${part} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300
     RUN_SERIAL TRUE)

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # sortcheck-mpi under mpirun on this machine, against sortcheck check (docs/distributed.md).
-#   mpi_test.sh SORTCHECK SORTCHECK_MPI SOURCE_DIR WORK_DIR PART
+#   mpi_test.sh SORTCHECK SORTCHECK_MPI SOURCE_DIR WORK_DIR PART [SANITIZED]
 # PART: sync | async (every example, -np 1, 2, 4; sync: --strategy all too) | replay |
 # bounds | refused.
 # Run as root, Open MPI needs OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in
 # the environment (.ci/run exports them); without them this test is skipped (exit 77).
 set -uo pipefail
 seq_bin=$1 mpi_bin=$2 src=$3 work=$4 part=$5
+# 1: the binaries are the sanitizers' Debug build, ten times slower: every async example is
+# bounded (those below the bound still complete, and their counts are compared).
+sanitized=${6:-0}
 mkdir -p "$work"
 if [[ $(id -u) -eq 0 && -z ${OMPI_ALLOW_RUN_AS_ROOT:-} ]]; then
   echo "skipped: running as root; export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
@@ -33,6 +36,7 @@ examples() {
     bound=()
     # The async spaces too large for a test: both searches stop at the same bound.
     [[ $sem == async && $name == feasible-3-2 ]] && bound=(--max-states 60000)
+    [[ $sem == async && $sanitized == 1 ]] && bound=(--max-states 20000)
     seq=$("$seq_bin" check "$f" --semantics "$sem" "${bound[@]}" --json --quiet 2>/dev/null | tail -1)
     one=""
     for np in 1 2 4; do
