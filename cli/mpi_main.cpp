@@ -42,6 +42,9 @@ using namespace sortcheck;
     return "--checkpoint and --resume are not distributed: use sortcheck check";
   if (!req.graph_file.empty())
     return "--graph needs the whole graph in one process: use sortcheck check";
+  if (req.run.store != "exact" || req.run.swarm != 0)
+    return "--store and --swarm are not distributed: the approximate searches run in one "
+           "process (sortcheck check; docs/approximate.md)";
   return "";
 }
 

@@ -148,6 +148,8 @@ threads|2|check $ex --threads 2
 checkpoint|2|check $ex --checkpoint $work/c.ckpt
 graph|2|check $ex --graph $work/g.dot
 audit|2|check $ex --semantics async --audit
+approximate store|2|check $ex --store hash-compaction
+swarm|2|check $ex --swarm 2 --time-limit 5
 strategy all, a trace|2 4|check $ex --strategy all --trace-json $work/t.json
 unwritable trace|2 4|check $ex --trace-json /nonexistent/dir/t.json
 missing scenario|2|check $work/none.toml
