@@ -249,14 +249,17 @@ int main(int argc, char** argv) {
 
 namespace {
 
+/// The async §4 case, safety only, up to 2 M states: the throughput cases below.
+constexpr Case section4_async_2m{.scenario = "examples/paper-section4.toml",
+                                 .semantics = Semantics::Async,
+                                 .properties = "safety",
+                                 .max_states = 2'000'000,
+                                 .expected = Verdict::Incomplete};
+
 /// Explores the async §4 case up to 2 M states at 1 and then 2 threads, each iteration;
 /// reports both rates and the median speedup of the explorer's own seconds.
 void explore_threads_1_vs_2(benchmark::State& state) {
-  const Case c{.scenario = "examples/paper-section4.toml",
-               .semantics = Semantics::Async,
-               .properties = "safety",
-               .max_states = 2'000'000,
-               .expected = Verdict::Incomplete};
+  const Case& c = section4_async_2m;
   auto loaded = load_case(state, c);
   if (!loaded) return;
   const ObjectSortingModel* model = &loaded->model;
@@ -313,11 +316,7 @@ namespace {
 /// first (docs/approximate.md), so each stores 2 M states, not the same ones.
 void explore_stores(benchmark::State& state) {
   using sortcheck::checker::StoreKind;
-  const Case c{.scenario = "examples/paper-section4.toml",
-               .semantics = Semantics::Async,
-               .properties = "safety",
-               .max_states = 2'000'000,
-               .expected = Verdict::Incomplete};
+  const Case& c = section4_async_2m;
   auto loaded = load_case(state, c);
   if (!loaded) return;
   const std::span<const sortcheck::properties::Property> properties(loaded->config.properties());
