@@ -198,6 +198,16 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     stop_all();
 }
 
+/// Adds one run's counts to a swarm's: states and transitions summed, the deepest depth.
+inline void add_run(Stats& into, const Stats& run) {
+  into.states += run.states;
+  into.transitions += run.transitions;
+  into.expanded += run.expanded;
+  into.reduced_expanded += run.reduced_expanded;
+  into.depth = std::max(into.depth, run.depth);
+  into.reduced = into.reduced || run.reduced;
+}
+
 /// The approximate search `options.store` names: one depth-first search, or a swarm.
 template <StorableSystem M>
 [[nodiscard]] CheckResult explore_approximate(const M& model,
@@ -208,21 +218,19 @@ template <StorableSystem M>
   CheckResult result;
   Approximation a{.store = options.store};
   if (options.swarm == 0) {
+    const auto search = [&](auto& visited) {
+      approximate_dfs(model, properties, options, visited, nullptr, nullptr, start, progress,
+                      result);
+      a.expected_omitted = visited.expected_omitted();
+      result.stats.store_bytes = visited.memory_bytes();
+    };
     if (options.store == StoreKind::HashCompaction) {
       HashCompactionSet visited(mib_to_bytes(options.memory_limit_mb));
-      approximate_dfs(model, properties, options, visited, nullptr, nullptr, start, progress,
-                      result);
-      a.expected_omitted = visited.expected_omitted();
-      result.stats.store_bytes = visited.memory_bytes();
+      search(visited);
     } else {
       BitstateSet visited(options.bitstate_log2_bits, options.seed);
-      approximate_dfs(model, properties, options, visited, nullptr, nullptr, start, progress,
-                      result);
-      a.log2_bits = options.bitstate_log2_bits;
-      a.hash_count = BitstateSet::hash_count;
+      search(visited);
       a.fill = visited.fill();
-      a.expected_omitted = visited.expected_omitted();
-      result.stats.store_bytes = visited.memory_bytes();
     }
   } else {
     // A swarm: each worker runs bitstate searches with seeds seed, seed + W, seed + 2W, ...
@@ -234,8 +242,8 @@ template <StorableSystem M>
     shared.coverage = &coverage;
     struct Worker {
       CheckResult found;  ///< Its violating run, if any.
-      std::uint64_t found_seed = 0, runs = 0, states = 0, transitions = 0;
-      std::uint32_t depth = 0;
+      std::uint64_t found_seed = 0, runs = 0;
+      Stats stats;  ///< Summed over its runs.
       double expected_omitted = 0, fill = 0;
       std::string bound;
     };
@@ -252,9 +260,7 @@ template <StorableSystem M>
           approximate_dfs(model, properties, options, visited, &order, &shared, start, progress_of,
                           run);
           ++me.runs;
-          me.states += run.stats.states;
-          me.transitions += run.stats.transitions;
-          me.depth = std::max(me.depth, run.stats.depth);
+          add_run(me.stats, run.stats);
           me.expected_omitted += visited.expected_omitted();
           me.fill = visited.fill();
           if (run.verdict == Verdict::Violated) {
@@ -272,9 +278,7 @@ template <StorableSystem M>
     result.verdict = Verdict::Incomplete;
     const Worker* winner = nullptr;
     for (const Worker& w : done) {
-      result.stats.states += w.states;
-      result.stats.transitions += w.transitions;
-      result.stats.depth = std::max(result.stats.depth, w.depth);
+      add_run(result.stats, w.stats);
       a.swarm_runs += w.runs;
       a.expected_omitted += w.expected_omitted;
       a.fill = std::max(a.fill, w.fill);
@@ -292,8 +296,6 @@ template <StorableSystem M>
     }
     if (result.verdict == Verdict::Incomplete && result.incomplete_reason.empty())
       result.incomplete_reason = "approximate";
-    a.log2_bits = options.bitstate_log2_bits;
-    a.hash_count = BitstateSet::hash_count;
     a.swarm = workers;
     a.covered_states = coverage.estimated_states();
     result.stats.threads = workers;
@@ -302,6 +304,10 @@ template <StorableSystem M>
   }
   result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
+  if (options.store == StoreKind::Bitstate) {
+    a.log2_bits = options.bitstate_log2_bits;
+    a.hash_count = BitstateSet::hash_count;
+  }
   result.approximation = a;
   return result;
 }

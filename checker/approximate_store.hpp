@@ -117,9 +117,7 @@ class BitstateSet {
   bool insert(std::uint64_t hash) {
     const std::uint64_t mask = (std::uint64_t{1} << log2_bits_) - 1;
     const std::uint64_t h1 = mix64(hash ^ seed_), h2 = mix64(h1 + seed_) | 1;
-    // Before it is added: a new state would have been taken for seen with probability
-    // fill^k; each one added stands for 1 / (1 - p) tried, p / (1 - p) of them missed.
-    const double p = std::pow(fill(), hash_count);
+    const double fill_before = fill();
     bool fresh = false;
     for (unsigned i = 0; i < hash_count; ++i) {
       const std::uint64_t bit = (h1 + i * h2) & mask;
@@ -132,6 +130,9 @@ class BitstateSet {
       }
     }
     if (fresh) {
+      // Before it was added, a new state was taken for seen with probability p = fill^k;
+      // each one added stands for 1 / (1 - p) tried, p / (1 - p) of them missed.
+      const double p = std::pow(fill_before, hash_count);
       ++size_;
       expected_omitted_ += p < 1 ? p / (1 - p) : 1;
     }

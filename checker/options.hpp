@@ -12,6 +12,10 @@ namespace sortcheck::checker {
 
 enum class SearchOrder { Bfs, Dfs };
 
+[[nodiscard]] constexpr const char* order_name(SearchOrder o) {
+  return o == SearchOrder::Dfs ? "dfs" : "bfs";
+}
+
 /// The visited set. `Exact` keeps every state; the others keep a hash of each and may miss
 /// states (checker/approximate_store.hpp): their searches never report `Holds`.
 enum class StoreKind { Exact, HashCompaction, Bitstate };

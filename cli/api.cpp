@@ -46,7 +46,7 @@ Report check(const Check& c) {
                                   {.scenario_file = c.scenario.name,
                                    .property = result.property,
                                    .property_cite = p != nullptr ? std::string(p->cite) : "",
-                                   .search = c.store == "exact" ? "bfs" : "dfs",
+                                   .search = checker::order_name(run.search.order),
                                    .cycle_start = result.cycle_start,
                                    .detail = result.detail});
   }

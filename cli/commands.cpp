@@ -322,14 +322,13 @@ struct Loaded {
   }
   // One header for every output of the run; a finishing run (a witness) names no property.
   const auto* failed = violated ? properties::find(result.property) : nullptr;
-  const TraceHeader header{
-      .scenario_file = req.scenario,
-      .scenario_text = text,
-      .property = failed != nullptr ? result.property : std::string(),
-      .property_cite = failed != nullptr ? std::string(failed->cite) : "",
-      .search = options.store == checker::StoreKind::Exact ? req.run.search : std::string("dfs"),
-      .cycle_start = result.cycle_start,
-      .detail = result.detail};
+  const TraceHeader header{.scenario_file = req.scenario,
+                           .scenario_text = text,
+                           .property = failed != nullptr ? result.property : std::string(),
+                           .property_cite = failed != nullptr ? std::string(failed->cite) : "",
+                           .search = checker::order_name(options.order),
+                           .cycle_start = result.cycle_start,
+                           .detail = result.detail};
   const auto write_trace = [&](const std::string& trace) {
     if (req.trace_file.empty())
       out << trace;

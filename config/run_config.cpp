@@ -94,7 +94,8 @@ void approximate(const RunSettings& s, RunConfig& c) {
   if (s.swarm > 0 && s.time_limit == 0)
     throw ConfigError("--swarm runs until a violation or --time-limit: give --time-limit");
   c.search.store = store;
-  c.search.bitstate_log2_bits = s.bits != 0 ? s.bits : 30;
+  c.search.order = checker::SearchOrder::Dfs;  // The stack is the path: no parents kept.
+  if (s.bits != 0) c.search.bitstate_log2_bits = s.bits;
   c.search.swarm = s.swarm;
   c.search.seed = s.seed;
   if (s.swarm == 0) {
