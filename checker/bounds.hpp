@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "checker/options.hpp"
+#include "checker/process_memory.hpp"
 
 namespace sortcheck::checker {
 
@@ -48,7 +49,8 @@ enum class Bound { None, MaxStates, TimeLimit, MemoryLimit, Interrupted };
 }
 
 /// When `options` bound the run: the time limit counts from `options.time_origin`, else
-/// from `start`; memory is the whole process's resident set.
+/// from `start`; memory is the whole process's resident set, and what a visited set's
+/// index doubling would add to it (growth_budget()).
 class Bounds {
  public:
   Bounds(const CheckOptions& options, Clock::time_point start);
@@ -56,11 +58,15 @@ class Bounds {
   /// 1024th call.
   [[nodiscard]] Bound passed();
   [[nodiscard]] Bound passed(Clock::time_point now);
+  /// The budget a visited set's index doublings ask; a refused one is the memory limit
+  /// passed. The store given it must not outlive these bounds.
+  [[nodiscard]] GrowthBudget& growth_budget() { return budget_; }
 
  private:
   std::optional<Clock::time_point> deadline_;
   std::uint64_t memory_bytes_ = 0;  ///< 0: none.
   std::uint64_t calls_ = 0;
+  GrowthBudget budget_;
 };
 
 }  // namespace sortcheck::checker

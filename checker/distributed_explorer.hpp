@@ -201,6 +201,7 @@ template <StorableSystem M>
   result.stats.reduced = reduce;
 
   StateStore store;                  // This rank's states, local ids in insertion order.
+  store.set_budget(&bounds.growth_budget());
   std::vector<RemoteParent> parents;  // By local id.
   std::vector<std::uint64_t> keys;    // Parent keys of the level being inserted.
   StateId level_first = 0, next_first = 0;  // Local ids: the frontier, the next level.

@@ -335,7 +335,9 @@ template <StorableSystem M>
   const auto start = detail::Clock::now();
   detail::Progress progress(options.progress, start);
   CheckResult result;
+  Bounds bounds(options, start);
   SearchStore<M> store(model);
+  store.set_budget(&bounds.growth_budget());
   detail::Frontier frontier(options.order);
   std::vector<std::uint8_t> bytes, current_bytes;
   std::vector<std::pair<StateId, std::uint32_t>> arcs;  // A stubborn set's, until kept.
@@ -394,7 +396,6 @@ template <StorableSystem M>
     result.incomplete_reason = "max-states";
     return true;
   };
-  Bounds bounds(options, start);
   auto out_of_bounds = [&](std::uint32_t depth) {
     const auto now = detail::Clock::now();  // Every expansion: one can be slow at scale.
     progress.maybe_print(now, store.size(), depth, frontier.size());

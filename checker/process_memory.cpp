@@ -23,4 +23,13 @@ std::uint64_t peak_rss_bytes() {
   return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB.
 }
 
+bool GrowthBudget::allows(std::size_t bytes) {
+  if (refused()) return false;
+  if (limit_bytes_ == 0) return true;
+  const std::uint64_t rss = current_rss_bytes();
+  if (rss <= limit_bytes_ && bytes <= limit_bytes_ - rss) return true;
+  refused_.store(true, std::memory_order_relaxed);
+  return false;
+}
+
 }  // namespace sortcheck::checker

@@ -44,6 +44,8 @@ class SearchStore {
   [[nodiscard]] std::size_t size() const { return store_.size(); }
   [[nodiscard]] std::size_t memory_bytes() const { return store_.memory_bytes(); }
   [[nodiscard]] std::size_t payload_bytes() const { return store_.payload_bytes(); }
+  /// The budget the store's index doublings ask (GrowthBudget); must outlive the store.
+  void set_budget(GrowthBudget* budget) { store_.set_budget(budget); }
 
  private:
   using Store = std::conditional_t<HasParts<M>, TreeStore, StateStore>;

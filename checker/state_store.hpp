@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "checker/chunked_array.hpp"
+#include "checker/process_memory.hpp"
 
 namespace sortcheck::checker {
 
@@ -51,8 +52,8 @@ class HashIndex {
   template <class Same, class Rehash>
   std::pair<StateId, bool> find_or_add(std::uint64_t h, std::size_t size, Same same,
                                        Rehash rehash) {
-    // Keep the load factor at or below 3/4.
-    if ((size + 1) * 4 > (mask_ + 1) * 3) grow(size, rehash);
+    // Keep the load factor at or below 3/4, unless the budget refuses the doubling.
+    if ((size + 1) * 4 > (mask_ + 1) * 3 && may_grow(size)) grow(size, rehash);
     const std::uint64_t tag = h >> 32;
     for (std::size_t slot = h >> (64 - bits_);; slot = (slot + 1) & mask_) {
       const std::uint64_t entry = table_[slot];
@@ -68,9 +69,16 @@ class HashIndex {
   }
 
   [[nodiscard]] std::size_t memory_bytes() const { return (mask_ + 1) * sizeof(std::uint64_t); }
+  /// Doublings are asked of `budget` (which must outlive the index); none: always allowed.
+  void set_budget(GrowthBudget* budget) { budget_ = budget; }
 
  private:
   static constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
+  /// Past 15/16 the table grows whatever the budget says: linear probing needs room.
+  [[nodiscard]] bool may_grow(std::size_t size) {
+    return budget_ == nullptr || (size + 1) * 16 > (mask_ + 1) * 15 ||
+           budget_->allows(2 * memory_bytes());
+  }
   /// Doubles the table. Up to 2^32 slots each old slot's stored high hash half is its new
   /// home (walked in order, so the new table fills nearly in order too); beyond, every
   /// entry is hashed again.
@@ -91,6 +99,7 @@ class HashIndex {
   PageBuffer<std::uint64_t> table_;
   std::size_t mask_ = 0;  ///< Slots - 1.
   int bits_ = 0;          ///< log2 of the slot count.
+  GrowthBudget* budget_ = nullptr;
 };
 
 /// An insert-only set of byte strings with dense ids. Strings live in an arena of blocks
@@ -104,6 +113,7 @@ class ByteTable {
   [[nodiscard]] std::size_t memory_bytes() const;
   /// Bytes of the strings alone.
   [[nodiscard]] std::size_t payload_bytes() const { return payload_; }
+  void set_budget(GrowthBudget* budget) { index_.set_budget(budget); }
 
  private:
   static constexpr int block_bits = 21;  // One huge page.
@@ -137,6 +147,8 @@ class StateStore {
   }
   /// Bytes of encoded state data alone.
   [[nodiscard]] std::size_t payload_bytes() const { return table_.payload_bytes(); }
+  /// The budget the index's doublings ask (GrowthBudget).
+  void set_budget(GrowthBudget* budget) { table_.set_budget(budget); }
 
  private:
   ByteTable table_;

@@ -32,6 +32,11 @@ TreeStore::TreeStore(std::size_t parts) : leaves_(parts) {
   base_ends_.assign(parts, 0);
 }
 
+void TreeStore::set_budget(GrowthBudget* budget) {
+  for (ByteTable& leaf : leaves_) leaf.set_budget(budget);
+  for (Node& node : nodes_) node.table.set_budget(budget);
+}
+
 TreeStore::Ref TreeStore::build(std::size_t lo, std::size_t hi) {
   if (hi - lo == 1) return -static_cast<Ref>(lo) - 1;
   const std::size_t mid = lo + (hi - lo) / 2;

@@ -40,6 +40,8 @@ class TreeStore {
   [[nodiscard]] std::size_t memory_bytes() const;
   /// Bytes of the distinct parts alone.
   [[nodiscard]] std::size_t payload_bytes() const;
+  /// The budget every table's index asks before doubling (GrowthBudget).
+  void set_budget(GrowthBudget* budget);
 
  private:
   /// A child: a node's index (>= 0) or leaf k as -(k + 1).
@@ -52,6 +54,7 @@ class TreeStore {
     [[nodiscard]] std::size_t memory_bytes() const {
       return pairs_.memory_bytes() + index_.memory_bytes();
     }
+    void set_budget(GrowthBudget* budget) { index_.set_budget(budget); }
 
    private:
     HashIndex index_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "checker/path.hpp"
+#include "checker/process_memory.hpp"
 #include "tests/checker/toy_systems.hpp"
 
 namespace sortcheck::checker {
@@ -138,6 +139,23 @@ TEST(Explorer, MemoryLimitGivesIncomplete) {
   const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.memory_limit_mb = 1});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
   EXPECT_EQ(r.incomplete_reason, "memory-limit");
+}
+
+TEST(Explorer, AMemoryLimitRefusesTheIndexDoublingThatWouldPassIt) {
+  // The store's hash index doubles in one step, old and new table held at once. With the
+  // limit 1 MiB above what the store holds just before its 2^20-slot index doubles (8 MiB
+  // more), that doubling must be refused, not made and noticed afterwards.
+  const GridWalk walk{.width = 3000, .height = 3000};
+  const std::span<const Property<GridWalk>> none;
+  const std::uint64_t base = current_rss_bytes();
+  const auto before = explore(walk, none, {.max_states = 786'000});
+  const std::uint64_t mib = 1 << 20;
+  const std::uint64_t limit_mb = (base + before.stats.store_bytes + mib) / mib + 1;
+  const auto r = explore(walk, none, {.memory_limit_mb = limit_mb});
+  EXPECT_EQ(r.verdict, Verdict::Incomplete);
+  EXPECT_EQ(r.incomplete_reason, "memory-limit");
+  EXPECT_LT(r.stats.states, 786'432u);  // 3/4 of 2^20 slots: the doubling was not made.
+  EXPECT_LT(r.stats.store_bytes, before.stats.store_bytes + 4 * mib);
 }
 
 TEST(ReplayIndices, RejectsAnIndexThatNamesNoAction) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "checker/chunked_array.hpp"
+#include "checker/process_memory.hpp"
 #include "checker/tree_store.hpp"
 
 namespace sortcheck::checker {
@@ -44,6 +45,38 @@ TEST(StateStore, StoresFullStatesWithDenseIdsAndParents) {
     ASSERT_EQ(store.parent(id).action, i % 7);
   }
   EXPECT_EQ(store.size(), 100'000u);
+}
+
+TEST(GrowthBudget, RefusesWhatWouldPassTheLimitAndThenEverything) {
+  GrowthBudget unlimited;
+  EXPECT_TRUE(unlimited.allows(std::size_t{1} << 40));
+  GrowthBudget budget(current_rss_bytes() + (std::size_t{64} << 20));
+  EXPECT_TRUE(budget.allows(4096));
+  EXPECT_FALSE(budget.allows(std::size_t{1} << 30));
+  EXPECT_TRUE(budget.refused());
+  EXPECT_FALSE(budget.allows(1));
+}
+
+TEST(StateStore, ARefusedDoublingKeepsEveryStateFindable) {
+  // A one-byte budget refuses every doubling: the index fills to 15/16 and grows only then.
+  // 15,000 states: past 3/4 of 2^14 slots, not past 15/16.
+  GrowthBudget none(1);
+  StateStore refused, free;
+  refused.set_budget(&none);
+  constexpr std::uint32_t n = 15'000;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto [id, fresh] = refused.insert(key(i, 8), {});
+    ASSERT_TRUE(fresh);
+    ASSERT_EQ(id, i);
+    (void)free.insert(key(i, 8), {});
+  }
+  EXPECT_TRUE(none.refused());
+  EXPECT_EQ(free.memory_bytes() - refused.memory_bytes(), (std::size_t{1} << 14) * 8);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto [id, fresh] = refused.insert(key(i, 8), {});
+    ASSERT_FALSE(fresh);
+    ASSERT_EQ(id, i);
+  }
 }
 
 TEST(StateStore, KeysThatArePrefixesOfEachOtherAreDistinct) {
