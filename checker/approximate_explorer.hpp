@@ -172,7 +172,9 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
         model, s, 0, reduce, reads, terminal, arcs, visit, [](StateId, std::uint32_t) {}, stopped,
         [](StateId) { return false; });
     if (kept) ++result.stats.reduced_expanded;
-    if (failed != nullptr) break;
+    // A stop (another worker's, a bound) may have cut the expansion short, leaving
+    // `terminal` set for a state with successors: it is then no terminal state to judge.
+    if (failed != nullptr || stopped()) break;
     if (terminal && !model.is_valid_end(s))
       if ((failed = failing(s, Expectation::AtTerminal)) != nullptr) {
         failed_path.clear();

@@ -447,7 +447,10 @@ template <StorableSystem M>
         net.exchange(out, in);
         deliver(depth + 1, false);
       }
-      // The round's reduction: frontier left anywhere, a bound passed anywhere.
+      // The round's reduction: frontier left anywhere, a bound passed anywhere. A rank whose
+      // share of the level is done still inserts what the others send: its store's refused
+      // doubling counts here too, not only at its next expansion.
+      if (bound == Bound::None && bounds.growth_budget().refused()) bound = Bound::MemoryLimit;
       std::array<std::uint64_t, 2> flags{next < level_end ? 1u : 0u,
                                          static_cast<std::uint64_t>(bound)};
       net.max(flags);

@@ -338,11 +338,19 @@ struct Loaded {
       write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
   };
   if (violated && run) {
-    // Validate before printing: the final state must violate the property.
-    for (const auto& p : c.selection.properties)
-      if (p.name == result.property && p.expectation == checker::Expectation::Always &&
-          p.holds(m, run->path.states.back()))
+    // Validate before printing: the final state must violate the property (for one judged
+    // at terminal states, it must also be terminal and unfinished).
+    const auto& last = run->path.states.back();
+    for (const auto& p : c.selection.properties) {
+      if (p.name != result.property) continue;
+      const bool confirmed =
+          p.expectation == checker::Expectation::Always ? !p.holds(m, last)
+          : p.expectation == checker::Expectation::AtTerminal
+              ? checker::only_self_loops(m, last) && !m.is_valid_end(last) && !p.holds(m, last)
+              : true;
+      if (!confirmed)
         throw std::logic_error("replayed counterexample does not violate " + result.property);
+    }
     write_trace(readable_trace(m, *run, header) +
                 fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/")));
   }

@@ -2,10 +2,10 @@
 /// Loading scenario files (cli.md "Scenario files"). Every rejection names the file, the
 /// line and what is wrong.
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "config/scenario_error.hpp"
 #include "model/generator.hpp"
 #include "model/scenario.hpp"
 
@@ -17,13 +17,6 @@ namespace sortcheck::config {
 inline constexpr long max_cells = 1'000'000;
 inline constexpr long max_agents = 1000;
 inline constexpr long max_objects = 10'000;
-
-/// A scenario file that cannot be used. `what()` is "FILE:LINE: message".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& file, long line, const std::string& message)
-      : std::runtime_error(file + ":" + std::to_string(line) + ": " + message) {}
-};
 
 /// Parses and validates the TOML scenario at `path`. Throws ScenarioError.
 [[nodiscard]] model::Scenario load_scenario(const std::string& path);

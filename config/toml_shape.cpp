@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "config/scenario_file.hpp"
+#include "config/scenario_error.hpp"
 
 namespace sortcheck::config {
 

@@ -23,6 +23,7 @@ bool not_at_corner(const GridWalk& m, const GridWalk::State& s) { return !m.is_v
 bool anywhere(const GridWalk&, const GridWalk::State&) { return true; }
 bool never(const Counter&, const Counter::State&) { return false; }
 bool counters_anywhere(const Counters&, const Counters::State&) { return true; }
+bool counters_never(const Counters&, const Counters::State&) { return false; }
 
 constexpr std::array<StoreKind, 2> stores{StoreKind::HashCompaction, StoreKind::Bitstate};
 
@@ -176,6 +177,24 @@ TEST(Swarm, EndsIncompleteAtItsTimeLimitAndEstimatesTheStatesCovered) {
   EXPECT_GE(r.approximation->swarm_runs, 2u);
   // Every run covers the whole space; together they cover it once.
   EXPECT_NEAR(r.approximation->covered_states, 1000.0, 20.0);
+}
+
+TEST(Swarm, AStopThatCutsAnExpansionShortIsNoStuckState) {
+  // No state of wrapping counters is terminal, so "stuck" cannot fail. When one worker's
+  // time limit stops the others mid-expansion, a cut-short state used to be judged as
+  // terminal and reported stuck (in most of these runs, before the fix).
+  const Counters counters{.k = 4, .n = 64, .wrap = true};
+  const std::array stuck{
+      Property<Counters>{"stuck", "test", Expectation::AtTerminal, &counters_never, 0}};
+  for (std::uint64_t run = 0; run < 12; ++run) {
+    const auto r = explore(counters, std::span<const Property<Counters>>(stuck),
+                           {.time_limit_seconds = 0.1,
+                            .store = StoreKind::Bitstate,
+                            .bitstate_log2_bits = 24,
+                            .swarm = 8,
+                            .seed = run * 1000 + 1});
+    ASSERT_EQ(r.verdict, Verdict::Incomplete) << "run " << run << ": " << r.property;
+  }
 }
 
 }  // namespace
