@@ -45,9 +45,9 @@ class ZeroedWords {
 class HashCompactionSet {
  public:
   /// `memory_limit` (bytes of the process's resident set, 0 for none): the table does not
-  /// grow past it, it says full() instead.
+  /// grow past it (a GrowthBudget asks), it says full() instead.
   explicit HashCompactionSet(std::uint64_t memory_limit = 0)
-      : slots_(std::size_t{1} << 16, 0), memory_limit_(memory_limit) {}
+      : slots_(std::size_t{1} << 16, 0), budget_(memory_limit) {}
 
   /// Adds `hash`; true if it was not there (the state is taken for new). Once full(), adds
   /// nothing and returns false.
@@ -59,7 +59,7 @@ class HashCompactionSet {
     return true;
   }
   /// Growing the table would pass the memory limit: the search must stop.
-  [[nodiscard]] bool full() const { return full_; }
+  [[nodiscard]] bool full() const { return budget_.refused(); }
   [[nodiscard]] std::uint64_t size() const { return size_; }
   [[nodiscard]] std::size_t memory_bytes() const { return slots_.size() * sizeof(std::uint64_t); }
   /// The expected number of states missed, an upper bound: the i-th new state is taken for
@@ -83,12 +83,7 @@ class HashCompactionSet {
   }
   /// Doubles the table, unless the old and the new one together would pass the limit.
   bool grow() {
-    if (full_) return false;
-    const std::uint64_t more = 2 * memory_bytes();
-    if (memory_limit_ != 0 && current_rss_bytes() + more > memory_limit_) {
-      full_ = true;
-      return false;
-    }
+    if (!budget_.allows(2 * memory_bytes())) return false;
     std::vector<std::uint64_t> bigger(slots_.size() * 2, 0);
     for (const std::uint64_t h : slots_)
       if (h != 0) place(bigger, h);
@@ -98,8 +93,7 @@ class HashCompactionSet {
 
   std::vector<std::uint64_t> slots_;
   std::uint64_t size_ = 0;
-  std::uint64_t memory_limit_;
-  bool full_ = false;
+  GrowthBudget budget_;
 };
 
 /// Bitstate hashing: 2^log2_bits bits; a state sets `hash_count` of them, chosen from two

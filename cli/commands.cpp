@@ -207,7 +207,7 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
 /// refuses: the outputs and audits that need the exact store.
 void refuse_with_approximate(const CheckRequest& req, const checker::CheckOptions& options) {
   if (options.store == checker::StoreKind::Exact) return;
-  const std::string mode = options.swarm > 0 ? "--swarm" : "--store " + req.run.store;
+  const std::string mode = req.run.approximate_mode();
   const auto refuse = [&](bool given, const char* option) {
     if (given) throw UsageError(fmt::format("{} does not take {}", mode, option));
   };
@@ -340,17 +340,9 @@ struct Loaded {
   if (violated && run) {
     // Validate before printing: the final state must violate the property (for one judged
     // at terminal states, it must also be terminal and unfinished).
-    const auto& last = run->path.states.back();
-    for (const auto& p : c.selection.properties) {
-      if (p.name != result.property) continue;
-      const bool confirmed =
-          p.expectation == checker::Expectation::Always ? !p.holds(m, last)
-          : p.expectation == checker::Expectation::AtTerminal
-              ? checker::only_self_loops(m, last) && !m.is_valid_end(last) && !p.holds(m, last)
-              : true;
-      if (!confirmed)
+    for (const auto& p : c.selection.properties)
+      if (p.name == result.property && properties::fails_at(m, p, run->path.states.back()) == false)
         throw std::logic_error("replayed counterexample does not violate " + result.property);
-    }
     write_trace(readable_trace(m, *run, header) +
                 fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/")));
   }

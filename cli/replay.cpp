@@ -79,17 +79,6 @@ struct Illegal : std::runtime_error {
   return out;
 }
 
-/// Whether the recorded property fails on `s`: an `Always` one by its predicate, `stuck` when
-/// `s` is unfinished and its only successors are itself. Empty when one state cannot tell.
-[[nodiscard]] std::optional<bool> violates(const Model& m, const std::string& property,
-                                           const model::WorldState& s) {
-  const auto* p = properties::find(property);
-  if (p == nullptr) return std::nullopt;
-  if (p->expectation == checker::Expectation::Always) return !p->holds(m, s);
-  if (property == "stuck") return checker::only_self_loops(m, s) && !m.is_valid_end(s);
-  return std::nullopt;
-}
-
 [[nodiscard]] int replay(const std::string& file, std::ostream& out,
                          std::span<const model::StrategyTable> extra, const std::string& under) {
   std::ifstream in(file, std::ios::binary);
@@ -214,7 +203,8 @@ struct Illegal : std::runtime_error {
     }
   }
   const auto* p = properties::find(property);
-  const std::optional<bool> still = violates(m, property, path.states.back());
+  std::optional<bool> still;
+  if (p != nullptr) still = properties::fails_at(m, *p, path.states.back());
   const RecordedRun run = record(m, path);
   const TraceHeader header{.scenario_file = scenario_file,
                            .scenario_text = text,

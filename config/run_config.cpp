@@ -79,7 +79,7 @@ void approximate(const RunSettings& s, RunConfig& c) {
   if (s.bits != 0 && (s.bits < 10 || s.bits > 36))
     throw ConfigError("--bits must be between 10 and 36");
   if (store == StoreKind::Exact) return;
-  const std::string mode = s.swarm > 0 ? "--swarm" : "--store " + s.store;
+  const std::string mode = s.approximate_mode();
   const bool termination =
       std::any_of(c.selection.properties.begin(), c.selection.properties.end(),
                   [](const auto& p) { return p.expectation == checker::Expectation::Terminates; });

@@ -53,6 +53,10 @@ struct RunSettings {
   unsigned bits = 0;
   unsigned swarm = 0;
   std::uint64_t seed = 1;
+  /// How messages name the approximate search asked for: "--swarm" or "--store NAME".
+  [[nodiscard]] std::string approximate_mode() const {
+    return swarm > 0 ? "--swarm" : "--store " + store;
+  }
 };
 
 /// A validated run: everything a model, its properties and a search are built from.

@@ -4,6 +4,7 @@
 #include <array>
 #include <stdexcept>
 
+#include "checker/transition_system.hpp"
 #include "properties/deadlock.hpp"
 #include "properties/invariants.hpp"
 #include "properties/timed.hpp"
@@ -89,6 +90,16 @@ constexpr std::array<std::string_view, 8> contract{"safety", "deadlock", "stuck"
 
 std::span<const CatalogueEntry> catalogue() { return entries; }
 std::span<const std::string_view> contract_groups() { return contract; }
+
+std::optional<bool> fails_at(const model::ObjectSortingModel& m, const Property& p,
+                             const model::WorldState& s) {
+  switch (p.expectation) {
+    case checker::Expectation::Always: return !p.holds(m, s);
+    case checker::Expectation::AtTerminal:
+      return checker::only_self_loops(m, s) && !m.is_valid_end(s) && !p.holds(m, s);
+    default: return std::nullopt;
+  }
+}
 
 const Property* find(std::string_view name) {
   for (const auto& e : entries)

@@ -1,6 +1,7 @@
 #pragma once
 /// Every property sortcheck can check, by name, as the CLI's `--property` spells them.
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -27,6 +28,12 @@ struct CatalogueEntry {
 
 /// The property called `name`, or null.
 [[nodiscard]] const Property* find(std::string_view name);
+
+/// Whether `p` fails at `s`, the last state of a run: an `Always` property by its
+/// predicate; an at-terminal one (`stuck`) when `s` is also terminal (its only successors
+/// are itself) and unfinished. Empty for one no single state can judge (termination).
+[[nodiscard]] std::optional<bool> fails_at(const model::ObjectSortingModel& m, const Property& p,
+                                           const model::WorldState& s);
 
 /// The group of the property called `name` ("safety_channel_bound" -> "safety").
 [[nodiscard]] std::string_view group_of(std::string_view name);
