@@ -322,15 +322,13 @@ template <StorableSystem M>
 
 }  // namespace detail
 
-/// Explores the reachable states of `model`, checking `properties`.
+namespace detail {
+
+/// The one-thread exact search, BFS or DFS, with checkpoints and the drawn graph.
 template <StorableSystem M>
-[[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
-                                                         std::span<const Property<M>> properties,
-                                                         const CheckOptions& options = {}) {
-  if (options.store != StoreKind::Exact) return detail::explore_approximate(model, properties, options);
-  if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr &&
-      options.checkpoint.empty() && options.resume.empty())
-    return detail::explore_parallel(model, properties, options);
+[[nodiscard]] CheckResult explore_sequential(const M& model,
+                                             std::span<const Property<M>> properties,
+                                             const CheckOptions& options) {
   using State = typename M::State;
   const auto start = detail::Clock::now();
   detail::Progress progress(options.progress, start);
@@ -509,55 +507,71 @@ template <StorableSystem M>
       next_level_first = static_cast<StateId>(store.size());
     }
     result.stats.depth = std::max(result.stats.depth, depth);
-    store.read(id, current_bytes);
-    decode_state(model, current_bytes, s);
-    bool terminal = true;
-    const Property<M>* failed = nullptr;
-    StateId failed_id = no_state;
-    // One successor, reached by the action with code `code`. Returns its id and freshness.
-    auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
-      ++result.stats.transitions;
-      store.encode(next, bytes);
-      if (bytes == current_bytes) return {id, false};  // Time passing changes nothing.
-      terminal = false;
-      const auto [next_id, fresh] = store.insert(bytes, Parent{id, code});
-      if (!fresh || over_max_states()) return {next_id, fresh};
-      if (model.is_valid_end(next)) {
-        if (first_end == no_state) first_end = next_id;
-        if (terminates != nullptr) ends.push_back(next_id);
-      }
-      if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
-        failed_id = next_id;
+    try {
+      store.read(id, current_bytes);
+      decode_state(model, current_bytes, s);
+      bool terminal = true;
+      const Property<M>* failed = nullptr;
+      StateId failed_id = no_state;
+      // One successor, reached by the action with code `code`. Returns its id and freshness.
+      auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
+        ++result.stats.transitions;
+        store.encode(next, bytes);
+        if (bytes == current_bytes) return {id, false};  // Time passing changes nothing.
+        terminal = false;
+        const auto [next_id, fresh] = store.insert(bytes, Parent{id, code});
+        if (!fresh || over_max_states()) return {next_id, fresh};
+        if (model.is_valid_end(next)) {
+          if (first_end == no_state) first_end = next_id;
+          if (terminates != nullptr) ends.push_back(next_id);
+        }
+        if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
+          failed_id = next_id;
+          return {next_id, fresh};
+        }
+        frontier.push(next_id, depth + 1);
         return {next_id, fresh};
+      };
+      auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
+      auto record = [&](StateId from, StateId to, std::uint32_t code) {
+        if (to == from || !keep_edges) return;
+        // A drawing past its size is not drawn: unless termination needs them, edges go.
+        if (terminates == nullptr && options.graph->max_states != 0 &&
+            store.size() > options.graph->max_states) {
+          keep_edges = false;
+          edges = {};
+          return;
+        }
+        // The edge list grows by doubling: a doubling is asked of the budget like the store's.
+        if (edges.size() == edges.capacity() &&
+            !bounds.growth_budget().allows(2 * std::max<std::size_t>(edges.capacity(), 64) *
+                                           sizeof(Edge))) {
+          result.incomplete_reason = bound_name(Bound::MemoryLimit);
+          return;
+        }
+        edges.push_back({from, to, code});
+      };
+      ++result.stats.expanded;
+      const bool kept = detail::expand_state(
+          model, s, id, reduce, reads, terminal, arcs, visit,
+          [&](StateId to, std::uint32_t code) { record(id, to, code); }, stopped,
+          [&](StateId to) { return options.order == SearchOrder::Bfs && to >= next_level_first; });
+      if (kept) ++result.stats.reduced_expanded;
+      if (failed != nullptr) {
+        result.stats.depth = std::max(result.stats.depth, depth + 1);
+        return violated(*failed, failed_id);
       }
-      frontier.push(next_id, depth + 1);
-      return {next_id, fresh};
-    };
-    auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
-    auto record = [&](StateId from, StateId to, std::uint32_t code) {
-      if (to == from || !keep_edges) return;
-      // A drawing past its size is not drawn: unless termination needs them, edges go.
-      if (terminates == nullptr && options.graph->max_states != 0 &&
-          store.size() > options.graph->max_states) {
-        keep_edges = false;
-        edges = {};
-        return;
-      }
-      edges.push_back({from, to, code});
-    };
-    ++result.stats.expanded;
-    const bool kept = detail::expand_state(
-        model, s, id, reduce, reads, terminal, arcs, visit,
-        [&](StateId to, std::uint32_t code) { record(id, to, code); }, stopped,
-        [&](StateId to) { return options.order == SearchOrder::Bfs && to >= next_level_first; });
-    if (kept) ++result.stats.reduced_expanded;
-    if (failed != nullptr) {
-      result.stats.depth = std::max(result.stats.depth, depth + 1);
-      return violated(*failed, failed_id);
+      if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
+      if (terminal && !model.is_valid_end(s))
+        if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
+    } catch (const CheckpointError&) {
+      throw;
+    } catch (...) {  // The model failed on state `id`: the trace leads to it.
+      record_exception(result);
+      if (result.incomplete_reason == internal_error_reason)
+        result.path = detail::path_to(store, id);
+      return finish(Verdict::Incomplete);
     }
-    if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
-    if (terminal && !model.is_valid_end(s))
-      if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
   }
   if (terminates != nullptr) {
     if (const auto verdict = detail::judge_termination(result, store, edges, ends, options, start,
@@ -565,6 +579,31 @@ template <StorableSystem M>
       return finish(*verdict);
   }
   return finish(Verdict::Holds);
+}
+
+}  // namespace detail
+
+/// Explores the reachable states of `model`, checking `properties`. An exception the model
+/// raises inside the search ends it `Incomplete` (record_exception()), never as a verdict;
+/// only a checkpoint that cannot be read or written (CheckpointError) is thrown on.
+template <StorableSystem M>
+[[nodiscard("inspect the verdict")]] CheckResult explore(const M& model,
+                                                         std::span<const Property<M>> properties,
+                                                         const CheckOptions& options = {}) {
+  try {
+    if (options.store != StoreKind::Exact)
+      return detail::explore_approximate(model, properties, options);
+    if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr &&
+        options.checkpoint.empty() && options.resume.empty())
+      return detail::explore_parallel(model, properties, options);
+    return detail::explore_sequential(model, properties, options);
+  } catch (const CheckpointError&) {
+    throw;
+  } catch (...) {  // No state known: the searches record the one they were expanding.
+    CheckResult result;
+    record_exception(result);
+    return result;
+  }
 }
 
 }  // namespace sortcheck::checker

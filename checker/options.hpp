@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <optional>
+#include <new>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sortcheck::checker {
@@ -127,11 +130,14 @@ struct Approximation {
 };
 
 /// The outcome of one exploration. On a violation, `path` holds the index of the initial
-/// state and then one action index per step to the violating state.
+/// state and then one action index per step to the violating state; on an internal error,
+/// to the state whose expansion raised it (empty if no state was being expanded).
 struct CheckResult {
   Verdict verdict = Verdict::Holds;
   std::string property;           ///< The violated property's name, if any.
-  std::string incomplete_reason;  ///< Which bound stopped the search.
+  /// Why the search stopped before a verdict: a bound's name (bound_name()), or
+  /// `internal_error_reason` / `out_of_memory_reason` (record_exception()).
+  std::string incomplete_reason;
   std::vector<std::uint32_t> path;
   /// The path, in the same form, to the first valid end found (with BFS a shortest run
   /// that finishes); empty if none was found.
@@ -139,10 +145,46 @@ struct CheckResult {
   /// For a livelock: `path` ends with a cycle, whose first state is the one reached after
   /// `cycle_start` actions. Empty otherwise.
   std::optional<std::size_t> cycle_start;
-  std::string detail;  ///< A sentence on how a whole-graph property failed, if one did.
+  /// A sentence on how a whole-graph property failed, if one did; for an internal error,
+  /// the exception's message.
+  std::string detail;
   Stats stats;
   /// Set by an approximate search, whose verdict is then never `Holds`.
   std::optional<Approximation> approximation;
 };
+
+/// An exception raised inside a search (by the model, a strategy or the reduction) is a
+/// defect of sortcheck: never the user's bad input and never a verdict. The search ends
+/// `Incomplete` for this reason, the exception's message in `detail`.
+inline constexpr std::string_view internal_error_reason = "internal-error";
+/// std::bad_alloc inside a search: the machine's memory ran out (`--memory-limit`, when
+/// given, is the bound `memory-limit`).
+inline constexpr std::string_view out_of_memory_reason = "memory";
+
+/// Ends `result` on the exception being handled: call it from a catch block. The caller
+/// sets `path` (to the state being expanded) if it knows one.
+inline void record_exception(CheckResult& result) {
+  result.verdict = Verdict::Incomplete;
+  result.property.clear();
+  result.path.clear();
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    result.incomplete_reason = out_of_memory_reason;
+    result.detail = "out of memory (std::bad_alloc) during the search";
+  } catch (const std::exception& e) {
+    result.incomplete_reason = internal_error_reason;
+    result.detail = e.what();
+  } catch (...) {
+    result.incomplete_reason = internal_error_reason;
+    result.detail = "an exception of unknown type";
+  }
+}
+
+/// Whether `result` ended on an exception (record_exception()).
+[[nodiscard]] inline bool ended_on_exception(const CheckResult& result) {
+  return result.incomplete_reason == internal_error_reason ||
+         result.incomplete_reason == out_of_memory_reason;
+}
 
 }  // namespace sortcheck::checker

@@ -71,6 +71,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     Candidate<Property<M>> failed;
     std::uint64_t transitions = 0, expanded = 0, reduced_expanded = 0;
     std::exception_ptr error;
+    StateId error_state = no_state;  ///< The state being expanded when `error` was raised.
   };
   std::vector<Worker> workers(threads);
 
@@ -100,7 +101,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     }
     if (first_end != no_state) result.end_path = full_path(path_to(store, first_end));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
-    result.incomplete_reason = bound_name(stop.load());
+    if (!ended_on_exception(result)) result.incomplete_reason = bound_name(stop.load());
     fill_final_stats(result.stats, store, start);
     // States past the bound were stored, never examined: they do not count.
     if (stop.load() == Bound::MaxStates) result.stats.states = options.max_states;
@@ -183,6 +184,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     std::atomic<StateId> next_chunk{level_first};
     auto work = [&](std::size_t w) {
       Worker& me = workers[w];
+      StateId current = no_state;
       try {
         Bounds bounds(options, start);
         while (stop.load(std::memory_order_relaxed) == Bound::None) {
@@ -197,12 +199,14 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
                   level_end - std::min(level_end, next_chunk.load()) + (store.size() - level_end));
             if (const Bound b = bounds.passed(now); b != Bound::None) stop_for(b);
             if (stop.load(std::memory_order_relaxed) != Bound::None) return;
+            current = id;
             expand(me, w, id, depth, level_end);
           }
         }
       } catch (...) {
         me.error = std::current_exception();
-        stop_for(Bound::Interrupted);  // Stops the others; the exception is rethrown below.
+        me.error_state = current;
+        stop_for(Bound::Interrupted);  // Stops the others; the exception is recorded below.
       }
     };
     if (level_size >= threads * 8) {
@@ -214,7 +218,16 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     }
     Candidate<Property<M>> failed;
     for (Worker& me : workers) {
-      if (me.error) std::rethrow_exception(me.error);
+      if (me.error) {  // The model failed on a state: an internal error, never a verdict.
+        try {
+          std::rethrow_exception(me.error);
+        } catch (...) {
+          record_exception(result);
+        }
+        if (result.incomplete_reason == internal_error_reason && me.error_state != no_state)
+          result.path = path_to(store, me.error_state);
+        return finish(Verdict::Incomplete);
+      }
       if (me.failed.property != nullptr) failed.offer(me.failed);
     }
     if (failed.property != nullptr) {

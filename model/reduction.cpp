@@ -208,7 +208,11 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
   auto when_help = [&](AgentId a) { return strategies_.when_help(local_view(world_, options_.readings, s, a)); };
   // Whether waiting agent k could leave its group (Lin & Hsu §4.2: a waiting agent helps
   // another): when-help admits its state, and select-help takes some set of the helps it
-  // holds or may still get (those in flight to it, and one per large object unfound).
+  // may hold, now or later (those held, those in flight to it, and one per large object
+  // unfound). A newer help from a finder replaces the older one (Engine::hold_help), so a
+  // set it may hold has at most one help per finder: only such sets are asked, and no
+  // strategy is shown a queue the engine cannot build (find_feasible_sequence refuses two
+  // objects of one finder, or more objects than agents).
   auto may_leave = [&](AgentId k) {
     if (!when_help(k)) return false;
     const LocalView view = local_view(world_, options_.readings, s, k);
@@ -223,15 +227,39 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         objects.push_back(static_cast<ObjectId>(o));
     std::sort(objects.begin(), objects.end());
     objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
-    if (objects.size() > 10) return true;  // Too many sets to try: assume it may.
-    for (std::uint32_t subset = 1; subset < (1u << objects.size()); ++subset) {
-      std::vector<HelpRequest> requests;
-      for (std::size_t b = 0; b < objects.size(); ++b) {
-        if ((subset >> b & 1u) == 0) continue;
-        const ObjectSpec& o = world_.object(objects[b]);
-        requests.push_back({world_.finder(objects[b]), objects[b], o.at, o.agents,
-                            distance(s.agents[k].pos, o.at), object_priority(o.at, o.to)});
+    // The candidates by finder; a set picks none or one of each finder's.
+    std::vector<AgentId> finders;
+    std::vector<std::vector<ObjectId>> by_finder;
+    for (const ObjectId o : objects) {
+      const AgentId j = world_.finder(o);
+      const auto at = std::find(finders.begin(), finders.end(), j);
+      if (at == finders.end()) {
+        finders.push_back(j);
+        by_finder.push_back({o});
+      } else {
+        by_finder[static_cast<std::size_t>(at - finders.begin())].push_back(o);
       }
+    }
+    std::uint64_t sets = 1;
+    for (const auto& choices : by_finder) {
+      sets *= choices.size() + 1;
+      if (sets > 1024) return true;  // Too many sets to try: assume it may.
+    }
+    std::vector<std::size_t> pick(by_finder.size(), 0);  // 0: none; c: choices[c - 1].
+    std::vector<HelpRequest> requests;
+    for (std::uint64_t set = 1; set < sets; ++set) {
+      for (std::size_t b = 0; b < pick.size() && ++pick[b] > by_finder[b].size(); ++b) pick[b] = 0;
+      requests.clear();
+      for (std::size_t b = 0; b < pick.size(); ++b) {
+        if (pick[b] == 0) continue;
+        const ObjectId id = by_finder[b][pick[b] - 1];
+        const ObjectSpec& o = world_.object(id);
+        requests.push_back({world_.finder(id), id, o.at, o.agents, distance(s.agents[k].pos, o.at),
+                            object_priority(o.at, o.to)});
+      }
+      // In the engine's order: a queue is kept sorted by object.
+      std::sort(requests.begin(), requests.end(),
+                [](const HelpRequest& a, const HelpRequest& b) { return a.object < b.object; });
       if (!strategies_.select_help(view, requests).allowed.empty()) return true;
     }
     return false;
