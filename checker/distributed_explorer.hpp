@@ -212,6 +212,20 @@ template <StorableSystem M>
   Bound bound = Bound::None;  // This rank's, until a reduction makes it everyone's.
   std::vector<std::uint8_t> bytes, current;
   State s, received;
+  // An exception the model raised on this rank (an internal error): it stops expanding but
+  // keeps to the collectives until the round's end, where every rank learns of it.
+  std::exception_ptr error;
+  StateId error_state = no_state;  // Local id of the state being expanded or received.
+  StateId working = no_state;
+  auto guarded = [&](auto&& work) {
+    if (error) return;
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+      error_state = working;
+    }
+  };
 
   auto first_failing = [&](const State& candidate, Expectation kind) -> std::uint32_t {
     for (std::uint32_t k = 0; k < properties.size(); ++k)
@@ -236,10 +250,13 @@ template <StorableSystem M>
     }
     parents.push_back(from);
     keys.push_back(key);
-    decode_state(model, b, received);
-    if (model.is_valid_end(received)) end.offer(depth, b, id, 0);
-    if (const auto k = first_failing(received, Expectation::Always); k != no_rank)
-      failed.offer(depth, b, id, k);
+    working = id;
+    guarded([&] {  // The message is taken whatever the model does: the exchange stays whole.
+      decode_state(model, b, received);
+      if (model.is_valid_end(received)) end.offer(depth, b, id, 0);
+      if (const auto k = first_failing(received, Expectation::Always); k != no_rank)
+        failed.offer(depth, b, id, k);
+    });
     return false;
   };
   // The path of action codes from an initial state to state `local` of rank `rank`.
@@ -262,7 +279,7 @@ template <StorableSystem M>
   };
   auto finish = [&](Verdict verdict) {
     result.verdict = verdict;
-    result.incomplete_reason = bound_name(bound);
+    if (!ended_on_exception(result)) result.incomplete_reason = bound_name(bound);
     if (const auto [best, at] = distributed::best_of(net, end); at != no_rank)
       result.end_path = full_path(path_to(at, best.local));
     if (!result.path.empty()) result.path = full_path(std::move(result.path));
@@ -281,6 +298,33 @@ template <StorableSystem M>
     // The states past the bound were stored, never examined: they do not count.
     if (bound == Bound::MaxStates) result.stats.states = options.max_states;
     return result;
+  };
+  // Collective: whether any rank failed; if one did, `result` holds the lowest such rank's
+  // exception and the path to its state, on every rank.
+  auto failed_anywhere = [&] {
+    std::array<std::uint64_t, 1> lowest{error ? std::uint64_t{ranks - me} : 0};
+    net.max(lowest);
+    if (lowest[0] == 0) return false;
+    const auto at = static_cast<std::uint32_t>(ranks - lowest[0]);
+    CheckResult mine;
+    if (error) {
+      try {
+        std::rethrow_exception(error);
+      } catch (...) {
+        record_exception(mine);
+      }
+    }
+    const std::string text = mine.incomplete_reason + '\n' + mine.detail;
+    const Outbox all =
+        net.gather_all(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    const std::string theirs(all[at].begin(), all[at].end());
+    const auto cut = theirs.find('\n');
+    record_exception_text(result, theirs.substr(0, cut), theirs.substr(cut + 1));
+    std::array<std::uint64_t, 1> state{error_state};
+    net.broadcast(at, state);
+    if (result.incomplete_reason == internal_error_reason && state[0] != no_state)
+      result.path = path_to(at, static_cast<std::uint32_t>(state[0]));
+    return true;
   };
   // The level just inserted is complete: counts it, and says whether the search stops.
   auto close_level = [&]() -> std::optional<Verdict> {
@@ -317,6 +361,7 @@ template <StorableSystem M>
       if (distributed::owner(bytes, ranks) == me)
         receive(bytes, 0, RemoteParent{no_rank, 0, i}, 0);
     }
+    if (failed_anywhere()) return finish(Verdict::Incomplete);
     if (const auto verdict = close_level()) return finish(*verdict);
   }
 
@@ -382,6 +427,7 @@ template <StorableSystem M>
       // Loads state `id` as the one being expanded.
       auto load = [&](StateId id) {
         from = id;
+        working = id;
         store.read(id, current);
         decode_state(model, current, s);
         key = hash_bytes(current);
@@ -394,30 +440,32 @@ template <StorableSystem M>
           if (const auto k = first_failing(s, Expectation::AtTerminal); k != no_rank)
             failed.offer(depth, current, id, k);
       };
-      while (next < level_end && sent < budget && bound == Bound::None) {
+      while (next < level_end && sent < budget && bound == Bound::None && !error) {
         if (const Bound b = bounds.passed(); b != Bound::None) {
           bound = b;
           break;
         }
         const StateId id = next++;
-        load(id);
-        ++expanded;
-        bool asking = false;
-        if constexpr (HasReduction<M>) {
-          if (reduce) {
-            terminal = true;
-            bool self_loop = false;
-            std::uint32_t index = 0;
-            const bool had = model.for_each_reduced_successor(
-                s, reads, [&](const auto&, const State& n) {
-                  if (!send(n, index++ | detail::reduced_bit, true)) self_loop = true;
-                });
-            asking = had && !self_loop && !terminal;
-            // Refused before the answers come (they are ignored): expanded in full now.
-            pending.push_back({id, asking});
+        guarded([&] {
+          load(id);
+          ++expanded;
+          bool asking = false;
+          if constexpr (HasReduction<M>) {
+            if (reduce) {
+              terminal = true;
+              bool self_loop = false;
+              std::uint32_t index = 0;
+              const bool had =
+                  model.for_each_reduced_successor(s, reads, [&](const auto&, const State& n) {
+                    if (!send(n, index++ | detail::reduced_bit, true)) self_loop = true;
+                  });
+              asking = had && !self_loop && !terminal;
+              // Refused before the answers come (they are ignored): expanded in full now.
+              pending.push_back({id, asking});
+            }
           }
-        }
-        if (!asking) expand_full(id);
+          if (!asking) expand_full(id);
+        });
       }
       // Rank 0's view: every rank's states to this level and its own since; the level's size.
       progress.maybe_print(detail::Clock::now(), known + (store.size() - next_first), depth,
@@ -441,12 +489,15 @@ template <StorableSystem M>
             ++reduced_expanded;
             continue;
           }
-          load(p.id);
-          expand_full(p.id);
+          guarded([&] {
+            load(p.id);
+            expand_full(p.id);
+          });
         }
         net.exchange(out, in);
         deliver(depth + 1, false);
       }
+      if (failed_anywhere()) return finish(Verdict::Incomplete);
       // The round's reduction: frontier left anywhere, a bound passed anywhere. A rank whose
       // share of the level is done still inserts what the others send: its store's refused
       // doubling counts here too, not only at its next expansion.

@@ -161,23 +161,29 @@ inline constexpr std::string_view internal_error_reason = "internal-error";
 /// given, is the bound `memory-limit`).
 inline constexpr std::string_view out_of_memory_reason = "memory";
 
-/// Ends `result` on the exception being handled: call it from a catch block. The caller
-/// sets `path` (to the state being expanded) if it knows one.
-inline void record_exception(CheckResult& result) {
+/// Ends `result` on an exception recorded as `reason` and `detail` (here, or by another
+/// rank of the distributed search).
+inline void record_exception_text(CheckResult& result, std::string_view reason,
+                                  std::string detail) {
   result.verdict = Verdict::Incomplete;
   result.property.clear();
   result.path.clear();
+  result.incomplete_reason = reason;
+  result.detail = std::move(detail);
+}
+
+/// Ends `result` on the exception being handled: call it from a catch block. The caller
+/// sets `path` (to the state being expanded) if it knows one.
+inline void record_exception(CheckResult& result) {
   try {
     throw;
   } catch (const std::bad_alloc&) {
-    result.incomplete_reason = out_of_memory_reason;
-    result.detail = "out of memory (std::bad_alloc) during the search";
+    record_exception_text(result, out_of_memory_reason,
+                          "out of memory (std::bad_alloc) during the search");
   } catch (const std::exception& e) {
-    result.incomplete_reason = internal_error_reason;
-    result.detail = e.what();
+    record_exception_text(result, internal_error_reason, e.what());
   } catch (...) {
-    result.incomplete_reason = internal_error_reason;
-    result.detail = "an exception of unknown type";
+    record_exception_text(result, internal_error_reason, "an exception of unknown type");
   }
 }
 

@@ -12,7 +12,8 @@ namespace sortcheck::cli {
 inline constexpr const char* exit_status_text =
     "Exit status: 0 every checked property holds (simulate: no run violated one); 1 a property "
     "is violated, the trace is printed; 2 bad usage or an invalid file, the message names the "
-    "file and line; 3 a bound stopped the search first (incomplete, never holds).";
+    "file and line; 3 a bound stopped the search first (incomplete, never holds); 4 an internal "
+    "error (an exception inside sortcheck: a defect of ours, reported with its message).";
 
 /// Adds `check` to `app`, its options filling `req`; `--quiet` sets `quiet`.
 CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet);

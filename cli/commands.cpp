@@ -43,6 +43,7 @@ struct ReductionReport {
   std::string name = "none";  ///< none|por
   std::string audit;          ///< "" = no audit; else agrees|disagrees|inconclusive.
   std::string audit_detail;   ///< The unreduced search's verdict and states.
+  bool audit_failed = false;  ///< The unreduced search ended on an internal error.
 };
 
 /// What one check found: its search, the run it reports and the reduction's audit. The
@@ -57,6 +58,8 @@ struct Outcome {
   /// Why the reported run was not built ("" if it was, or there is none): a bound passed.
   std::string run_not_built;
   [[nodiscard]] int status() const {
+    if (result.incomplete_reason == checker::internal_error_reason || reduction.audit_failed)
+      return exit_internal;
     if (reduction.audit == "disagrees") return exit_violated;
     switch (result.verdict) {
       case checker::Verdict::Holds: return exit_holds;
@@ -141,6 +144,11 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
   if (r.verdict == checker::Verdict::Incomplete && r.incomplete_reason == "approximate")
     out << "bound: approximate (the search found nothing, but its store may have missed "
            "states: no verdict)\n";
+  else if (r.incomplete_reason == checker::internal_error_reason)
+    out << "bound: internal-error (an exception inside the search, in `detail`: a defect of "
+           "sortcheck, not of the scenario; no verdict)\n";
+  else if (r.incomplete_reason == checker::out_of_memory_reason)
+    out << "bound: memory (the machine's memory ran out during the search; no verdict)\n";
   else if (r.verdict == checker::Verdict::Incomplete)
     out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
   if (const auto& a = r.approximation) {
@@ -193,6 +201,10 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
   report.audit_detail =
       fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
                   full.property.empty() ? "" : " (" + full.property + ")", full.stats.states);
+  if (full.incomplete_reason == checker::internal_error_reason) {
+    report.audit_failed = true;
+    err << "sortcheck: internal error in the unreduced search of --audit: " << full.detail << "\n";
+  }
   if (full.verdict == checker::Verdict::Incomplete ||
       reduced.verdict == checker::Verdict::Incomplete)
     report.audit = "inconclusive";
@@ -216,6 +228,14 @@ void refuse_with_approximate(const CheckRequest& req, const checker::CheckOption
   refuse(req.audit, "--audit");
 }
 
+/// Writes `text` to `file`, or to `out` when no file is named (`--trace`).
+void write_text_output(const std::string& file, std::ostream& out, const std::string& text) {
+  if (file.empty())
+    out << text;
+  else
+    write_file(file, text);
+}
+
 /// The scenario file and its text, loaded once for every set a request names.
 struct Loaded {
   std::string text;
@@ -227,13 +247,23 @@ struct Loaded {
   return {std::move(text), std::move(scenario)};
 }
 
+/// The model `c` describes. A scenario the model refuses (model::World's checks) is the
+/// user's input: exit 2, naming the file. Whatever the search throws later is not.
+[[nodiscard]] ObjectSortingModel build_model(const config::RunConfig& c, const std::string& file) {
+  try {
+    return c.build();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("{}: {}", file, e.what()));
+  }
+}
+
 /// Checks `c` and writes the outputs `req` asks for (trace, JSON trace, graph, chart,
 /// viewer); the summary is the caller's. Its bounds count from `origin` and cover the
 /// search, the termination analysis and the building of the reported run.
 [[nodiscard]] Outcome check(const config::RunConfig& c, const CheckRequest& req,
                             const std::string& text, std::ostream& out, std::ostream& err,
                             checker::Clock::time_point origin) {
-  const ObjectSortingModel m = c.build();
+  const ObjectSortingModel m = build_model(c, req.scenario);
   for (const auto& note : c.notes) err << "note: " << note << "\n";
   if (!c.selection.not_checked.empty())
     err << fmt::format("note: not checked: {}\n", fmt::join(c.selection.not_checked, ", "));
@@ -294,10 +324,14 @@ struct Loaded {
   const auto& result = o.result;
   if (req.audit) audit(m, c, options, result, o.reduction, err);
 
-  // The reported run: the counterexample, else a shortest finishing run. Executed once
-  // with logs; every output below reads it.
+  // The reported run: the counterexample, else a shortest finishing run; after an internal
+  // error, the run to the state whose expansion raised it. Executed once with logs; every
+  // output below reads it.
   const bool violated = result.verdict == checker::Verdict::Violated;
-  const auto& indices = violated ? result.path : result.end_path;
+  const bool failed_inside = result.incomplete_reason == checker::internal_error_reason;
+  if (failed_inside)
+    err << fmt::format("sortcheck: internal error during the search: {}\n", result.detail);
+  const auto& indices = violated || failed_inside ? result.path : result.end_path;
   std::optional<RecordedRun> run;
   checker::Bounds bounds(options, origin);
   checker::Bound bound = checker::Bound::None;
@@ -311,6 +345,18 @@ struct Loaded {
       run = record(m, std::move(*path), stop);
     else if (bound == checker::Bound::None)
       throw std::logic_error("explored run does not replay: " + why);
+  }
+  if (run && failed_inside) {
+    // The trace to the failing state, for the report; no other output claims anything.
+    write_text_output(req.trace_file, out,
+                      readable_trace(m, *run,
+                                     {.scenario_file = req.scenario,
+                                      .scenario_text = text,
+                                      .search = checker::order_name(options.order),
+                                      .internal_error = result.detail}));
+    o.seconds = std::chrono::duration<double>(checker::Clock::now() - origin).count();
+    o.peak_memory_mb = static_cast<double>(checker::peak_rss_bytes()) / (1024.0 * 1024.0);
+    return o;
   }
   if (run) {
     o.messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
@@ -330,10 +376,7 @@ struct Loaded {
                            .cycle_start = result.cycle_start,
                            .detail = result.detail};
   const auto write_trace = [&](const std::string& trace) {
-    if (req.trace_file.empty())
-      out << trace;
-    else
-      write_file(req.trace_file, trace);
+    write_text_output(req.trace_file, out, trace);
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
   };
@@ -492,8 +535,13 @@ int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err)
     err << "sortcheck: " << e.what() << "\n";
   } catch (const checker::CheckpointError& e) {
     err << "sortcheck: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    err << "sortcheck: " << request.scenario << ": " << e.what() << "\n";
+  } catch (const std::bad_alloc&) {
+    err << "sortcheck: out of memory outside the search (building its outputs)\n";
+    return exit_incomplete;
+  } catch (const std::exception& e) {  // Not the user's input: that is refused above.
+    err << "sortcheck: internal error: " << e.what()
+        << " (a defect of sortcheck, not of the input)\n";
+    return exit_internal;
   }
   return exit_usage;
 }

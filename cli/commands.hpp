@@ -16,8 +16,15 @@
 
 namespace sortcheck::cli {
 
-/// Exit statuses of cli.md. Anything else is a bug.
-enum ExitCode : int { exit_holds = 0, exit_violated = 1, exit_usage = 2, exit_incomplete = 3 };
+/// Exit statuses of cli.md, and `exit_internal`: an exception inside sortcheck (a defect of
+/// ours, never the user's input and never a verdict). Anything else is a bug too.
+enum ExitCode : int {
+  exit_holds = 0,
+  exit_violated = 1,
+  exit_usage = 2,
+  exit_incomplete = 3,
+  exit_internal = 4
+};
 
 /// Bad usage or a setting that cannot be used: reported with exit 2.
 using UsageError = config::ConfigError;

@@ -170,9 +170,12 @@ std::string_view detection_name(model::DetectionMode mode) {
 std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHeader& header) {
   const Path& path = run.path;
   const bool sync = m.options().semantics == model::Semantics::Sync;
-  const bool witness = header.property.empty();
-  std::string out = witness ? std::string("shortest run to the finished task")
-                            : fmt::format("counterexample to {}", header.property);
+  const bool failure = !header.internal_error.empty();
+  const bool witness = header.property.empty() && !failure;
+  std::string out = failure
+                        ? std::string("run to the state where sortcheck failed (internal error)")
+                    : witness ? std::string("shortest run to the finished task")
+                              : fmt::format("counterexample to {}", header.property);
   if (!header.property_cite.empty()) out += fmt::format(" ({})", header.property_cite);
   out += fmt::format("\nscenario {} ({}), strategy {}, semantics {}", m.world().scenario().name,
                      header.scenario_file, m.strategies().name,
@@ -207,7 +210,9 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
   }
   out +=
       fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
-                  witness ? std::string("task finished") : header.property + " violated");
+                  failure   ? "internal error while expanding it: " + header.internal_error
+                  : witness ? std::string("task finished")
+                            : header.property + " violated");
   full_state(out, m, path.states.back());
   if (!header.detail.empty()) out += header.detail + "\n";
   const std::string waits = wait_for_summary(m, path.states.back());

@@ -25,6 +25,9 @@ struct TraceHeader {
   std::string search;                      ///< "bfs" or "dfs".
   std::optional<std::size_t> cycle_start;  ///< Livelock: the cycle starts after this many steps.
   std::string detail;                      ///< How a whole-graph property failed.
+  /// Set: the run leads to the state whose expansion raised this exception (an internal
+  /// error); it names no property and finishes no task.
+  std::string internal_error;
 };
 
 /// A run as every output reads it, executed once: its path and, per step, what happened in

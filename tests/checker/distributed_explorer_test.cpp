@@ -211,6 +211,22 @@ TEST(DistributedExplorer, AnInterruptOnOneRankStopsThemAll) {
   clear_interrupt();
 }
 
+TEST(DistributedExplorer, AModelThatThrowsOnOneRankEndsEveryRankAsAnInternalError) {
+  // The state that fails is owned by one rank; the others must not wait for it.
+  const testing::FailingWalk walk{{.width = 30, .height = 30}, 7, 5};
+  for (const unsigned n : rank_counts)
+    for (const bool reduce : {false, true})
+      for (const auto& r : run_ranks(n, walk, std::span<const Property<testing::FailingWalk>>{},
+                                     {.reduce = reduce})) {
+        EXPECT_EQ(r.verdict, Verdict::Incomplete) << n;
+        EXPECT_EQ(r.incomplete_reason, internal_error_reason) << n;
+        EXPECT_EQ(r.detail, "injected failure") << n;
+        const auto run = replay_indices(static_cast<const GridWalk&>(walk), r.path);
+        ASSERT_TRUE(run.has_value()) << n;
+        EXPECT_EQ(run->states.back(), (GridWalk::State{7, 5})) << n;
+      }
+}
+
 TEST(DistributedExplorer, RefusesWhatItCannotDistribute) {
   const Counters counters{.k = 2, .n = 3};
   const std::array props{

@@ -112,6 +112,21 @@ TEST(Explorer, AStopRequestedGivesIncompleteInterruptedOnEveryThreadCount) {
   EXPECT_EQ(explore(walk, std::span<const Property<GridWalk>>{}).verdict, Verdict::Holds);
 }
 
+TEST(Explorer, AModelThatThrowsEndsAsAnInternalErrorWithThePathToItsState) {
+  const testing::FailingWalk walk{{.width = 6, .height = 6}, 3, 2};
+  for (const SearchOrder order : orders)
+    for (const unsigned threads : {1u, 2u}) {
+      const auto r = explore(walk, std::span<const Property<testing::FailingWalk>>{},
+                             {.order = order, .threads = threads});
+      EXPECT_EQ(r.verdict, Verdict::Incomplete) << threads;
+      EXPECT_EQ(r.incomplete_reason, internal_error_reason) << threads;
+      EXPECT_EQ(r.detail, "injected failure") << threads;
+      const auto run = replay_indices(static_cast<const GridWalk&>(walk), r.path);
+      ASSERT_TRUE(run.has_value()) << threads;
+      EXPECT_EQ(run->states.back(), (GridWalk::State{3, 2})) << threads;
+    }
+}
+
 TEST(Explorer, ATimeLimitCountsFromTheOriginGiven) {
   const GridWalk walk{.width = 10, .height = 10};
   // An origin an hour ago: the limit has long passed before the search begins.

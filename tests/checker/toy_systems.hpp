@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace sortcheck::testing {
@@ -27,6 +28,16 @@ struct GridWalk {
   }
   [[nodiscard]] bool is_valid_end(const State& s) const {
     return s.x + 1 == width && s.y + 1 == height;
+  }
+};
+
+/// A GridWalk whose model fails, as a defect would: expanding (`fail_x`, `fail_y`) throws.
+/// The searches must end on it as an internal error, never as a verdict.
+struct FailingWalk : GridWalk {
+  std::int32_t fail_x = 1, fail_y = 1;
+  [[nodiscard]] State next_state(const State& s, Action a) const {
+    if (s.x == fail_x && s.y == fail_y) throw std::logic_error("injected failure");
+    return GridWalk::next_state(s, a);
   }
 };
 

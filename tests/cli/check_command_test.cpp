@@ -9,10 +9,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "binary.hpp"
+#include "checker/explorer.hpp"
+#include "cli/commands.hpp"
+#include "properties/catalogue.hpp"
 
 namespace {
 
@@ -451,4 +456,57 @@ TEST(CheckCommand, TheMessageSequenceChartHasALifelinePerAgentAndAnArrowPerMessa
   ASSERT_NO_THROW(boost::property_tree::read_xml(fine.string(), finished));
   EXPECT_EQ(count_lines(finished, "lifeline"), 4);
   EXPECT_GT(count_lines(finished, "message"), 20);
+}
+
+// ---- Internal errors (issue 20): never bad input, never a verdict ---------------------
+
+TEST(CheckCommand, TwoObjectsOfOneFinderHoldWithAndWithoutTheReduction) {
+  // The reduction once asked select-help of a queue the engine never builds and feasible
+  // threw; the CLI called that bad input (exit 2).
+  const std::string file = std::string(SORTCHECK_TEST_DATA_DIR) + "/two-objects-one-finder.toml";
+  for (const auto& [reduce, states] :
+       {std::pair{"none", "states: 320\n"}, {"por", "states: 235\n"}}) {
+    const auto r = run({"check", file, "--semantics", "async", "--strategy", "feasible", "--reduce",
+                        reduce, "--quiet"});
+    EXPECT_EQ(r.exit, 0) << reduce << r.err;
+    EXPECT_TRUE(contains(r.out, "result: holds")) << reduce << r.out;
+    EXPECT_TRUE(contains(r.out, states)) << reduce << r.out;
+  }
+}
+
+/// A property that fails as a defect would: it throws once an object is found.
+bool throws_once_an_object_is_found(const sortcheck::model::ObjectSortingModel&,
+                                    const sortcheck::model::WorldState& s) {
+  for (const auto& o : s.objects)
+    if (o.status != sortcheck::model::ObjectStatus::Unfound)
+      throw std::logic_error("injected failure");
+  return true;
+}
+
+TEST(CheckCommand, AnExceptionInsideTheSearchIsAnInternalErrorWithItsTraceNeverAVerdict) {
+  for (const std::string semantics : {"sync", "async"}) {
+    sortcheck::cli::CheckRequest req;
+    req.scenario = example("paper-section4.toml");
+    req.run.semantics = semantics;
+    req.explorer = [](const sortcheck::model::ObjectSortingModel& m,
+                      std::span<const sortcheck::properties::Property> props,
+                      const sortcheck::checker::CheckOptions& options) {
+      std::vector<sortcheck::properties::Property> all(props.begin(), props.end());
+      all.push_back({.name = "injected", .holds = &throws_once_an_object_is_found});
+      return sortcheck::checker::explore(m, std::span<const sortcheck::properties::Property>(all),
+                                         options);
+    };
+    std::ostringstream out, err;
+    EXPECT_EQ(sortcheck::cli::run_check(req, out, err), sortcheck::cli::exit_internal) << err.str();
+    EXPECT_TRUE(contains(err.str(), "internal error during the search: injected failure"))
+        << err.str();
+    EXPECT_TRUE(contains(out.str(), "result: incomplete\n")) << out.str();
+    EXPECT_TRUE(contains(out.str(), "bound: internal-error")) << out.str();
+    EXPECT_TRUE(contains(out.str(), "detail: injected failure")) << out.str();
+    // The trace to the state whose expansion failed: its last state has found nothing yet.
+    EXPECT_TRUE(contains(out.str(), "run to the state where sortcheck failed (internal error)"))
+        << out.str();
+    EXPECT_TRUE(contains(out.str(), "internal error while expanding it: injected failure"))
+        << out.str();
+  }
 }
