@@ -18,6 +18,7 @@
 #include <atomic>
 #include <cstdint>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <thread>
 #include <vector>
@@ -127,64 +128,79 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     return f;
   };
 
-  // A root below the initial states: its children are they, by index.
-  {
-    DfsFrame& root = push();
-    std::vector<State> initial;
-    model.init_states(initial);
-    for (std::uint32_t i = 0; i < initial.size() && !stopped(); ++i) {
-      encode_state(model, initial[i], bytes);
-      admit(initial[i], i, root);  // Its path is [i], the initial state's index.
+  // An exception (the model's, or bad_alloc) ends the search through record_exception(),
+  // the path leading to the state on top of the stack, the one being expanded.
+  try {
+    // A root below the initial states: its children are they, by index.
+    {
+      DfsFrame& root = push();
+      std::vector<State> initial;
+      model.init_states(initial);
+      for (std::uint32_t i = 0; i < initial.size() && !stopped(); ++i) {
+        encode_state(model, initial[i], bytes);
+        admit(initial[i], i, root);  // Its path is [i], the initial state's index.
+      }
     }
-  }
-  while (height > 0 && !stopped()) {
-    const auto now = Clock::now();
-    progress.maybe_print(now, result.stats.states, static_cast<std::uint32_t>(height),
-                         stack[height - 1].children.size() - stack[height - 1].next);
-    if (const Bound b = bounds.passed(now); b != Bound::None) {
-      result.incomplete_reason = bound_name(b);
-      break;
-    }
-    DfsFrame& top = stack[height - 1];
-    if (top.next == top.children.size()) {
-      --height;
-      continue;
-    }
-    const DfsFrame::Child child = top.children[top.next++];
-    DfsFrame& f = push();
-    // `top` may have moved: read the child from the frame below by index.
-    const DfsFrame& below = stack[height - 2];
-    f.code = child.code;
-    f.bytes.assign(below.pool.begin() + child.offset,
-                   below.pool.begin() + child.offset + child.size);
-    decode_state(model, f.bytes, s);
-    result.stats.depth = std::max(result.stats.depth, static_cast<std::uint32_t>(height - 2));
-    bool terminal = true;
-    auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
-      ++result.stats.transitions;
-      encode_state(model, next, bytes);
-      if (bytes == f.bytes) return {0, false};  // Time passing changes nothing.
-      terminal = false;
-      return {1, admit(next, code, f)};
-    };
-    ++result.stats.expanded;
-    const bool kept = expand_state(
-        model, s, 0, reduce, reads, terminal, arcs, visit, [](StateId, std::uint32_t) {}, stopped,
-        [](StateId) { return false; });
-    if (kept) ++result.stats.reduced_expanded;
-    // A stop (another worker's, a bound) may have cut the expansion short, leaving
-    // `terminal` set for a state with successors: it is then no terminal state to judge.
-    if (failed != nullptr || stopped()) break;
-    if (terminal && !model.is_valid_end(s))
-      if ((failed = failing(s, Expectation::AtTerminal)) != nullptr) {
-        failed_path.clear();
-        for (std::size_t k = 1; k < height; ++k) failed_path.push_back(stack[k].code);
-        if (reduce) failed_path = full_indices(model, std::move(failed_path), reads);
+    while (height > 0 && !stopped()) {
+      const auto now = Clock::now();
+      progress.maybe_print(now, result.stats.states, static_cast<std::uint32_t>(height),
+                           stack[height - 1].children.size() - stack[height - 1].next);
+      if (const Bound b = bounds.passed(now); b != Bound::None) {
+        result.incomplete_reason = bound_name(b);
         break;
       }
-    if (order != nullptr)
-      for (std::size_t k = f.children.size(); k > 1; --k)
-        std::swap(f.children[k - 1], f.children[order->below(k)]);
+      DfsFrame& top = stack[height - 1];
+      if (top.next == top.children.size()) {
+        --height;
+        continue;
+      }
+      const DfsFrame::Child child = top.children[top.next++];
+      DfsFrame& f = push();
+      // `top` may have moved: read the child from the frame below by index.
+      const DfsFrame& below = stack[height - 2];
+      f.code = child.code;
+      f.bytes.assign(below.pool.begin() + child.offset,
+                     below.pool.begin() + child.offset + child.size);
+      decode_state(model, f.bytes, s);
+      result.stats.depth = std::max(result.stats.depth, static_cast<std::uint32_t>(height - 2));
+      bool terminal = true;
+      auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
+        ++result.stats.transitions;
+        encode_state(model, next, bytes);
+        if (bytes == f.bytes) return {0, false};  // Time passing changes nothing.
+        terminal = false;
+        return {1, admit(next, code, f)};
+      };
+      ++result.stats.expanded;
+      const bool kept = expand_state(
+          model, s, 0, reduce, reads, terminal, arcs, visit, [](StateId, std::uint32_t) {}, stopped,
+          [](StateId) { return false; });
+      if (kept) ++result.stats.reduced_expanded;
+      // A stop (another worker's, a bound) may have cut the expansion short, leaving
+      // `terminal` set for a state with successors: it is then no terminal state to judge.
+      if (failed != nullptr || stopped()) break;
+      if (terminal && !model.is_valid_end(s))
+        if ((failed = failing(s, Expectation::AtTerminal)) != nullptr) {
+          failed_path.clear();
+          for (std::size_t k = 1; k < height; ++k) failed_path.push_back(stack[k].code);
+          if (reduce) failed_path = full_indices(model, std::move(failed_path), reads);
+          break;
+        }
+      if (order != nullptr)
+        for (std::size_t k = f.children.size(); k > 1; --k)
+          std::swap(f.children[k - 1], f.children[order->below(k)]);
+    }
+  } catch (...) {
+    record_exception(result);
+    stop_all();
+    if (result.incomplete_reason != internal_error_reason) return;
+    try {
+      for (std::size_t k = 1; k < height; ++k) result.path.push_back(stack[k].code);
+      if (reduce) result.path = full_indices(model, std::move(result.path), reads);
+    } catch (...) {
+      result.path.clear();  // No path rather than a wrong one.
+    }
+    return;
   }
   if (failed != nullptr) {
     result.verdict = Verdict::Violated;
@@ -226,34 +242,37 @@ template <StorableSystem M>
       a.expected_omitted = visited.expected_omitted();
       result.stats.store_bytes = visited.memory_bytes();
     };
-    if (options.store == StoreKind::HashCompaction) {
-      HashCompactionSet visited(mib_to_bytes(options.memory_limit_mb));
-      search(visited);
-    } else {
-      BitstateSet visited(options.bitstate_log2_bits, options.seed);
-      search(visited);
-      a.fill = visited.fill();
+    try {
+      if (options.store == StoreKind::HashCompaction) {
+        HashCompactionSet visited(mib_to_bytes(options.memory_limit_mb));
+        search(visited);
+      } else {
+        BitstateSet visited(options.bitstate_log2_bits, options.seed);
+        search(visited);
+        a.fill = visited.fill();
+      }
+    } catch (...) {  // The store's own allocation: no state was being expanded.
+      record_exception(result);
     }
   } else {
     // A swarm: each worker runs bitstate searches with seeds seed, seed + W, seed + 2W, ...
     // until a violation or a bound; the first violation found (lowest seed among those
     // found before the others stopped) is reported.
     const unsigned workers = options.swarm;
-    CoverageBits coverage(options.bitstate_log2_bits);
     SwarmShared shared;
-    shared.coverage = &coverage;
     struct Worker {
-      CheckResult found;  ///< Its violating run, if any.
+      CheckResult found;  ///< Its violating run, if any, or the run an exception ended.
       std::uint64_t found_seed = 0, runs = 0;
       Stats stats;  ///< Summed over its runs.
       double expected_omitted = 0, fill = 0;
       std::string bound;
     };
     std::vector<Worker> done(workers);
-    std::vector<std::thread> threads;
-    for (unsigned w = 0; w < workers; ++w)
-      threads.emplace_back([&, w] {
-        Worker& me = done[w];
+    // A worker's exception (the model's, bad_alloc) ends its run through record_exception()
+    // and stops the others; it never leaves the thread (that would be std::terminate).
+    const auto work = [&](unsigned w) {
+      Worker& me = done[w];
+      try {
         Progress progress_of(w == 0 ? options.progress : nullptr, start);
         for (std::uint64_t seed = options.seed + w;; seed += workers) {
           BitstateSet visited(options.bitstate_log2_bits, seed);
@@ -265,7 +284,7 @@ template <StorableSystem M>
           add_run(me.stats, run.stats);
           me.expected_omitted += visited.expected_omitted();
           me.fill = visited.fill();
-          if (run.verdict == Verdict::Violated) {
+          if (run.verdict == Verdict::Violated || ended_on_exception(run)) {
             me.found = std::move(run);
             me.found_seed = seed;
             return;
@@ -275,11 +294,30 @@ template <StorableSystem M>
             return;
           }
         }
-      });
+      } catch (...) {  // Outside a search: its bit array's allocation.
+        record_exception(me.found);
+        shared.stop.store(true, std::memory_order_relaxed);
+      }
+    };
+    std::optional<CoverageBits> coverage;
+    std::vector<std::thread> threads;
+    try {
+      coverage.emplace(options.bitstate_log2_bits);
+      shared.coverage = &*coverage;
+      for (unsigned w = 0; w < workers; ++w) threads.emplace_back(work, w);
+    } catch (...) {  // No array, or no thread (std::system_error): the started ones stop.
+      shared.stop.store(true, std::memory_order_relaxed);
+      for (auto& t : threads) t.join();
+      record_exception(result);
+      result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      return result;
+    }
     for (auto& t : threads) t.join();
     result.verdict = Verdict::Incomplete;
     const Worker* winner = nullptr;
+    const Worker* error = nullptr;  // The first worker an exception stopped.
     for (const Worker& w : done) {
+      if (error == nullptr && ended_on_exception(w.found)) error = &w;
       add_run(result.stats, w.stats);
       a.swarm_runs += w.runs;
       a.expected_omitted += w.expected_omitted;
@@ -290,7 +328,11 @@ template <StorableSystem M>
       if (result.incomplete_reason.empty() && !w.bound.empty() && w.bound != "stopped")
         result.incomplete_reason = w.bound;
     }
-    if (winner != nullptr) {
+    if (error != nullptr) {  // A defect or no memory: reported before any verdict.
+      result.incomplete_reason = error->found.incomplete_reason;
+      result.detail = error->found.detail;
+      result.path = error->found.path;
+    } else if (winner != nullptr) {
       result.verdict = Verdict::Violated;
       result.property = winner->found.property;
       result.path = winner->found.path;
@@ -299,10 +341,10 @@ template <StorableSystem M>
     if (result.verdict == Verdict::Incomplete && result.incomplete_reason.empty())
       result.incomplete_reason = "approximate";
     a.swarm = workers;
-    a.covered_states = coverage.estimated_states();
+    a.covered_states = coverage->estimated_states();
     result.stats.threads = workers;
     result.stats.store_bytes =
-        workers * ((std::size_t{1} << options.bitstate_log2_bits) / 8) + coverage.memory_bytes();
+        workers * ((std::size_t{1} << options.bitstate_log2_bits) / 8) + coverage->memory_bytes();
   }
   result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);

@@ -150,7 +150,8 @@ class BitstateSet {
 };
 
 /// The states a swarm's workers covered together: one bit per state (one hash), shared,
-/// set atomically. Distinct states are estimated from the fill, n = -m ln(1 - X/m).
+/// set atomically. Distinct states are estimated from the fill, n = -m ln(1 - X/m), with X
+/// counted as bits flip from 0 to 1: no scan of the array after the search.
 class CoverageBits {
  public:
   explicit CoverageBits(unsigned log2_bits)
@@ -159,15 +160,26 @@ class CoverageBits {
   void add(std::uint64_t hash) {
     const std::uint64_t bit =
         mix64(hash ^ 0x2545f4914f6cdd1dULL) & ((std::uint64_t{1} << log2_bits_) - 1);
-    std::atomic_ref<std::uint64_t>(words_[bit / 64])
-        .fetch_or(std::uint64_t{1} << (bit % 64), std::memory_order_relaxed);
+    const std::uint64_t one = std::uint64_t{1} << (bit % 64);
+    std::atomic_ref<std::uint64_t> word(words_[bit / 64]);
+    // Only the add that flips the bit counts it: X is exact, however the adds interleave.
+    if ((word.load(std::memory_order_relaxed) & one) == 0 &&
+        (word.fetch_or(one, std::memory_order_relaxed) & one) == 0)
+      set_.fetch_add(1, std::memory_order_relaxed);
+  }
+  /// The bits set (X).
+  [[nodiscard]] std::uint64_t bits_set() const { return set_.load(std::memory_order_relaxed); }
+  /// The bits set, counted by a scan of the whole array (after the workers are joined): what
+  /// bits_set() counts as it goes, for tests.
+  [[nodiscard]] std::uint64_t scanned_bits_set() const {
+    std::uint64_t set = 0;
+    for (std::size_t i = 0; i < words_.size(); ++i)
+      set += static_cast<std::uint64_t>(std::popcount(words_[i]));
+    return set;
   }
   [[nodiscard]] double estimated_states() const {
-    std::uint64_t set = 0;
-    for (std::size_t i = 0; i < words_.size(); ++i)  // After the workers are joined.
-      set += static_cast<std::uint64_t>(std::popcount(words_[i]));
     const double m = std::ldexp(1.0, static_cast<int>(log2_bits_));
-    const double x = std::min(static_cast<double>(set), m - 1);
+    const double x = std::min(static_cast<double>(bits_set()), m - 1);
     return -m * std::log1p(-x / m);
   }
   [[nodiscard]] std::size_t memory_bytes() const { return words_.size() * sizeof(std::uint64_t); }
@@ -175,6 +187,7 @@ class CoverageBits {
  private:
   unsigned log2_bits_;
   ZeroedWords words_;
+  std::atomic<std::uint64_t> set_{0};
 };
 
 }  // namespace sortcheck::checker

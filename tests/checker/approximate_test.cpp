@@ -6,9 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <thread>
+#include <vector>
 
 #include "checker/approximate_store.hpp"
 #include "checker/explorer.hpp"
+#include "checker/hash.hpp"
 #include "checker/path.hpp"
 #include "tests/checker/toy_systems.hpp"
 
@@ -194,6 +198,58 @@ TEST(Swarm, AStopThatCutsAnExpansionShortIsNoStuckState) {
                             .swarm = 8,
                             .seed = run * 1000 + 1});
     ASSERT_EQ(r.verdict, Verdict::Incomplete) << "run " << run << ": " << r.property;
+  }
+}
+
+TEST(CoverageBits, CountsTheBitsItSetsAsAScanOfTheArrayDoes) {
+  // Four threads add overlapping hashes at once: each bit is counted once, by the add that
+  // flips it, so the count is the scan's (and the estimate is the one the scan gave).
+  CoverageBits coverage(14);
+  std::vector<std::thread> threads;
+  for (std::uint64_t t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (std::uint64_t i = 0; i < 20'000; ++i) coverage.add(mix64(i + 5'000 * t));
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(coverage.bits_set(), coverage.scanned_bits_set());
+  EXPECT_GT(coverage.bits_set(), 10'000u);
+  const double m = std::ldexp(1.0, 14), x = static_cast<double>(coverage.scanned_bits_set());
+  EXPECT_DOUBLE_EQ(coverage.estimated_states(), -m * std::log1p(-x / m));
+}
+
+TEST(Swarm, EndsWithinItsTimeLimitWithoutScanningALargeArray) {
+  // 2^32 bits: the coverage estimate once scanned 512 MiB after the search (seconds past
+  // the limit); it is now counted as bits are set.
+  const GridWalk walk{.width = 40, .height = 25};
+  const std::array props{Property<GridWalk>{"anywhere", "test", Expectation::Always, &anywhere}};
+  const auto r = explore(walk, std::span<const Property<GridWalk>>(props),
+                         {.time_limit_seconds = 0.2,
+                          .store = StoreKind::Bitstate,
+                          .bitstate_log2_bits = 32,
+                          .swarm = 2});
+  EXPECT_EQ(r.incomplete_reason, "time-limit");
+  EXPECT_LT(r.stats.seconds, 1.2);
+  // Fresh pages of so large an array are slow to touch: a run may not cover the space.
+  EXPECT_GT(r.approximation->covered_states, 0.0);
+  EXPECT_LT(r.approximation->covered_states, 1020.0);
+}
+
+TEST(Swarm, AModelThatThrowsInAWorkerEndsAsAnInternalErrorWithThePathToItsState) {
+  // The exception once left the worker's thread: std::terminate.
+  const testing::FailingWalk walk{{.width = 6, .height = 6}, 3, 2};
+  for (const unsigned swarm : {3u, 1u, 0u}) {
+    const auto r = explore(walk, std::span<const Property<testing::FailingWalk>>{},
+                           {.time_limit_seconds = 30,
+                            .store = StoreKind::Bitstate,
+                            .bitstate_log2_bits = 16,
+                            .swarm = swarm});
+    EXPECT_EQ(r.verdict, Verdict::Incomplete) << swarm;
+    EXPECT_EQ(r.incomplete_reason, internal_error_reason) << swarm;
+    EXPECT_EQ(r.detail, "injected failure") << swarm;
+    ASSERT_TRUE(r.approximation.has_value()) << swarm;
+    const auto run = replay_indices(static_cast<const GridWalk&>(walk), r.path);
+    ASSERT_TRUE(run.has_value()) << swarm;
+    EXPECT_EQ(run->states.back(), (GridWalk::State{3, 2})) << swarm;
   }
 }
 
