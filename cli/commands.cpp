@@ -471,16 +471,23 @@ struct Loaded {
     // Each set's bounds and seconds from its own start.
     Outcome o = check(c, req, file.text, no_trace, err, checker::Clock::now());
     const int code = o.status();
-    if (code == exit_violated || (code == exit_incomplete && status == exit_holds)) status = code;
+    // An internal error outranks every verdict; a violation, an incomplete row.
+    if (code == exit_internal || (status != exit_internal && code == exit_violated) ||
+        (code == exit_incomplete && status == exit_holds))
+      status = code;
     rows.emplace_back(c, std::move(o));
   }
-  const char* verdict = status == exit_violated     ? "violated"
-                        : status == exit_incomplete ? "incomplete"
-                                                    : "holds";
+  const char* verdict = status == exit_violated ? "violated"
+                        : status == exit_holds  ? "holds"
+                                                : "incomplete";
+  // An approximate store's rows are all approximate: the table says so at its top level too.
+  const bool approximate = rows.front().second.result.approximation.has_value();
   if (req.json) {
     nlohmann::json table = nlohmann::json::array();
     for (const auto& [c, o] : rows) table.push_back(summary_json(o, c));
-    out << nlohmann::json{{"result", verdict}, {"comparison", table}}.dump() << "\n";
+    nlohmann::json j{{"result", verdict}, {"comparison", table}};
+    if (approximate) j["approximate"] = true;
+    out << j.dump() << "\n";
     return status;
   }
   std::string kinds;
@@ -507,6 +514,8 @@ struct Loaded {
   out << fmt::format("result: {}\nchecked: {}\nsemantics: {}\nreadings: {}\n", verdict,
                      fmt::join(first.selection.groups, ","), req.run.semantics,
                      config::readings_text(first.model.readings));
+  if (approximate)
+    out << fmt::format("approximate: true ({}: no row can hold)\n", req.run.approximate_mode());
   out << "run: the counterexample, else a shortest finishing run; steps and messages along it\n";
   return status;
 }

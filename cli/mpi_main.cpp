@@ -135,8 +135,10 @@ int main(int argc, char** argv) {
     session.barrier();  // Every rank leaves run() on the same path.
     return status;
   } catch (const std::exception& e) {
-    // One rank alone: the others would wait for it at the next collective.
-    std::cerr << "sortcheck-mpi: rank " << session.rank() << ": " << e.what() << "\n";
-    checker::mpi::Session::abort(cli::exit_usage);
+    // One rank alone (run_check reports the rest): the others would wait for it at the next
+    // collective. Bad input is refused before the search, on every rank alike.
+    std::cerr << "sortcheck-mpi: rank " << session.rank() << ": internal error: " << e.what()
+              << "\n";
+    checker::mpi::Session::abort(cli::exit_internal);
   }
 }

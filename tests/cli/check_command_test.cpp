@@ -510,3 +510,16 @@ TEST(CheckCommand, AnExceptionInsideTheSearchIsAnInternalErrorWithItsTraceNeverA
         << out.str();
   }
 }
+
+TEST(CheckCommand, StrategyAllWithAnApproximateStoreSaysApproximateAtTheTopLevel) {
+  const auto json = run({"check", example("paper-section4.toml"), "--strategy", "all", "--store",
+                         "hash-compaction", "--json", "--quiet"});
+  const auto j = last_line_json(json.out);
+  EXPECT_EQ(j.value("approximate", false), true) << json.out;
+  for (const auto& row : j["comparison"]) EXPECT_EQ(row.value("approximate", false), true);
+  const auto text = run({"check", example("paper-section4.toml"), "--strategy", "all", "--store",
+                         "hash-compaction", "--quiet"});
+  EXPECT_TRUE(contains(text.out, "approximate: true (--store hash-compaction: no row can hold)"))
+      << text.out;
+  EXPECT_EQ(text.exit, json.exit);
+}

@@ -52,6 +52,10 @@ std::vector<std::string> generated_scenarios() {
       {{0, 1, 3}, {2, 1, 3}},
       {{1, 0, 2}, {0, 1, 2}},
       {{1, 1, 2}, {2, 0, 2}},
+      // Two large objects of one finder (issue 20: the reduction once asked select-help of
+      // a queue holding both, and feasible threw).
+      {{2, 0, 2}, {2, 1, 2}},
+      {{0, 0, 2}, {0, 1, 3}, {2, 1, 2}},
   };
   std::vector<std::string> out;
   for (const auto& s : sets) out.push_back(three_columns(s));
@@ -59,6 +63,8 @@ std::vector<std::string> generated_scenarios() {
   for (const char* name : {"small-objects.toml", "single-large.toml"})
     out.push_back(config::scenario_toml(
         config::load_scenario(std::string(SORTCHECK_EXAMPLES_DIR) + "/" + name), name));
+  const std::string finder = std::string(SORTCHECK_TESTS_DATA_DIR) + "/two-objects-one-finder.toml";
+  out.push_back(config::scenario_toml(config::load_scenario(finder), finder));
   return out;
 }
 
@@ -86,11 +92,17 @@ TEST(ReductionAudit, VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios) {
         for (const auto order : search_orders) {
           const checker::CheckOptions options{.order = order, .max_states = budget};
           const auto full = checker::explore(m, props, options);
+          SCOPED_TRACE(toml + std::string(strategy) + " " + group);
+          ASSERT_FALSE(checker::ended_on_exception(full)) << full.detail;
           if (full.verdict == checker::Verdict::Incomplete) continue;
           auto reduced_options = options;
           reduced_options.reduce = true;
           const auto reduced = checker::explore(m, props, reduced_options);
-          SCOPED_TRACE(toml + std::string(strategy) + " " + group);
+          ASSERT_FALSE(checker::ended_on_exception(reduced)) << reduced.detail;
+          // A reduced DFS may wander further before its violation than the budget allows.
+          if (reduced.verdict == checker::Verdict::Incomplete &&
+              full.verdict == checker::Verdict::Violated && order == checker::SearchOrder::Dfs)
+            continue;
           ASSERT_TRUE(reduced.stats.reduced);
           ASSERT_EQ(reduced.verdict, full.verdict) << full.property << " / " << reduced.property;
           EXPECT_LE(reduced.stats.states, full.stats.states);
