@@ -49,6 +49,13 @@ else()
 endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# xxHash (libxxhash-dev), the checkpoints' checksum (checker/checkpoint.cpp). Debian ships no
+# CMake package for it: the same imported target is made by cmake/sortcheckConfig.cmake.in.
+find_path(SORTCHECK_XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(SORTCHECK_XXHASH_LIBRARY xxhash REQUIRED)
+add_library(xxhash::xxhash UNKNOWN IMPORTED)
+set_target_properties(xxhash::xxhash PROPERTIES IMPORTED_LOCATION ${SORTCHECK_XXHASH_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${SORTCHECK_XXHASH_INCLUDE_DIR})
 # The distributed search, sortcheck-mpi (docs/distributed.md), is built only where MPI is
 # found; nothing else needs it.
 find_package(MPI COMPONENTS CXX)

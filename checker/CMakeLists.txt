@@ -6,9 +6,12 @@ sortcheck_library(checker
   process_memory.cpp
   bounds.cpp
   termination.cpp
+  checkpoint.cpp
+  output_file.cpp
 )
 find_package(Threads REQUIRED)
-target_link_libraries(sortcheck_checker PUBLIC Threads::Threads PRIVATE Boost::headers)
+target_link_libraries(sortcheck_checker PUBLIC Threads::Threads
+  PRIVATE Boost::headers xxhash::xxhash)  # xxHash: the checkpoints' checksum
 # The distributed search's transport over MPI, for sortcheck-mpi alone (the search itself,
 # distributed_explorer.hpp, is a header over checker/transport.hpp and needs no MPI).
 if(MPI_CXX_FOUND)

@@ -5,17 +5,25 @@
 /// uninterrupted run reaches. A fingerprint the caller gives (what was searched, under
 /// which settings) must match for a checkpoint to be resumed.
 ///
-/// The file: "sortcheck-checkpoint 1\n", the fingerprint's length and bytes, then LEB128
-/// numbers and byte strings as written by `CheckpointWriter`. Written to a temporary file
-/// beside the target and renamed: a failed write leaves the last checkpoint.
+/// The file: "sortcheck-checkpoint 2\n", the fingerprint's length and bytes, then LEB128
+/// numbers and byte strings as written by `CheckpointWriter`, and last the XXH3-64 checksum
+/// of everything before it (8 bytes, little-endian). A reader checks the checksum before it
+/// parses anything, so a damaged file is refused, never resumed; the search then checks
+/// what it reads for consistency too. Written as an OutputFile (checker/output_file.hpp):
+/// a failed write leaves the last checkpoint.
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "checker/output_file.hpp"
 
 namespace sortcheck::checker {
 
@@ -24,87 +32,101 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::string_view checkpoint_magic = "sortcheck-checkpoint 1\n";
+inline constexpr std::string_view checkpoint_magic = "sortcheck-checkpoint 2\n";
+
+/// The XXH3-64 hash of a byte stream given in pieces.
+class Checksum {
+ public:
+  Checksum();
+  ~Checksum();
+  Checksum(const Checksum&) = delete;
+  Checksum& operator=(const Checksum&) = delete;
+  void update(std::span<const std::uint8_t> bytes);
+  [[nodiscard]] std::uint64_t digest() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 class CheckpointWriter {
  public:
-  CheckpointWriter(std::filesystem::path path, std::string_view fingerprint)
-      : path_(std::move(path)), temp_(path_.string() + ".partial"), out_(temp_, std::ios::binary) {
-    if (!out_) throw CheckpointError(path_.string() + ": cannot write the checkpoint");
-    out_ << checkpoint_magic;
-    bytes(std::span(reinterpret_cast<const std::uint8_t*>(fingerprint.data()), fingerprint.size()));
-  }
+  /// Starts the checkpoint `path` of `fingerprint`. Throws CheckpointError.
+  CheckpointWriter(std::filesystem::path path, std::string_view fingerprint);
   void number(std::uint64_t v) {
+    if (buffer_.size() + 10 > buffer_bytes) flush();
     for (;; v >>= 7) {
-      out_.put(static_cast<char>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0)));
+      buffer_.push_back(static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0)));
       if (v < 0x80) return;
     }
   }
-  void bytes(std::span<const std::uint8_t> b) {
-    number(b.size());
-    out_.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-  }
-  /// Completes the file and puts it in place.
-  void commit() {
-    out_.close();
-    std::error_code ec;
-    if (!out_ || (std::filesystem::rename(temp_, path_, ec), ec)) {
-      std::filesystem::remove(temp_, ec);
-      throw CheckpointError(path_.string() + ": cannot write the checkpoint");
-    }
-  }
+  void bytes(std::span<const std::uint8_t> b);
+  /// Completes the file and puts it in place. Throws CheckpointError.
+  void commit();
 
  private:
-  std::filesystem::path path_, temp_;
-  std::ofstream out_;
+  static constexpr std::size_t buffer_bytes = std::size_t{1} << 16;
+  /// Hashes and writes what is buffered.
+  void flush();
+  [[noreturn]] void fail(const OutputError& e) const;
+  std::filesystem::path path_;
+  std::optional<OutputFile> file_;
+  Checksum checksum_;
+  std::vector<std::uint8_t> buffer_;
 };
 
 class CheckpointReader {
  public:
-  /// Opens `path`; throws unless it is a checkpoint of `fingerprint`.
-  CheckpointReader(const std::filesystem::path& path, std::string_view fingerprint)
-      : path_(path.string()), in_(path, std::ios::binary) {
-    std::string magic(checkpoint_magic.size(), '\0');
-    if (!in_ || !in_.read(magic.data(), static_cast<std::streamsize>(magic.size())) ||
-        magic != checkpoint_magic)
-      throw CheckpointError(path_ + ": not a sortcheck checkpoint");
-    std::vector<std::uint8_t> saved;
-    bytes(saved);
-    if (std::string_view(reinterpret_cast<const char*>(saved.data()), saved.size()) != fingerprint)
-      throw CheckpointError(path_ +
-                            ": a checkpoint of another search (scenario, strategy set, semantics, "
-                            "readings, properties or search options differ)");
-  }
+  /// Opens `path` and checks it whole before anything else is read: a regular file, a
+  /// sortcheck checkpoint of this format, its checksum, and that it is one of `fingerprint`.
+  /// Throws CheckpointError naming the file and what is wrong.
+  CheckpointReader(const std::filesystem::path& path, std::string_view fingerprint);
   [[nodiscard]] std::uint64_t number() {
     std::uint64_t v = 0;
     for (int shift = 0;; shift += 7) {
-      const int c = in_.get();
-      if (c == std::char_traits<char>::eof() || shift > 63) fail();
+      const int c = get();
+      if (c < 0) fail("cut short");
+      if (shift > 63 || (shift == 63 && (c & 0x7E) != 0)) fail("a number of more than 64 bits");
       v |= static_cast<std::uint64_t>(c & 0x7F) << shift;
       if ((c & 0x80) == 0) return v;
     }
   }
-  /// A number that must be below `bound`.
-  [[nodiscard]] std::uint64_t number_below(std::uint64_t bound) {
+  /// A number that must be below `bound`; else fail(what).
+  [[nodiscard]] std::uint64_t number_below(std::uint64_t bound,
+                                           std::string_view what = "a number") {
     const std::uint64_t v = number();
-    if (v >= bound) fail();
+    if (v >= bound) fail(std::string(what) + " out of range");
     return v;
   }
-  void bytes(std::vector<std::uint8_t>& out) {
-    const std::uint64_t n = number_below(std::uint64_t{1} << 32);
-    out.resize(n);
-    if (n != 0 && !in_.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n)))
-      fail();
+  /// A count of items, each at least `min_bytes` long in the file, below `bound`: one the
+  /// rest of the file cannot hold is refused before anything is allocated for it.
+  [[nodiscard]] std::uint64_t count_below(std::uint64_t bound, std::size_t min_bytes,
+                                          std::string_view what) {
+    const std::uint64_t n = number_below(bound, what);
+    if (n > left() / min_bytes) fail(std::string(what) + ": more than the file holds");
+    return n;
   }
-  [[noreturn]] void fail() const { throw CheckpointError(path_ + ": a damaged checkpoint"); }
+  void bytes(std::vector<std::uint8_t>& out);
+  /// Throws CheckpointError: "FILE: a damaged checkpoint (WHAT)".
+  [[noreturn]] void fail(std::string_view what) const;
   /// The file must end here.
   void end() {
-    if (in_.get() != std::char_traits<char>::eof()) fail();
+    if (left() != 0) fail("bytes after the end");
   }
 
  private:
+  /// The next byte, or -1 at the end of the checked bytes.
+  int get() {
+    if (pos_ == buffer_.size() && !refill()) return -1;
+    return buffer_[pos_++];
+  }
+  [[nodiscard]] std::uint64_t left() const { return unread_ + (buffer_.size() - pos_); }
+  bool refill();
   std::string path_;
   std::ifstream in_;
+  std::uint64_t unread_ = 0;  ///< Checked bytes still in the file, past the buffer.
+  std::vector<std::uint8_t> buffer_;
+  std::size_t pos_ = 0;
 };
 
 }  // namespace sortcheck::checker

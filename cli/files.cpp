@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "checker/output_file.hpp"
 #include "cli/commands.hpp"
 #include "config/toml_shape.hpp"
 
@@ -42,37 +43,30 @@ namespace {
 }  // namespace
 
 void write_file(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  std::string temp =
-      (directory_of(target) / fmt::format(".{}.XXXXXX", target.filename().string())).string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
-  const auto fail = [&](int error) {
-    ::close(fd);
-    ::unlink(temp.c_str());
-    throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
-  };
-  // A new file gets the usual 0644; one written over keeps its mode.
-  struct stat old {};
-  const mode_t mode = ::stat(path.c_str(), &old) == 0 ? old.st_mode & 07777 : 0644;
-  if (::fchmod(fd, mode) != 0) fail(errno);
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) fail(errno);
-    done += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(temp.c_str());
-    throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(temp.c_str());
-    throw UsageError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+  try {
+    checker::OutputFile file(path);
+    file.write(text);
+    file.commit();
+  } catch (const checker::OutputError& e) {
+    throw UsageError(e.what());
   }
 }
+
+namespace {
+
+/// Creates and removes a file in `dir`: the one sure test that an output can be made there
+/// (access() lets root through on a read-only mount, and in /proc).
+void probe(const Output& o, const fs::path& dir) {
+  std::string name = (dir / ".sortcheck-probe.XXXXXX").string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0)
+    throw UsageError(fmt::format("{} {}: cannot write in {}: {}", o.option, o.path, dir.string(),
+                                 std::strerror(errno)));
+  ::close(fd);
+  ::unlink(name.c_str());
+}
+
+}  // namespace
 
 void check_outputs(std::initializer_list<Output> outputs,
                    std::initializer_list<std::string> inputs) {
@@ -83,16 +77,26 @@ void check_outputs(std::initializer_list<Output> outputs,
     const fs::path p(o.path);
     if (fs::is_directory(p, ec))
       throw UsageError(fmt::format("{} {}: is a directory", o.option, o.path));
-    const fs::path dir = directory_of(p);
-    if (!fs::is_directory(dir, ec))
-      throw UsageError(fmt::format("{} {}: no directory {}", o.option, o.path, dir.string()));
-    if (::access(dir.c_str(), W_OK | X_OK) != 0)
-      throw UsageError(fmt::format("{} {}: cannot write in {}: {}", o.option, o.path, dir.string(),
-                                   std::strerror(errno)));
     for (const std::string& input : inputs)
       if (fs::exists(p, ec) && fs::equivalent(p, input, ec))
         throw UsageError(fmt::format("{} {}: would overwrite the input file", o.option, o.path));
-    const fs::path full = fs::weakly_canonical(p, ec);
+    fs::path target;
+    try {
+      target = checker::output_target(p);
+    } catch (const checker::OutputError& e) {
+      throw UsageError(fmt::format("{} {}", o.option, e.what()));
+    }
+    if (checker::written_in_place(target)) {  // A device or FIFO: it may be named twice.
+      if (::access(target.c_str(), W_OK) != 0)
+        throw UsageError(
+            fmt::format("{} {}: cannot write: {}", o.option, o.path, std::strerror(errno)));
+      continue;
+    }
+    const fs::path dir = directory_of(target);
+    if (!fs::is_directory(dir, ec))
+      throw UsageError(fmt::format("{} {}: no directory {}", o.option, o.path, dir.string()));
+    probe(o, dir);
+    const fs::path full = fs::weakly_canonical(target, ec);
     for (const fs::path& other : seen)
       if (other == full)
         throw UsageError(fmt::format("{} {}: named for two outputs", o.option, o.path));

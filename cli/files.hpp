@@ -1,7 +1,8 @@
 #pragma once
 /// The files a command reads and writes. Every output is written whole or not at all: to a
-/// temporary file beside it, then renamed over it; and it is checked before the search
-/// starts, so a bad path costs nothing (docs/cli.md "Output files").
+/// temporary file beside it, then renamed over it (through a symbolic link, over its
+/// target); a device or FIFO is written in place (checker/output_file.hpp). Each is checked
+/// before the search starts, so a bad path costs nothing (docs/cli.md "Output files").
 
 #include <initializer_list>
 #include <string>
@@ -11,13 +12,16 @@ namespace sortcheck::cli {
 /// A scenario or family file's text. Throws UsageError: not a file, too large, unreadable.
 [[nodiscard]] std::string read_file(const std::string& path);
 
-/// Writes `text` to `path` atomically: a write error (a full disk, a file-size limit) leaves
-/// whatever was there before. Throws UsageError naming the path and the error.
+/// Writes `text` to `path` (checker::OutputFile): a regular file atomically, so a write
+/// error (a full disk, a file-size limit) leaves whatever was there before; a device or FIFO
+/// in place. Throws UsageError naming the path and the error.
 void write_file(const std::string& path, const std::string& text);
 
 /// Checks, before anything runs, that each non-empty path of `outputs` can be written: not a
-/// directory, in an existing directory this process may write, not one of `inputs`, and
-/// not named twice. Throws UsageError naming the option and the path.
+/// directory, not one of `inputs`, and either a device or FIFO this process may write, or
+/// in an existing directory where a probe file can be made and removed (so /proc and
+/// read-only mounts are refused), not named twice. Throws UsageError naming the option and
+/// the path.
 struct Output {
   const char* option;  ///< "--trace", ...
   const std::string& path;

@@ -1,6 +1,7 @@
 #include "model/state_codec.hpp"
 
 #include <cassert>
+#include <string>
 
 namespace sortcheck::model {
 
@@ -25,23 +26,39 @@ class Writer {
   [[maybe_unused]] std::uint8_t* end_;  // Read by the assert only.
 };
 
+/// Reads LEB128 varints, each checked against the end of the bytes and a bound: malformed
+/// bytes throw MalformedState, never read past the buffer.
 class Reader {
  public:
   explicit Reader(std::span<const std::uint8_t> bytes) : bytes_(bytes) {}
   std::uint64_t get() {
     std::uint64_t v = 0;
-    for (int shift = 0;; shift += 7) {
-      assert(pos_ < bytes_.size());
+    for (int shift = 0; shift < 64; shift += 7) {
+      if (pos_ == bytes_.size()) malformed("cut short");
       const std::uint8_t b = bytes_[pos_++];
       v |= static_cast<std::uint64_t>(b & 0x7F) << shift;
       if ((b & 0x80) == 0) return v;
     }
+    malformed("a number of more than 64 bits");
   }
+  /// A number below `bound`, as a T.
   template <class T>
-  T get_as() {
-    return static_cast<T>(get());
+  T below(std::uint64_t bound, const char* what) {
+    const std::uint64_t v = get();
+    if (v >= bound) malformed(what);
+    return static_cast<T>(v);
+  }
+  /// A cell of the area.
+  Cell cell(const World& world) {
+    const auto x =
+        below<std::int32_t>(static_cast<std::uint64_t>(world.scenario().width), "a cell");
+    return {x, below<std::int32_t>(static_cast<std::uint64_t>(world.scenario().height), "a cell")};
   }
   [[nodiscard]] bool done() const { return pos_ == bytes_.size(); }
+  [[noreturn]] void malformed(const char* what) const {
+    throw MalformedState("a malformed state encoding (" + std::string(what) + " at byte " +
+                         std::to_string(pos_) + " of " + std::to_string(bytes_.size()) + ")");
+  }
 
  private:
   std::span<const std::uint8_t> bytes_;
@@ -172,95 +189,105 @@ void encode_world_state(const World& world, const WorldState& s, std::vector<std
 
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s) {
   Reader in(bytes);
-  s.agents.resize(static_cast<std::size_t>(world.agent_count()));
+  const auto agents = static_cast<std::uint64_t>(world.agent_count());
+  const auto objects = static_cast<std::uint64_t>(world.object_count());
+  constexpr std::uint64_t u8 = std::uint64_t{1} << 8, u16 = std::uint64_t{1} << 16,
+                          u32 = std::uint64_t{1} << 32;
+  s.agents.resize(agents);
   const int words = world.sub_fin_words();
   s.sub_fin.resize(static_cast<std::size_t>(world.agent_count() * words));
   s.held.clear();
   s.in_flight.clear();
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     AgentState& g = s.agents[a];
-    const std::uint64_t head = in.get();
+    const auto& sweep = world.sweep(static_cast<AgentId>(a));
+    const auto head = in.below<std::uint64_t>(2 * phase_count, "a phase");
     g.phase = static_cast<Phase>(head >> 1);
     const bool implied = (head & 1) != 0;
-    if (!implied) {
-      g.pos.x = in.get_as<std::int32_t>();
-      g.pos.y = in.get_as<std::int32_t>();
-    }
-    g.sweep = in.get_as<std::uint32_t>();
-    if (implied) g.pos = world.sweep(static_cast<AgentId>(a))[g.sweep];
-    g.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
-    g.partners = in.get_as<std::uint16_t>();
-    const std::uint64_t extras = in.get();
-    g.own = (extras & 1) != 0 ? in.get_as<ObjectId>() : no_object;
-    g.slack = (extras & 4) != 0 ? in.get_as<std::uint8_t>() : 0;
-    g.offered = (extras & 8) != 0 ? in.get_as<ObjectId>() : no_object;
+    if (!implied) g.pos = in.cell(world);
+    g.sweep = in.below<std::uint32_t>(sweep.size(), "a sweep index");
+    if (implied) g.pos = sweep[g.sweep];
+    g.object = static_cast<ObjectId>(in.below<std::uint16_t>(objects + 1, "an object") - 1);
+    g.partners = in.below<std::uint16_t>(agents + 1, "a partner count");
+    const auto extras = in.below<std::uint64_t>(16, "an agent's flags");
+    g.own = (extras & 1) != 0 ? in.below<ObjectId>(objects, "an object") : no_object;
+    g.slack = (extras & 4) != 0 ? in.below<std::uint8_t>(u8, "a slack") : 0;
+    g.offered = (extras & 8) != 0 ? in.below<ObjectId>(objects, "an object") : no_object;
     if ((extras & 2) != 0) {
-      g.waited = in.get_as<std::uint32_t>();
-      g.heard = in.get_as<std::uint16_t>();
-      g.best = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
-      g.detect = in.get_as<std::uint8_t>();
+      g.waited = in.below<std::uint32_t>(u32, "a wait");
+      g.heard = in.below<std::uint16_t>(u16, "a count of blocked messages");
+      g.best = static_cast<ObjectId>(in.below<std::uint16_t>(objects + 1, "an object") - 1);
+      g.detect = in.below<std::uint8_t>(8, "detection flags");
     } else {
       g.waited = g.heard = 0;
       g.best = no_object;
       g.detect = 0;
     }
-    for (std::uint64_t n = in.get(); n > 0; --n)
-      s.held.push_back({.agent = static_cast<AgentId>(a), .object = in.get_as<ObjectId>()});
+    // Held helps and messages in flight: sorted, as WorldState keeps them.
+    for (std::uint64_t n = in.get(); n > 0; --n) {
+      const HeldHelp h{.agent = static_cast<AgentId>(a),
+                       .object = in.below<ObjectId>(objects, "a held help")};
+      if (!s.held.empty() && !(s.held.back() < h)) in.malformed("held helps out of order");
+      s.held.push_back(h);
+    }
+    const std::size_t first_message = s.in_flight.size();
     for (std::uint64_t n = in.get(); n > 0; --n) {
       Envelope& e = s.in_flight.emplace_back();
       e.to = static_cast<AgentId>(a);
-      e.from = in.get_as<AgentId>();
-      const std::uint64_t kind_age = in.get();
+      e.from = in.below<AgentId>(agents, "a sender");
+      if (s.in_flight.size() > first_message + 1 && e.from < s.in_flight.end()[-2].from)
+        in.malformed("messages out of order");
+      const auto kind_age = in.below<std::uint64_t>(u8 << 5, "a message's kind and age");
+      if ((kind_age & 15) >= message_kind_count) in.malformed("a message kind");
       e.kind = static_cast<MessageKind>(kind_age & 15);
       e.waiting = (kind_age & 16) != 0;
       e.age = static_cast<std::uint8_t>(kind_age >> 5);
-      e.object = static_cast<ObjectId>(in.get_as<std::uint16_t>() - 1);
-      if (e.kind == MessageKind::WillHelp) {
-        e.pos.x = in.get_as<std::int32_t>();
-        e.pos.y = in.get_as<std::int32_t>();
-      }
+      e.object = static_cast<ObjectId>(in.below<std::uint16_t>(objects + 1, "an object") - 1);
+      if (e.kind == MessageKind::WillHelp) e.pos = in.cell(world);
     }
     for (int k = 0; k < words; ++k) s.sub_fin[a * words + k] = in.get();
   }
-  s.objects.resize(static_cast<std::size_t>(world.object_count()));
+  if (const auto rest = agents % 64; rest != 0)  // No agent past the last: no bit for it.
+    for (std::size_t a = 0; a < s.agents.size(); ++a)
+      if ((s.sub_fin[a * words + words - 1] >> rest) != 0) in.malformed("a sub-fin bit");
+  s.objects.resize(objects);
   for (std::size_t o = 0; o < s.objects.size(); ++o) {
     ObjectState& obj = s.objects[o];
-    obj.status = in.get_as<ObjectStatus>();
+    obj.status = in.below<ObjectStatus>(4, "an object status");
     const ObjectSpec& spec = world.object(static_cast<ObjectId>(o));
-    if (obj.status == ObjectStatus::Carried) {
-      obj.pos.x = in.get_as<std::int32_t>();
-      obj.pos.y = in.get_as<std::int32_t>();
-    } else {
+    if (obj.status == ObjectStatus::Carried)
+      obj.pos = in.cell(world);
+    else
       obj.pos = obj.status == ObjectStatus::Delivered ? spec.to : spec.at;
-    }
   }
-  const std::uint64_t flags = in.get();
+  const auto flags = in.below<std::uint64_t>(16, "the state's flags");
+  if ((flags & 12) == 12) in.malformed("the state's flags");
   s.overflow = (flags & 1) != 0;
   s.protocol_error = (flags & 2) != 0;
   Monitors& mon = s.monitors;
   if ((flags & 8) != 0) {
     mon = {};
-    mon.found_batch.resize(static_cast<std::size_t>(world.object_count()));
-    for (std::uint16_t& v : mon.found_batch) v = in.get_as<std::uint16_t>();
-    mon.batches = in.get_as<std::uint16_t>();
+    mon.found_batch.resize(objects);
+    for (std::uint16_t& v : mon.found_batch) v = in.below<std::uint16_t>(u16, "a batch");
+    mon.batches = in.below<std::uint16_t>(u16, "a batch count");
   } else if ((flags & 4) != 0) {
-    mon.waited.resize(static_cast<std::size_t>(world.agent_count()));
-    for (std::uint32_t& v : mon.waited) v = in.get_as<std::uint32_t>();
+    mon.waited.resize(agents);
+    for (std::uint32_t& v : mon.waited) v = in.below<std::uint32_t>(u32, "a wait");
     mon.reached.resize(mon.waited.size());
-    for (std::uint8_t& v : mon.reached) v = in.get_as<std::uint8_t>();
-    mon.found_batch.resize(static_cast<std::size_t>(world.object_count()));
-    for (std::uint16_t& v : mon.found_batch) v = in.get_as<std::uint16_t>();
-    mon.batches = in.get_as<std::uint16_t>();
+    for (std::uint8_t& v : mon.reached) v = in.below<std::uint8_t>(2, "a reached flag");
+    mon.found_batch.resize(objects);
+    for (std::uint16_t& v : mon.found_batch) v = in.below<std::uint16_t>(u16, "a batch");
+    mon.batches = in.below<std::uint16_t>(u16, "a batch count");
     mon.w_size.resize(mon.batches);
     mon.w_steady.resize(mon.batches);
     for (std::uint16_t b = 0; b < mon.batches; ++b) {
-      mon.w_size[b] = in.get_as<std::uint16_t>();
-      mon.w_steady[b] = in.get_as<std::uint32_t>();
+      mon.w_size[b] = in.below<std::uint16_t>(u16, "a batch size");
+      mon.w_steady[b] = in.below<std::uint32_t>(u32, "a batch's steady count");
     }
   } else {
     mon = {};
   }
-  assert(in.done());
+  if (!in.done()) in.malformed("bytes past the state");
 }
 
 }  // namespace sortcheck::model

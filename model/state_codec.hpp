@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "model/scenario.hpp"
@@ -20,7 +21,15 @@ namespace sortcheck::model {
 /// gets the offset, from where the encoding starts in `out`, at which part k ends.
 void encode_world_state(const World& world, const WorldState& s, std::vector<std::uint8_t>& out,
                         std::uint32_t* part_ends = nullptr);
-/// Decodes into `s`, reusing its storage.
+/// Bytes that are no encoding of a state of `world` (decode_world_state()).
+struct MalformedState : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Decodes into `s`, reusing its storage. Bounds-checked (it never reads past `bytes`) and
+/// range-checked against `world` (phases, cells, sweep indices, agent and object ids, the
+/// order of held helps and messages): throws MalformedState on bytes no state encodes to.
+/// The checks are comparisons, cheap enough for the search's store.
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s);
 
 }  // namespace sortcheck::model

@@ -11,6 +11,7 @@ packages=(
   libtomlplusplus-dev
   libcli11-dev
   nlohmann-json3-dev
+  libxxhash-dev        # XXH3, the checkpoints' checksum (checker/checkpoint.cpp)
   libbenchmark-dev
   gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
   python3-jsonschema   # tests/cli/trace_schema_test.py validates the JSON traces

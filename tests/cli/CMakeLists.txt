@@ -8,6 +8,7 @@ add_executable(cli_tests
   sweep_command_test.cpp
   simulate_command_test.cpp
   approximate_command_test.cpp
+  output_file_test.cpp
 )
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cli_tests PRIVATE sortcheck_cli GTest::gtest_main)
