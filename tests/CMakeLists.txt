@@ -12,6 +12,7 @@ add_subdirectory(properties)
 add_subdirectory(config)
 add_subdirectory(cli)
 add_subdirectory(sanity)
+add_subdirectory(differential)
 # sortcheck-mpi under mpirun, where MPI was found (docs/distributed.md).
 if(TARGET sortcheck-mpi)
   add_subdirectory(mpi)

@@ -1,0 +1,363 @@
+/// The differential test (docs/reduction.md "Differential test"): on small random
+/// scenarios, for every strategy set under async and the property groups safety,stuck,
+/// deadlock and termination, six searches of one model must agree: unreduced and reduced
+/// (por), each BFS on one thread, BFS on two, and DFS. Verdicts agree; every counterexample
+/// replays and fails its property; a complete search's counts agree where they must (BFS on
+/// one or two threads and DFS, unreduced; BFS on one or two threads, reduced); an exception
+/// is a failure. A bounded search counts its case as skipped.
+///
+/// Rerun a failure with the seed and count it printed (SORTCHECK_DIFF_SEED,
+/// SORTCHECK_DIFF_COUNT), or one scenario file it wrote (SORTCHECK_DIFF_FILE).
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "checker/explorer.hpp"
+#include "checker/path.hpp"
+#include "config/run_config.hpp"
+#include "config/scenario_file.hpp"
+#include "model/strategies/registry.hpp"
+#include "properties/catalogue.hpp"
+#include "tests/differential/small_scenarios.hpp"
+
+namespace sortcheck::differential {
+namespace {
+
+using checker::CheckResult;
+using checker::Verdict;
+
+// Release: about a minute a strategy on this 2-core machine. The sanitizers' Debug build
+// runs about ten times slower: fewer scenarios, a smaller bound.
+#if defined(NDEBUG) && !SORTCHECK_DIFF_SANITIZED
+constexpr std::uint64_t default_count = 150;
+constexpr std::uint64_t budget = 200'000;  // States per search.
+#else
+constexpr std::uint64_t default_count = 25;
+constexpr std::uint64_t budget = 20'000;
+#endif
+constexpr std::uint64_t default_seed = 20;
+
+/// The environment variable `name` as a number, else `fallback`.
+std::uint64_t env_number(const char* name, std::uint64_t fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::strtoull(v, nullptr, 10) : fallback;
+}
+
+/// One of the six searches.
+struct Search {
+  const char* name;
+  bool reduce;
+  checker::SearchOrder order;
+  unsigned threads;
+};
+constexpr Search searches[] = {
+    {"none bfs", false, checker::SearchOrder::Bfs, 1},
+    {"none bfs 2 threads", false, checker::SearchOrder::Bfs, 2},
+    {"none dfs", false, checker::SearchOrder::Dfs, 1},
+    {"por bfs", true, checker::SearchOrder::Bfs, 1},
+    {"por bfs 2 threads", true, checker::SearchOrder::Bfs, 2},
+    {"por dfs", true, checker::SearchOrder::Dfs, 1},
+};
+constexpr std::size_t unreduced = 0, reduced = 3;  // The baselines of each kind.
+
+/// A search's outcome, or the exception it ended on.
+struct Outcome {
+  CheckResult result;
+  std::string exception;
+};
+
+[[nodiscard]] std::string describe(const Outcome& o) {
+  if (!o.exception.empty()) return "exception: " + o.exception;
+  const auto& r = o.result;
+  std::ostringstream out;
+  out << checker::verdict_name(r.verdict);
+  if (!r.property.empty()) out << " " << r.property;
+  if (!r.incomplete_reason.empty()) out << " (" << r.incomplete_reason << ")";
+  if (!r.detail.empty()) out << " [" << r.detail << "]";
+  out << ", " << r.stats.seconds << " s, " << r.stats.states << " states, " << r.stats.transitions << " transitions, depth "
+      << r.stats.depth << ", path " << r.path.size() << (r.stats.reduced ? ", reduced" : "");
+  return out.str();
+}
+
+/// An exception raised in the search, caught by it (`record_exception`, spelled out for
+/// trees that predate the constant) or by us.
+[[nodiscard]] bool failed_inside(const Outcome& o) {
+  return !o.exception.empty() || o.result.incomplete_reason == "internal-error" ||
+         o.result.incomplete_reason == "memory";
+}
+
+/// A search that ran to its end: holds, or violated termination (judged on the whole graph).
+[[nodiscard]] bool complete(const CheckResult& r) {
+  if (r.verdict == Verdict::Holds) return true;
+  const auto* p = r.verdict == Verdict::Violated ? properties::find(r.property) : nullptr;
+  return p != nullptr && p->expectation == checker::Expectation::Terminates;
+}
+
+/// Why the counterexample of `r` is not one, or "".
+[[nodiscard]] std::string counterexample_error(const model::ObjectSortingModel& m,
+                                               const CheckResult& r) {
+  const auto* p = properties::find(r.property);
+  if (p == nullptr) return "no property " + r.property;
+  std::string why;
+  const auto path = checker::replay_indices(m, r.path, &why);
+  if (!path) return "does not replay: " + why;
+  if (const auto fails = properties::fails_at(m, *p, path->states.back())) {
+    return *fails ? "" : "its last state does not fail " + r.property;
+  }
+  // Termination: a lasso's cycle closes; a run to a state with no way to a valid end is
+  // only replayed.
+  if (r.cycle_start) {
+    if (*r.cycle_start >= path->actions.size()) return "a cycle without a step";
+    if (!(path->states[*r.cycle_start] == path->states.back())) return "its cycle does not close";
+  }
+  return "";
+}
+
+/// Two searches compared. `same_graph`: both search the same graph (unreduced, or reduced
+/// by BFS), so a complete search gives the same counts; `same_levels`: both are BFS of it,
+/// so they also reach the same depth, violate the same property first (level by level, at
+/// the same depth; the parallel BFS picks among one level's violations by its own order,
+/// hence the property may differ but not the counterexample's length).
+struct Pair {
+  std::size_t a, b;
+  bool same_graph, same_levels;
+};
+constexpr Pair pairs[] = {
+    {0, 1, true, true},   // none: one thread or two
+    {0, 2, true, false},  // none: BFS or DFS
+    {0, 3, false, false}, // none or por
+    {3, 4, true, true},   // por: one thread or two
+    {3, 5, false, false}, // por: BFS or DFS (the cycle proviso depends on the order)
+};
+
+/// The comparisons of one (scenario, strategy, property group).
+class Case {
+ public:
+  Case(const model::Scenario& scenario, const std::string& strategy, const std::string& group)
+      : config_(config::configure(scenario, {.strategy = strategy,
+                                             .semantics = "async",
+                                             .properties = group,
+                                             .max_states = budget})),
+        model_(config_.build()) {}
+
+  /// Runs the searches; returns the disagreements, one a line, and counts the pairs
+  /// compared and skipped. A search whose baseline (none bfs, por bfs) hit the bound is
+  /// not run: its pairs would be skipped.
+  [[nodiscard]] std::vector<std::string> run(int& compared, int& skipped) {
+    for (std::size_t i = 0; i < std::size(searches); ++i) {
+      const std::size_t base = searches[i].reduce ? reduced : unreduced;
+      const bool bounded = i != base && ran_[base] && bounded_(outcomes_[base]);
+      ran_[i] = !bounded;
+      outcomes_[i] = bounded ? Outcome{} : search(searches[i]);
+    }
+    std::vector<std::string> problems;
+    for (std::size_t i = 0; i < std::size(searches); ++i) {
+      if (!ran_[i]) continue;
+      const Outcome& o = outcomes_[i];
+      const std::string name = searches[i].name;
+      if (failed_inside(o)) {
+        problems.push_back(name + ": " + describe(o));
+        continue;
+      }
+      if (searches[i].reduce && !o.result.stats.reduced)
+        problems.push_back(name + ": the reduction did not run");
+      if (o.result.verdict == Verdict::Violated) {
+        if (const auto why = counterexample_error(model_, o.result); !why.empty())
+          problems.push_back(name + ": counterexample " + why);
+      }
+    }
+    if (!problems.empty()) return problems;
+    for (const Pair& p : pairs) {
+      if (!ran_[p.a] || !ran_[p.b] || bounded_(outcomes_[p.a]) || bounded_(outcomes_[p.b])) {
+        ++skipped;
+        continue;
+      }
+      ++compared;
+      compare(p, problems);
+    }
+    const auto &full = outcomes_[unreduced].result, &por = outcomes_[reduced].result;
+    if (ran_[reduced] && complete(full) && complete(por) && por.stats.states > full.stats.states)
+      problems.push_back("por bfs: more states than none bfs");
+    return problems;
+  }
+
+  [[nodiscard]] std::string report() const {
+    std::string out;
+    for (std::size_t i = 0; i < std::size(searches); ++i) {
+      out += std::string("  ") + searches[i].name + ": " +
+             (ran_[i] ? describe(outcomes_[i]) : "not run (its baseline was bounded)") + "\n";
+    }
+    return out;
+  }
+
+ private:
+  [[nodiscard]] static bool bounded_(const Outcome& o) {
+    return o.exception.empty() && o.result.verdict == Verdict::Incomplete;
+  }
+
+  [[nodiscard]] Outcome search(const Search& s) const {
+    checker::CheckOptions options = config_.search;
+    options.reduce = s.reduce;
+    options.order = s.order;
+    options.threads = s.threads;
+    Outcome o;
+    try {
+      o.result = checker::explore(model_, config_.properties(), options);
+    } catch (const std::exception& e) {
+      o.exception = e.what();
+    } catch (...) {
+      o.exception = "an exception of unknown type";
+    }
+    return o;
+  }
+
+  /// Two searches that ended with a verdict: the same verdict, and what `p` says must agree
+  /// too. A different violated property is otherwise allowed: several may fail, which one
+  /// is met first depends on the order, and every counterexample was confirmed.
+  void compare(const Pair& p, std::vector<std::string>& problems) const {
+    const auto &x = outcomes_[p.a].result, &y = outcomes_[p.b].result;
+    const std::string pair = std::string(searches[p.a].name) + " vs " + searches[p.b].name;
+    if (x.verdict != y.verdict) {
+      problems.push_back(pair + ": verdict " + checker::verdict_name(x.verdict) + " vs " +
+                         checker::verdict_name(y.verdict));
+      return;
+    }
+    if (p.same_graph && complete(x) && complete(y) &&
+        (x.stats.states != y.stats.states || x.stats.transitions != y.stats.transitions ||
+         (p.same_levels && x.stats.depth != y.stats.depth)))
+      problems.push_back(pair + ": counts differ on a complete search");
+    if (p.same_levels && x.verdict == Verdict::Violated && x.path.size() != y.path.size())
+      problems.push_back(pair + ": counterexamples of different lengths");
+    if (p.same_levels && x.property != y.property)
+      problems.push_back(pair + ": violated " + x.property + " vs " + y.property);
+  }
+
+  config::RunConfig config_;
+  model::ObjectSortingModel model_;
+  std::array<Outcome, std::size(searches)> outcomes_{};
+  std::array<bool, std::size(searches)> ran_{};
+};
+
+const char* const groups[] = {"safety,stuck", "deadlock", "termination"};
+
+/// Writes a failing scenario to failures/ in this test's build folder; returns its path.
+std::string write_failure(const std::string& toml, const std::string& name) {
+  const std::filesystem::path dir = SORTCHECK_DIFF_OUT_DIR;
+  std::filesystem::create_directories(dir);
+  const auto path = dir / (name + ".toml");
+  std::ofstream(path) << toml;
+  return path.string();
+}
+
+/// What the comparisons of one scenario under one strategy found.
+struct Tally {
+  int pairs_compared = 0, pairs_skipped = 0;
+  int scenarios_compared = 0, scenarios_partly = 0, scenarios_skipped = 0;
+};
+
+/// Compares every group on `scenario` (its file text `toml`) under `strategy`; a
+/// disagreement fails the test with the scenario printed and written out.
+void compare_scenario(const model::Scenario& scenario, const std::string& toml,
+                      const std::string& strategy, Tally& tally) {
+  int compared = 0, skipped = 0;
+  for (const char* group : groups) {
+    // Every pair of the first group bounded: the others search the same graph (reduced by
+    // other reads, stopped by other properties) and would hit the bound too; not run.
+    if (compared == 0 && skipped > 0) {
+      skipped += static_cast<int>(std::size(pairs));
+      continue;
+    }
+    std::vector<std::string> problems;
+    std::optional<Case> c;
+    try {
+      c.emplace(scenario, strategy, group);
+      problems = c->run(compared, skipped);
+    } catch (const std::exception& e) {
+      problems.push_back(std::string("exception outside the searches: ") + e.what());
+    }
+    const std::string report = c ? c->report() : "";
+    if (std::getenv("SORTCHECK_DIFF_VERBOSE") != nullptr)
+      std::printf("%s %s %s:\n%s", scenario.name.c_str(), strategy.c_str(), group, report.c_str());
+    if (problems.empty()) continue;
+    const std::string file = write_failure(toml, scenario.name + "-" + strategy);
+    std::string what;
+    for (const auto& p : problems) what += "  " + p + "\n";
+    ADD_FAILURE() << "differential: " << scenario.name << ", --strategy " << strategy
+                  << " --semantics async --property " << group << ":\n"
+                  << what << "searches:\n"
+                  << report << "scenario (written to " << file << "):\n"
+                  << toml << "rerun: SORTCHECK_DIFF_FILE=" << file
+                  << " differential_tests --gtest_filter='*/" << strategy
+                  << "', or: sortcheck check " << file << " --semantics async --strategy "
+                  << strategy << " --property " << group << " --reduce none|por";
+  }
+  tally.pairs_compared += compared;
+  tally.pairs_skipped += skipped;
+  ++(skipped == 0 ? tally.scenarios_compared
+                  : compared == 0 ? tally.scenarios_skipped : tally.scenarios_partly);
+}
+
+class Differential : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
+  const std::string strategy = GetParam();
+  Tally tally;
+  if (const char* file = std::getenv("SORTCHECK_DIFF_FILE"); file != nullptr && *file != '\0') {
+    std::printf("differential %s: the scenario %s\n", strategy.c_str(), file);
+    const auto scenario = config::load_scenario(file);
+    std::ifstream in(file);
+    compare_scenario(scenario, std::string(std::istreambuf_iterator<char>(in), {}), strategy,
+                     tally);
+  } else {
+    const std::uint64_t seed = env_number("SORTCHECK_DIFF_SEED", default_seed);
+    const std::uint64_t count = env_number("SORTCHECK_DIFF_COUNT", default_count);
+    std::printf("differential %s: SORTCHECK_DIFF_SEED=%llu SORTCHECK_DIFF_COUNT=%llu, "
+                "at most %llu states a search\n",
+                strategy.c_str(), static_cast<unsigned long long>(seed),
+                static_cast<unsigned long long>(count), static_cast<unsigned long long>(budget));
+    std::fflush(stdout);
+    for (std::uint64_t i = 0; i < count; ++i) {
+      const auto generated = small_scenario(seed, i);
+      const std::string toml = scenario_file(generated, seed, i);
+      // The file's scenario, so that the one written out is the one compared.
+      compare_scenario(config::parse_scenario(toml, generated.name), toml, strategy, tally);
+    }
+  }
+  std::printf("differential %s: scenarios: %d compared, %d partly (some pair bounded), "
+              "%d skipped (every pair bounded); pairs of searches: %d compared, %d skipped\n",
+              strategy.c_str(), tally.scenarios_compared, tally.scenarios_partly,
+              tally.scenarios_skipped, tally.pairs_compared, tally.pairs_skipped);
+}
+
+std::vector<std::string> strategy_names() {
+  std::vector<std::string> out;
+  for (const auto& t : model::AllStrategySets::tables) out.emplace_back(t.name);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllStrategySets, Differential, ::testing::ValuesIn(strategy_names()),
+                         [](const auto& param_info) { return param_info.param; });
+
+TEST(SmallScenarios, AreValidAndReproducible) {
+  for (std::uint64_t i = 0; i < 200; ++i) {
+    const auto s = small_scenario(7, i);
+    EXPECT_NO_THROW((void)model::World(s)) << i;
+    const std::string toml = scenario_file(s, 7, i);
+    EXPECT_EQ(scenario_file(config::parse_scenario(toml, "t"), 7, i), toml) << i;
+    EXPECT_EQ(scenario_file(small_scenario(7, i), 7, i), toml) << i;
+    EXPECT_LE(s.width * s.height, 12);
+  }
+}
+
+}  // namespace
+}  // namespace sortcheck::differential
