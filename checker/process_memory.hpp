@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 namespace sortcheck::checker {
 
@@ -11,6 +12,16 @@ namespace sortcheck::checker {
 [[nodiscard]] std::uint64_t current_rss_bytes();
 /// Peak resident set size in bytes, or 0 if unknown.
 [[nodiscard]] std::uint64_t peak_rss_bytes();
+/// The machine's physical memory in bytes (sysconf), or 0 if unknown.
+[[nodiscard]] std::uint64_t physical_memory_bytes();
+/// The address space this process may still map under its RLIMIT_AS (`ulimit -v`): the
+/// soft limit less the current virtual size; 0 when there is no limit (or it is unknown).
+[[nodiscard]] std::uint64_t address_space_left_bytes();
+
+/// Why `bytes` more cannot be allocated before a search starts: against `limit_bytes` (the
+/// process's resident set, 0 for none), the machine's physical memory and the address space
+/// left under RLIMIT_AS. Empty if it fits; else "X, more than the Y ... has" (what is needed).
+[[nodiscard]] std::string allocation_refusal(std::uint64_t bytes, std::uint64_t limit_bytes);
 
 /// What `--memory-limit` leaves the visited set's indexes when they double: a doubling
 /// that would carry the process's resident set past the limit is refused. The index then

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "config/family.hpp"
+#include "config/run_config.hpp"
 #include "model/strategies/registry.hpp"
 
 namespace sortcheck::cli {
@@ -48,7 +49,11 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
   check->add_option("--search", req.run.search, "bfs|dfs (bfs gives shortest counterexamples)")
       ->check(CLI::IsMember({"bfs", "dfs"}))
       ->capture_default_str();
-  check->add_option("--threads", req.run.threads, "worker threads (0 = all cores)")
+  check
+      ->add_option("--threads", req.run.threads,
+                   "worker threads (0 = all cores), at most " +
+                       std::to_string(config::max_threads))
+      ->check(CLI::Range(0u, config::max_threads))
       ->capture_default_str();
   check
       ->add_option("--reduce", req.reduce,
@@ -98,6 +103,7 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
                    "reports holds: hash-compaction (64-bit hashes) or bitstate (--bits); both "
                    "search depth first")
       ->check(CLI::IsMember({"exact", "hash-compaction", "bitstate"}))
+      ->each([&req](const std::string&) { req.run.store_named = true; })
       ->capture_default_str();
   check
       ->add_option("--bits", req.run.bits,

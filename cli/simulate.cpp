@@ -9,7 +9,12 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <new>
 #include <optional>
 #include <ostream>
 #include <set>
@@ -17,10 +22,12 @@
 #include <thread>
 
 #include "checker/bounds.hpp"
+#include "checker/output_file.hpp"
 #include "checker/simulator.hpp"
 #include "cli/commands.hpp"
 #include "cli/parallel.hpp"
 #include "cli/trace.hpp"
+#include "config/family.hpp"
 #include "config/run_config.hpp"
 #include "config/scenario_file.hpp"
 #include "model/generator.hpp"
@@ -45,6 +52,13 @@ using RunResult = checker::RunResult<ObjectSortingModel>;
 constexpr std::uint64_t max_runs = std::uint64_t{1} << 36;
 /// A trace whose steps would list more agents and objects than this is written compact.
 constexpr std::size_t full_trace_entries = 2'000'000;
+
+/// A seed as `sweep` takes it, 0 to 2^63 - 1. The command line saturates a negative or too
+/// large one to 2^64 - 1, which this refuses, rather than run under another seed.
+void check_seed(std::uint64_t seed) {
+  if (seed > config::max_seed)
+    throw UsageError(fmt::format("--seed must be between 0 and {}", config::max_seed));
+}
 
 /// The set's place in the registry, then in `extra`: its stream is 1 + that.
 [[nodiscard]] std::uint64_t set_index(std::string_view name,
@@ -252,19 +266,54 @@ struct Plan {
   return row + "," + rec.trace + "\n";
 }
 
-/// Mean, standard deviation and median of `xs` (not empty).
+/// One strategy set's runs, summed as they end: what the summary prints, in memory that
+/// does not grow with the runs. The finish times are kept as a count per distinct value (at
+/// most --max-steps + 1 of them), so that the median stays exact.
+struct Tally {
+  std::uint64_t runs = 0, finished = 0, stuck = 0, violated = 0, cut = 0, deadlocks = 0;
+  model::MessageTally messages{};
+  std::map<std::uint64_t, std::uint64_t> finish_steps;  ///< Steps -> runs finished in as many.
+  void add(const RunRecord& r) {
+    ++runs;
+    switch (r.end) {
+      case checker::RunEnd::Finished:
+        ++finished;
+        ++finish_steps[r.steps];
+        break;
+      case checker::RunEnd::Stuck: ++stuck; break;
+      case checker::RunEnd::Violated: ++violated; break;
+      case checker::RunEnd::Cut: ++cut; break;
+    }
+    if (r.first_deadlock) ++deadlocks;
+    for (std::size_t m = 0; m < messages.size(); ++m) messages[m] += r.messages[m];
+  }
+};
+
+/// Mean, standard deviation and median of the values counted in `counts` (not empty).
 struct Spread {
   double mean = 0, sd = 0, median = 0;
 };
-[[nodiscard]] Spread spread(std::vector<double> xs) {
+[[nodiscard]] Spread spread(const std::map<std::uint64_t, std::uint64_t>& counts) {
   Spread s;
-  for (const double x : xs) s.mean += x;
-  s.mean /= static_cast<double>(xs.size());
-  for (const double x : xs) s.sd += (x - s.mean) * (x - s.mean);
-  s.sd = xs.size() > 1 ? std::sqrt(s.sd / static_cast<double>(xs.size() - 1)) : 0;
-  std::sort(xs.begin(), xs.end());
-  const std::size_t n = xs.size();
-  s.median = n % 2 == 1 ? xs[n / 2] : (xs[n / 2 - 1] + xs[n / 2]) / 2;
+  std::uint64_t n = 0;
+  for (const auto& [x, c] : counts) {
+    s.mean += static_cast<double>(x) * static_cast<double>(c);
+    n += c;
+  }
+  s.mean /= static_cast<double>(n);
+  for (const auto& [x, c] : counts)
+    s.sd += static_cast<double>(c) * (static_cast<double>(x) - s.mean) *
+            (static_cast<double>(x) - s.mean);
+  s.sd = n > 1 ? std::sqrt(s.sd / static_cast<double>(n - 1)) : 0;
+  // The i-th value in increasing order (from 0).
+  const auto at = [&](std::uint64_t i) {
+    for (const auto& [x, c] : counts) {
+      if (i < c) return static_cast<double>(x);
+      i -= c;
+    }
+    return 0.0;  // Not reached: i < n.
+  };
+  s.median = n % 2 == 1 ? at(n / 2) : (at(n / 2 - 1) + at(n / 2)) / 2;
   return s;
 }
 
@@ -296,19 +345,22 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// `interrupted`: SIGINT or SIGTERM stopped the runs; `records` holds those that ran.
-void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRecord>& records,
+/// `bound`: "interrupted" (SIGINT or SIGTERM) or "memory" (std::bad_alloc in a run) stopped
+/// the runs, "" if none did; `tallies` (one per set) count those that ran.
+void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>& tallies,
                    const std::vector<std::pair<int, int>>& sizes, double seconds, unsigned threads,
-                   bool interrupted) {
-  const auto count = [&](auto pred) { return std::count_if(records.begin(), records.end(), pred); };
-  const auto violated =
-      count([](const RunRecord& r) { return r.end == checker::RunEnd::Violated; });
-  const auto cut = count([](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
-  const std::string result = violated > 0             ? "violated"
-                             : cut > 0 || interrupted ? "incomplete"
-                                                      : "no violation found";
+                   const std::string& bound) {
+  std::uint64_t runs = 0, violated = 0, cut = 0;
+  for (const Tally& t : tallies) {
+    runs += t.runs;
+    violated += t.violated;
+    cut += t.cut;
+  }
+  const std::string result = violated > 0                ? "violated"
+                             : cut > 0 || !bound.empty() ? "incomplete"
+                                                         : "no violation found";
   nlohmann::json j = {{"result", result},
-                      {"runs", records.size()},
+                      {"runs", runs},
                       {"points", plan.source.points()},
                       {"seed", plan.req.seed},
                       {"semantics", plan.req.semantics},
@@ -317,47 +369,29 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
                       {"threads", threads},
                       {"seconds", seconds}};
   if (!plan.selection.not_checked.empty()) j["not_checked"] = plan.selection.not_checked;
-  if (interrupted) j["bound"] = "interrupted";
+  if (!bound.empty()) j["bound"] = bound;
   std::vector<std::string> lines;
   nlohmann::json per = nlohmann::json::object();
   for (std::size_t k = 0; k < plan.strategies.size(); ++k) {
     const auto name = std::string(plan.strategies[k].table.name);
-    std::vector<const RunRecord*> mine;
-    for (const auto& r : records)
-      if (r.strategy == k) mine.push_back(&r);
-    const auto n_of = [&](checker::RunEnd e) {
-      return std::count_if(mine.begin(), mine.end(),
-                           [&](const RunRecord* r) { return r->end == e; });
-    };
-    std::vector<double> times;
-    model::MessageTally total{};
-    std::size_t deadlocks = 0;
-    for (const RunRecord* r : mine) {
-      if (r->end == checker::RunEnd::Finished) times.push_back(static_cast<double>(r->steps));
-      if (r->first_deadlock) ++deadlocks;
-      for (std::size_t m = 0; m < total.size(); ++m) total[m] += r->messages[m];
-    }
-    nlohmann::json s = {{"runs", mine.size()},
-                        {"finished", n_of(checker::RunEnd::Finished)},
-                        {"stuck", n_of(checker::RunEnd::Stuck)},
-                        {"violated", n_of(checker::RunEnd::Violated)},
-                        {"cut", n_of(checker::RunEnd::Cut)},
-                        {"deadlock_seen", deadlocks}};
+    const Tally& t = tallies[k];
+    nlohmann::json s = {{"runs", t.runs},   {"finished", t.finished},
+                        {"stuck", t.stuck}, {"violated", t.violated},
+                        {"cut", t.cut},     {"deadlock_seen", t.deadlocks}};
     std::string line = fmt::format(
         "strategy {}: {} runs, {} finished, {} stuck, {} violated, {} cut; paper's deadlock in {}",
-        name, mine.size(), n_of(checker::RunEnd::Finished), n_of(checker::RunEnd::Stuck),
-        n_of(checker::RunEnd::Violated), n_of(checker::RunEnd::Cut), deadlocks);
+        name, t.runs, t.finished, t.stuck, t.violated, t.cut, t.deadlocks);
     const std::string unit = plan.semantics == model::Semantics::Sync ? "time units" : "steps";
-    if (!times.empty()) {
-      const Spread t = spread(times);
-      s["finish"] = {{"unit", unit}, {"mean", t.mean}, {"sd", t.sd}, {"median", t.median}};
-      line += fmt::format("; {} to finish: mean {:.1f}, sd {:.1f}, median {:.1f}", unit, t.mean,
-                          t.sd, t.median);
+    if (!t.finish_steps.empty()) {
+      const Spread f = spread(t.finish_steps);
+      s["finish"] = {{"unit", unit}, {"mean", f.mean}, {"sd", f.sd}, {"median", f.median}};
+      line += fmt::format("; {} to finish: mean {:.1f}, sd {:.1f}, median {:.1f}", unit, f.mean,
+                          f.sd, f.median);
     }
     nlohmann::json msg = nlohmann::json::object();
-    for (std::size_t m = 0; m < total.size(); ++m)
+    for (std::size_t m = 0; m < t.messages.size(); ++m)
       msg[std::string(model::paper_name(static_cast<model::MessageKind>(m)))] =
-          mine.empty() ? 0.0 : static_cast<double>(total[m]) / static_cast<double>(mine.size());
+          t.runs == 0 ? 0.0 : static_cast<double>(t.messages[m]) / static_cast<double>(t.runs);
     s["messages_per_run"] = msg;
     per[name] = s;
     lines.push_back(line);
@@ -368,8 +402,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     return;
   }
   out << fmt::format("result: {}\n", result);
-  if (interrupted)
-    out << fmt::format("bound: interrupted, {} of {} runs done\n", records.size(),
+  if (!bound.empty())
+    out << fmt::format("bound: {}, {} of {} runs done\n", bound, runs,
                        plan.source.points() * plan.req.runs * plan.strategies.size());
   out << fmt::format("checked: {}\n", fmt::join(plan.selection.groups, ","));
   if (!plan.selection.not_checked.empty())
@@ -386,7 +420,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
     out << fmt::format("random family: {} ({} points: {})\n", plan.source.family.name, sizes.size(),
                        fmt::join(pts, ", "));
   }
-  out << fmt::format("runs: {} ({} per point and strategy set), seed {}\n", records.size(),
+  out << fmt::format("runs: {} ({} per point and strategy set), seed {}\n", runs,
                      plan.req.runs, plan.req.seed);
   for (const auto& l : lines) out << l << "\n";
   out << fmt::format("threads: {}\nseconds: {:.3f}\n", threads, seconds);
@@ -399,11 +433,147 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   out << "note: random runs show violations; finding none is evidence, not proof\n";
 }
 
+/// The runs' records as they end, taken in (point, run, set) order whatever the thread
+/// count: each case's traces (the first --max-traces violating runs), CSV rows and tallies,
+/// then nothing kept. A case that ends early waits in a buffer for those before it; a worker
+/// starts no case more than `window` past the first one not taken in, so the buffer stays
+/// bounded however long one run takes.
+class Results {
+ public:
+  Results(const Plan& plan, unsigned threads)
+      : plan_(plan),
+        window_(std::max<std::uint64_t>(1024, 8 * std::uint64_t{threads})),
+        tallies_(plan.strategies.size()) {
+    if (plan.req.csv_file.empty()) return;
+    try {
+      csv_.emplace(plan.req.csv_file);
+    } catch (const checker::OutputError& e) {
+      throw UsageError(e.what());
+    }
+    rows_ = csv_header();
+  }
+
+  /// Waits until case `c` may start; false if the runs were stopped (memory, an error).
+  [[nodiscard]] bool wait_for_room(std::uint64_t c) {
+    std::unique_lock lock(mutex_);
+    room_.wait(lock, [&] { return c < next_ + window_ || halted_; });
+    return !halted_;
+  }
+  /// Case `c`'s records (none if it did not run), taken in with those before it.
+  void take(std::uint64_t c, std::vector<RunRecord> records) {
+    const std::lock_guard lock(mutex_);
+    pending_.emplace(c, std::move(records));
+    try {
+      while (!pending_.empty() && pending_.begin()->first == next_) {
+        for (RunRecord& rec : pending_.begin()->second) take_in(rec);
+        pending_.erase(pending_.begin());
+        ++next_;
+      }
+    } catch (const std::bad_alloc&) {
+      if (bound_.empty()) bound_ = "memory";
+      halted_ = true;
+    } catch (...) {  // A trace or the CSV cannot be written: rethrown after the runs.
+      if (!error_) error_ = std::current_exception();
+      halted_ = true;
+    }
+    room_.notify_all();
+  }
+  /// No case starts after this: `bound` names why (std::bad_alloc: "memory").
+  void halt(const char* why) {
+    const std::lock_guard lock(mutex_);
+    if (bound_.empty()) bound_ = why;
+    halted_ = true;
+    room_.notify_all();
+  }
+  /// Run of case `c` under set `k` raised `what`: an internal error, the first in case order.
+  void fail(std::uint64_t c, std::size_t k, const std::string& what) {
+    const std::lock_guard lock(mutex_);
+    if (!failure_ || std::pair(c, k) < std::pair(failure_->c, failure_->k))
+      failure_ = Failure{c, k, what};
+    halted_ = true;
+    room_.notify_all();
+  }
+
+  [[nodiscard]] bool halted() {
+    const std::lock_guard lock(mutex_);
+    return halted_;
+  }
+  void rethrow() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+  [[nodiscard]] bool internal_error() const { return failure_.has_value(); }
+  /// The failed run, its seed and the exception's message.
+  [[nodiscard]] std::string internal_error_text() const {
+    const std::uint64_t p = failure_->c / plan_.req.runs, r = failure_->c % plan_.req.runs;
+    return fmt::format("run {} of point {} under --strategy {}, drawn from --seed {}, raised: {}",
+                       r, p, plan_.strategies[failure_->k].table.name, plan_.req.seed,
+                       failure_->what);
+  }
+  [[nodiscard]] const std::string& bound() const { return bound_; }
+  [[nodiscard]] const std::vector<Tally>& tallies() const { return tallies_; }
+  /// Writes the rows not yet written and completes the CSV file.
+  void commit_csv() {
+    if (!csv_) return;
+    try {
+      csv_->write(rows_);
+      csv_->commit();
+    } catch (const checker::OutputError& e) {
+      throw UsageError(e.what());
+    }
+  }
+
+ private:
+  void take_in(RunRecord& rec) {
+    if (rec.end == checker::RunEnd::Violated && traces_ < plan_.req.max_traces) {
+      const model::Scenario scenario = scenario_of(plan_, rec.point, rec.run);
+      const auto m = model_of(plan_, scenario, rec.strategy);
+      RunRecord again = rec;
+      const RunResult run = run_of(plan_, m, again);
+      if (again.steps != rec.steps || again.property != rec.property)
+        throw std::logic_error("a simulated run did not repeat from its seed");
+      rec.trace = write_trace(plan_, m, scenario, run, rec);
+      ++traces_;
+    }
+    tallies_[rec.strategy].add(rec);
+    if (!csv_) return;
+    rows_ += csv_row(plan_, rec);
+    if (rows_.size() < (1u << 16)) return;
+    try {
+      csv_->write(rows_);
+    } catch (const checker::OutputError& e) {
+      throw UsageError(e.what());
+    }
+    rows_.clear();
+  }
+
+  struct Failure {
+    std::uint64_t c;
+    std::size_t k;
+    std::string what;
+  };
+  const Plan& plan_;
+  std::uint64_t window_;
+  std::mutex mutex_;
+  std::condition_variable room_;
+  std::map<std::uint64_t, std::vector<RunRecord>> pending_;
+  std::uint64_t next_ = 0;  ///< The first case not taken in.
+  bool halted_ = false;
+  std::string bound_;
+  std::optional<Failure> failure_;
+  std::exception_ptr error_;
+  std::vector<Tally> tallies_;
+  std::uint64_t traces_ = 0;
+  std::optional<checker::OutputFile> csv_;
+  std::string rows_;  ///< CSV rows not yet written.
+};
+
 [[nodiscard]] int simulate(const SimulateRequest& req, std::ostream& out, std::ostream& err,
                            std::span<const model::StrategyTable> extra) {
   Plan plan{.req = req, .source = load_source(req.input)};
   if (req.runs < 1 || req.runs >= max_runs)
     throw UsageError(fmt::format("--runs must be between 1 and {}", max_runs - 1));
+  check_seed(req.seed);
+  const unsigned wanted = config::thread_count(req.threads);  // Before any thread starts.
   check_outputs({{"--csv", req.csv_file}}, {req.input});
   check_output_dir("--out", req.out_dir);
   // Each strategy set keeps its stream whatever else is selected (registry order, then extra).
@@ -464,12 +634,12 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   }
 
   const std::uint64_t cases = plan.source.points() * req.runs;
-  const unsigned threads = worker_count(req.threads, cases);
+  const unsigned threads = worker_count(wanted, cases);
   const std::uint64_t runs = cases * plan.strategies.size();
   std::atomic<std::uint64_t> done{0};
   const auto start = std::chrono::steady_clock::now();
   const ProgressBar bar(req.progress, runs);
-  std::vector<std::vector<RunRecord>> by_case;
+  Results results(plan, threads);
   {
     std::jthread ticker([&](const std::stop_token& stop) {
       while (!stop.stop_requested() && done.load() < runs) {
@@ -477,55 +647,60 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
     });
-    by_case = map_jobs(cases, threads, [&](std::size_t c) {
-      // An interrupt: the runs not begun are not run; the summary covers those that were.
-      if (checker::interrupted()) return std::vector<RunRecord>{};
-      const std::uint64_t p = c / req.runs, r = c % req.runs;
-      const model::Scenario scenario = scenario_of(plan, p, r);
-      std::vector<RunRecord> records;
-      for (std::size_t k = 0; k < plan.strategies.size(); ++k)
-        records.push_back(simulate_one(plan, scenario, p, r, k));
-      done.fetch_add(plan.strategies.size());
-      return records;
-    });
+    // Thrown by a job once the runs are stopped, so that for_jobs hands out no more.
+    struct Halted {};
+    try {
+      for_jobs(cases, threads, [&](std::uint64_t c) {
+        if (!results.wait_for_room(c)) {
+          results.take(c, {});
+          throw Halted{};
+        }
+        // An interrupt: the runs not begun are not run; the summary covers those that were.
+        if (checker::interrupted()) return results.take(c, {});
+        const std::uint64_t p = c / req.runs, r = c % req.runs;
+        std::vector<RunRecord> records;
+        std::size_t k = 0;
+        try {
+          const model::Scenario scenario = scenario_of(plan, p, r);
+          for (; k < plan.strategies.size(); ++k)
+            records.push_back(simulate_one(plan, scenario, p, r, k));
+        } catch (const std::bad_alloc&) {
+          records.clear();
+          results.halt("memory");
+        } catch (const std::exception& e) {
+          records.clear();
+          results.fail(c, k, e.what());
+        } catch (...) {
+          records.clear();
+          results.fail(c, k, "an exception of unknown type");
+        }
+        done.fetch_add(records.size());
+        results.take(c, std::move(records));
+        if (results.halted()) throw Halted{};
+      });
+    } catch (const Halted&) {
+    }
   }  // The ticker stops and joins here.
   bar.show(done.load());
   bar.finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  // Traces of the first --max-traces violating runs, in (point, run, set) order: the same
-  // files at any thread count. Then the CSV, which names them.
-  std::uint64_t traces = 0;
-  std::string csv = csv_header();
-  for (std::uint64_t c = 0; c < cases; ++c) {
-    std::optional<model::Scenario> scenario;
-    for (RunRecord& rec : by_case[c]) {
-      if (rec.end == checker::RunEnd::Violated && traces < req.max_traces) {
-        if (!scenario) scenario = scenario_of(plan, rec.point, rec.run);
-        const auto m = model_of(plan, *scenario, rec.strategy);
-        RunRecord again = rec;
-        const RunResult run = run_of(plan, m, again);
-        if (again.steps != rec.steps || again.property != rec.property)
-          throw std::logic_error("a simulated run did not repeat from its seed");
-        rec.trace = write_trace(plan, m, *scenario, run, rec);
-        ++traces;
-      }
-      if (!req.csv_file.empty()) csv += csv_row(plan, rec);
-    }
+  results.rethrow();
+  if (results.internal_error()) {
+    err << "sortcheck: internal error (a defect of sortcheck, not of the input): "
+        << results.internal_error_text() << "\n";
+    return exit_internal;
   }
-  if (!req.csv_file.empty()) write_file(req.csv_file, csv);
-  std::vector<RunRecord> records;
-  for (auto& c : by_case)
-    for (auto& r : c) records.push_back(std::move(r));
-  const bool interrupted = checker::interrupted();
-  print_summary(out, plan, records, sizes, seconds, threads, interrupted);
-  const bool violated = std::any_of(records.begin(), records.end(), [](const RunRecord& r) {
-    return r.end == checker::RunEnd::Violated;
-  });
-  const bool cut = std::any_of(records.begin(), records.end(),
-                               [](const RunRecord& r) { return r.end == checker::RunEnd::Cut; });
-  return violated ? exit_violated : cut || interrupted ? exit_incomplete : exit_holds;
+  results.commit_csv();
+  std::string bound = results.bound();
+  if (bound.empty() && checker::interrupted()) bound = "interrupted";
+  print_summary(out, plan, results.tallies(), sizes, seconds, threads, bound);
+  std::uint64_t violated = 0, cut = 0;
+  for (const Tally& t : results.tallies()) {
+    violated += t.violated;
+    cut += t.cut;
+  }
+  return violated > 0 ? exit_violated : cut > 0 || !bound.empty() ? exit_incomplete : exit_holds;
 }
 
 [[nodiscard]] int generate(const GenerateRequest& req, std::ostream& out) {
@@ -535,6 +710,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<RunRec
   const config::RandomFamily family = config::parse_random_family(text, req.input);
   if (req.count < 1 || req.count >= max_runs)
     throw UsageError(fmt::format("--count must be between 1 and {}", max_runs - 1));
+  check_seed(req.seed);
   std::filesystem::create_directories(req.out_dir);
   for (std::size_t p = 0; p < family.points.size(); ++p)
     for (std::uint64_t r = 0; r < req.count; ++r) {
@@ -562,6 +738,13 @@ template <class Body>
     err << "sortcheck: " << input << ": " << e.what() << "\n";
   } catch (const std::filesystem::filesystem_error& e) {
     err << "sortcheck: " << e.what() << "\n";
+  } catch (const std::bad_alloc&) {
+    err << "sortcheck: out of memory (std::bad_alloc) before the runs could end\n";
+    return exit_incomplete;
+  } catch (const std::exception& e) {
+    err << "sortcheck: internal error (a defect of sortcheck, not of the input): " << e.what()
+        << "\n";
+    return exit_internal;
   }
   return exit_usage;
 }

@@ -202,6 +202,7 @@ class Progress {
 }
 
 [[nodiscard]] int sweep(const SweepRequest& req, std::ostream& out, std::ostream& err) {
+  const unsigned wanted = config::thread_count(req.threads);  // Before any thread starts.
   config::Family family = config::load_family(req.family);
   check_output_dir("--out", req.out_dir);
   override_family(family, req);
@@ -241,7 +242,7 @@ class Progress {
                        size_name(plan), plan.count);
   }
   const std::uint64_t total = plan.count * cells.size();
-  const unsigned threads = worker_count(req.threads, total);
+  const unsigned threads = worker_count(wanted, total);
   const auto start = Clock::now();
   Progress progress(req.progress ? &err : nullptr, plan.count, total, threads);
   // Each check on one thread, the checks of the matrix `threads` at a time: scenario i under

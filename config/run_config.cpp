@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "checker/bounds.hpp"
+#include "checker/process_memory.hpp"
 #include "model/strategies/registry.hpp"
 
 namespace sortcheck::config {
@@ -62,6 +64,23 @@ namespace {
   return r;
 }
 
+/// The bitstate arrays `s` allocates (a swarm's workers' and its coverage array), checked
+/// before they are: refused when they would not fit (checker::allocation_refusal()).
+void check_bit_arrays(const RunSettings& s, const checker::CheckOptions& search) {
+  const std::uint64_t one = ((std::uint64_t{1} << search.bitstate_log2_bits) / 64 + 1) * 8;
+  const std::uint64_t arrays = s.swarm > 0 ? std::uint64_t{s.swarm} + 1 : 1;
+  const std::string why = checker::allocation_refusal(arrays * one, checker::mib_to_bytes(search.memory_limit_mb));
+  if (why.empty()) return;
+  const unsigned k = search.bitstate_log2_bits;
+  if (s.swarm == 0)
+    throw ConfigError(fmt::format(
+        "--bits {}: the bit array of 2^{} bits needs {}; give a smaller --bits", k, k, why));
+  throw ConfigError(fmt::format(
+      "--bits {} --swarm {}: the bit arrays of 2^{} bits (one per worker, one for the coverage "
+      "estimate) need {}; give a smaller --bits or --swarm",
+      k, s.swarm, k, why));
+}
+
 /// The approximate store `s` names, into `c.search`: refused where it cannot answer.
 void approximate(const RunSettings& s, RunConfig& c) {
   using checker::StoreKind;
@@ -69,7 +88,7 @@ void approximate(const RunSettings& s, RunConfig& c) {
     throw ConfigError(
         fmt::format("unknown store '{}' (expected exact|hash-compaction|bitstate)", s.store));
   if (s.swarm > 256) throw ConfigError("--swarm must be between 1 and 256 workers");
-  if (s.swarm > 0 && s.store == "hash-compaction")
+  if (s.swarm > 0 && (s.store == "hash-compaction" || (s.store == "exact" && s.store_named)))
     throw ConfigError("--swarm runs bitstate workers: it takes --store bitstate or no --store");
   const StoreKind store = s.swarm > 0 || s.store == "bitstate" ? StoreKind::Bitstate
                           : s.store == "hash-compaction"       ? StoreKind::HashCompaction
@@ -98,6 +117,7 @@ void approximate(const RunSettings& s, RunConfig& c) {
   if (s.bits != 0) c.search.bitstate_log2_bits = s.bits;
   c.search.swarm = s.swarm;
   c.search.seed = s.seed;
+  if (store == StoreKind::Bitstate) check_bit_arrays(s, c.search);
   if (s.swarm == 0) {
     if (s.search == "bfs") c.notes.push_back(mode + " searches depth first");
     if (c.search.threads > 1 && s.threads > 1)
@@ -109,6 +129,13 @@ void approximate(const RunSettings& s, RunConfig& c) {
 }
 
 }  // namespace
+
+unsigned thread_count(unsigned requested, const char* option) {
+  if (requested > max_threads)
+    throw ConfigError(fmt::format("{} must be between 0 (every core) and {}", option, max_threads));
+  if (requested != 0) return requested;
+  return std::clamp(std::thread::hardware_concurrency(), 1u, max_threads);
+}
 
 RunConfig configure(model::Scenario scenario, const RunSettings& s,
                     std::span<const model::StrategyTable> extra) {
@@ -151,7 +178,7 @@ RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, con
     throw ConfigError(fmt::format("unknown search '{}' (expected bfs|dfs)", s.search));
   if (s.time_limit < 0 || !(s.time_limit <= 1e9))  // Also NaN.
     throw ConfigError("--time-limit must be between 0 and 1e9 seconds");
-  unsigned threads = s.threads != 0 ? s.threads : std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = thread_count(s.threads);
   if (threads > 1 && s.search == "dfs") {
     if (s.threads > 1)
       c.notes.push_back(

@@ -45,11 +45,13 @@ struct RunSettings {
   std::uint64_t max_states = 0;
   double time_limit = 0;  ///< Seconds.
   std::uint64_t memory_limit_mb = 0;
-  unsigned threads = 1;  ///< 0 = all cores; DFS runs on one.
+  unsigned threads = 1;  ///< 0 = all cores (at most max_threads); DFS runs on one.
   /// The visited set: exact|hash-compaction|bitstate (docs/approximate.md); `swarm` > 0
   /// runs that many bitstate workers (and needs a time limit); `bits`: bitstate's array
   /// holds 2^bits bits (0 = 30); `seed`: the approximate searches' hashes and orders.
   std::string store = "exact";
+  /// `store` was named (`--store`): `--store exact` with `--swarm` is refused, not ignored.
+  bool store_named = false;
   unsigned bits = 0;
   unsigned swarm = 0;
   std::uint64_t seed = 1;
@@ -58,6 +60,15 @@ struct RunSettings {
     return swarm > 0 ? "--swarm" : "--store " + store;
   }
 };
+
+/// The most worker threads a run takes (`--threads`, and `0` on a larger machine): more
+/// than the cores of the machines sortcheck runs on, and, at Linux's default 8 MiB stack,
+/// 2 GiB of address space. Results do not depend on the count, so more would only cost.
+inline constexpr unsigned max_threads = 256;
+
+/// `--threads N` checked against max_threads before any thread starts: N, or every core
+/// (at most max_threads) for 0. Throws ConfigError naming `option`.
+[[nodiscard]] unsigned thread_count(unsigned requested, const char* option = "--threads");
 
 /// A validated run: everything a model, its properties and a search are built from.
 struct RunConfig {

@@ -3,6 +3,7 @@
 /// and a trace that `replay` confirms when a violation is, exit 2 for what they cannot do.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,6 +33,8 @@ TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
       {{"--store", "bitstate", "--bits", "5"}, "--bits"},
       {{"--store", "approximate"}, "--store"},
       {{"--swarm", "0", "--time-limit", "5"}, "--swarm"},
+      {{"--store", "exact", "--swarm", "1", "--time-limit", "5"}, "bitstate workers"},
+      {{"--store", "bitstate", "--memory-limit", "64"}, "needs 128 MiB, more than the"},
   };
   for (const auto& [extra, fragment] : cases) {
     std::vector<std::string> args = {"check", s, "--quiet"};
@@ -39,6 +42,45 @@ TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
     const auto r = run(args);
     EXPECT_EQ(r.exit, 2) << extra.front() << ": " << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << extra.front() << ": " << r.err;
+  }
+}
+
+/// RLIMIT_AS (`ulimit -v`) at `bytes` while it lives: the commands run inherit it.
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_AS, &old_);
+    rlimit tight = old_;
+    tight.rlim_cur = bytes;
+    setrlimit(RLIMIT_AS, &tight);
+  }
+  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &old_); }
+  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
+  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
+
+ private:
+  rlimit old_{};
+};
+
+TEST(ApproximateCommand, LargeRequestsAreRefusedBeforeAnyAllocationOrThread) {
+  // Under a 6 GB address space these once ended in std::bad_alloc or std::system_error:
+  // exit 3 (memory) or 134 (std::terminate in a worker thread).
+  const std::string s = example("paper-section4.toml");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--store", "bitstate", "--bits", "36"},
+       "--bits 36: the bit array of 2^36 bits needs 8.0 GiB, more than the"},
+      {{"--swarm", "2", "--bits", "36", "--time-limit", "5"}, "need 24.0 GiB, more than the"},
+      {{"--swarm", "256", "--time-limit", "5"}, "--bits 30 --swarm 256"},
+      {{"--threads", "1000"}, "--threads"},
+      {{"--threads", "4294967295"}, "--threads"},
+  };
+  const AddressSpaceLimit limit(6'000'000'000);
+  for (const auto& [extra, fragment] : cases) {
+    std::vector<std::string> args = {"check", s, "--semantics", "async", "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run(args);
+    EXPECT_EQ(r.exit, 2) << extra[1] << ": " << r.err << r.out;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << extra[1] << ": " << r.err;
   }
 }
 

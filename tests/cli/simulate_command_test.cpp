@@ -5,11 +5,17 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <algorithm>
+#include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "binary.hpp"
 #include "cli/commands.hpp"
@@ -193,12 +199,140 @@ TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
       {{"simulate", example("families/quadrants-4x2.toml")}, "sweep"},
       {{"simulate", "/nonexistent.toml"}, "not a readable file"},
       {{"generate", example("paper-section4.toml")}, "not a random family"},
+      // Once a thread per run started (std::system_error), and seeds out of range ran
+      // under 2^64 - 1 (the command line saturates).
+      {{"simulate", good, "--runs", "2", "--threads", "100000"}, "--threads must be between"},
+      {{"simulate", good, "--runs", "2", "--seed", "-1"}, "--seed must be between 0 and"},
+      {{"simulate", good, "--runs", "2", "--seed", "18446744073709551616"}, "--seed must be"},
+      {{"simulate", good, "--runs", "2", "--seed", "100000000000000000000000"}, "--seed must be"},
+      {{"generate", good, "--seed", "-1"}, "--seed must be between 0 and"},
   };
   for (const auto& c : cases) {
     const auto r = run(c.args);
     EXPECT_EQ(r.exit, 2) << c.args[1] << " " << r.out;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
   }
+}
+
+/// RLIMIT_AS (`ulimit -v`) at `bytes` while it lives: the commands started inherit it.
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_AS, &old_);
+    rlimit tight = old_;
+    tight.rlim_cur = bytes;
+    setrlimit(RLIMIT_AS, &tight);
+  }
+  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &old_); }
+  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
+  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
+
+ private:
+  rlimit old_{};
+};
+
+TEST(SimulateCommand, KeepsNothingPerRunSoAHugeRunCountStartsAndSummarises) {
+  // 10^9 runs once allocated a record per run up front: std::bad_alloc, exit 134, under a
+  // 6 GB address space. Now the runs stream: interrupted, the summary covers those done.
+  const auto out = temp_dir() / "huge.out", csv = temp_dir() / "huge.csv";
+  int pid = 0;
+  {
+    const AddressSpaceLimit limit(6'000'000'000);
+    pid = sortcheck::cli::testing::start({"simulate", example("paper-section4.toml"), "--runs",
+                                          "1000000000", "--threads", "2", "--max-traces", "0",
+                                          "--csv", csv.string(), "--quiet"},
+                                         out);
+  }
+  EXPECT_EQ(sortcheck::cli::testing::signal_after(pid, SIGINT, 1500), 1);  // Violations seen.
+  const std::string text = read_text(out);
+  EXPECT_NE(text.find("bound: interrupted, "), std::string::npos) << text;
+  EXPECT_NE(text.find(" of 1000000000 runs done"), std::string::npos) << text;
+  // Every run summarised is a row of the CSV, in order.
+  const std::string rows = read_text(csv);
+  const auto lines = std::count(rows.begin(), rows.end(), '\n');
+  ASSERT_GT(lines, 1);
+  EXPECT_NE(text.find(fmt::format("runs: {} (", lines - 1)), std::string::npos) << text;
+  EXPECT_NE(rows.find(fmt::format("\n0,{},base,", lines - 2)), std::string::npos);
+}
+
+TEST(SimulateCommand, TheSummarysSpreadIsTheCsvsFinishTimes) {
+  // Mean, sd and median from counts per finish time, as they were from every run's.
+  const std::string family = family_file("spread.toml", thirty_agents);
+  const auto csv = temp_dir() / "spread.csv";
+  const auto r = run({"simulate", family, "--runs", "9", "--strategy", "priority", "--csv",
+                      csv.string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  std::vector<double> steps;
+  std::istringstream lines(read_text(csv));
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (cells[8] == "finished") steps.push_back(std::stod(cells[10]));
+  }
+  ASSERT_EQ(steps.size(), 18u);
+  double mean = 0, sd = 0;
+  for (const double x : steps) mean += x;
+  mean /= static_cast<double>(steps.size());
+  for (const double x : steps) sd += (x - mean) * (x - mean);
+  sd = std::sqrt(sd / static_cast<double>(steps.size() - 1));
+  std::sort(steps.begin(), steps.end());
+  const auto finish = nlohmann::json::parse(r.out)["strategies"]["priority"]["finish"];
+  EXPECT_DOUBLE_EQ(finish["mean"].get<double>(), mean);
+  EXPECT_NEAR(finish["sd"].get<double>(), sd, 1e-9 * sd);
+  EXPECT_DOUBLE_EQ(finish["median"].get<double>(), (steps[8] + steps[9]) / 2);
+}
+
+/// select-help raises `E`: a defect (or no memory) inside a run, not while the model is
+/// built (which asks select-partners only).
+template <class E>
+struct Raises : model::Base {
+  static constexpr std::string_view name = "raises";
+  static constexpr std::string_view summary = "broken on purpose: select-help throws";
+  static model::HelpChoice select_help(const model::LocalView&,
+                                       std::span<const model::HelpRequest>) {
+    if constexpr (std::is_same_v<E, std::bad_alloc>)
+      throw std::bad_alloc();
+    else
+      throw E("injected in select-help");
+  }
+};
+
+TEST(SimulateCommand, AnExceptionInARunIsAnInternalErrorNamingTheRunAndItsSeed) {
+  // std::invalid_argument once passed for bad input (exit 2), and any other escaped.
+  const model::StrategyTable raises[] = {model::table_of<Raises<std::invalid_argument>>()};
+  const auto csv = temp_dir() / "raises.csv";
+  sortcheck::cli::SimulateRequest req{.input = example("paper-section4.toml"),
+                                      .strategies = {"raises"},
+                                      .runs = 50,
+                                      .seed = 7,
+                                      .threads = 2,
+                                      .csv_file = csv.string(),
+                                      .progress = false};
+  std::ostringstream out, err;
+  EXPECT_EQ(sortcheck::cli::run_simulate(req, out, err, raises), 4) << err.str();
+  EXPECT_EQ(out.str(), "");  // No verdict.
+  EXPECT_NE(err.str().find("internal error"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("run 0 of point 0 under --strategy raises, drawn from --seed 7"),
+            std::string::npos)
+      << err.str();
+  EXPECT_NE(err.str().find("injected in select-help"), std::string::npos) << err.str();
+}
+
+TEST(SimulateCommand, RunningOutOfMemoryInARunEndsIncompleteWithTheSummary) {
+  const model::StrategyTable raises[] = {model::table_of<Raises<std::bad_alloc>>()};
+  sortcheck::cli::SimulateRequest req{.input = example("paper-section4.toml"),
+                                      .strategies = {"raises"},
+                                      .runs = 50,
+                                      .threads = 2,
+                                      .progress = false};
+  std::ostringstream out, err;
+  EXPECT_EQ(sortcheck::cli::run_simulate(req, out, err, raises), 3) << err.str();
+  EXPECT_NE(out.str().find("result: incomplete\nbound: memory, 0 of 50 runs done\n"),
+            std::string::npos)
+      << out.str();
 }
 
 TEST(GenerateCommand, WritesTheScenariosSimulateDrawsAndCheckReadsThem) {

@@ -499,7 +499,14 @@ INSTANTIATE_TEST_SUITE_P(
                       BadOverride{"NegativeTimeLimit", {"--time-limit", "-1"}, "--time-limit"},
                       BadOverride{"SampleZero", {"--sample", "0"}, "--sample"},
                       BadOverride{"NegativeSeed", {"--sample", "3", "--seed", "-1"}, "--seed"},
-                      BadOverride{"NegativeThreads", {"--threads", "-1"}, "--threads"}),
+                      BadOverride{"NegativeThreads", {"--threads", "-1"}, "--threads"},
+                      // Once the pool's thread creation failed (std::system_error).
+                      BadOverride{"ThreadsPastTheCap",
+                                  {"--threads", "100000"},
+                                  "--threads must be between 0 (every core) and 256"},
+                      BadOverride{"SeedPastTwoToTheSixtyFour",
+                                  {"--sample", "3", "--seed", "18446744073709551616"},
+                                  "--seed"}),
     [](const auto& p) { return p.param.name; });
 
 INSTANTIATE_TEST_SUITE_P(

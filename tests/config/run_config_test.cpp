@@ -4,9 +4,12 @@
 #include "config/run_config.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -133,6 +136,71 @@ TEST(RunConfig, AnotherScenarioIsBuiltUnderTheSameReading) {
   const auto m = c.build(std::move(other));
   EXPECT_EQ(m.world().scenario().name, "other");
   EXPECT_EQ(m.options().readings.stale_help, model::StaleHelp::Expire);
+}
+
+TEST(RunConfig, ThreadCountsPastTheCapAreRefusedBeforeAnyThreadStarts) {
+  expect_refused({.threads = max_threads + 1}, "--threads must be between 0 (every core) and 256");
+  expect_refused({.threads = 4'294'967'295u}, "--threads");
+  EXPECT_EQ(configure(paper_section4(), {.threads = max_threads}).search.threads, max_threads);
+  EXPECT_LE(configure(paper_section4(), {.threads = 0}).search.threads, max_threads);
+  EXPECT_THROW((void)thread_count(100'000, "--threads"), ConfigError);
+}
+
+TEST(RunConfig, ASwarmRefusesAnExactStoreNamedRatherThanRunningBitstate) {
+  expect_refused({.time_limit = 5, .store = "exact", .store_named = true, .swarm = 1},
+                 "--swarm runs bitstate workers");
+  const RunConfig c = configure(paper_section4(), {.time_limit = 5, .swarm = 1});  // No --store.
+  EXPECT_EQ(c.search.store, checker::StoreKind::Bitstate);
+}
+
+TEST(RunConfig, BitArraysThatCannotFitAreRefusedSayingWhatTheyNeedAndWhatThereIs) {
+  // 2^30 bits: 128 MiB, past a 64 MB --memory-limit.
+  expect_refused({.memory_limit_mb = 64, .store = "bitstate"},
+                 "--bits 30: the bit array of 2^30 bits needs 128 MiB, more than the");
+  expect_refused({.memory_limit_mb = 64, .store = "bitstate"}, "--memory-limit leaves");
+  // A swarm has one array per worker and one more: 3 x 16 MiB past 40 MB.
+  expect_refused(
+      {.time_limit = 5, .memory_limit_mb = 40, .bits = 27, .swarm = 2},
+      "--bits 27 --swarm 2: the bit arrays of 2^27 bits (one per worker, one for the coverage "
+      "estimate) need 48 MiB");
+  // 257 arrays of 8 GiB: past any machine's physical memory.
+  expect_refused({.time_limit = 5, .bits = 36, .swarm = 256}, "of physical memory this machine has");
+  EXPECT_NO_THROW((void)configure(paper_section4(), {.memory_limit_mb = 64, .store = "bitstate",
+                                                     .bits = 20}));
+}
+
+TEST(RunConfig, BitArraysPastTheAddressSpaceLimitAreRefused) {
+  // RLIMIT_AS (ulimit -v) 768 MiB above what this process maps: 2^33 bits (1 GiB) do not
+  // fit, 2^32 bits (512 MiB) do. calloc used to fail inside the search (std::bad_alloc).
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &old), 0);
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  ASSERT_NE(f, nullptr);
+  unsigned long pages = 0;
+  ASSERT_EQ(std::fscanf(f, "%lu", &pages), 1);
+  std::fclose(f);
+  const auto mapped = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE));
+  rlimit tight = old;
+  tight.rlim_cur = mapped + (rlim_t{3} << 28);  // 768 MiB more.
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &tight), 0);
+  std::string refused;
+  try {
+    (void)configure(paper_section4(), {.store = "bitstate", .bits = 33});
+  } catch (const ConfigError& e) {
+    refused = e.what();
+  }
+  bool fits = true;
+  try {
+    (void)configure(paper_section4(), {.store = "bitstate", .bits = 32});
+  } catch (const ConfigError&) {
+    fits = false;
+  }
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &old), 0);
+  EXPECT_NE(refused.find("needs 1.0 GiB, more than the"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("of address space left under the process's limit (ulimit -v)"),
+            std::string::npos)
+      << refused;
+  EXPECT_TRUE(fits);
 }
 
 }  // namespace
