@@ -523,3 +523,20 @@ TEST(CheckCommand, StrategyAllWithAnApproximateStoreSaysApproximateAtTheTopLevel
       << text.out;
   EXPECT_EQ(text.exit, json.exit);
 }
+
+TEST(CheckCommand, TheTerminationEdgeListKeepsToTheMemoryLimit) {
+#ifndef NDEBUG
+  GTEST_SKIP() << "the sanitizers' shadow memory is not the search's";
+#else
+  // The edge list termination needs grows by doubling: each doubling is asked of the same
+  // budget as the store's, so the whole command peaks within the limit (issue 20).
+  const auto r = run({"check", example("infeasible-4-4.toml"), "--strategy", "priority",
+                      "--semantics", "async", "--property", "termination", "--memory-limit",
+                      "40", "--json", "--quiet"});
+  ASSERT_EQ(r.exit, 3) << r.err;
+  const auto j = last_line_json(r.out);
+  EXPECT_EQ(j["bound"], "memory-limit");
+  // Before the edge list asked, 46 MiB here (and 276 MiB under a 200 MiB limit).
+  EXPECT_LE(j["peak_memory_mb"].get<double>(), 40 * 1.05) << r.out;
+#endif
+}
