@@ -3,7 +3,6 @@
 /// and a trace that `replay` confirms when a violation is, exit 2 for what they cannot do.
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +12,7 @@
 
 namespace {
 
+using sortcheck::cli::testing::AddressSpaceLimit;
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::last_line_json;
 using sortcheck::cli::testing::run;
@@ -44,23 +44,6 @@ TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
     EXPECT_NE(r.err.find(fragment), std::string::npos) << extra.front() << ": " << r.err;
   }
 }
-
-/// RLIMIT_AS (`ulimit -v`) at `bytes` while it lives: the commands run inherit it.
-class AddressSpaceLimit {
- public:
-  explicit AddressSpaceLimit(rlim_t bytes) {
-    getrlimit(RLIMIT_AS, &old_);
-    rlimit tight = old_;
-    tight.rlim_cur = bytes;
-    setrlimit(RLIMIT_AS, &tight);
-  }
-  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &old_); }
-  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
-  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
-
- private:
-  rlimit old_{};
-};
 
 TEST(ApproximateCommand, LargeRequestsAreRefusedBeforeAnyAllocationOrThread) {
   // Under a 6 GB address space these once ended in std::bad_alloc or std::system_error:

@@ -61,6 +61,16 @@ std::string read_text(const fs::path& file) {
   return text.str();
 }
 
+std::string untimed(const std::string& out) {
+  std::string kept;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);)
+    if (!line.starts_with("seconds:") && !line.starts_with("states_per_second:") &&
+        !line.starts_with("peak_memory_mb:"))
+      kept += line + "\n";
+  return kept;
+}
+
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
   out << text;

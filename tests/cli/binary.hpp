@@ -2,6 +2,8 @@
 /// Helpers for the CLI tests: running the sortcheck binary, files in a fresh temporary
 /// directory, and the paths of the examples and the bad inputs in tests/cli/data/.
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -36,9 +38,29 @@ struct Run {
 
 [[nodiscard]] std::string read_text(const std::filesystem::path& file);
 void write_text(const std::filesystem::path& file, const std::string& text);
+/// A summary without the lines that time the run (`seconds`, `states_per_second`,
+/// `peak_memory_mb`): what two runs of one search print alike.
+[[nodiscard]] std::string untimed(const std::string& out);
 
 /// The scenario files examples/*.toml, sorted.
 [[nodiscard]] std::vector<std::filesystem::path> example_files();
+
+/// RLIMIT_AS (`ulimit -v`) at `bytes` while it lives: the commands started inherit it.
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_AS, &old_);
+    rlimit tight = old_;
+    tight.rlim_cur = bytes;
+    setrlimit(RLIMIT_AS, &tight);
+  }
+  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &old_); }
+  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
+  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
+
+ private:
+  rlimit old_{};
+};
 
 [[nodiscard]] std::string example(const std::string& name);    ///< examples/NAME
 [[nodiscard]] std::string data_file(const std::string& name);  ///< tests/cli/data/NAME

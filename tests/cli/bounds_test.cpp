@@ -23,6 +23,7 @@ using sortcheck::cli::testing::run;
 using sortcheck::cli::testing::signal_after;
 using sortcheck::cli::testing::start;
 using sortcheck::cli::testing::temp_dir;
+using sortcheck::cli::testing::untimed;
 using sortcheck::cli::testing::write_text;
 
 /// A search far longer than the test: priority on infeasible-4-4 under async, unreduced.
@@ -278,15 +279,6 @@ TEST(Checkpoint, ACheckStoppedByItsTimeLimitAndResumedEndsAsAnUninterruptedOne) 
   const auto resumed = with({"--resume", file});
   EXPECT_EQ(resumed.exit, 1) << resumed.err;
   // The same trace and counts; only the timings differ.
-  const auto untimed = [](const std::string& out) {
-    std::string kept;
-    std::istringstream in(out);
-    for (std::string line; std::getline(in, line);)
-      if (!line.starts_with("seconds:") && !line.starts_with("states_per_second:") &&
-          !line.starts_with("peak_memory_mb:"))
-        kept += line + "\n";
-    return kept;
-  };
   EXPECT_EQ(untimed(resumed.out), untimed(whole.out));
   // Another search's checkpoint is refused.
   const auto other = run({"check", example("infeasible-4-4.toml"), "--quiet", "--resume", file});

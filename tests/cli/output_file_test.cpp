@@ -32,6 +32,7 @@ using sortcheck::cli::testing::read_text;
 using sortcheck::cli::testing::run;
 using sortcheck::cli::testing::start;
 using sortcheck::cli::testing::temp_dir;
+using sortcheck::cli::testing::untimed;
 using sortcheck::cli::testing::write_text;
 
 /// `check` on the §4 example under async: violated (stuck), about 98,000 states.
@@ -145,17 +146,6 @@ TEST(Checkpoint, ACheckpointThatFailsDuringTheSearchIsAWarningAndTheSummaryPrint
       warnings.find("warning: " + (dir / "x.ck").string() + ": cannot write the checkpoint ("),
       std::string::npos)
       << warnings;
-}
-
-/// `out` without the lines that time the run.
-[[nodiscard]] std::string untimed(const std::string& out) {
-  std::string kept;
-  std::istringstream in(out);
-  for (std::string line; std::getline(in, line);)
-    if (!line.starts_with("seconds:") && !line.starts_with("states_per_second:") &&
-        !line.starts_with("peak_memory_mb:"))
-      kept += line + "\n";
-  return kept;
 }
 
 [[nodiscard]] std::string read_bytes(const fs::path& file) {

@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +24,7 @@
 
 namespace {
 
+using sortcheck::cli::testing::AddressSpaceLimit;
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::read_text;
 using sortcheck::cli::testing::run;
@@ -213,23 +213,6 @@ TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
   }
 }
-
-/// RLIMIT_AS (`ulimit -v`) at `bytes` while it lives: the commands started inherit it.
-class AddressSpaceLimit {
- public:
-  explicit AddressSpaceLimit(rlim_t bytes) {
-    getrlimit(RLIMIT_AS, &old_);
-    rlimit tight = old_;
-    tight.rlim_cur = bytes;
-    setrlimit(RLIMIT_AS, &tight);
-  }
-  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &old_); }
-  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
-  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
-
- private:
-  rlimit old_{};
-};
 
 TEST(SimulateCommand, KeepsNothingPerRunSoAHugeRunCountStartsAndSummarises) {
   // 10^9 runs once allocated a record per run up front: std::bad_alloc, exit 134, under a
