@@ -36,13 +36,13 @@ namespace {
 using checker::CheckResult;
 using checker::Verdict;
 
-// Release: about a minute a strategy on this 2-core machine. The sanitizers' Debug build
+// Release: some 40 s of one core a strategy (detection's most). The sanitizers' Debug build
 // runs about ten times slower: fewer scenarios, a smaller bound.
 #if defined(NDEBUG) && !SORTCHECK_DIFF_SANITIZED
-constexpr std::uint64_t default_count = 150;
+constexpr std::uint64_t default_count = 60;
 constexpr std::uint64_t budget = 200'000;  // States per search.
 #else
-constexpr std::uint64_t default_count = 25;
+constexpr std::uint64_t default_count = 12;
 constexpr std::uint64_t budget = 20'000;
 #endif
 constexpr std::uint64_t default_seed = 20;
@@ -125,9 +125,9 @@ struct Outcome {
 
 /// Two searches compared. `same_graph`: both search the same graph (unreduced, or reduced
 /// by BFS), so a complete search gives the same counts; `same_levels`: both are BFS of it,
-/// so they also reach the same depth, violate the same property first (level by level, at
-/// the same depth; the parallel BFS picks among one level's violations by its own order,
-/// hence the property may differ but not the counterexample's length).
+/// so they also reach the same depth and find equally short counterexamples (of a
+/// property met during the search; the parallel BFS picks among one level's violations by
+/// its own order, so the property may differ).
 struct Pair {
   std::size_t a, b;
   bool same_graph, same_levels;
@@ -222,8 +222,8 @@ class Case {
   }
 
   /// Two searches that ended with a verdict: the same verdict, and what `p` says must agree
-  /// too. A different violated property is otherwise allowed: several may fail, which one
-  /// is met first depends on the order, and every counterexample was confirmed.
+  /// too. A different violated property is allowed: several may fail, which one is met
+  /// first depends on the order, and every counterexample was confirmed.
   void compare(const Pair& p, std::vector<std::string>& problems) const {
     const auto &x = outcomes_[p.a].result, &y = outcomes_[p.b].result;
     const std::string pair = std::string(searches[p.a].name) + " vs " + searches[p.b].name;
@@ -236,10 +236,11 @@ class Case {
         (x.stats.states != y.stats.states || x.stats.transitions != y.stats.transitions ||
          (p.same_levels && x.stats.depth != y.stats.depth)))
       problems.push_back(pair + ": counts differ on a complete search");
-    if (p.same_levels && x.verdict == Verdict::Violated && x.path.size() != y.path.size())
+    // A violation met during the search (not termination's, of the whole graph, whose
+    // reported state depends on the ids within a level).
+    if (!p.same_levels || x.verdict != Verdict::Violated || complete(x) || complete(y)) return;
+    if (x.path.size() != y.path.size())
       problems.push_back(pair + ": counterexamples of different lengths");
-    if (p.same_levels && x.property != y.property)
-      problems.push_back(pair + ": violated " + x.property + " vs " + y.property);
   }
 
   config::RunConfig config_;
@@ -262,7 +263,7 @@ std::string write_failure(const std::string& toml, const std::string& name) {
 /// What the comparisons of one scenario under one strategy found.
 struct Tally {
   int pairs_compared = 0, pairs_skipped = 0;
-  int scenarios_compared = 0, scenarios_partly = 0, scenarios_skipped = 0;
+  int scenarios_compared = 0, scenarios_partly = 0, scenarios_skipped = 0, scenarios_failed = 0;
 };
 
 /// Compares every group on `scenario` (its file text `toml`) under `strategy`; a
@@ -270,6 +271,7 @@ struct Tally {
 void compare_scenario(const model::Scenario& scenario, const std::string& toml,
                       const std::string& strategy, Tally& tally) {
   int compared = 0, skipped = 0;
+  bool failed = false;
   for (const char* group : groups) {
     // Every pair of the first group bounded: the others search the same graph (reduced by
     // other reads, stopped by other properties) and would hit the bound too; not run.
@@ -289,6 +291,7 @@ void compare_scenario(const model::Scenario& scenario, const std::string& toml,
     if (std::getenv("SORTCHECK_DIFF_VERBOSE") != nullptr)
       std::printf("%s %s %s:\n%s", scenario.name.c_str(), strategy.c_str(), group, report.c_str());
     if (problems.empty()) continue;
+    failed = true;
     const std::string file = write_failure(toml, scenario.name + "-" + strategy);
     std::string what;
     for (const auto& p : problems) what += "  " + p + "\n";
@@ -303,8 +306,10 @@ void compare_scenario(const model::Scenario& scenario, const std::string& toml,
   }
   tally.pairs_compared += compared;
   tally.pairs_skipped += skipped;
-  ++(skipped == 0 ? tally.scenarios_compared
-                  : compared == 0 ? tally.scenarios_skipped : tally.scenarios_partly);
+  ++(failed         ? tally.scenarios_failed
+     : skipped == 0  ? tally.scenarios_compared
+     : compared == 0 ? tally.scenarios_skipped
+                     : tally.scenarios_partly);
 }
 
 class Differential : public ::testing::TestWithParam<std::string> {};
@@ -334,9 +339,11 @@ TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
     }
   }
   std::printf("differential %s: scenarios: %d compared, %d partly (some pair bounded), "
-              "%d skipped (every pair bounded); pairs of searches: %d compared, %d skipped\n",
+              "%d skipped (every pair bounded), %d failed; pairs of searches: %d compared, "
+              "%d skipped\n",
               strategy.c_str(), tally.scenarios_compared, tally.scenarios_partly,
-              tally.scenarios_skipped, tally.pairs_compared, tally.pairs_skipped);
+              tally.scenarios_skipped, tally.scenarios_failed, tally.pairs_compared,
+              tally.pairs_skipped);
 }
 
 std::vector<std::string> strategy_names() {

@@ -43,7 +43,9 @@ fail() {
 }
 # mpirun with NP ranks, bounded in time so that a hang fails; stdin from /dev/null (mpirun
 # forwards its own to rank 0).
-mpi() { local np=$1; shift; timeout 300 mpirun --oversubscribe -np "$np" "$mpi_bin" "$@" </dev/null; }
+mpi() { local np=$1; shift; timeout 120 mpirun --oversubscribe -np "$np" "$mpi_bin" "$@" </dev/null; }
+# Whether $1 is a --strategy all summary (jq accepts empty input).
+summary() { [[ -n $1 ]] && jq -e '.comparison | type == "array"' >/dev/null 2>&1 <<<"$1"; }
 # Per strategy set: what any search must give alike; what a complete one must give too;
 # everything that does not depend on timing (the same on every rank count).
 verdict='[.comparison[] | [.strategy, .result, .property, .rule, .bound]]'
@@ -58,7 +60,7 @@ for f in "${files[@]}"; do
       what="--property $props --reduce $reduce"
       seq=$("$seq_bin" "${args[@]}" 2>"$work/seq.err" | tail -1)
       status=$?
-      if ! jq -e .comparison >/dev/null 2>&1 <<<"$seq"; then
+      if ! summary "$seq"; then
         fail "$f" "$what: sortcheck check gave no summary (exit $status): $(head -3 "$work/seq.err")"
         continue
       fi
@@ -68,7 +70,7 @@ for f in "${files[@]}"; do
       one=""
       for np in 1 2; do
         got=$(mpi "$np" "${args[@]}" 2>"$work/mpi.err" | tail -1)
-        if ! jq -e .comparison >/dev/null 2>&1 <<<"$got"; then
+        if ! summary "$got"; then
           fail "$f" "$what -np $np: no summary: $(grep -v '^note' "$work/mpi.err" | head -3)"
           continue
         fi
