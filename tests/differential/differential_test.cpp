@@ -84,8 +84,9 @@ struct Outcome {
   if (!r.property.empty()) out << " " << r.property;
   if (!r.incomplete_reason.empty()) out << " (" << r.incomplete_reason << ")";
   if (!r.detail.empty()) out << " [" << r.detail << "]";
-  out << ", " << r.stats.seconds << " s, " << r.stats.states << " states, " << r.stats.transitions << " transitions, depth "
-      << r.stats.depth << ", path " << r.path.size() << (r.stats.reduced ? ", reduced" : "");
+  out << ", " << r.stats.seconds << " s, " << r.stats.states << " states, " << r.stats.transitions
+      << " transitions, depth " << r.stats.depth << ", path " << r.path.size()
+      << (r.stats.reduced ? ", reduced" : "");
   return out.str();
 }
 
@@ -133,11 +134,11 @@ struct Pair {
   bool same_graph, same_levels;
 };
 constexpr Pair pairs[] = {
-    {0, 1, true, true},   // none: one thread or two
-    {0, 2, true, false},  // none: BFS or DFS
-    {0, 3, false, false}, // none or por
-    {3, 4, true, true},   // por: one thread or two
-    {3, 5, false, false}, // por: BFS or DFS (the cycle proviso depends on the order)
+    {0, 1, true, true},    // none: one thread or two
+    {0, 2, true, false},   // none: BFS or DFS
+    {0, 3, false, false},  // none or por
+    {3, 4, true, true},    // por: one thread or two
+    {3, 5, false, false},  // por: BFS or DFS (the cycle proviso depends on the order)
 };
 
 /// The comparisons of one (scenario, strategy, property group).
@@ -306,7 +307,7 @@ void compare_scenario(const model::Scenario& scenario, const std::string& toml,
   }
   tally.pairs_compared += compared;
   tally.pairs_skipped += skipped;
-  ++(failed         ? tally.scenarios_failed
+  ++(failed          ? tally.scenarios_failed
      : skipped == 0  ? tally.scenarios_compared
      : compared == 0 ? tally.scenarios_skipped
                      : tally.scenarios_partly);
@@ -326,10 +327,11 @@ TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
   } else {
     const std::uint64_t seed = env_number("SORTCHECK_DIFF_SEED", default_seed);
     const std::uint64_t count = env_number("SORTCHECK_DIFF_COUNT", default_count);
-    std::printf("differential %s: SORTCHECK_DIFF_SEED=%llu SORTCHECK_DIFF_COUNT=%llu, "
-                "at most %llu states a search\n",
-                strategy.c_str(), static_cast<unsigned long long>(seed),
-                static_cast<unsigned long long>(count), static_cast<unsigned long long>(budget));
+    std::printf(
+        "differential %s: SORTCHECK_DIFF_SEED=%llu SORTCHECK_DIFF_COUNT=%llu, "
+        "at most %llu states a search\n",
+        strategy.c_str(), static_cast<unsigned long long>(seed),
+        static_cast<unsigned long long>(count), static_cast<unsigned long long>(budget));
     std::fflush(stdout);
     for (std::uint64_t i = 0; i < count; ++i) {
       const auto generated = small_scenario(seed, i);
@@ -338,12 +340,12 @@ TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
       compare_scenario(config::parse_scenario(toml, generated.name), toml, strategy, tally);
     }
   }
-  std::printf("differential %s: scenarios: %d compared, %d partly (some pair bounded), "
-              "%d skipped (every pair bounded), %d failed; pairs of searches: %d compared, "
-              "%d skipped\n",
-              strategy.c_str(), tally.scenarios_compared, tally.scenarios_partly,
-              tally.scenarios_skipped, tally.scenarios_failed, tally.pairs_compared,
-              tally.pairs_skipped);
+  std::printf(
+      "differential %s: scenarios: %d compared, %d partly (some pair bounded), "
+      "%d skipped (every pair bounded), %d failed; pairs of searches: %d compared, "
+      "%d skipped\n",
+      strategy.c_str(), tally.scenarios_compared, tally.scenarios_partly, tally.scenarios_skipped,
+      tally.scenarios_failed, tally.pairs_compared, tally.pairs_skipped);
 }
 
 std::vector<std::string> strategy_names() {

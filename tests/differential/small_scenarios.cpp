@@ -25,8 +25,10 @@ void cut(const Rect& r, int parts, checker::Random& rng, std::vector<Rect>& out)
     Rect a, b;
   };
   std::vector<Cut> cuts;  // Every straight cut across r.
-  for (int x = r.x0; x < r.x1; ++x) cuts.push_back({{r.x0, r.y0, x, r.y1}, {x + 1, r.y0, r.x1, r.y1}});
-  for (int y = r.y0; y < r.y1; ++y) cuts.push_back({{r.x0, r.y0, r.x1, y}, {r.x0, y + 1, r.x1, r.y1}});
+  for (int x = r.x0; x < r.x1; ++x)
+    cuts.push_back({{r.x0, r.y0, x, r.y1}, {x + 1, r.y0, r.x1, r.y1}});
+  for (int y = r.y0; y < r.y1; ++y)
+    cuts.push_back({{r.x0, r.y0, r.x1, y}, {r.x0, y + 1, r.x1, r.y1}});
   // Any cut can share the parts out: a + b = r.cells() >= parts.
   const Cut& c = cuts[rng.below(cuts.size())];
   const int lo = std::max(1, parts - c.b.cells()), hi = std::min(parts - 1, c.a.cells());
@@ -74,9 +76,8 @@ model::Scenario small_scenario(std::uint64_t seed, std::uint64_t index) {
 }
 
 std::string scenario_file(const model::Scenario& s, std::uint64_t seed, std::uint64_t index) {
-  return config::scenario_toml(s, "differential test: SORTCHECK_DIFF_SEED=" +
-                                      std::to_string(seed) + ", scenario " +
-                                      std::to_string(index));
+  return config::scenario_toml(s, "differential test: SORTCHECK_DIFF_SEED=" + std::to_string(seed) +
+                                      ", scenario " + std::to_string(index));
 }
 
 }  // namespace sortcheck::differential
