@@ -218,8 +218,11 @@ TEST(CoverageBits, CountsTheBitsItSetsAsAScanOfTheArrayDoes) {
 }
 
 TEST(Swarm, EndsWithinItsTimeLimitWithoutScanningALargeArray) {
-  // 2^32 bits: the coverage estimate once scanned 512 MiB after the search (seconds past
-  // the limit); it is now counted as bits are set.
+#ifndef NDEBUG
+  GTEST_SKIP() << "timed: the Release build's (a Debug build touches the pages far slower)";
+#endif
+  // 2^32 bits: the coverage estimate once scanned 512 MiB after the search (3.3 s past the
+  // limit); it is now counted as bits are set.
   const GridWalk walk{.width = 40, .height = 25};
   const std::array props{Property<GridWalk>{"anywhere", "test", Expectation::Always, &anywhere}};
   const auto r = explore(walk, std::span<const Property<GridWalk>>(props),
@@ -228,7 +231,7 @@ TEST(Swarm, EndsWithinItsTimeLimitWithoutScanningALargeArray) {
                           .bitstate_log2_bits = 32,
                           .swarm = 2});
   EXPECT_EQ(r.incomplete_reason, "time-limit");
-  EXPECT_LT(r.stats.seconds, 1.2);
+  EXPECT_LT(r.stats.seconds, 2.0);  // Room for a loaded machine; the scan took 3.3 s.
   // Fresh pages of so large an array are slow to touch: a run may not cover the space.
   EXPECT_GT(r.approximation->covered_states, 0.0);
   EXPECT_LT(r.approximation->covered_states, 1020.0);

@@ -12,6 +12,7 @@
 
 namespace {
 
+using sortcheck::cli::testing::address_space_limits_apply;
 using sortcheck::cli::testing::AddressSpaceLimit;
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::last_line_json;
@@ -46,6 +47,7 @@ TEST(ApproximateCommand, RefusesWhatAnApproximateStoreCannotDo) {
 }
 
 TEST(ApproximateCommand, LargeRequestsAreRefusedBeforeAnyAllocationOrThread) {
+  if (!address_space_limits_apply) GTEST_SKIP() << "no address-space limit under ASan";
   // Under a 6 GB address space these once ended in std::bad_alloc or std::system_error:
   // exit 3 (memory) or 134 (std::terminate in a worker thread).
   const std::string s = example("paper-section4.toml");

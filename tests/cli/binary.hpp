@@ -45,6 +45,14 @@ void write_text(const std::filesystem::path& file, const std::string& text);
 /// The scenario files examples/*.toml, sorted.
 [[nodiscard]] std::vector<std::filesystem::path> example_files();
 
+/// Whether the binary starts under an address-space limit: AddressSanitizer's shadow
+/// memory reserves terabytes of it, so its builds skip the tests that set one.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool address_space_limits_apply = false;
+#else
+inline constexpr bool address_space_limits_apply = true;
+#endif
+
 /// RLIMIT_AS (`ulimit -v`) at `bytes` while it lives: the commands started inherit it.
 class AddressSpaceLimit {
  public:

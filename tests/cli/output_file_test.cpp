@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,7 @@ namespace fs = std::filesystem;
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::read_text;
 using sortcheck::cli::testing::run;
+using sortcheck::cli::testing::signal_after;
 using sortcheck::cli::testing::start;
 using sortcheck::cli::testing::temp_dir;
 using sortcheck::cli::testing::untimed;
@@ -124,21 +126,20 @@ TEST(Checkpoint, ADirectoryThatCannotTakeAFileIsRefusedBeforeTheSearch) {
 }
 
 TEST(Checkpoint, ACheckpointThatFailsDuringTheSearchIsAWarningAndTheSummaryPrints) {
-  // A search far longer than the test, stopped by its time limit; the checkpoint's directory
-  // goes after the up-front check, so the periodic checkpoints and the last one fail.
+  // A search far longer than the test, stopped by an interrupt. The checkpoint's directory
+  // goes once the first periodic checkpoint is there (the up-front check passed, the search
+  // runs), so the next periodic checkpoints and the interrupt's last one fail.
   const fs::path dir = temp_dir() / "vanishing";
   fs::create_directories(dir);
   const fs::path out = temp_dir() / "vanishing.out", err = temp_dir() / "vanishing.err";
   const int pid = start({"check", example("infeasible-4-4.toml"), "--strategy", "priority",
-                         "--semantics", "async", "--reduce", "none", "--quiet", "--time-limit",
-                         "2.5", "--checkpoint", (dir / "x.ck").string(), "--checkpoint-every", "1"},
+                         "--semantics", "async", "--reduce", "none", "--quiet", "--checkpoint",
+                         (dir / "x.ck").string(), "--checkpoint-every", "1"},
                         out, err);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (int i = 0; i < 1200 && !fs::exists(dir / "x.ck"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   fs::remove_all(dir);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 3) << read_text(err);
+  EXPECT_EQ(signal_after(pid, SIGINT, 1500), 3) << read_text(err);
   const std::string summary = read_text(out), warnings = read_text(err);
   EXPECT_NE(summary.find("result: incomplete"), std::string::npos) << summary;
   EXPECT_NE(summary.find("states: "), std::string::npos) << summary;

@@ -24,6 +24,7 @@
 
 namespace {
 
+using sortcheck::cli::testing::address_space_limits_apply;
 using sortcheck::cli::testing::AddressSpaceLimit;
 using sortcheck::cli::testing::example;
 using sortcheck::cli::testing::read_text;
@@ -215,6 +216,7 @@ TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
 }
 
 TEST(SimulateCommand, KeepsNothingPerRunSoAHugeRunCountStartsAndSummarises) {
+  if (!address_space_limits_apply) GTEST_SKIP() << "no address-space limit under ASan";
   // 10^9 runs once allocated a record per run up front: std::bad_alloc, exit 134, under a
   // 6 GB address space. Now the runs stream: interrupted, the summary covers those done.
   const auto out = temp_dir() / "huge.out", csv = temp_dir() / "huge.csv";
