@@ -421,7 +421,7 @@ template <StorableSystem M>
         terminal = false;
         const unsigned to = distributed::owner(bytes, ranks);
         sent += distributed::put_message(out[to], from, code, key, ask, bytes);
-        if (ask) asked[to].push_back(static_cast<std::uint32_t>(pending.size()));
+        if (ask) asked[to].push_back(static_cast<std::uint32_t>(pending.size() - 1));
         return true;
       };
       // Loads state `id` as the one being expanded.
@@ -455,13 +455,15 @@ template <StorableSystem M>
               terminal = true;
               bool self_loop = false;
               std::uint32_t index = 0;
+              // Entered first: a question sent names it, even if the set fails half way.
+              pending.push_back({id, false});
               const bool had =
                   model.for_each_reduced_successor(s, reads, [&](const auto&, const State& n) {
                     if (!send(n, index++ | detail::reduced_bit, true)) self_loop = true;
                   });
               asking = had && !self_loop && !terminal;
               // Refused before the answers come (they are ignored): expanded in full now.
-              pending.push_back({id, asking});
+              pending.back().asking = asking;
             }
           }
           if (!asking) expand_full(id);

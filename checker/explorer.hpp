@@ -674,8 +674,6 @@ template <StorableSystem M>
       if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
       if (terminal && !model.is_valid_end(s))
         if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
-    } catch (const CheckpointError&) {
-      throw;
     } catch (...) {  // The model failed on state `id`: the trace leads to it.
       record_exception(result);
       if (result.incomplete_reason == internal_error_reason)
@@ -712,6 +710,8 @@ template <StorableSystem M>
   } catch (...) {  // No state known: the searches record the one they were expanding.
     CheckResult result;
     record_exception(result);
+    if (options.store != StoreKind::Exact)
+      result.approximation = Approximation{.store = options.store};
     return result;
   }
 }

@@ -11,13 +11,9 @@ namespace sortcheck::checker {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-[[nodiscard]] fs::path directory_of(const fs::path& file) {
+fs::path directory_of(const fs::path& file) {
   return file.has_parent_path() ? file.parent_path() : fs::path(".");
 }
-
-}  // namespace
 
 fs::path output_target(const fs::path& path) {
   fs::path p = path;

@@ -25,6 +25,9 @@ class OutputError : public std::runtime_error {
   std::string reason_;
 };
 
+/// The directory `file` is in: its parent, or "." for a bare name.
+[[nodiscard]] std::filesystem::path directory_of(const std::filesystem::path& file);
+
 /// Where a write of `path` lands: `path` with every symbolic link of its last component
 /// followed (a dangling link's target is the file to create). Throws OutputError on a loop.
 [[nodiscard]] std::filesystem::path output_target(const std::filesystem::path& path);

@@ -51,6 +51,8 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   CheckResult result;
   result.stats.threads = threads;
   ConcurrentStateStore store(threads);
+  // Termination's edge lists ask it before they double, as the one-thread search's does.
+  GrowthBudget edge_budget(mib_to_bytes(options.memory_limit_mb));
 
   const Property<M>* terminates = nullptr;
   for (const auto& p : properties)
@@ -160,7 +162,13 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return {next_id, fresh};
     };
     auto record = [&](StateId to, std::uint32_t code) {
-      if (to != id && terminates != nullptr) me.edges.push_back({id, to, code});
+      if (to == id || terminates == nullptr) return;
+      if (me.edges.size() == me.edges.capacity() &&
+          !edge_budget.allows(2 * std::max<std::size_t>(me.edges.capacity(), 64) * sizeof(Edge))) {
+        stop_for(Bound::MemoryLimit);
+        return;
+      }
+      me.edges.push_back({id, to, code});
     };
     ++me.expanded;
     // The stubborn set and its proviso, as in `explore`: a successor seen before is one
@@ -211,7 +219,12 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     };
     if (level_size >= threads * 8) {
       std::vector<std::jthread> pool;
-      for (std::size_t w = 1; w < threads; ++w) pool.emplace_back(work, w);
+      try {
+        for (std::size_t w = 1; w < threads; ++w) pool.emplace_back(work, w);
+      } catch (...) {  // A thread that cannot start: the others stop; joined on the way out.
+        stop_for(Bound::Interrupted);
+        throw;
+      }
       work(0);
     } else {
       work(0);  // Too small a level to share.
@@ -242,6 +255,14 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   if (terminates != nullptr) {
     std::vector<Edge> edges;
     std::vector<StateId> ends;
+    std::size_t total = 0;
+    for (const Worker& me : workers) total += me.edges.size();
+    // The merged list is one more copy of them all: asked once, before it is made.
+    if (!edge_budget.allows(total * sizeof(Edge))) {
+      stop_for(Bound::MemoryLimit);
+      return finish(Verdict::Incomplete);
+    }
+    edges.reserve(total);
     for (Worker& me : workers) {
       edges.insert(edges.end(), me.edges.begin(), me.edges.end());
       ends.insert(ends.end(), me.ends.begin(), me.ends.end());

@@ -22,6 +22,8 @@ endif()
 target_link_libraries(sortcheck_cli PUBLIC
   sortcheck_config sortcheck_properties sortcheck_model sortcheck_checker
   fmt::fmt nlohmann_json::nlohmann_json Boost::headers CLI11::CLI11)
+# A checkpoint's fingerprint names the build that wrote it.
+target_compile_definitions(sortcheck_cli PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
 
 add_executable(sortcheck main.cpp)
 target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)

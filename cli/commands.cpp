@@ -197,6 +197,8 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
   }
   options.reduce = false;
   options.graph = nullptr;
+  options.checkpoint.clear();  // The reduced search's files, not this one's.
+  options.resume.clear();
   const auto full = checker::explore(m, c.properties(), options);
   report.audit_detail =
       fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
@@ -279,6 +281,7 @@ struct Loaded {
     options.resume = req.resume_file;
     // What is searched, all of it: a checkpoint of anything else is refused.
     options.fingerprint = nlohmann::json{
+        {"sortcheck", SORTCHECK_VERSION},  // Another build may step the model otherwise.
         {"scenario", text},
         {"inbox_capacity", m.world().inbox_capacity()},
         {"strategy", c.strategy.name},

@@ -34,14 +34,6 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-namespace {
-
-[[nodiscard]] fs::path directory_of(const fs::path& file) {
-  return file.has_parent_path() ? file.parent_path() : fs::path(".");
-}
-
-}  // namespace
-
 void write_file(const std::string& path, const std::string& text) {
   try {
     checker::OutputFile file(path);
@@ -92,7 +84,7 @@ void check_outputs(std::initializer_list<Output> outputs,
             fmt::format("{} {}: cannot write: {}", o.option, o.path, std::strerror(errno)));
       continue;
     }
-    const fs::path dir = directory_of(target);
+    const fs::path dir = checker::directory_of(target);
     if (!fs::is_directory(dir, ec))
       throw UsageError(fmt::format("{} {}: no directory {}", o.option, o.path, dir.string()));
     probe(o, dir);

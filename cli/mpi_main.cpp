@@ -109,7 +109,16 @@ int run(checker::mpi::Session& session, int argc, char** argv) {
         throw cli::UsageError(
             "--property termination needs the whole state graph in one process: use "
             "sortcheck check, or leave termination out");
-    return checker::explore_distributed(m, props, options, net);
+    // The model's exceptions are agreed on by every rank (an internal-error result). What
+    // escapes the search was raised on this rank alone, between collectives (a store that
+    // cannot grow, a message cut short): the others would wait for it, so all end here.
+    try {
+      return checker::explore_distributed(m, props, options, net);
+    } catch (const std::exception& e) {
+      std::cerr << "sortcheck-mpi: rank " << net.rank()
+                << ": internal error in the search: " << e.what() << "\n";
+      checker::mpi::Session::abort(cli::exit_internal);
+    }
   };
   if (lead) std::cerr << "note: sortcheck-mpi: " << session.size() << " ranks\n";
   int status = cli::run_check(req, out, err);
@@ -135,8 +144,8 @@ int main(int argc, char** argv) {
     session.barrier();  // Every rank leaves run() on the same path.
     return status;
   } catch (const std::exception& e) {
-    // One rank alone (run_check reports the rest): the others would wait for it at the next
-    // collective. Bad input is refused before the search, on every rank alike.
+    // One rank alone, outside run_check (which reports the rest): the others would wait for
+    // it at the next collective. Bad input is refused before the search, on every rank alike.
     std::cerr << "sortcheck-mpi: rank " << session.rank() << ": internal error: " << e.what()
               << "\n";
     checker::mpi::Session::abort(cli::exit_internal);

@@ -462,8 +462,8 @@ class Results {
   /// Case `c`'s records (none if it did not run), taken in with those before it.
   void take(std::uint64_t c, std::vector<RunRecord> records) {
     const std::lock_guard lock(mutex_);
-    pending_.emplace(c, std::move(records));
     try {
+      pending_.emplace(c, std::move(records));
       while (!pending_.empty() && pending_.begin()->first == next_) {
         for (RunRecord& rec : pending_.begin()->second) take_in(rec);
         pending_.erase(pending_.begin());

@@ -227,6 +227,19 @@ TEST(DistributedExplorer, AModelThatThrowsOnOneRankEndsEveryRankAsAnInternalErro
       }
 }
 
+TEST(DistributedExplorer, AStubbornSetThatFailsHalfWayEndsEveryRankAsAnInternalError) {
+  // Its question is already sent when it fails: the answer must find it (once it indexed
+  // past the pending sets, a write out of bounds).
+  const testing::FailingCounters counters{{.k = 3, .n = 4}};
+  for (const unsigned n : rank_counts)
+    for (const auto& r :
+         run_ranks(n, counters, std::span<const Property<testing::FailingCounters>>{},
+                   {.reduce = true})) {
+      EXPECT_EQ(r.incomplete_reason, internal_error_reason) << n;
+      EXPECT_EQ(r.detail, "injected failure") << n;
+    }
+}
+
 TEST(DistributedExplorer, RefusesWhatItCannotDistribute) {
   const Counters counters{.k = 2, .n = 3};
   const std::array props{

@@ -113,4 +113,18 @@ struct Counters {
   }
 };
 
+/// Counters whose reduction fails half way at `fail`: one successor is visited, then the
+/// model throws (a stubborn set whose questions are already out, in the distributed search).
+struct FailingCounters : Counters {
+  State fail{{3, 1, 0, 0}};  // Reached by the reduced search of k = 3, n = 4.
+  template <class Visit>
+  bool for_each_reduced_successor(const State& s, std::uint32_t reads, Visit&& visit) const {
+    if (s == fail) {
+      visit(Action{0}, next_state(s, 0));
+      throw std::logic_error("injected failure");
+    }
+    return Counters::for_each_reduced_successor(s, reads, visit);
+  }
+};
+
 }  // namespace sortcheck::testing
