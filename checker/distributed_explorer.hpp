@@ -236,8 +236,11 @@ template <StorableSystem M>
   // key `key`. Returns true if it was stored before this level.
   auto receive = [&](std::span<const std::uint8_t> b, std::uint32_t depth, RemoteParent from,
                      std::uint64_t key) {
-    const auto [id, fresh] = store.insert(b, Parent{});
-    if (!fresh) {
+    // Variables, not a structured binding: the lambda below captures the id (clang before
+    // 16 rejects captured bindings).
+    const auto inserted = store.insert(b, Parent{});
+    const StateId id = inserted.first;
+    if (!inserted.second) {
       if (id < next_first) return true;
       // Reached again in its first level: the smaller (key, code, rank, local) is the parent.
       RemoteParent& p = parents[id];
