@@ -67,10 +67,11 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
   std::vector<std::uint8_t> bytes;
   State s;
 
-  const auto path_with = [&](std::uint32_t code) {
+  // The path to the state on top of the stack, and one action further if `code` is given.
+  const auto path_with = [&](std::optional<std::uint32_t> code) {
     std::vector<std::uint32_t> path;
     for (std::size_t k = 1; k < height; ++k) path.push_back(stack[k].code);  // [0]: the root.
-    path.push_back(code);
+    if (code) path.push_back(*code);
     return reduce ? full_indices(model, std::move(path), reads) : path;
   };
   const auto failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
@@ -181,9 +182,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
       if (failed != nullptr || stopped()) break;
       if (terminal && !model.is_valid_end(s))
         if ((failed = failing(s, Expectation::AtTerminal)) != nullptr) {
-          failed_path.clear();
-          for (std::size_t k = 1; k < height; ++k) failed_path.push_back(stack[k].code);
-          if (reduce) failed_path = full_indices(model, std::move(failed_path), reads);
+          failed_path = path_with(std::nullopt);
           break;
         }
       if (order != nullptr)
@@ -195,8 +194,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     stop_all();
     if (result.incomplete_reason != internal_error_reason) return;
     try {
-      for (std::size_t k = 1; k < height; ++k) result.path.push_back(stack[k].code);
-      if (reduce) result.path = full_indices(model, std::move(result.path), reads);
+      result.path = path_with(std::nullopt);
     } catch (...) {
       result.path.clear();  // No path rather than a wrong one.
     }

@@ -230,6 +230,13 @@ void refuse_with_approximate(const CheckRequest& req, const checker::CheckOption
   refuse(req.audit, "--audit");
 }
 
+/// `o` with the whole check's seconds since `origin` and the process's peak memory.
+[[nodiscard]] Outcome finished(Outcome o, checker::Clock::time_point origin) {
+  o.seconds = std::chrono::duration<double>(checker::Clock::now() - origin).count();
+  o.peak_memory_mb = static_cast<double>(checker::peak_rss_bytes()) / (1024.0 * 1024.0);
+  return o;
+}
+
 /// Writes `text` to `file`, or to `out` when no file is named (`--trace`).
 void write_text_output(const std::string& file, std::ostream& out, const std::string& text) {
   if (file.empty())
@@ -357,9 +364,7 @@ struct Loaded {
                                       .scenario_text = text,
                                       .search = checker::order_name(options.order),
                                       .internal_error = result.detail}));
-    o.seconds = std::chrono::duration<double>(checker::Clock::now() - origin).count();
-    o.peak_memory_mb = static_cast<double>(checker::peak_rss_bytes()) / (1024.0 * 1024.0);
-    return o;
+    return finished(std::move(o), origin);
   }
   if (run) {
     o.messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
@@ -432,9 +437,7 @@ struct Loaded {
                    html_view(m, json_trace(m, *run, header, indices.front()), chart, title));
     }
   }
-  o.seconds = std::chrono::duration<double>(checker::Clock::now() - origin).count();
-  o.peak_memory_mb = static_cast<double>(checker::peak_rss_bytes()) / (1024.0 * 1024.0);
-  return o;
+  return finished(std::move(o), origin);
 }
 
 [[nodiscard]] int check(const CheckRequest& req, std::ostream& out, std::ostream& err) {
