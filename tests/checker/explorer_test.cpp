@@ -169,7 +169,9 @@ TEST(Explorer, AMemoryLimitRefusesTheIndexDoublingThatWouldPassIt) {
   const auto r = explore(walk, none, {.memory_limit_mb = limit_mb});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
   EXPECT_EQ(r.incomplete_reason, "memory-limit");
-  EXPECT_LT(r.stats.states, 786'432u);  // 3/4 of 2^20 slots: the doubling was not made.
+  // 3/4 of 2^20 slots, and the one state whose insertion asked for the doubling: it was not
+  // made. (The resident set may pass the limit a little earlier, stopping the search first.)
+  EXPECT_LE(r.stats.states, 786'433u);
   EXPECT_LT(r.stats.store_bytes, before.stats.store_bytes + 4 * mib);
 }
 
