@@ -173,7 +173,10 @@ void explore_case(benchmark::State& state, const Case& c) {
   if (!loaded) return;
   const ObjectSortingModel* model = &loaded->model;
   const std::span<const sortcheck::properties::Property> properties(loaded->config.properties());
-  const sortcheck::checker::CheckOptions options{.max_states = c.max_states, .reduce = c.reduce};
+  const sortcheck::checker::CheckOptions options{
+      .max_states = c.max_states,
+      .reduce =
+          c.reduce ? sortcheck::checker::Reduction::Por : sortcheck::checker::Reduction::None};
   CheckResult last;
   double states = 0, seconds = 0;
   for (auto _ : state) {
@@ -191,7 +194,7 @@ void explore_case(benchmark::State& state, const Case& c) {
   report(state, last, states, seconds);
   if (c.reduce) {
     auto unreduced_options = options;
-    unreduced_options.reduce = false;
+    unreduced_options.reduce = sortcheck::checker::Reduction::None;
     if (unreduced_options.max_states == 0) unreduced_options.max_states = 4 * last.stats.states;
     const auto full = sortcheck::checker::explore(*model, properties, unreduced_options);
     state.counters["unreduced_complete"] =

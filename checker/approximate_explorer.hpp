@@ -55,11 +55,10 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
                      SwarmShared* shared, Clock::time_point start, Progress& progress,
                      CheckResult& result) {
   using State = typename M::State;
-  std::uint32_t reads = 0;
-  for (const auto& p : properties) reads |= p.reads;
-  bool reduce = false;
-  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
-  result.stats.reduced = reduce;
+  const Judge<M> judge(model, properties);
+  const StateBound state_bound(options.max_states);
+  const ReductionLayer<M> layer(model, options, judge.reads());
+  result.stats.reduced = layer.active();
   Bounds bounds(options, start);
   std::vector<DfsFrame> stack;  // Frames above `depth` are kept for their storage.
   std::size_t height = 0;
@@ -72,12 +71,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     std::vector<std::uint32_t> path;
     for (std::size_t k = 1; k < height; ++k) path.push_back(stack[k].code);  // [0]: the root.
     if (code) path.push_back(*code);
-    return reduce ? full_indices(model, std::move(path), reads) : path;
-  };
-  const auto failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
-    for (const auto& p : properties)
-      if (p.expectation == kind && !p.holds(model, candidate)) return &p;
-    return nullptr;
+    return layer.full_path(std::move(path));
   };
   const auto stop_all = [&] {
     if (shared != nullptr) shared->stop.store(true, std::memory_order_relaxed);
@@ -91,7 +85,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     if (!visited.insert(h)) return false;
     ++result.stats.states;
     if (shared != nullptr && shared->coverage != nullptr) shared->coverage->add(h);
-    if ((failed = failing(next, Expectation::Always)) != nullptr) {
+    if ((failed = judge.first_failing(next, Expectation::Always)) != nullptr) {
       failed_path = path_with(code);
       // Frame k holds a state of depth k - 1; this one is a child of the top.
       result.stats.depth = std::max(result.stats.depth, static_cast<std::uint32_t>(height - 1));
@@ -110,7 +104,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
         return true;
       }
     }
-    if (options.max_states != 0 && result.stats.states >= options.max_states) {
+    if (state_bound.passed(result.stats.states + 1)) {  // One more would pass it.
       result.incomplete_reason = "max-states";
       return true;
     }
@@ -168,20 +162,21 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
       auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
         ++result.stats.transitions;
         encode_state(model, next, bytes);
-        if (bytes == f.bytes) return {0, false};  // Time passing changes nothing.
+        if (is_self_loop(bytes, f.bytes)) return {0, false};
         terminal = false;
         return {1, admit(next, code, f)};
       };
       ++result.stats.expanded;
-      const bool kept = expand_state(
-          model, s, 0, reduce, reads, terminal, arcs, visit, [](StateId, std::uint32_t) {}, stopped,
+      // Depth first: a set stands only if every successor is new (id 0 is a self-loop).
+      const bool kept = layer.expand(
+          s, 0, terminal, arcs, visit, [](StateId, std::uint32_t) {}, stopped,
           [](StateId) { return false; });
       if (kept) ++result.stats.reduced_expanded;
       // A stop (another worker's, a bound) may have cut the expansion short, leaving
       // `terminal` set for a state with successors: it is then no terminal state to judge.
       if (failed != nullptr || stopped()) break;
-      if (terminal && !model.is_valid_end(s))
-        if ((failed = failing(s, Expectation::AtTerminal)) != nullptr) {
+      if (terminal)
+        if ((failed = judge.failing_at_terminal(s)) != nullptr) {
           failed_path = path_with(std::nullopt);
           break;
         }

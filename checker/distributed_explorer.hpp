@@ -39,6 +39,7 @@
 #include "checker/bounds.hpp"
 #include "checker/explorer.hpp"
 #include "checker/hash.hpp"
+#include "checker/search_core.hpp"
 #include "checker/state_store.hpp"
 #include "checker/transport.hpp"
 
@@ -194,11 +195,10 @@ template <StorableSystem M>
   Bounds bounds(options, start);
   CheckResult result;
 
-  std::uint32_t reads = 0;
-  for (const auto& p : properties) reads |= p.reads;
-  bool reduce = false;
-  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
-  result.stats.reduced = reduce;
+  const Judge<M> judge(model, properties);
+  const StateBound state_bound(options.max_states);
+  const ReductionLayer<M> layer(model, options, judge.reads());
+  const bool reduce = layer.active();
 
   StateStore store;                  // This rank's states, local ids in insertion order.
   store.set_budget(&bounds.growth_budget());
@@ -227,10 +227,10 @@ template <StorableSystem M>
     }
   };
 
+  // The failing property's position in the selection, or no_rank: what a message carries.
   auto first_failing = [&](const State& candidate, Expectation kind) -> std::uint32_t {
-    for (std::uint32_t k = 0; k < properties.size(); ++k)
-      if (properties[k].expectation == kind && !properties[k].holds(model, candidate)) return k;
-    return no_rank;
+    const auto* p = judge.first_failing(candidate, kind);
+    return p == nullptr ? no_rank : judge.index_of(p);
   };
   // A state reaching its owner at `depth`, from (`rank`, `local`) by `code`, the parent's
   // key `key`. Returns true if it was stored before this level.
@@ -277,15 +277,11 @@ template <StorableSystem M>
     std::reverse(path.begin(), path.end());
     return path;
   };
-  auto full_path = [&](std::vector<std::uint32_t> raw) {
-    return reduce ? detail::full_indices(model, std::move(raw), reads) : raw;
-  };
   auto finish = [&](Verdict verdict) {
-    result.verdict = verdict;
     if (!ended_on_exception(result)) result.incomplete_reason = bound_name(bound);
+    std::optional<std::vector<std::uint32_t>> end_path;
     if (const auto [best, at] = distributed::best_of(net, end); at != no_rank)
-      result.end_path = full_path(path_to(at, best.local));
-    if (!result.path.empty()) result.path = full_path(std::move(result.path));
+      end_path = path_to(at, best.local);
     std::array<std::uint64_t, 5> sums{transitions, expanded, reduced_expanded,
                                       store.memory_bytes() + parents.capacity() * sizeof(RemoteParent),
                                       store.payload_bytes()};
@@ -293,14 +289,9 @@ template <StorableSystem M>
     result.stats.transitions = sums[0];
     result.stats.expanded = sums[1];
     result.stats.reduced_expanded = sums[2];
-    result.stats.store_bytes = sums[3];
-    result.stats.payload_bytes = sums[4];
-    result.stats.states = total;
-    result.stats.seconds = std::chrono::duration<double>(detail::Clock::now() - start).count();
-    result.stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
-    // The states past the bound were stored, never examined: they do not count.
-    if (bound == Bound::MaxStates) result.stats.states = options.max_states;
-    return result;
+    return finish_search(result, verdict, layer, std::move(end_path),
+                         {.states = total, .store_bytes = sums[3], .payload_bytes = sums[4]},
+                         state_bound, start);
   };
   // Collective: whether any rank failed; if one did, `result` holds the lowest such rank's
   // exception and the path to its state, on every rank.
@@ -340,7 +331,7 @@ template <StorableSystem M>
     level_first = next_first;
     next_first = static_cast<StateId>(store.size());
     keys.clear();
-    if (options.max_states != 0 && total > options.max_states) {
+    if (state_bound.passed(total)) {
       bound = Bound::MaxStates;
       return Verdict::Incomplete;
     }
@@ -420,7 +411,7 @@ template <StorableSystem M>
       auto send = [&](const State& next_state, std::uint32_t code, bool ask) {
         ++transitions;
         encode_state(model, next_state, bytes);
-        if (bytes == current) return false;  // Time passing changes nothing.
+        if (is_self_loop(bytes, current)) return false;
         terminal = false;
         const unsigned to = distributed::owner(bytes, ranks);
         sent += distributed::put_message(out[to], from, code, key, ask, bytes);
@@ -439,9 +430,9 @@ template <StorableSystem M>
         terminal = true;
         std::uint32_t index = 0;
         for_each_successor(model, s, [&](const auto&, const State& n) { send(n, index++, false); });
-        if (terminal && !model.is_valid_end(s))
-          if (const auto k = first_failing(s, Expectation::AtTerminal); k != no_rank)
-            failed.offer(depth, current, id, k);
+        if (terminal)
+          if (const auto* p = judge.failing_at_terminal(s))
+            failed.offer(depth, current, id, judge.index_of(p));
       };
       while (next < level_end && sent < budget && bound == Bound::None && !error) {
         if (const Bound b = bounds.passed(); b != Bound::None) {
@@ -453,21 +444,20 @@ template <StorableSystem M>
           load(id);
           ++expanded;
           bool asking = false;
-          if constexpr (HasReduction<M>) {
-            if (reduce) {
-              terminal = true;
-              bool self_loop = false;
-              std::uint32_t index = 0;
-              // Entered first: a question sent names it, even if the set fails half way.
-              pending.push_back({id, false});
-              const bool had =
-                  model.for_each_reduced_successor(s, reads, [&](const auto&, const State& n) {
-                    if (!send(n, index++ | detail::reduced_bit, true)) self_loop = true;
-                  });
-              asking = had && !self_loop && !terminal;
-              // Refused before the answers come (they are ignored): expanded in full now.
-              pending.back().asking = asking;
-            }
+          if (reduce) {
+            terminal = true;
+            bool self_loop = false;
+            // Entered first: a question sent names it, even if the set fails half way.
+            pending.push_back({id, false});
+            const bool offered =
+                layer.for_each_stubborn_successor(s, [&](std::uint32_t code, const State& n) {
+                  if (!send(n, code, true)) self_loop = true;
+                });
+            // The proviso's half the owners answer (every successor new or one level
+            // deeper) comes back with the answers; the rest is decided here.
+            asking = ReductionLayer<M>::stands(offered, terminal, self_loop, true);
+            // Refused before the answers come (they are ignored): expanded in full now.
+            pending.back().asking = asking;
           }
           if (!asking) expand_full(id);
         });

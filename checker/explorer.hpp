@@ -21,6 +21,7 @@
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
+#include "checker/search_core.hpp"
 #include "checker/search_store.hpp"
 #include "checker/state_store.hpp"
 #include "checker/termination.hpp"
@@ -177,16 +178,6 @@ class Frontier {
   std::size_t level_ = 0;
 };
 
-/// The figures of a finished search: states, seconds since `start`, store and peak memory.
-template <class Store>
-void fill_final_stats(Stats& stats, const Store& store, Clock::time_point start) {
-  stats.states = store.size();
-  stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  stats.store_bytes = store.memory_bytes();
-  stats.payload_bytes = store.payload_bytes();
-  stats.peak_memory_mb = static_cast<double>(peak_rss_bytes()) / (1024.0 * 1024.0);
-}
-
 /// Why a state after `steps` steps is a termination counterexample.
 [[nodiscard]] inline std::string fmt_no_way(std::size_t steps, bool cycles) {
   return "no run from the state after step " + std::to_string(steps) +
@@ -215,100 +206,6 @@ template <class Store>
   }
   std::reverse(path.begin(), path.end());
   return path;
-}
-
-/// A parent's or an edge's action code with this bit set names the action by its index in
-/// the reduced list (`reduced_actions`), not in the full one.
-inline constexpr std::uint32_t reduced_bit = std::uint32_t{1} << 31;
-
-/// Rewrites a path of action codes (initial-state index, then codes) into indices of the
-/// full action lists, by replaying it: traces are always over `actions(s)`.
-template <TransitionSystem M>
-[[nodiscard]] std::vector<std::uint32_t> full_indices(const M& model,
-                                                      std::vector<std::uint32_t> path,
-                                                      std::uint32_t reads) {
-  if constexpr (HasReduction<M>) {
-    if (path.empty()) return path;
-    std::vector<typename M::State> initial;
-    model.init_states(initial);
-    typename M::State s = initial.at(path[0]);
-    std::vector<typename M::Action> full, reduced;
-    for (std::size_t k = 1; k < path.size(); ++k) {
-      full.clear();
-      model.actions(s, full);
-      std::size_t index = path[k];
-      if ((path[k] & reduced_bit) != 0) {
-        reduced.clear();
-        model.reduced_actions(s, reads, reduced);
-        const auto& a = reduced.at(path[k] & ~reduced_bit);
-        index = static_cast<std::size_t>(std::find(full.begin(), full.end(), a) - full.begin());
-        assert(index < full.size() && "a reduced action is one of the full list");
-        path[k] = static_cast<std::uint32_t>(index);
-      }
-      s = model.next_state(s, full.at(index));
-    }
-  } else {
-    (void)model;
-    (void)reads;
-  }
-  return path;
-}
-
-/// Expands `s` (stored as `id`): by the model's stubborn set where it passes the cycle
-/// proviso, else in full. `visit(next, code)` handles one successor and returns its id and
-/// whether it is new (it clears `terminal` unless the successor is `s` itself);
-/// `record(to, code)` keeps an edge of the expansion that stands; `deeper(to)` says a
-/// successor seen before lies one BFS level deeper (always false under DFS); `arcs` is
-/// scratch. Returns true if the stubborn set was kept.
-///
-/// The set is kept only if it moves (one successor is not a self-loop) and passes C3:
-/// every cycle of the reduced graph has a state expanded in full. BFS: every successor is
-/// new or one level deeper; around a cycle the depth cannot rise at every step, so the
-/// state where it does not is expanded in full (after Bošnački and Holzmann 2005). DFS:
-/// every successor is new; the state of a cycle expanded last sees its successor on the
-/// cycle already visited. States inserted by a rejected set keep their reduced parent,
-/// which replays the same.
-template <TransitionSystem M, class Visit, class Record, class Stopped, class Deeper>
-bool expand_state(const M& model, const typename M::State& s, StateId id, bool reduce,
-                  std::uint32_t reads, bool& terminal,
-                  std::vector<std::pair<StateId, std::uint32_t>>& arcs, Visit&& visit,
-                  Record&& record, Stopped&& stopped, Deeper&& deeper) {
-  bool reduced_here = false;
-  if constexpr (HasReduction<M>) {
-    if (reduce) {
-      arcs.clear();
-      bool all_fresh = true;
-      std::uint32_t index = 0;
-      const bool had = model.for_each_reduced_successor(
-          s, reads, [&](const auto&, const typename M::State& next) {
-            const std::uint32_t code = index++ | reduced_bit;
-            if (stopped()) return;
-            const auto [next_id, fresh] = visit(next, code);
-            if (!fresh && !(next_id != id && next_id != no_state && deeper(next_id)))
-              all_fresh = false;
-            arcs.push_back({next_id, code});
-          });
-      reduced_here = had && all_fresh && !terminal;
-      if (reduced_here)
-        for (const auto& [to, code] : arcs) record(to, code);
-      else
-        terminal = true;
-    }
-  } else {
-    (void)reads;
-    (void)arcs;
-    (void)deeper;
-    (void)reduce;
-  }
-  if (!reduced_here && !stopped()) {
-    std::uint32_t index = 0;
-    for_each_successor(model, s, [&](const auto&, const typename M::State& next) {
-      const std::uint32_t code = index++;
-      if (stopped()) return;
-      record(visit(next, code).first, code);
-    });
-  }
-  return reduced_here;
 }
 
 /// Fills `result` with termination's counterexample `v`, for the property named `name`.
@@ -390,27 +287,18 @@ template <StorableSystem M>
   State s;
 
   StateId first_end = no_state;  // The first valid end found: BFS's is a shortest run.
-  // Whole-graph properties need every edge and every valid end.
-  const Property<M>* terminates = nullptr;
-  for (const auto& p : properties)
-    if (p.expectation == Expectation::Terminates) terminates = &p;
+  const Judge<M> judge(model, properties);
+  const Property<M>* const terminates = judge.terminates();
+  const StateBound state_bound(options.max_states);
   // The state graph is recorded once, as one edge list, and only when a whole-graph
   // property or a drawing asks for it: the plain safety search keeps no edges.
-  std::vector<Edge> edges;
+  EdgeList edge_list(&bounds.growth_budget());
+  std::vector<Edge>& edges = edge_list.edges();
   std::vector<StateId> ends;
   bool keep_edges = terminates != nullptr || options.graph != nullptr;
-  // Partial-order reduction: the properties say what they read; the model says whether it
-  // can keep that invisible.
-  std::uint32_t reads = 0;
-  for (const auto& p : properties) reads |= p.reads;
-  bool reduce = false;
-  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
-  result.stats.reduced = reduce;
-  auto full_path = [&](std::vector<std::uint32_t> raw) {
-    return reduce ? detail::full_indices(model, std::move(raw), reads) : raw;
-  };
+  const ReductionLayer<M> layer(model, options, judge.reads());
+  const bool reduce = layer.active();
   auto finish = [&](Verdict verdict) {
-    result.verdict = verdict;
     if (options.graph != nullptr) {  // The drawing: the store's states and the edge list.
       options.graph->total_states = store.size();
       if (options.graph->max_states == 0 || store.size() <= options.graph->max_states) {
@@ -419,27 +307,20 @@ template <StorableSystem M>
         for (const Edge& e : edges) options.graph->arcs.push_back({e.from, e.to});
       }
     }
-    if (first_end != no_state) result.end_path = full_path(detail::path_to(store, first_end));
-    if (!result.path.empty()) result.path = full_path(std::move(result.path));
-    detail::fill_final_stats(result.stats, store, start);
-    // The state past the bound was stored, never examined: it does not count.
-    if (result.incomplete_reason == "max-states") result.stats.states = options.max_states;
-    return result;
+    std::optional<std::vector<std::uint32_t>> end;
+    if (first_end != no_state) end = detail::path_to(store, first_end);
+    return finish_search(result, verdict, layer, std::move(end), figures_of(store), state_bound,
+                         start);
   };
   auto violated = [&](const Property<M>& p, StateId id) {
     result.property = p.name;
     result.path = detail::path_to(store, id);
     return finish(Verdict::Violated);
   };
-  auto first_failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
-    for (const auto& p : properties)
-      if (p.expectation == kind && !p.holds(model, candidate)) return &p;
-    return nullptr;
-  };
   // Returns true when a bound stops the search.
   auto over_max_states = [&] {
-    if (options.max_states == 0 || store.size() <= options.max_states) return false;
-    result.incomplete_reason = "max-states";
+    if (!state_bound.passed(store.size())) return false;
+    result.incomplete_reason = bound_name(Bound::MaxStates);
     return true;
   };
   auto out_of_bounds = [&](std::uint32_t depth) {
@@ -530,7 +411,7 @@ template <StorableSystem M>
         depths[v] = depths[last_parent] + 1;
       }
       // The search stops at a violation, before any checkpoint.
-      if (const auto* p = first_failing(s, Expectation::Always))
+      if (const auto* p = judge.first_failing(s, Expectation::Always))
         r.fail("a state that violates " + std::string(p->name));
       if (model.is_valid_end(s)) valid_ends.push_back(v);
       const auto [id, fresh] = store.insert(
@@ -589,7 +470,8 @@ template <StorableSystem M>
         if (first_end == no_state) first_end = id;
         if (terminates != nullptr) ends.push_back(id);
       }
-      if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
+      if (const auto* p = judge.first_failing(initial[i], Expectation::Always))
+        return violated(*p, id);
       frontier.push(id, 0);
     }
     next_level_first = static_cast<StateId>(store.size());
@@ -627,7 +509,7 @@ template <StorableSystem M>
       auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
         ++result.stats.transitions;
         store.encode(next, bytes);
-        if (bytes == current_bytes) return {id, false};  // Time passing changes nothing.
+        if (is_self_loop(bytes, current_bytes)) return {id, false};
         terminal = false;
         const auto [next_id, fresh] = store.insert(bytes, Parent{id, code});
         if (!fresh || over_max_states()) return {next_id, fresh};
@@ -635,7 +517,7 @@ template <StorableSystem M>
           if (first_end == no_state) first_end = next_id;
           if (terminates != nullptr) ends.push_back(next_id);
         }
-        if ((failed = first_failing(next, Expectation::Always)) != nullptr) {
+        if ((failed = judge.first_failing(next, Expectation::Always)) != nullptr) {
           failed_id = next_id;
           return {next_id, fresh};
         }
@@ -652,18 +534,12 @@ template <StorableSystem M>
           edges = {};
           return;
         }
-        // The edge list grows by doubling: a doubling is asked of the budget like the store's.
-        if (edges.size() == edges.capacity() &&
-            !bounds.growth_budget().allows(2 * std::max<std::size_t>(edges.capacity(), 64) *
-                                           sizeof(Edge))) {
+        if (!edge_list.add({from, to, code}))
           result.incomplete_reason = bound_name(Bound::MemoryLimit);
-          return;
-        }
-        edges.push_back({from, to, code});
       };
       ++result.stats.expanded;
-      const bool kept = detail::expand_state(
-          model, s, id, reduce, reads, terminal, arcs, visit,
+      const bool kept = layer.expand(
+          s, id, terminal, arcs, visit,
           [&](StateId to, std::uint32_t code) { record(id, to, code); }, stopped,
           [&](StateId to) { return options.order == SearchOrder::Bfs && to >= next_level_first; });
       if (kept) ++result.stats.reduced_expanded;
@@ -672,8 +548,8 @@ template <StorableSystem M>
         return violated(*failed, failed_id);
       }
       if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
-      if (terminal && !model.is_valid_end(s))
-        if (const auto* p = first_failing(s, Expectation::AtTerminal)) return violated(*p, id);
+      if (terminal)
+        if (const auto* p = judge.failing_at_terminal(s)) return violated(*p, id);
     } catch (...) {  // The model failed on state `id`: the trace leads to it.
       record_exception(result);
       if (result.incomplete_reason == internal_error_reason)

@@ -32,6 +32,15 @@ enum class StoreKind { Exact, HashCompaction, Bitstate };
   return "?";
 }
 
+/// The reduction a search runs (docs/reduction.md): none, or partial-order reduction by
+/// stubborn sets with the cycle proviso. config::configure() decides it once for every
+/// command and the C++ API.
+enum class Reduction { None, Por };
+
+[[nodiscard]] constexpr const char* reduction_name(Reduction r) {
+  return r == Reduction::Por ? "por" : "none";
+}
+
 /// An explored state graph (CheckOptions::graph).
 struct Graph {
   std::vector<std::vector<std::uint8_t>> states;  ///< Encoded, by state id.
@@ -60,8 +69,9 @@ struct CheckOptions {
   /// other than self-loops. For drawing small spaces; it costs memory per state.
   Graph* graph = nullptr;
   /// Partial-order reduction, for a model that offers it (HasReduction) and properties it
-  /// can keep (`reduction_applies`); otherwise ignored, and `Stats::reduced` stays false.
-  bool reduce = false;
+  /// can keep (`reduction_applies`); otherwise ignored, and `Stats::reduced` stays false
+  /// (checker/search_core.hpp, ReductionLayer).
+  Reduction reduce = Reduction::None;
   /// One-thread searches only (checker/checkpoint.hpp): save the search to `checkpoint`
   /// every `checkpoint_seconds` and when a time, memory or interrupt bound stops it; go on
   /// from `resume` instead of from the initial states. `fingerprint` says what is searched

@@ -54,20 +54,16 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   // Termination's edge lists ask it before they double, as the one-thread search's does.
   GrowthBudget edge_budget(mib_to_bytes(options.memory_limit_mb));
 
-  const Property<M>* terminates = nullptr;
-  for (const auto& p : properties)
-    if (p.expectation == Expectation::Terminates) terminates = &p;
-  std::uint32_t reads = 0;
-  for (const auto& p : properties) reads |= p.reads;
-  bool reduce = false;
-  if constexpr (HasReduction<M>) reduce = options.reduce && model.reduction_applies(reads);
-  result.stats.reduced = reduce;
+  const Judge<M> judge(model, properties);
+  const Property<M>* const terminates = judge.terminates();
+  const StateBound state_bound(options.max_states);
+  const ReductionLayer<M> layer(model, options, judge.reads());
 
   struct alignas(64) Worker {  // Its own cache lines: the counters are hot.
     std::vector<std::uint8_t> bytes, current_bytes;
     std::vector<std::pair<StateId, std::uint32_t>> arcs;
     State s;
-    std::vector<Edge> edges;
+    EdgeList edges;  // Asks `edge_budget`, shared.
     std::vector<StateId> ends;
     StateId first_end = no_state;  // The smallest id of a valid end: a shallowest one.
     Candidate<Property<M>> failed;
@@ -76,6 +72,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     StateId error_state = no_state;  ///< The state being expanded when `error` was raised.
   };
   std::vector<Worker> workers(threads);
+  for (Worker& w : workers) w.edges.set_budget(&edge_budget);
 
   // Why the search stopped early: a bound, or a worker's exception; the first one holds.
   std::atomic<Bound> stop{Bound::None};
@@ -84,16 +81,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     stop.compare_exchange_strong(expected, why);
   };
 
-  auto first_failing = [&](const State& candidate, Expectation kind) -> const Property<M>* {
-    for (const auto& p : properties)
-      if (p.expectation == kind && !p.holds(model, candidate)) return &p;
-    return nullptr;
-  };
-  auto full_path = [&](std::vector<std::uint32_t> raw) {
-    return reduce ? full_indices(model, std::move(raw), reads) : raw;
-  };
   auto finish = [&](Verdict verdict) {
-    result.verdict = verdict;
     StateId first_end = no_state;
     for (const Worker& w : workers) {
       first_end = std::min(first_end, w.first_end);
@@ -101,13 +89,11 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       result.stats.expanded += w.expanded;
       result.stats.reduced_expanded += w.reduced_expanded;
     }
-    if (first_end != no_state) result.end_path = full_path(path_to(store, first_end));
-    if (!result.path.empty()) result.path = full_path(std::move(result.path));
     if (!ended_on_exception(result)) result.incomplete_reason = bound_name(stop.load());
-    fill_final_stats(result.stats, store, start);
-    // States past the bound were stored, never examined: they do not count.
-    if (stop.load() == Bound::MaxStates) result.stats.states = options.max_states;
-    return result;
+    std::optional<std::vector<std::uint32_t>> end;
+    if (first_end != no_state) end = path_to(store, first_end);
+    return finish_search(result, verdict, layer, std::move(end), figures_of(store), state_bound,
+                         start);
   };
   auto violated = [&](const Property<M>& p, StateId id) {
     result.property = p.name;
@@ -116,7 +102,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   };
   // A fresh state `id`: over the state bound, or checked. Returns false to stop.
   auto admit = [&](Worker& me, const State& state, StateId id) {
-    if (options.max_states != 0 && id >= options.max_states) {
+    if (state_bound.passed(std::uint64_t{id} + 1)) {
       stop_for(Bound::MaxStates);
       return false;
     }
@@ -137,7 +123,8 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       const auto [id, fresh] = store.insert(0, me.bytes, Parent{no_state, i});
       if (!fresh) continue;
       if (!admit(me, initial[i], id)) return finish(Verdict::Incomplete);
-      if (const auto* p = first_failing(initial[i], Expectation::Always)) return violated(*p, id);
+      if (const auto* p = judge.first_failing(initial[i], Expectation::Always))
+        return violated(*p, id);
     }
   }
 
@@ -153,31 +140,26 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
       ++me.transitions;
       encode_state(model, next, me.bytes);
-      if (me.bytes == me.current_bytes) return {id, false};  // Time passing changes nothing.
+      if (is_self_loop(me.bytes, me.current_bytes)) return {id, false};
       terminal = false;
       const auto [next_id, fresh] = store.insert(w, me.bytes, Parent{id, code});
       if (!fresh || !admit(me, next, next_id)) return {next_id, fresh};
-      if (const auto* p = first_failing(next, Expectation::Always))
+      if (const auto* p = judge.first_failing(next, Expectation::Always))
         me.failed.offer({depth + 1, id, code, next_id, p});
       return {next_id, fresh};
     };
     auto record = [&](StateId to, std::uint32_t code) {
       if (to == id || terminates == nullptr) return;
-      if (me.edges.size() == me.edges.capacity() &&
-          !edge_budget.allows(2 * std::max<std::size_t>(me.edges.capacity(), 64) * sizeof(Edge))) {
-        stop_for(Bound::MemoryLimit);
-        return;
-      }
-      me.edges.push_back({id, to, code});
+      if (!me.edges.add({id, to, code})) stop_for(Bound::MemoryLimit);
     };
     ++me.expanded;
     // The stubborn set and its proviso, as in `explore`: a successor seen before is one
     // level deeper when its id is from this level on.
-    if (expand_state(model, s, id, reduce, reads, terminal, me.arcs, visit, record, stopped,
+    if (layer.expand(s, id, terminal, me.arcs, visit, record, stopped,
                      [&](StateId to) { return to >= next_first; }))
       ++me.reduced_expanded;
-    if (!stopped() && terminal && !model.is_valid_end(s))
-      if (const auto* p = first_failing(s, Expectation::AtTerminal)) {
+    if (!stopped() && terminal)
+      if (const auto* p = judge.failing_at_terminal(s)) {
         const Parent from = store.parent(id);
         me.failed.offer({depth, from.parent, from.action, id, p});
       }
@@ -256,7 +238,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     std::vector<Edge> edges;
     std::vector<StateId> ends;
     std::size_t total = 0;
-    for (const Worker& me : workers) total += me.edges.size();
+    for (const Worker& me : workers) total += me.edges.edges().size();
     // The merged list is one more copy of them all: asked once, before it is made.
     if (!edge_budget.allows(total * sizeof(Edge))) {
       stop_for(Bound::MemoryLimit);
@@ -264,9 +246,9 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     }
     edges.reserve(total);
     for (Worker& me : workers) {
-      edges.insert(edges.end(), me.edges.begin(), me.edges.end());
+      edges.insert(edges.end(), me.edges.edges().begin(), me.edges.edges().end());
       ends.insert(ends.end(), me.ends.begin(), me.ends.end());
-      me.edges = {};
+      me.edges.edges() = {};
       me.ends = {};
     }
     // The sequential search's order: by source, then by action.

@@ -11,6 +11,7 @@
 
 #include "checker/property.hpp"
 #include "checker/random.hpp"
+#include "checker/search_core.hpp"
 #include "checker/transition_system.hpp"
 
 namespace sortcheck::checker {
@@ -73,25 +74,22 @@ template <TransitionSystem M, class Step, class Observe>
   run.initial = initial.size() > 1 ? static_cast<std::uint32_t>(rng.below(initial.size())) : 0;
   typename M::State s = std::move(initial[run.initial]);
   typename M::State before;
-  auto violated = [&](Expectation when) {
-    for (const auto& p : properties)
-      if (p.expectation == when && !p.holds(m, s)) {
-        run.property = std::string(p.name);
-        run.end = RunEnd::Violated;
-        return true;
-      }
-    return false;
+  const Judge<M> judge(m, properties);
+  auto violated = [&](const Property<M>* p) {
+    if (p == nullptr) return false;
+    run.property = std::string(p->name);
+    run.end = RunEnd::Violated;
+    return true;
   };
   auto at_end = [&] {
-    if (m.is_valid_end(s)) {
+    if (m.is_valid_end(s))
       run.end = RunEnd::Finished;
-      return;
-    }
-    if (!violated(Expectation::AtTerminal)) run.end = RunEnd::Stuck;
+    else if (!violated(judge.failing_at_terminal(s)))
+      run.end = RunEnd::Stuck;
   };
   for (std::uint64_t n = 0;; ++n) {
     observe(s);
-    if (violated(Expectation::Always)) return run;
+    if (violated(judge.first_failing(s, Expectation::Always))) return run;
     if (m.is_valid_end(s)) {
       run.end = RunEnd::Finished;
       return run;

@@ -195,7 +195,7 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
     err << "note: --audit: no reduction ran, nothing to compare\n";
     return;
   }
-  options.reduce = false;
+  options.reduce = checker::Reduction::None;
   options.graph = nullptr;
   options.checkpoint.clear();  // The reduced search's files, not this one's.
   options.resume.clear();
@@ -328,7 +328,7 @@ struct Loaded {
   checker::Graph graph{.max_states = max_graph_states};
   options.progress = req.progress ? stderr : nullptr;
   options.graph = req.graph_file.empty() ? nullptr : &graph;
-  options.reduce = o.reduction.name == "por";
+  options.reduce = o.reduction.name == "por" ? checker::Reduction::Por : checker::Reduction::None;
   o.result = req.explorer ? req.explorer(m, c.properties(), options)
                           : checker::explore(m, c.properties(), options);
   const auto& result = o.result;

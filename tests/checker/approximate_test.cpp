@@ -131,11 +131,11 @@ TEST(ApproximateSearch, ReducesAsTheExactDepthFirstSearchDoes) {
   const std::array props{
       Property<Counters>{"anywhere", "test", Expectation::Always, &counters_anywhere, 0}};
   const auto exact = explore(counters, std::span<const Property<Counters>>(props),
-                             {.order = SearchOrder::Dfs, .reduce = true});
+                             {.order = SearchOrder::Dfs, .reduce = Reduction::Por});
   ASSERT_EQ(exact.verdict, Verdict::Holds);
   ASSERT_LT(exact.stats.states, 6u * 6 * 6);
   const auto r = explore(counters, std::span<const Property<Counters>>(props),
-                         {.reduce = true, .store = StoreKind::HashCompaction});
+                         {.reduce = Reduction::Por, .store = StoreKind::HashCompaction});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
   EXPECT_TRUE(r.stats.reduced);
   EXPECT_EQ(r.stats.states, exact.stats.states);

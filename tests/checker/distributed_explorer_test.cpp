@@ -170,10 +170,10 @@ TEST(DistributedExplorer, ReductionKeepsTheSequentialCounts) {
     const std::array props{Property<Counters>{"ok", "test", Expectation::Always, &never_fails,
                                               /*reads=*/0}};
     const std::span<const Property<Counters>> span(props);
-    const auto seq = explore(counters, span, {.reduce = true});
+    const auto seq = explore(counters, span, {.reduce = Reduction::Por});
     ASSERT_GT(seq.stats.reduced_expanded, 0u);
     for (const unsigned n : rank_counts) {
-      for (const auto& r : run_ranks(n, counters, span, {.reduce = true})) {
+      for (const auto& r : run_ranks(n, counters, span, {.reduce = Reduction::Por})) {
         EXPECT_EQ(r.verdict, Verdict::Holds);
         EXPECT_TRUE(r.stats.reduced);
         EXPECT_EQ(r.stats.states, seq.stats.states) << wrap << " " << n;
@@ -217,7 +217,7 @@ TEST(DistributedExplorer, AModelThatThrowsOnOneRankEndsEveryRankAsAnInternalErro
   for (const unsigned n : rank_counts)
     for (const bool reduce : {false, true})
       for (const auto& r : run_ranks(n, walk, std::span<const Property<testing::FailingWalk>>{},
-                                     {.reduce = reduce})) {
+                                     {.reduce = reduce ? Reduction::Por : Reduction::None})) {
         EXPECT_EQ(r.verdict, Verdict::Incomplete) << n;
         EXPECT_EQ(r.incomplete_reason, internal_error_reason) << n;
         EXPECT_EQ(r.detail, "injected failure") << n;
@@ -234,7 +234,7 @@ TEST(DistributedExplorer, AStubbornSetThatFailsHalfWayEndsEveryRankAsAnInternalE
   for (const unsigned n : rank_counts)
     for (const auto& r :
          run_ranks(n, counters, std::span<const Property<testing::FailingCounters>>{},
-                   {.reduce = true})) {
+                   {.reduce = Reduction::Por})) {
       EXPECT_EQ(r.incomplete_reason, internal_error_reason) << n;
       EXPECT_EQ(r.detail, "injected failure") << n;
     }

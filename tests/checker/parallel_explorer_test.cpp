@@ -83,14 +83,14 @@ TEST(ParallelExplorer, ReductionKeepsTheSequentialCounts) {
                                               /*reads=*/0}};
     const std::span<const Property<Counters>> span(props);
     const auto full = explore(counters, span);
-    const auto seq = explore(counters, span, {.reduce = true});
+    const auto seq = explore(counters, span, {.reduce = Reduction::Por});
     ASSERT_TRUE(seq.stats.reduced);
     ASSERT_GT(seq.stats.reduced_expanded, 0u);
     if (!wrap) {
       ASSERT_LT(seq.stats.states, full.stats.states);
     }
     for (const unsigned t : thread_counts) {
-      const auto r = explore(counters, span, {.reduce = true, .threads = t});
+      const auto r = explore(counters, span, {.reduce = Reduction::Por, .threads = t});
       EXPECT_EQ(r.verdict, Verdict::Holds);
       EXPECT_EQ(r.stats.states, seq.stats.states) << wrap << " " << t;
       EXPECT_EQ(r.stats.transitions, seq.stats.transitions) << wrap << " " << t;

@@ -208,7 +208,7 @@ class Case {
 
   [[nodiscard]] Outcome search(const Search& s) const {
     checker::CheckOptions options = config_.search;
-    options.reduce = s.reduce;
+    options.reduce = s.reduce ? checker::Reduction::Por : checker::Reduction::None;
     options.order = s.order;
     options.threads = s.threads;
     Outcome o;

@@ -50,13 +50,18 @@ TEST(ApproximateAudit, AgreesWithTheExactSearchOnEveryExampleAndSet) {
       const auto m = example_model(c.example, c.semantics, table);
       for (const bool reduce : {false, true}) {
         if (reduce && c.semantics == Semantics::Sync) continue;
-        const auto exact = check(m, "safety,stuck", {.reduce = reduce});
+        const auto exact =
+            check(m, "safety,stuck",
+                  {.reduce = reduce ? checker::Reduction::Por : checker::Reduction::None});
         if (exact.verdict == Verdict::Incomplete) continue;
         for (const auto store : {StoreKind::HashCompaction, StoreKind::Bitstate}) {
           const std::string where = c.example + "/" + std::string(table.name) +
                                     (c.semantics == Semantics::Async ? "/async" : "/sync") +
                                     (reduce ? "/por/" : "/") + checker::store_name(store);
-          const auto r = check(m, "safety,stuck", {.reduce = reduce, .store = store});
+          const auto r =
+              check(m, "safety,stuck",
+                    {.reduce = reduce ? checker::Reduction::Por : checker::Reduction::None,
+                     .store = store});
           ASSERT_TRUE(r.approximation.has_value()) << where;
           if (exact.verdict == Verdict::Holds) {
             EXPECT_EQ(r.verdict, Verdict::Incomplete) << where;
@@ -89,7 +94,7 @@ TEST(ApproximateAudit, CatchesAPlantedBrokenSetBeyondExactAsyncSearchWithin2000M
          .bits = store == StoreKind::Bitstate ? 28u : 0u});
     const auto m = c.build();
     auto options = c.search;
-    options.reduce = true;
+    options.reduce = checker::Reduction::Por;
     const auto r = checker::explore(m, c.properties(), options);
     const std::string where = checker::store_name(store);
     expect_real_counterexample(m, r, where);

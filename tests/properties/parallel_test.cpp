@@ -21,11 +21,14 @@ TEST(Parallel, CompleteSearchesKeepTheSequentialVerdictAndCounts) {
     const auto m = example_model(example, Semantics::Async, *find_strategy("base"));
     for (const bool reduce : {false, true}) {
       const std::string props = "safety,deadlock,stuck,termination";
-      const auto seq = check(m, props, {.reduce = reduce});
+      const auto seq =
+          check(m, props, {.reduce = reduce ? checker::Reduction::Por : checker::Reduction::None});
       ASSERT_NE(seq.verdict, Verdict::Incomplete) << example;
       EXPECT_EQ(seq.stats.reduced, reduce) << example;
       for (const unsigned t : {2u, 4u}) {
-        const auto r = check(m, props, {.reduce = reduce, .threads = t});
+        const auto r = check(
+            m, props,
+            {.reduce = reduce ? checker::Reduction::Por : checker::Reduction::None, .threads = t});
         EXPECT_EQ(r.verdict, seq.verdict) << example << " reduce " << reduce << " threads " << t;
         EXPECT_EQ(r.stats.states, seq.stats.states) << example << " " << reduce << " " << t;
         EXPECT_EQ(r.stats.transitions, seq.stats.transitions) << example << " " << reduce;
@@ -41,7 +44,7 @@ TEST(Parallel, Section4DeadlockIsAShortestCounterexampleThatReplays) {
   // The sequential search's depth is pinned (pinned_counts_test, findings_test): 20 steps.
   const auto m = example_model("paper-section4", Semantics::Async, *find_strategy("base"));
   for (const unsigned t : {2u, 4u}) {
-    const auto r = check(m, "deadlock", {.reduce = true, .threads = t});
+    const auto r = check(m, "deadlock", {.reduce = checker::Reduction::Por, .threads = t});
     ASSERT_EQ(r.verdict, Verdict::Violated) << t;
     EXPECT_EQ(r.property, "deadlock");
     EXPECT_EQ(r.stats.depth, 20u) << t;

@@ -277,7 +277,8 @@ TEST(ReductionAudit, BrokenStrategiesGetTheUnreducedVerdicts) {
         const std::span<const properties::Property> props(sel.properties);
         const auto full = checker::explore(m, props, {.max_states = 20'000});
         if (full.verdict == Verdict::Incomplete) continue;
-        const auto reduced = checker::explore(m, props, {.max_states = 20'000, .reduce = true});
+        const auto reduced =
+            checker::explore(m, props, {.max_states = 20'000, .reduce = checker::Reduction::Por});
         EXPECT_EQ(reduced.verdict, full.verdict) << example << " " << strategy << " " << group;
         ++compared;
       }

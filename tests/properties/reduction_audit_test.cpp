@@ -96,7 +96,7 @@ TEST(ReductionAudit, VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios) {
           ASSERT_FALSE(checker::ended_on_exception(full)) << full.detail;
           if (full.verdict == checker::Verdict::Incomplete) continue;
           auto reduced_options = options;
-          reduced_options.reduce = true;
+          reduced_options.reduce = checker::Reduction::Por;
           const auto reduced = checker::explore(m, props, reduced_options);
           ASSERT_FALSE(checker::ended_on_exception(reduced)) << reduced.detail;
           // A reduced DFS may wander further before its violation than the budget allows.
@@ -171,8 +171,8 @@ TEST(ReductionAudit, PinnedReducedCountsOfThePaperExample) {
                                  std::string(SORTCHECK_EXAMPLES_DIR) + "/paper-section4.toml")),
                              *model::find_strategy("base"), {.semantics = model::Semantics::Async});
   const auto sel = properties::select("safety,deadlock,stuck");
-  const auto r =
-      checker::explore(m, std::span<const properties::Property>(sel.properties), {.reduce = true});
+  const auto r = checker::explore(m, std::span<const properties::Property>(sel.properties),
+                                  {.reduce = checker::Reduction::Por});
   EXPECT_EQ(r.verdict, checker::Verdict::Violated);
   EXPECT_EQ(r.property, "deadlock");
   std::printf("paper-section4 async reduced: %llu states, %llu transitions\n",
