@@ -146,7 +146,8 @@ struct Loaded {
 [[nodiscard]] std::string label_of(const Case& c, const CheckResult& r) {
   std::string label = sortcheck::checker::verdict_name(r.verdict);
   if (r.verdict == Verdict::Violated) label += ": " + r.property;
-  if (r.verdict == Verdict::Incomplete) label = "bounded (" + r.incomplete_reason + ")";
+  if (r.verdict == Verdict::Incomplete)
+    label = std::string("bounded (") + sortcheck::checker::stop_name(r.stop) + ")";
   if (c.max_states != 0) label += " max_states=" + std::to_string(c.max_states);
   return label;
 }

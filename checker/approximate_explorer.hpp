@@ -97,19 +97,19 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     return true;
   };
   const auto stopped = [&] {
-    if (failed != nullptr || !result.incomplete_reason.empty()) return true;
+    if (failed != nullptr || result.stop != Stop::None) return true;
     if constexpr (requires { visited.full(); }) {
       if (visited.full()) {
-        result.incomplete_reason = "memory-limit";  // The table cannot grow within it.
+        result.stop = Stop::MemoryLimit;  // The table cannot grow within it.
         return true;
       }
     }
     if (state_bound.passed(result.stats.states + 1)) {  // One more would pass it.
-      result.incomplete_reason = "max-states";
+      result.stop = Stop::MaxStates;
       return true;
     }
     if (shared != nullptr && shared->stop.load(std::memory_order_relaxed)) {
-      result.incomplete_reason = "stopped";  // Another worker's violation or bound.
+      result.stop = Stop::Stopped;  // Another worker's violation or bound.
       return true;
     }
     return false;
@@ -141,7 +141,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
       progress.maybe_print(now, result.stats.states, static_cast<std::uint32_t>(height),
                            stack[height - 1].children.size() - stack[height - 1].next);
       if (const Bound b = bounds.passed(now); b != Bound::None) {
-        result.incomplete_reason = bound_name(b);
+        result.stop = stop_of(b);
         break;
       }
       DfsFrame& top = stack[height - 1];
@@ -187,7 +187,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
   } catch (...) {
     record_exception(result);
     stop_all();
-    if (result.incomplete_reason != internal_error_reason) return;
+    if (result.stop != Stop::InternalError) return;
     try {
       result.path = path_with(std::nullopt);
     } catch (...) {
@@ -199,14 +199,13 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
     result.verdict = Verdict::Violated;
     result.property = failed->name;
     result.path = std::move(failed_path);
-    result.incomplete_reason.clear();
+    result.stop = Stop::None;
     stop_all();
     return;
   }
   result.verdict = Verdict::Incomplete;
-  if (result.incomplete_reason.empty()) result.incomplete_reason = "approximate";
-  if (result.incomplete_reason != "approximate" && result.incomplete_reason != "stopped")
-    stop_all();
+  if (result.stop == Stop::None) result.stop = Stop::Approximate;
+  if (result.stop != Stop::Approximate && result.stop != Stop::Stopped) stop_all();
 }
 
 /// Adds one run's counts to a swarm's: states and transitions summed, the deepest depth.
@@ -258,7 +257,7 @@ template <StorableSystem M>
       std::uint64_t found_seed = 0, runs = 0;
       Stats stats;  ///< Summed over its runs.
       double expected_omitted = 0, fill = 0;
-      std::string bound;
+      Stop bound = Stop::None;  ///< The bound that ended its last run, if one did.
     };
     std::vector<Worker> done(workers);
     // A worker's exception (the model's, bad_alloc) ends its run through record_exception()
@@ -282,8 +281,8 @@ template <StorableSystem M>
             me.found_seed = seed;
             return;
           }
-          if (run.incomplete_reason != "approximate") {
-            me.bound = run.incomplete_reason;
+          if (run.stop != Stop::Approximate) {
+            me.bound = run.stop;
             return;
           }
         }
@@ -318,21 +317,21 @@ template <StorableSystem M>
       if (w.found.verdict == Verdict::Violated &&
           (winner == nullptr || w.found_seed < winner->found_seed))
         winner = &w;
-      if (result.incomplete_reason.empty() && !w.bound.empty() && w.bound != "stopped")
-        result.incomplete_reason = w.bound;
+      if (result.stop == Stop::None && w.bound != Stop::None && w.bound != Stop::Stopped)
+        result.stop = w.bound;
     }
     if (error != nullptr) {  // A defect or no memory: reported before any verdict.
-      result.incomplete_reason = error->found.incomplete_reason;
+      result.stop = error->found.stop;
       result.detail = error->found.detail;
       result.path = error->found.path;
     } else if (winner != nullptr) {
       result.verdict = Verdict::Violated;
       result.property = winner->found.property;
       result.path = winner->found.path;
-      result.incomplete_reason.clear();
+      result.stop = Stop::None;
     }
-    if (result.verdict == Verdict::Incomplete && result.incomplete_reason.empty())
-      result.incomplete_reason = "approximate";
+    if (result.verdict == Verdict::Incomplete && result.stop == Stop::None)
+      result.stop = Stop::Approximate;
     a.swarm = workers;
     a.covered_states = coverage->estimated_states();
     result.stats.threads = workers;

@@ -48,6 +48,18 @@ enum class Bound { None, MaxStates, TimeLimit, MemoryLimit, Interrupted };
   return "";
 }
 
+/// The search's end a bound gives (Stop::None for Bound::None).
+[[nodiscard]] constexpr Stop stop_of(Bound b) {
+  switch (b) {
+    case Bound::None: return Stop::None;
+    case Bound::MaxStates: return Stop::MaxStates;
+    case Bound::TimeLimit: return Stop::TimeLimit;
+    case Bound::MemoryLimit: return Stop::MemoryLimit;
+    case Bound::Interrupted: return Stop::Interrupted;
+  }
+  return Stop::None;
+}
+
 /// When `options` bound the run: the time limit counts from `options.time_origin`, else
 /// from `start`; memory is the whole process's resident set, and what a visited set's
 /// index doubling would add to it (growth_budget()).

@@ -278,7 +278,7 @@ template <StorableSystem M>
     return path;
   };
   auto finish = [&](Verdict verdict) {
-    if (!ended_on_exception(result)) result.incomplete_reason = bound_name(bound);
+    if (!ended_on_exception(result)) result.stop = stop_of(bound);
     std::optional<std::vector<std::uint32_t>> end_path;
     if (const auto [best, at] = distributed::best_of(net, end); at != no_rank)
       end_path = path_to(at, best.local);
@@ -308,15 +308,15 @@ template <StorableSystem M>
         record_exception(mine);
       }
     }
-    const std::string text = mine.incomplete_reason + '\n' + mine.detail;
+    // The end as a byte (InternalError or OutOfMemory), then the message.
+    const std::string text = static_cast<char>(mine.stop) + mine.detail;
     const Outbox all =
         net.gather_all(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
     const std::string theirs(all[at].begin(), all[at].end());
-    const auto cut = theirs.find('\n');
-    record_exception_text(result, theirs.substr(0, cut), theirs.substr(cut + 1));
+    record_exception_text(result, static_cast<Stop>(theirs.at(0)), theirs.substr(1));
     std::array<std::uint64_t, 1> state{error_state};
     net.broadcast(at, state);
-    if (result.incomplete_reason == internal_error_reason && state[0] != no_state)
+    if (result.stop == Stop::InternalError && state[0] != no_state)
       result.path = path_to(at, static_cast<std::uint32_t>(state[0]));
     return true;
   };

@@ -244,7 +244,7 @@ template <class Store>
         return bound != Bound::None;
       });
   if (outcome.out_of_memory || outcome.stopped) {
-    result.incomplete_reason = outcome.stopped ? bound_name(bound) : "memory-limit";
+    result.stop = outcome.stopped ? stop_of(bound) : Stop::MemoryLimit;
     return Verdict::Incomplete;
   }
   if (outcome.violation) {
@@ -320,15 +320,14 @@ template <StorableSystem M>
   // Returns true when a bound stops the search.
   auto over_max_states = [&] {
     if (!state_bound.passed(store.size())) return false;
-    result.incomplete_reason = bound_name(Bound::MaxStates);
+    result.stop = stop_of(Bound::MaxStates);
     return true;
   };
   auto out_of_bounds = [&](std::uint32_t depth) {
     const auto now = detail::Clock::now();  // Every expansion: one can be slow at scale.
     progress.maybe_print(now, store.size(), depth, frontier.size());
-    if (const Bound b = bounds.passed(now); b != Bound::None)
-      result.incomplete_reason = bound_name(b);
-    return !result.incomplete_reason.empty();
+    if (const Bound b = bounds.passed(now); b != Bound::None) result.stop = stop_of(b);
+    return result.stop != Stop::None;
   };
 
   std::uint32_t expanding_depth = 0;
@@ -524,7 +523,7 @@ template <StorableSystem M>
         frontier.push(next_id, depth + 1);
         return {next_id, fresh};
       };
-      auto stopped = [&] { return failed != nullptr || !result.incomplete_reason.empty(); };
+      auto stopped = [&] { return failed != nullptr || result.stop != Stop::None; };
       auto record = [&](StateId from, StateId to, std::uint32_t code) {
         if (to == from || !keep_edges) return;
         // A drawing past its size is not drawn: unless termination needs them, edges go.
@@ -534,8 +533,7 @@ template <StorableSystem M>
           edges = {};
           return;
         }
-        if (!edge_list.add({from, to, code}))
-          result.incomplete_reason = bound_name(Bound::MemoryLimit);
+        if (!edge_list.add({from, to, code})) result.stop = stop_of(Bound::MemoryLimit);
       };
       ++result.stats.expanded;
       const bool kept = layer.expand(
@@ -547,13 +545,12 @@ template <StorableSystem M>
         result.stats.depth = std::max(result.stats.depth, depth + 1);
         return violated(*failed, failed_id);
       }
-      if (!result.incomplete_reason.empty()) return finish(Verdict::Incomplete);
+      if (result.stop != Stop::None) return finish(Verdict::Incomplete);
       if (terminal)
         if (const auto* p = judge.failing_at_terminal(s)) return violated(*p, id);
     } catch (...) {  // The model failed on state `id`: the trace leads to it.
       record_exception(result);
-      if (result.incomplete_reason == internal_error_reason)
-        result.path = detail::path_to(store, id);
+      if (result.stop == Stop::InternalError) result.path = detail::path_to(store, id);
       return finish(Verdict::Incomplete);
     }
   }

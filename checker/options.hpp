@@ -95,6 +95,42 @@ struct CheckOptions {
 
 enum class Verdict { Holds, Violated, Incomplete };
 
+/// Why a search ended before a verdict (CheckResult::stop): a bound (checker/bounds.hpp's
+/// Bound, by the same names), or one of the ends only some searches have.
+enum class Stop {
+  None,
+  MaxStates,
+  TimeLimit,
+  MemoryLimit,
+  Interrupted,
+  /// An approximate search ran out of states to search: it never says holds.
+  Approximate,
+  /// A swarm worker's run, ended by another worker's violation or bound.
+  Stopped,
+  /// An exception inside the search (the model's, a strategy's, the reduction's): a defect
+  /// of sortcheck, never the user's bad input and never a verdict. The message is `detail`.
+  InternalError,
+  /// std::bad_alloc inside the search: the machine's memory ran out (`--memory-limit`, when
+  /// given, is MemoryLimit).
+  OutOfMemory,
+};
+
+/// As the summary's `bound:` names it ("" for None).
+[[nodiscard]] constexpr const char* stop_name(Stop s) {
+  switch (s) {
+    case Stop::None: return "";
+    case Stop::MaxStates: return "max-states";
+    case Stop::TimeLimit: return "time-limit";
+    case Stop::MemoryLimit: return "memory-limit";
+    case Stop::Interrupted: return "interrupted";
+    case Stop::Approximate: return "approximate";
+    case Stop::Stopped: return "stopped";
+    case Stop::InternalError: return "internal-error";
+    case Stop::OutOfMemory: return "memory";
+  }
+  return "";
+}
+
 [[nodiscard]] constexpr const char* verdict_name(Verdict v) {
   switch (v) {
     case Verdict::Holds: return "holds";
@@ -145,9 +181,7 @@ struct Approximation {
 struct CheckResult {
   Verdict verdict = Verdict::Holds;
   std::string property;           ///< The violated property's name, if any.
-  /// Why the search stopped before a verdict: a bound's name (bound_name()), or
-  /// `internal_error_reason` / `out_of_memory_reason` (record_exception()).
-  std::string incomplete_reason;
+  Stop stop = Stop::None;         ///< Why the search stopped before a verdict, if it did.
   std::vector<std::uint32_t> path;
   /// The path, in the same form, to the first valid end found (with BFS a shortest run
   /// that finishes); empty if none was found.
@@ -163,22 +197,13 @@ struct CheckResult {
   std::optional<Approximation> approximation;
 };
 
-/// An exception raised inside a search (by the model, a strategy or the reduction) is a
-/// defect of sortcheck: never the user's bad input and never a verdict. The search ends
-/// `Incomplete` for this reason, the exception's message in `detail`.
-inline constexpr std::string_view internal_error_reason = "internal-error";
-/// std::bad_alloc inside a search: the machine's memory ran out (`--memory-limit`, when
-/// given, is the bound `memory-limit`).
-inline constexpr std::string_view out_of_memory_reason = "memory";
-
-/// Ends `result` on an exception recorded as `reason` and `detail` (here, or by another
-/// rank of the distributed search).
-inline void record_exception_text(CheckResult& result, std::string_view reason,
-                                  std::string detail) {
+/// Ends `result` on an exception recorded as `stop` (InternalError or OutOfMemory) and
+/// `detail` (here, or by another rank of the distributed search).
+inline void record_exception_text(CheckResult& result, Stop stop, std::string detail) {
   result.verdict = Verdict::Incomplete;
   result.property.clear();
   result.path.clear();
-  result.incomplete_reason = reason;
+  result.stop = stop;
   result.detail = std::move(detail);
 }
 
@@ -188,19 +213,18 @@ inline void record_exception(CheckResult& result) {
   try {
     throw;
   } catch (const std::bad_alloc&) {
-    record_exception_text(result, out_of_memory_reason,
+    record_exception_text(result, Stop::OutOfMemory,
                           "out of memory (std::bad_alloc) during the search");
   } catch (const std::exception& e) {
-    record_exception_text(result, internal_error_reason, e.what());
+    record_exception_text(result, Stop::InternalError, e.what());
   } catch (...) {
-    record_exception_text(result, internal_error_reason, "an exception of unknown type");
+    record_exception_text(result, Stop::InternalError, "an exception of unknown type");
   }
 }
 
 /// Whether `result` ended on an exception (record_exception()).
 [[nodiscard]] inline bool ended_on_exception(const CheckResult& result) {
-  return result.incomplete_reason == internal_error_reason ||
-         result.incomplete_reason == out_of_memory_reason;
+  return result.stop == Stop::InternalError || result.stop == Stop::OutOfMemory;
 }
 
 }  // namespace sortcheck::checker

@@ -89,7 +89,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       result.stats.expanded += w.expanded;
       result.stats.reduced_expanded += w.reduced_expanded;
     }
-    if (!ended_on_exception(result)) result.incomplete_reason = bound_name(stop.load());
+    if (!ended_on_exception(result)) result.stop = stop_of(stop.load());
     std::optional<std::vector<std::uint32_t>> end;
     if (first_end != no_state) end = path_to(store, first_end);
     return finish_search(result, verdict, layer, std::move(end), figures_of(store), state_bound,
@@ -219,7 +219,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
         } catch (...) {
           record_exception(result);
         }
-        if (result.incomplete_reason == internal_error_reason && me.error_state != no_state)
+        if (result.stop == Stop::InternalError && me.error_state != no_state)
           result.path = path_to(store, me.error_state);
         return finish(Verdict::Incomplete);
       }

@@ -27,14 +27,15 @@ Report check(const Check& c) {
                                                    .store = c.store,
                                                    .bits = c.bits,
                                                    .swarm = c.swarm,
-                                                   .seed = c.seed});
+                                                   .seed = c.seed,
+                                                   .reduce = c.reduce});
   const model::ObjectSortingModel m = run.build();
-  // No reduction: the verdict is the plain search's.
   const auto result = checker::explore(m, run.properties(), run.search);
   Report r{.verdict = result.verdict,
            .property = result.property,
            .states = result.stats.states,
            .transitions = result.stats.transitions,
+           .reduction = run.search.reduce,
            .approximation = result.approximation};
   const bool violated = result.verdict == Verdict::Violated;
   if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
@@ -55,7 +56,7 @@ Report check(const Check& c) {
                   checker::verdict_name(result.verdict),
                   result.property.empty() ? "" : " (" + result.property + ")", result.stats.states);
   if (result.verdict == Verdict::Incomplete)
-    r.summary += fmt::format(", stopped by {}", result.incomplete_reason);
+    r.summary += fmt::format(", stopped by {}", checker::stop_name(result.stop));
   return r;
 }
 

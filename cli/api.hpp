@@ -41,6 +41,9 @@ struct Check {
   unsigned bits = 0;
   unsigned swarm = 0;
   std::uint64_t seed = 1;
+  /// As `--reduce`; unset, the command line's default: partial-order reduction wherever it
+  /// preserves every selected property (async), else none.
+  std::optional<checker::Reduction> reduce;
 };
 
 /// What it found.
@@ -48,6 +51,7 @@ struct Report {
   Verdict verdict = Verdict::Holds;
   std::string property;  ///< The violated property, if any.
   std::uint64_t states = 0, transitions = 0;
+  checker::Reduction reduction = checker::Reduction::None;  ///< The reduction that ran.
   /// The counterexample, else a shortest finishing run (if one was found).
   std::optional<checker::Path<model::ObjectSortingModel>> run;
   std::string trace;    ///< The readable trace of `run` (cli.md), "" if there is none.
@@ -59,9 +63,10 @@ struct Report {
 /// Loads a scenario file (cli.md "Scenario files"). Throws config::ScenarioError.
 [[nodiscard]] model::Scenario load_scenario(const std::string& path);
 
-/// Explores every reachable state (no reduction: the verdict is the plain search's).
-/// Throws config::ConfigError for settings that cannot be used (an unknown property, a
-/// latency under async), std::invalid_argument for a scenario the model refuses.
+/// Explores every reachable state (of the reduced space where `reduce` runs: the same
+/// verdicts, docs/reduction.md) and replays the reported run. Throws config::ConfigError for
+/// settings that cannot be used (an unknown property, a latency under async), std::invalid_argument
+/// for a scenario the model refuses.
 [[nodiscard]] Report check(const Check& c);
 
 }  // namespace sortcheck

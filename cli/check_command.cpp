@@ -10,6 +10,13 @@
 
 namespace sortcheck::cli {
 
+const std::map<std::string, checker::Reduction>& reduction_names() {
+  static const std::map<std::string, checker::Reduction> names{
+      {checker::reduction_name(checker::Reduction::None), checker::Reduction::None},
+      {checker::reduction_name(checker::Reduction::Por), checker::Reduction::Por}};
+  return names;
+}
+
 CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
   auto* check =
       app.add_subcommand("check", "explore a scenario's reachable states and check properties");
@@ -56,10 +63,10 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
       ->check(CLI::Range(0u, config::max_threads))
       ->capture_default_str();
   check
-      ->add_option("--reduce", req.reduce,
+      ->add_option("--reduce", req.run.reduce,
                    "async only: none, or por (partial-order reduction; the default wherever "
                    "every selected property is preserved)")
-      ->check(CLI::IsMember({"none", "por"}));
+      ->transform(CLI::CheckedTransformer(reduction_names()));
   check->add_flag("--audit", req.audit,
                   "also run the unreduced search and compare verdicts (exit 1 if they differ)");
   check->add_option("--max-states", req.run.max_states, "stop after this many states: incomplete")

@@ -3,6 +3,8 @@
 /// distributed `sortcheck-mpi`, so that both take the same options.
 
 #include <CLI/CLI.hpp>
+#include <map>
+#include <string>
 
 #include "cli/commands.hpp"
 
@@ -14,6 +16,9 @@ inline constexpr const char* exit_status_text =
     "is violated, the trace is printed; 2 bad usage or an invalid file, the message names the "
     "file and line; 3 a bound stopped the search first (incomplete, never holds); 4 an internal "
     "error (an exception inside sortcheck: a defect of ours, reported with its message).";
+
+/// `--reduce`'s values, for CLI11's CheckedTransformer (check and sweep).
+[[nodiscard]] const std::map<std::string, checker::Reduction>& reduction_names();
 
 /// Adds `check` to `app`, its options filling `req`; `--quiet` sets `quiet`.
 CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet);

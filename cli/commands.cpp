@@ -58,8 +58,7 @@ struct Outcome {
   /// Why the reported run was not built ("" if it was, or there is none): a bound passed.
   std::string run_not_built;
   [[nodiscard]] int status() const {
-    if (result.incomplete_reason == checker::internal_error_reason || reduction.audit_failed)
-      return exit_internal;
+    if (result.stop == checker::Stop::InternalError || reduction.audit_failed) return exit_internal;
     if (reduction.audit == "disagrees") return exit_violated;
     switch (result.verdict) {
       case checker::Verdict::Holds: return exit_holds;
@@ -98,7 +97,7 @@ struct Outcome {
     j["audit"] = {{"result", o.reduction.audit}, {"unreduced", o.reduction.audit_detail}};
   if (!r.property.empty()) j["rule"] = r.property;
   if (!r.detail.empty()) j["detail"] = r.detail;
-  if (r.verdict == checker::Verdict::Incomplete) j["bound"] = r.incomplete_reason;
+  if (r.verdict == checker::Verdict::Incomplete) j["bound"] = checker::stop_name(r.stop);
   if (const auto& a = r.approximation) {
     j["approximate"] = true;
     j["store"] = checker::store_name(a->store);
@@ -141,16 +140,17 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
                      r.property.empty() ? "-" : std::string(properties::group_of(r.property)));
   if (!r.property.empty()) out << fmt::format("rule: {}\n", r.property);
   if (!r.detail.empty()) out << fmt::format("detail: {}\n", r.detail);
-  if (r.verdict == checker::Verdict::Incomplete && r.incomplete_reason == "approximate")
+  if (r.verdict == checker::Verdict::Incomplete && r.stop == checker::Stop::Approximate)
     out << "bound: approximate (the search found nothing, but its store may have missed "
            "states: no verdict)\n";
-  else if (r.incomplete_reason == checker::internal_error_reason)
+  else if (r.stop == checker::Stop::InternalError)
     out << "bound: internal-error (an exception inside the search, in `detail`: a defect of "
            "sortcheck, not of the scenario; no verdict)\n";
-  else if (r.incomplete_reason == checker::out_of_memory_reason)
+  else if (r.stop == checker::Stop::OutOfMemory)
     out << "bound: memory (the machine's memory ran out during the search; no verdict)\n";
   else if (r.verdict == checker::Verdict::Incomplete)
-    out << fmt::format("bound: {} (the search stopped before a verdict)\n", r.incomplete_reason);
+    out << fmt::format("bound: {} (the search stopped before a verdict)\n",
+                       checker::stop_name(r.stop));
   if (const auto& a = r.approximation) {
     out << fmt::format("approximate: true\nstore: {}\n", checker::store_name(a->store));
     if (a->store == checker::StoreKind::Bitstate)
@@ -203,7 +203,7 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
   report.audit_detail =
       fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
                   full.property.empty() ? "" : " (" + full.property + ")", full.stats.states);
-  if (full.incomplete_reason == checker::internal_error_reason) {
+  if (full.stop == checker::Stop::InternalError) {
     report.audit_failed = true;
     err << "sortcheck: internal error in the unreduced search of --audit: " << full.detail << "\n";
   }
@@ -287,19 +287,20 @@ struct Loaded {
     options.checkpoint_seconds = req.checkpoint_seconds;
     options.resume = req.resume_file;
     // What is searched, all of it: a checkpoint of anything else is refused.
-    options.fingerprint = nlohmann::json{
-        {"sortcheck", SORTCHECK_VERSION},  // Another build may step the model otherwise.
-        {"scenario", text},
-        {"inbox_capacity", m.world().inbox_capacity()},
-        {"strategy", c.strategy.name},
-        {"semantics", config::semantics_name(c.model.semantics)},
-        {"latency", c.model.latency},
-        {"readings", readings_json(c.model.readings)},
-        {"monitors", c.model.monitors},
-        {"properties", c.selection.groups},
-        {"search", req.run.search},
-        {"reduce",
-         req.reduce}}.dump();
+    options.fingerprint =
+        nlohmann::json{
+            {"sortcheck", SORTCHECK_VERSION},  // Another build may step the model otherwise.
+            {"scenario", text},
+            {"inbox_capacity", m.world().inbox_capacity()},
+            {"strategy", c.strategy.name},
+            {"semantics", config::semantics_name(c.model.semantics)},
+            {"latency", c.model.latency},
+            {"readings", readings_json(c.model.readings)},
+            {"monitors", c.model.monitors},
+            {"properties", c.selection.groups},
+            {"search", req.run.search},
+            {"reduce", checker::reduction_name(c.search.reduce)}}
+            .dump();
   }
   // --graph explores on one thread.
   if (options.threads > 1 && !req.graph_file.empty()) {
@@ -309,26 +310,12 @@ struct Loaded {
     options.threads = 1;
   }
 
-  std::uint32_t reads = 0;
-  for (const auto& p : c.selection.properties) reads |= p.reads;
   Outcome o;
-  if (req.reduce == "por") {
-    if (c.model.semantics != model::Semantics::Async)
-      throw UsageError(
-          "--reduce por applies to --semantics async only: under sync a state has one action "
-          "but for ties and latency choices");
-    if (!m.reduction_applies(reads))
-      throw UsageError(fmt::format(
-          "--reduce por does not preserve {} (timed claims read every step); use --reduce none",
-          fmt::join(c.selection.groups, ",")));
-  }
-  if (req.reduce == "por" || (req.reduce.empty() && m.reduction_applies(reads)))
-    o.reduction.name = "por";
+  o.reduction.name = checker::reduction_name(options.reduce);  // As configure() decided.
 
   checker::Graph graph{.max_states = max_graph_states};
   options.progress = req.progress ? stderr : nullptr;
   options.graph = req.graph_file.empty() ? nullptr : &graph;
-  options.reduce = o.reduction.name == "por" ? checker::Reduction::Por : checker::Reduction::None;
   o.result = req.explorer ? req.explorer(m, c.properties(), options)
                           : checker::explore(m, c.properties(), options);
   const auto& result = o.result;
@@ -338,7 +325,7 @@ struct Loaded {
   // error, the run to the state whose expansion raised it. Executed once with logs; every
   // output below reads it.
   const bool violated = result.verdict == checker::Verdict::Violated;
-  const bool failed_inside = result.incomplete_reason == checker::internal_error_reason;
+  const bool failed_inside = result.stop == checker::Stop::InternalError;
   if (failed_inside)
     err << fmt::format("sortcheck: internal error during the search: {}\n", result.detail);
   const auto& indices = violated || failed_inside ? result.path : result.end_path;

@@ -41,7 +41,6 @@ struct CheckRequest {
   /// bounds. One worker thread by default: on a 2-core machine the parallel search does not
   /// yet pay (docs/cli-extensions.md).
   config::RunSettings run;
-  std::string reduce;  ///< none|por; "" = por where it preserves every selected property.
   bool audit = false;  ///< Also run unreduced and compare verdicts.
   /// Save the search here periodically and when a bound or an interrupt stops it; go on
   /// from `resume_file` (docs/cli-extensions.md "Checkpoints"). One thread.

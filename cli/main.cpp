@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
   sweep->add_option("--latency", sweep_req.latency, "sync only (family latency)")
       ->check(CLI::Range(1, 255));
   sweep
+      ->add_option("--reduce", sweep_req.reduce,
+                   "as check's: none, or por (the default wherever every property is preserved)")
+      ->transform(CLI::CheckedTransformer(cli::reduction_names()));
+  sweep
       ->add_option("--time-limit", sweep_req.time_limit,
                    "seconds per check, 0 = none: a check stopped is incomplete (family time_limit)")
       ->check(CLI::Range(0.0, config::max_time_limit));

@@ -36,6 +36,7 @@ using checker::Verdict;
 struct Cell {
   std::string strategy, property;
   std::size_t reading = 0;  ///< Index into config::Family::readings.
+  checker::Reduction reduction = checker::Reduction::None;  ///< As configure() decided.
   std::uint64_t checked = 0, failing = 0, incomplete = 0;
   std::uint64_t states = 0;
   double seconds = 0;
@@ -220,17 +221,18 @@ class Progress {
         model::Scenario layout = family.layout;
         layout.readings = family.readings[r].readings;
         try {
-          configs.push_back(
-              config::configure(std::move(layout), {.strategy = s,
-                                                    .semantics = family.semantics,
-                                                    .latency = family.latency,
-                                                    .properties = p,
-                                                    .max_states = family.max_states,
-                                                    .time_limit = family.time_limit}));
+          configs.push_back(config::configure(std::move(layout), {.strategy = s,
+                                                                  .semantics = family.semantics,
+                                                                  .latency = family.latency,
+                                                                  .properties = p,
+                                                                  .max_states = family.max_states,
+                                                                  .time_limit = family.time_limit,
+                                                                  .reduce = req.reduce}));
         } catch (const config::ConfigError& e) {
           throw UsageError(
               fmt::format("{}: {}", req.semantics ? "--semantics" : req.family, e.what()));
         }
+        cells.back().reduction = configs.back().search.reduce;
         for (const auto& note : configs.back().notes)
           if (said.insert(note).second) err << "note: " << note << "\n";
       }
@@ -332,6 +334,7 @@ class Progress {
         {{"strategy", c.strategy},
          {"reading", label(c)},
          {"property", c.property},
+         {"reduction", checker::reduction_name(c.reduction)},
          {"result", checker::verdict_name(c.verdict())},
          {"scenarios", c.checked},
          {"failing", c.failing},

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "checker/options.hpp"
+
 namespace sortcheck::cli {
 
 struct SweepRequest {
@@ -22,6 +24,8 @@ struct SweepRequest {
   std::optional<int> latency;
   std::optional<double> time_limit;
   std::optional<std::uint64_t> max_states, sample, seed;
+  /// `--reduce`, as `check` takes it; unset, the same default (config::RunSettings::reduce).
+  std::optional<checker::Reduction> reduce;
 };
 
 /// Exit status as `check`: 0 all hold, 1 some cell violated, 3 some incomplete, 2 bad input.

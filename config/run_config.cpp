@@ -128,6 +128,30 @@ void approximate(const RunSettings& s, RunConfig& c) {
   }
 }
 
+/// The reduction `s` asks for, into `c.search`, decided once: an explicit `por` the
+/// model cannot keep sound is refused; by default, por wherever it is sound.
+void reduction(const RunSettings& s, RunConfig& c) {
+  std::uint32_t reads = 0;
+  for (const auto& p : c.selection.properties) reads |= p.reads;
+  const bool applies = model::ObjectSortingModel::reduction_applies(c.model, reads);
+  if (s.reduce == checker::Reduction::Por && !applies) {
+    if (c.model.semantics != model::Semantics::Async)
+      throw ConfigError(
+          "--reduce por applies to --semantics async only: under sync a state has one action "
+          "but for ties and latency choices");
+    if ((reads & ~model::reduction_safe_reads) != 0)
+      throw ConfigError(fmt::format(
+          "--reduce por does not preserve {} (timed claims read every step); use --reduce none",
+          fmt::join(c.selection.groups, ",")));
+    throw ConfigError(
+        "--reduce por does not cover --monitors or the readings stale-help=expire and "
+        "leave=when-accepted (docs/reduction.md); use --reduce none");
+  }
+  c.search.reduce = s.reduce.value_or(checker::Reduction::Por) == checker::Reduction::Por && applies
+                        ? checker::Reduction::Por
+                        : checker::Reduction::None;
+}
+
 }  // namespace
 
 unsigned thread_count(unsigned requested, const char* option) {
@@ -191,6 +215,7 @@ RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, con
               .memory_limit_mb = s.memory_limit_mb,
               .threads = threads};
   approximate(s, c);
+  reduction(s, c);
   return c;
 }
 

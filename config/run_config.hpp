@@ -6,6 +6,7 @@
 /// everywhere (docs/cli.md).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -55,6 +56,10 @@ struct RunSettings {
   unsigned bits = 0;
   unsigned swarm = 0;
   std::uint64_t seed = 1;
+  /// `--reduce`: unset, partial-order reduction where it preserves every selected property
+  /// (async semantics, no timed claim, the readings its sets cover), else none. Decided by
+  /// configure() into RunConfig::search.reduce, for every command and the C++ API alike.
+  std::optional<checker::Reduction> reduce;
   /// How messages name the approximate search asked for: "--swarm" or "--store NAME".
   [[nodiscard]] std::string approximate_mode() const {
     return swarm > 0 ? "--swarm" : "--store " + store;

@@ -87,6 +87,8 @@ class ObjectSortingModel {
   /// True if a stubborn set can be sound for properties that read `reads` (ReadMask bits):
   /// async semantics, and no bit this model cannot keep invisible.
   [[nodiscard]] bool reduction_applies(std::uint32_t reads) const;
+  /// The same for any model built with `options`: what config::configure() decides by.
+  [[nodiscard]] static bool reduction_applies(const ModelOptions& options, std::uint32_t reads);
   /// Calls `visit` for the successors of a stubborn set of `s` smaller than all enabled
   /// actions, in the order of `reduced_actions(s)`, and returns true; or returns false,
   /// visiting nothing, when no such set is known to be safe here.

@@ -139,13 +139,17 @@ bool partners_within_slots(const StrategyTable& strategies) {
   return true;
 }
 
-bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
+bool ObjectSortingModel::reduction_applies(const ModelOptions& options, std::uint32_t reads) {
   // `stale-help=expire` lets a step read other agents' state (its oracle), and under
   // `leave=when-accepted` the answer to a waiting agent's offer can complete its group:
   // the sets' rules cover neither, so no set is known to be safe.
-  return options_.semantics == Semantics::Async && !options_.monitors &&
-         options_.readings.stale_help == StaleHelp::Keep &&
-         options_.readings.leave == Leave::Immediate && (reads & ~reduction_safe_reads) == 0;
+  return options.semantics == Semantics::Async && !options.monitors &&
+         options.readings.stale_help == StaleHelp::Keep &&
+         options.readings.leave == Leave::Immediate && (reads & ~reduction_safe_reads) == 0;
+}
+
+bool ObjectSortingModel::reduction_applies(std::uint32_t reads) const {
+  return reduction_applies(options_, reads);
 }
 
 /// The successors built while a stubborn set is chosen, by candidate action. Kept on the

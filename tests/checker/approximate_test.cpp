@@ -56,7 +56,7 @@ TEST(ApproximateSearch, AHashTableThatCannotGrowStopsTheSearchAtItsMemoryLimit) 
   const auto r = explore(walk, std::span<const Property<GridWalk>>(props),
                          {.memory_limit_mb = 1, .store = StoreKind::HashCompaction});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "memory-limit");
+  EXPECT_EQ(r.stop, Stop::MemoryLimit);
 }
 
 TEST(BitstateSet, ATooSmallArrayTakesNewStatesForSeenAndEstimatesHowMany) {
@@ -82,7 +82,7 @@ TEST(ApproximateSearch, CoversASmallSpaceAsTheExactSearchDoesButNeverSaysHolds) 
   for (const auto store : stores) {
     const auto r = explore(walk, std::span<const Property<GridWalk>>(props), {.store = store});
     EXPECT_EQ(r.verdict, Verdict::Incomplete);
-    EXPECT_EQ(r.incomplete_reason, "approximate");
+    EXPECT_EQ(r.stop, Stop::Approximate);
     EXPECT_EQ(r.stats.states, exact.stats.states);
     EXPECT_EQ(r.stats.transitions, exact.stats.transitions);
     EXPECT_EQ(r.stats.depth, exact.stats.depth);
@@ -148,7 +148,7 @@ TEST(ApproximateSearch, MaxStatesStopsItAtThatMany) {
   const auto r = explore(walk, std::span<const Property<GridWalk>>(props),
                          {.max_states = 100, .store = StoreKind::HashCompaction});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "max-states");
+  EXPECT_EQ(r.stop, Stop::MaxStates);
   EXPECT_EQ(r.stats.states, 100u);
 }
 
@@ -176,7 +176,7 @@ TEST(Swarm, EndsIncompleteAtItsTimeLimitAndEstimatesTheStatesCovered) {
                           .bitstate_log2_bits = 20,
                           .swarm = 2});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "time-limit");
+  EXPECT_EQ(r.stop, Stop::TimeLimit);
   ASSERT_TRUE(r.approximation.has_value());
   EXPECT_GE(r.approximation->swarm_runs, 2u);
   // Every run covers the whole space; together they cover it once.
@@ -230,7 +230,7 @@ TEST(Swarm, EndsWithinItsTimeLimitWithoutScanningALargeArray) {
                           .store = StoreKind::Bitstate,
                           .bitstate_log2_bits = 32,
                           .swarm = 2});
-  EXPECT_EQ(r.incomplete_reason, "time-limit");
+  EXPECT_EQ(r.stop, Stop::TimeLimit);
   EXPECT_LT(r.stats.seconds, 2.0);  // Room for a loaded machine; the scan took 3.3 s.
   // Fresh pages of so large an array are slow to touch: a run may not cover the space.
   EXPECT_GT(r.approximation->covered_states, 0.0);
@@ -247,7 +247,7 @@ TEST(Swarm, AModelThatThrowsInAWorkerEndsAsAnInternalErrorWithThePathToItsState)
                             .bitstate_log2_bits = 16,
                             .swarm = swarm});
     EXPECT_EQ(r.verdict, Verdict::Incomplete) << swarm;
-    EXPECT_EQ(r.incomplete_reason, internal_error_reason) << swarm;
+    EXPECT_EQ(r.stop, Stop::InternalError) << swarm;
     EXPECT_EQ(r.detail, "injected failure") << swarm;
     ASSERT_TRUE(r.approximation.has_value()) << swarm;
     const auto run = replay_indices(static_cast<const GridWalk&>(walk), r.path);

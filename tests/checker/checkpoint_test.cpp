@@ -51,7 +51,7 @@ TEST(Checkpoint, AStoppedSearchResumedReachesTheUninterruptedVerdictAndCounts) {
                                  {.order = order, .checkpoint = file, .fingerprint = "toy"});
       clear_interrupt();
       ASSERT_EQ(first.verdict, Verdict::Incomplete);
-      ASSERT_EQ(first.incomplete_reason, "interrupted");
+      ASSERT_EQ(first.stop, Stop::Interrupted);
       ASSERT_LT(first.stats.states, whole.stats.states);
       const auto resumed = explore(counters, std::span<const Property<Counters>>(plain),
                                    {.order = order, .resume = file, .fingerprint = "toy"});
@@ -129,7 +129,7 @@ const std::span<const Property<Counters>> small_plain(small_stopping.data() + 1,
   const auto first = explore(small, std::span<const Property<Counters>>(small_stopping),
                              {.order = order, .checkpoint = out.file, .fingerprint = "toy"});
   clear_interrupt();
-  EXPECT_EQ(first.incomplete_reason, "interrupted");
+  EXPECT_EQ(first.stop, Stop::Interrupted);
   return out;
 }
 /// Resumes `file`: its result, or nothing if the checkpoint is refused.
@@ -142,9 +142,9 @@ const std::span<const Property<Counters>> small_plain(small_stopping.data() + 1,
   }
 }
 [[nodiscard]] bool same(const CheckResult& a, const CheckResult& b) {
-  return a.verdict == b.verdict && a.incomplete_reason == b.incomplete_reason &&
-         a.stats.states == b.stats.states && a.stats.transitions == b.stats.transitions &&
-         a.stats.depth == b.stats.depth && a.path == b.path && a.end_path == b.end_path;
+  return a.verdict == b.verdict && a.stop == b.stop && a.stats.states == b.stats.states &&
+         a.stats.transitions == b.stats.transitions && a.stats.depth == b.stats.depth &&
+         a.path == b.path && a.end_path == b.end_path;
 }
 
 TEST(Checkpoint, EverySingleByteChangedIsRefusedOrResumesToTheUninterruptedResult) {
@@ -166,7 +166,7 @@ TEST(Checkpoint, EverySingleByteChangedIsRefusedOrResumesToTheUninterruptedResul
       if (!r) ++refused;
       EXPECT_TRUE(!r || same(*r, c.whole))
           << "byte " << i << " of " << good.size() << ": " << verdict_name(r->verdict) << " "
-          << r->incomplete_reason << " " << r->detail << ", " << r->stats.states << " states";
+          << stop_name(r->stop) << " " << r->detail << ", " << r->stats.states << " states";
     }
     EXPECT_EQ(refused, positions);  // The checksum sees every one.
     std::filesystem::remove(c.file);
@@ -350,7 +350,7 @@ TEST(Checkpoint, AnInconsistentCheckpointIsRefusedBeforeAnyStateIsExpanded) {
       const auto r =
           explore(small, small_plain, {.order = e.order, .resume = edited, .fingerprint = "toy"});
       ADD_FAILURE() << e.what << ": resumed to " << verdict_name(r.verdict) << " "
-                    << r.incomplete_reason << ", " << r.stats.states << " states";
+                    << stop_name(r.stop) << ", " << r.stats.states << " states";
     } catch (const CheckpointError& error) {
       EXPECT_NE(std::string(error.what()).find(e.what), std::string::npos)
           << e.what << ": " << error.what();
@@ -382,7 +382,7 @@ TEST(Checkpoint, ACheckpointThatCannotBeWrittenIsAWarningAndTheSearchGoesOn) {
                             {.checkpoint = file, .fingerprint = "toy"});
   const std::string warning = ::testing::internal::GetCapturedStderr();
   clear_interrupt();
-  EXPECT_EQ(last.incomplete_reason, "interrupted");
+  EXPECT_EQ(last.stop, Stop::Interrupted);
   EXPECT_NE(warning.find("cannot write the checkpoint"), std::string::npos) << warning;
 }
 

@@ -196,7 +196,7 @@ TEST(DistributedExplorer, StateBoundGivesIncompleteOnEveryRank) {
     for (const auto& r :
          run_ranks(n, walk, std::span<const Property<GridWalk>>{}, {.max_states = 500})) {
       EXPECT_EQ(r.verdict, Verdict::Incomplete) << n;
-      EXPECT_EQ(r.incomplete_reason, "max-states") << n;
+      EXPECT_EQ(r.stop, Stop::MaxStates) << n;
       EXPECT_EQ(r.stats.states, 500u) << n;
     }
 }
@@ -206,7 +206,7 @@ TEST(DistributedExplorer, AnInterruptOnOneRankStopsThemAll) {
   request_stop();  // Every rank polls it; the first round's reduction shares it anyway.
   for (const auto& r : run_ranks(3, walk, std::span<const Property<GridWalk>>{})) {
     EXPECT_EQ(r.verdict, Verdict::Incomplete);
-    EXPECT_EQ(r.incomplete_reason, "interrupted");
+    EXPECT_EQ(r.stop, Stop::Interrupted);
   }
   clear_interrupt();
 }
@@ -219,7 +219,7 @@ TEST(DistributedExplorer, AModelThatThrowsOnOneRankEndsEveryRankAsAnInternalErro
       for (const auto& r : run_ranks(n, walk, std::span<const Property<testing::FailingWalk>>{},
                                      {.reduce = reduce ? Reduction::Por : Reduction::None})) {
         EXPECT_EQ(r.verdict, Verdict::Incomplete) << n;
-        EXPECT_EQ(r.incomplete_reason, internal_error_reason) << n;
+        EXPECT_EQ(r.stop, Stop::InternalError) << n;
         EXPECT_EQ(r.detail, "injected failure") << n;
         const auto run = replay_indices(static_cast<const GridWalk&>(walk), r.path);
         ASSERT_TRUE(run.has_value()) << n;
@@ -235,7 +235,7 @@ TEST(DistributedExplorer, AStubbornSetThatFailsHalfWayEndsEveryRankAsAnInternalE
     for (const auto& r :
          run_ranks(n, counters, std::span<const Property<testing::FailingCounters>>{},
                    {.reduce = Reduction::Por})) {
-      EXPECT_EQ(r.incomplete_reason, internal_error_reason) << n;
+      EXPECT_EQ(r.stop, Stop::InternalError) << n;
       EXPECT_EQ(r.detail, "injected failure") << n;
     }
 }

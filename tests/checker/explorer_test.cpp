@@ -85,7 +85,7 @@ TEST(Explorer, MaxStatesGivesIncompleteNeverHolds) {
   const GridWalk walk{.width = 10, .height = 10};
   const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.max_states = 20});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "max-states");
+  EXPECT_EQ(r.stop, Stop::MaxStates);
   // A bound exactly at the state count is not hit.
   const auto exact = explore(walk, std::span<const Property<GridWalk>>{}, {.max_states = 100});
   EXPECT_EQ(exact.verdict, Verdict::Holds);
@@ -106,7 +106,7 @@ TEST(Explorer, AStopRequestedGivesIncompleteInterruptedOnEveryThreadCount) {
   for (const unsigned threads : {1u, 2u}) {
     const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.threads = threads});
     EXPECT_EQ(r.verdict, Verdict::Incomplete) << threads;
-    EXPECT_EQ(r.incomplete_reason, "interrupted") << threads;
+    EXPECT_EQ(r.stop, Stop::Interrupted) << threads;
   }
   clear_interrupt();
   EXPECT_EQ(explore(walk, std::span<const Property<GridWalk>>{}).verdict, Verdict::Holds);
@@ -119,7 +119,7 @@ TEST(Explorer, AModelThatThrowsEndsAsAnInternalErrorWithThePathToItsState) {
       const auto r = explore(walk, std::span<const Property<testing::FailingWalk>>{},
                              {.order = order, .threads = threads});
       EXPECT_EQ(r.verdict, Verdict::Incomplete) << threads;
-      EXPECT_EQ(r.incomplete_reason, internal_error_reason) << threads;
+      EXPECT_EQ(r.stop, Stop::InternalError) << threads;
       EXPECT_EQ(r.detail, "injected failure") << threads;
       const auto run = replay_indices(static_cast<const GridWalk&>(walk), r.path);
       ASSERT_TRUE(run.has_value()) << threads;
@@ -134,7 +134,7 @@ TEST(Explorer, ATimeLimitCountsFromTheOriginGiven) {
       explore(walk, std::span<const Property<GridWalk>>{},
               {.time_limit_seconds = 60, .time_origin = Clock::now() - std::chrono::hours(1)});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "time-limit");
+  EXPECT_EQ(r.stop, Stop::TimeLimit);
 }
 
 TEST(Bounds, AMemoryLimitInMebibytesSaturatesRatherThanWraps) {
@@ -146,14 +146,14 @@ TEST(Explorer, TimeLimitGivesIncomplete) {
   const GridWalk walk{.width = 3000, .height = 3000};
   const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.time_limit_seconds = 0.05});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "time-limit");
+  EXPECT_EQ(r.stop, Stop::TimeLimit);
 }
 
 TEST(Explorer, MemoryLimitGivesIncomplete) {
   const GridWalk walk{.width = 3000, .height = 3000};
   const auto r = explore(walk, std::span<const Property<GridWalk>>{}, {.memory_limit_mb = 1});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "memory-limit");
+  EXPECT_EQ(r.stop, Stop::MemoryLimit);
 }
 
 TEST(Explorer, AMemoryLimitRefusesTheIndexDoublingThatWouldPassIt) {
@@ -168,7 +168,7 @@ TEST(Explorer, AMemoryLimitRefusesTheIndexDoublingThatWouldPassIt) {
   const std::uint64_t limit_mb = (base + before.stats.store_bytes + mib) / mib + 1;
   const auto r = explore(walk, none, {.memory_limit_mb = limit_mb});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
-  EXPECT_EQ(r.incomplete_reason, "memory-limit");
+  EXPECT_EQ(r.stop, Stop::MemoryLimit);
   // 3/4 of 2^20 slots, and the one state whose insertion asked for the doubling: it was not
   // made. (The resident set may pass the limit a little earlier, stopping the search first.)
   EXPECT_LE(r.stats.states, 786'433u);

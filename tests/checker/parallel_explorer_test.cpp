@@ -129,11 +129,11 @@ TEST(ParallelExplorer, BoundsGiveIncomplete) {
   const auto capped =
       explore(walk, std::span<const Property<GridWalk>>{}, {.max_states = 5000, .threads = 2});
   EXPECT_EQ(capped.verdict, Verdict::Incomplete);
-  EXPECT_EQ(capped.incomplete_reason, "max-states");
+  EXPECT_EQ(capped.stop, Stop::MaxStates);
   const auto timed = explore(walk, std::span<const Property<GridWalk>>{},
                              {.time_limit_seconds = 0.05, .threads = 2});
   EXPECT_EQ(timed.verdict, Verdict::Incomplete);
-  EXPECT_EQ(timed.incomplete_reason, "time-limit");
+  EXPECT_EQ(timed.stop, Stop::TimeLimit);
   const GridWalk small{.width = 100, .height = 100};
   const auto exact =
       explore(small, std::span<const Property<GridWalk>>{}, {.max_states = 10'000, .threads = 2});

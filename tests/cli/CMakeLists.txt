@@ -9,6 +9,7 @@ add_executable(cli_tests
   simulate_command_test.cpp
   approximate_command_test.cpp
   output_file_test.cpp
+  reduction_choice_test.cpp
 )
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cli_tests PRIVATE sortcheck_cli GTest::gtest_main)
@@ -18,6 +19,10 @@ target_compile_definitions(cli_tests PRIVATE
   SORTCHECK_TEST_DATA_DIR="${SORTCHECK_TEST_DATA_DIR}"
   SORTCHECK_BINARY="$<TARGET_FILE:sortcheck>")
 add_dependencies(cli_tests sortcheck)
+if(TARGET sortcheck-mpi)  # ReductionChoice compares its summary too.
+  target_compile_definitions(cli_tests PRIVATE SORTCHECK_MPI_BINARY="$<TARGET_FILE:sortcheck-mpi>")
+  add_dependencies(cli_tests sortcheck-mpi)
+endif()
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 # The JSON traces against their schema, with Debian's python3 and python3-jsonschema

@@ -82,7 +82,7 @@ struct Outcome {
   std::ostringstream out;
   out << checker::verdict_name(r.verdict);
   if (!r.property.empty()) out << " " << r.property;
-  if (!r.incomplete_reason.empty()) out << " (" << r.incomplete_reason << ")";
+  if (r.stop != checker::Stop::None) out << " (" << checker::stop_name(r.stop) << ")";
   if (!r.detail.empty()) out << " [" << r.detail << "]";
   out << ", " << r.stats.seconds << " s, " << r.stats.states << " states, " << r.stats.transitions
       << " transitions, depth " << r.stats.depth << ", path " << r.path.size()
@@ -93,8 +93,8 @@ struct Outcome {
 /// An exception raised in the search, caught by it (`record_exception`, spelled out for
 /// trees that predate the constant) or by us.
 [[nodiscard]] bool failed_inside(const Outcome& o) {
-  return !o.exception.empty() || o.result.incomplete_reason == "internal-error" ||
-         o.result.incomplete_reason == "memory";
+  return !o.exception.empty() || o.result.stop == checker::Stop::InternalError ||
+         o.result.stop == checker::Stop::OutOfMemory;
 }
 
 /// A search that ran to its end: holds, or violated termination (judged on the whole graph).

@@ -65,7 +65,7 @@ TEST(ApproximateAudit, AgreesWithTheExactSearchOnEveryExampleAndSet) {
           ASSERT_TRUE(r.approximation.has_value()) << where;
           if (exact.verdict == Verdict::Holds) {
             EXPECT_EQ(r.verdict, Verdict::Incomplete) << where;
-            EXPECT_EQ(r.incomplete_reason, "approximate") << where;
+            EXPECT_EQ(r.stop, checker::Stop::Approximate) << where;
             if (!reduce) {
               EXPECT_EQ(r.stats.states, exact.stats.states) << where;
             }
