@@ -11,3 +11,6 @@ add_executable(checker_tests
 target_include_directories(checker_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(checker_tests PRIVATE sortcheck_checker GTest::gtest_main)
 gtest_discover_tests(checker_tests PROPERTIES LABELS checker)
+sortcheck_test_costs(
+  Explorer.AMemoryLimitRefusesTheIndexDoublingThatWouldPassIt 10
+  Checkpoint.ACheckpointEditedWithItsChecksumMadeAgainNeverCrashesTheSearch 10)

@@ -33,7 +33,7 @@ add_test(NAME HtmlView.RendersEveryStepInChromiumWithoutScriptErrors
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_view_test.py
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
 set_tests_properties(HtmlView.RendersEveryStepInChromiumWithoutScriptErrors PROPERTIES
-  LABELS cli TIMEOUT 600)
+  LABELS cli TIMEOUT 600 COST 10)
 
 # `--graph` output renders with Graphviz (scripts/install-deps.sh installs it): the whole
 # space of a small case, and a counterexample with its neighbours for a large one.
@@ -42,3 +42,7 @@ add_test(NAME GraphFile.RendersWithGraphviz
   COMMAND sh -c "for sem in sync async; do \"$0\" check \"$1/examples/paper-section4.toml\" --semantics $sem --graph \"$2/$sem.dot\" --quiet >/dev/null; [ $? -eq 1 ] || exit 1; \"$3\" -Tsvg \"$2/$sem.dot\" -o \"$2/$sem.svg\" || exit 1; grep -q '<svg' \"$2/$sem.svg\" || exit 1; done; echo '1 passed, 0 failed'"
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} ${SORTCHECK_DOT})
 set_tests_properties(GraphFile.RendersWithGraphviz PROPERTIES LABELS cli)
+sortcheck_test_costs(
+  Checkpoint.ACheckStoppedByItsTimeLimitAndResumedEndsAsAnUninterruptedOne 20
+  SweepCommand.TheFourByTwoFamilyGivesThePinnedMatrix 20
+  CheckCommand.TheTerminationEdgeListKeepsToTheMemoryLimit 10)

@@ -34,3 +34,11 @@ if(TARGET sortcheck-mpi)
       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
 endif()
+# The longest tests of the suite in Release (some 40 s of a core each). CMake 3.25 names a
+# parameterised test with its parameter's comment; the plain name is listed too.
+set(costs "")
+foreach(set base detection priority feasible)
+  set(name AllStrategySets/Differential.SearchesAgreeOnSmallRandomScenarios/${set})
+  list(APPEND costs ${name} 200 "${name}  # GetParam() = \"${set}\"" 200)
+endforeach()
+sortcheck_test_costs(${costs})

@@ -12,3 +12,15 @@ target_link_libraries(properties_tests PRIVATE sortcheck_config GTest::gtest_mai
 target_compile_definitions(properties_tests PRIVATE SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}"
   SORTCHECK_TESTS_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(properties_tests PROPERTIES LABELS properties)
+sortcheck_test_costs(
+  Findings.FeasibleIsStuckUnderAsyncWhenOneHelpArrivesLate 400
+  Findings.PriorityReachesThePaperDeadlockConfigurationUnderAsyncButMovesOn 400
+  Deadlock.PaperSection4DeadlocksUnderBaseInBothSemantics 300
+  ReductionAudit.VerdictsAgreeWithTheUnreducedSearchOnSmallScenarios 300
+  ApproximateAudit.AgreesWithTheExactSearchOnEveryExampleAndSet 200
+  ReductionAudit.BrokenStrategiesGetTheUnreducedVerdicts 130
+  ReductionAudit.PinnedReducedCountsOfThePaperExample 50
+  Parallel.Section4DeadlockIsAShortestCounterexampleThatReplays 40
+  Schemes.PriorityAndFeasibleNeverDeadlockOnTheSection4ExamplesUnderSync 40
+  Parallel.CompleteSearchesKeepTheSequentialVerdictAndCounts 12
+  Theorem2.FeasibleAvoidsDeadlockOnAFeasibleLUnderSyncWhereBaseDoesNot 8)
