@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets with clang in build-fuzz/ (SORTCHECK_FUZZ=ON) and runs them
 # (docs/fuzzing.md).
 #   scripts/fuzz.sh [SECONDS]        each target for SECONDS (default 60), from a scratch copy
-#                                    of its seed corpus in build-fuzz/run/TARGET/
+#                                    of its seed corpus in build-fuzz/run/TARGET/; as many
+#                                    targets at once as there are cores, each on its own
 #   scripts/fuzz.sh --regressions    each reproducer under tests/fuzz/regressions/TARGET/ once
 #                                    (every one must pass)
 # Exits 1 if any target crashes, leaks, hangs or runs out of memory (or any reproducer fails),
@@ -33,33 +34,52 @@ declare -A dict=([scenario]=toml.dict [family]=toml.dict [replay]=replay.dict)
 flags=(-rss_limit_mb=4096 -timeout=25)
 failed=()
 
-for t in "${targets[@]}"; do
-  exe=$dir/tests/fuzz/fuzz_$t
-  if [[ $mode == regressions ]]; then
-    shopt -s nullglob
+if [[ $mode == regressions ]]; then
+  shopt -s nullglob
+  for t in "${targets[@]}"; do
     for f in tests/fuzz/regressions/"$t"/*; do
-      if TMPDIR=$PWD/$dir "$exe" "${flags[@]}" "$f" > "$dir/regression.log" 2>&1; then
+      if TMPDIR=$PWD/$dir "$dir/tests/fuzz/fuzz_$t" "${flags[@]}" "$f" > "$dir/regression.log" 2>&1; then
         echo "fuzz: $f: passes"
       else
         echo "fuzz: $f: FAILS"; grep -E "^(SUMMARY|==[0-9]+==ERROR)|runtime error" "$dir/regression.log" | head -3
         failed+=("$f")
       fi
     done
-    shopt -u nullglob
-    continue
-  fi
-  # A fresh scratch copy: the fuzzer adds to its corpus, never to the tracked one.
-  run=$dir/run/$t
-  rm -rf "$run" && mkdir -p "$run/tmp" && cp -r "tests/fuzz/corpus/$t" "$run/corpus"
-  echo "fuzz: $t for ${seconds}s (log: $run/fuzz.log)"
-  if TMPDIR=$PWD/$run/tmp "$exe" "${flags[@]}" -max_total_time="$seconds" -print_final_stats=1 \
-      -dict="tests/fuzz/${dict[$t]}" -artifact_prefix="$run/" "$run/corpus" > "$run/fuzz.log" 2>&1; then
-    grep -E "^stat::number_of_executed_units|^#[0-9]+.*DONE" "$run/fuzz.log" | tail -2
-  else
-    echo "fuzz: $t FAILED"; grep -E "^(SUMMARY|==[0-9]+==ERROR)|runtime error|^artifact_prefix|Test unit written" "$run/fuzz.log" | head -5
-    failed+=("$t")
-  fi
-done
+  done
+  shopt -u nullglob
+else
+  # libFuzzer runs one process: one target a core at a time, each still with SECONDS of a
+  # whole core (three targets on two cores end in two rounds instead of three).
+  fuzz_one() {
+    local t=$1 run=$dir/run/$1
+    if TMPDIR=$PWD/$run/tmp "$dir/tests/fuzz/fuzz_$t" "${flags[@]}" -max_total_time="$seconds" \
+        -print_final_stats=1 -dict="tests/fuzz/${dict[$t]}" -artifact_prefix="$run/" \
+        "$run/corpus" > "$run/fuzz.log" 2>&1; then
+      echo ok > "$run/status"
+    else
+      echo failed > "$run/status"
+    fi
+  }
+  jobs_max=$(nproc)
+  for t in "${targets[@]}"; do
+    # A fresh scratch copy: the fuzzer adds to its corpus, never to the tracked one.
+    run=$dir/run/$t
+    rm -rf "$run" && mkdir -p "$run/tmp" && cp -r "tests/fuzz/corpus/$t" "$run/corpus"
+    echo "fuzz: $t for ${seconds}s (log: $run/fuzz.log)"
+    while (($(jobs -rp | wc -l) >= jobs_max)); do wait -n || true; done
+    fuzz_one "$t" &
+  done
+  wait
+  for t in "${targets[@]}"; do
+    run=$dir/run/$t
+    if [[ $(cat "$run/status" 2>/dev/null) == ok ]]; then
+      echo "fuzz: $t: $(grep -E "^stat::number_of_executed_units|^#[0-9]+.*DONE" "$run/fuzz.log" | tail -2 | tr '\n' ' ')"
+    else
+      echo "fuzz: $t FAILED"; grep -E "^(SUMMARY|==[0-9]+==ERROR)|runtime error|^artifact_prefix|Test unit written" "$run/fuzz.log" | head -5
+      failed+=("$t")
+    fi
+  done
+fi
 
 if ((${#failed[@]})); then
   echo "fuzz: failed: ${failed[*]}"
