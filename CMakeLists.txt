@@ -23,6 +23,12 @@ endif()
 if(SORTCHECK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # GCC marks an AddressSanitizer build with __SANITIZE_ADDRESS__, which the tests read
+    # (an address-space limit cannot apply under ASan's shadow memory; the Release-only
+    # sweep); clang 14 has only __has_feature(address_sanitizer). libstdc++ reads either.
+    add_compile_definitions(__SANITIZE_ADDRESS__=1)
+  endif()
 endif()
 if(SORTCHECK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
