@@ -40,6 +40,16 @@ class SearchStore {
 
   /// The bytes of state `id`; the state expanded next (its successors are inserted next).
   void read(StateId id, std::vector<std::uint8_t>& out) { store_.read(id, out); }
+  /// `read`, then the state decoded into `s`. The bytes are the store's own, which this
+  /// model encoded: a model's `decode_stored` may skip the checks that bytes from elsewhere
+  /// (a checkpoint, through decode_state) need.
+  void read_state(StateId id, std::vector<std::uint8_t>& bytes, typename M::State& s) {
+    store_.read(id, bytes);
+    if constexpr (requires { model_.decode_stored(std::span<const std::uint8_t>(bytes), s); })
+      model_.decode_stored(bytes, s);
+    else
+      decode_state(model_, bytes, s);
+  }
   [[nodiscard]] Parent parent(StateId id) const { return store_.parent(id); }
   [[nodiscard]] std::size_t size() const { return store_.size(); }
   [[nodiscard]] std::size_t memory_bytes() const { return store_.memory_bytes(); }

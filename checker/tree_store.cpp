@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstring>
 
 #include "checker/hash.hpp"
 
@@ -27,6 +28,10 @@ std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
 TreeStore::TreeStore(std::size_t parts) : leaves_(parts) {
   assert(parts >= 1);
   build(0, parts);
+  for (Node& node : nodes_) {
+    node.left_slot = slot_of(node.left);
+    node.right_slot = slot_of(node.right);
+  }
   ids_.resize(parts + nodes_.size());
   base_ids_.assign(ids_.size(), no_state);
   base_ends_.assign(parts, 0);
@@ -42,7 +47,7 @@ TreeStore::Ref TreeStore::build(std::size_t lo, std::size_t hi) {
   const std::size_t mid = lo + (hi - lo) / 2;
   const Ref left = build(lo, mid);
   const Ref right = build(mid, hi);
-  nodes_.push_back({.left = left, .right = right, .table = {}});
+  nodes_.push_back({.left = left, .right = right, .left_slot = 0, .right_slot = 0, .table = {}});
   return static_cast<Ref>(nodes_.size() - 1);
 }
 
@@ -51,31 +56,36 @@ std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
                                            Parent parent) {
   assert(part_ends.size() == leaves_.size() && part_ends.back() == bytes.size());
   const std::size_t k = leaves_.size();
+  StateId* const ids = ids_.data();
+  const StateId* const base_ids = base_ids_.data();
+  const std::uint8_t* const base = base_bytes_.data();
   std::pair<StateId, bool> found{};
   bool changed = false;  // Some part differs from the base's.
   std::uint32_t begin = 0, base_begin = 0;
   for (std::size_t leaf = 0; leaf < k; ++leaf) {
-    const auto part = bytes.subspan(begin, part_ends[leaf] - begin);
-    const std::uint32_t base_size = base_ends_[leaf] - base_begin;
-    if (base_ids_[leaf] != no_state && part.size() == base_size &&
-        std::equal(part.begin(), part.end(), base_bytes_.begin() + base_begin)) {
-      found = {base_ids_[leaf], false};
+    const std::uint32_t end = part_ends[leaf], base_end = base_ends_[leaf];
+    const std::uint32_t size = end - begin;
+    if (base_ids[leaf] != no_state && size == base_end - base_begin &&
+        (size == 0 || std::memcmp(bytes.data() + begin, base + base_begin, size) == 0)) {
+      found = {base_ids[leaf], false};
     } else {
+      const auto part = bytes.subspan(begin, size);
       found = leaves_[leaf].insert(part, hash_bytes(part));
       changed = true;
     }
-    ids_[leaf] = found.first;
-    begin = part_ends[leaf];
-    base_begin = base_ends_[leaf];
+    ids[leaf] = found.first;
+    begin = end;
+    base_begin = base_end;
   }
   if (!changed) return {base_ids_.back(), false};  // The base itself.
   for (std::size_t n = 0; n < nodes_.size(); ++n) {
-    const StateId left = ids_[slot_of(nodes_[n].left)], right = ids_[slot_of(nodes_[n].right)];
-    if (left == base_ids_[slot_of(nodes_[n].left)] && right == base_ids_[slot_of(nodes_[n].right)])
-      found = {base_ids_[k + n], false};
+    Node& node = nodes_[n];
+    const StateId left = ids[node.left_slot], right = ids[node.right_slot];
+    if (left == base_ids[node.left_slot] && right == base_ids[node.right_slot])
+      found = {base_ids[k + n], false};
     else
-      found = nodes_[n].table.insert(pair_of(left, right));
-    ids_[k + n] = found.first;
+      found = node.table.insert(pair_of(left, right));
+    ids[k + n] = found.first;
   }
   // `found` is the root's: a leaf's when there is one part, else the last node's.
   if (found.second) {

@@ -62,6 +62,7 @@ class TreeStore {
   };
   struct Node {
     Ref left = 0, right = 0;
+    std::size_t left_slot = 0, right_slot = 0;  ///< slot_of(left), slot_of(right).
     PairTable table;
   };
 

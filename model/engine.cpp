@@ -6,6 +6,7 @@
 #include <cassert>
 
 #include "model/names.hpp"
+#include "model/thread_scratch.hpp"
 
 namespace sortcheck::model {
 
@@ -238,7 +239,14 @@ void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
   const bool waiting_finder =
       me.phase == Phase::Waiting && me.object != no_object && world_.finder(me.object) == finder;
   const ObjectId mine = waiting_finder ? me.object : me.own;
-  std::vector<Envelope> valid;
+  // Reused across calls on this thread: an expansion allocates nothing here.
+  ThreadScratch<std::vector<Envelope>> valid_scratch;
+  ThreadScratch<std::vector<Offer>> list_scratch;
+  ThreadScratch<std::vector<bool>> take_scratch;
+  std::vector<Envelope>& valid = *valid_scratch;
+  std::vector<Offer>& list = *list_scratch;
+  std::vector<bool>& take = *take_scratch;
+  valid.clear();
   for (const Envelope& e : offers) {
     if (mine != no_object && e.object == mine)
       valid.push_back(e);
@@ -247,14 +255,14 @@ void Engine::receive_offers(AgentId finder, std::span<const Envelope> offers) {
   }
   if (valid.empty()) return;
   const Cell at = world_.object(mine).at;
-  std::vector<Offer> list;
+  list.clear();
   for (const Envelope& e : valid) list.push_back({e.from, e.pos, distance(e.pos, at), e.waiting});
   const int slots = world_.object(mine).agents - 1 - me.partners;
   const PartnerChoice choice = strategies_.select_partners(view_of(finder), list, slots);
   assert(!choice.allowed.empty());
   const auto& chosen =
       choice.allowed[choice.allowed.size() > 1 ? chooser_.choose(choice.allowed.size()) : 0];
-  std::vector<bool> take(valid.size(), false);
+  take.assign(valid.size(), false);
   for (const std::uint16_t i : chosen) take[i] = true;
   for (std::size_t i = 0; i < valid.size(); ++i) {
     if (take[i])
@@ -299,7 +307,9 @@ bool Engine::offer_help(AgentId a) {
   // A finder that left its object goes back to it before it helps anyone else: there the
   // scheme's rules for a waiting finder decide (docs/model.md "Leaving a group").
   if (me.own != no_object && !is_waiting(me.phase)) return false;
-  std::vector<HelpRequest> requests;
+  ThreadScratch<std::vector<HelpRequest>> requests_scratch;  // Reused across calls.
+  std::vector<HelpRequest>& requests = *requests_scratch;
+  requests.clear();
   for (auto it = first; it != last; ++it) requests.push_back(request_for(a, it->object));
   const HelpChoice choice = strategies_.select_help(view_of(a), requests);
   if (choice.allowed.empty()) return false;  // Declined for now; the requests stay queued.

@@ -178,7 +178,7 @@ void ObjectSortingModel::expand(const State& s, const Action& a, SuccessorVisito
   State& next = *scratch;
   OdometerChooser chooser;
   do {
-    next = s;  // Copy-assignment reuses the scratch state's storage.
+    copy_state(next, s);                           // Reuses the scratch state's storage.
     if (!apply(next, a, chooser, nullptr)) break;  // A no-op step is no action.
     if (!chooser.chose()) {
       visit(a, next);
@@ -407,6 +407,15 @@ ObjectSortingModel::State ObjectSortingModel::decode(std::span<const std::uint8_
 
 void ObjectSortingModel::decode_into(std::span<const std::uint8_t> bytes, State& s) const {
   decode_world_state(world_, bytes, s);
+}
+
+void ObjectSortingModel::decode_stored(std::span<const std::uint8_t> bytes, State& s) const {
+  decode_stored_world_state(world_, bytes, s);
+#ifndef NDEBUG
+  State checked;
+  decode_world_state(world_, bytes, checked);
+  assert(checked == s && "decode_stored differs from the checked decode");
+#endif
 }
 
 }  // namespace sortcheck::model

@@ -107,6 +107,9 @@ class ObjectSortingModel {
                     std::span<std::uint32_t> part_ends) const;
   [[nodiscard]] State decode(std::span<const std::uint8_t> bytes) const;
   void decode_into(std::span<const std::uint8_t> bytes, State& s) const;
+  /// `decode_into` for bytes this model's `encode` wrote (a store's own), without the range
+  /// checks that bytes from elsewhere (a checkpoint) need.
+  void decode_stored(std::span<const std::uint8_t> bytes, State& s) const;
 
   /// `next_state`, recording per agent what happened, for traces.
   [[nodiscard]] State next_state_logged(const State& s, const Action& a, StepLog& log) const;

@@ -28,6 +28,15 @@ namespace {
   return ((s.sub_fin[k * words + k / 64] >> (k % 64)) & 1u) != 0;
 }
 
+/// may_leave's lists, reused across calls on one thread.
+struct LeaveScratch {
+  std::vector<ObjectId> objects;
+  std::vector<AgentId> finders;
+  std::vector<std::vector<ObjectId>> by_finder;  ///< The first finders.size() are in use.
+  std::vector<std::size_t> pick;
+  std::vector<HelpRequest> requests;
+};
+
 /// Messages that may still arrive at agent i, before any of its own actions, over a channel
 /// k -> i that is empty now (a non-empty channel's next message is already in A_i).
 struct Arrivals {
@@ -216,7 +225,9 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
   auto may_leave = [&](AgentId k) {
     if (!when_help(k)) return false;
     const LocalView view = local_view(world_, options_.readings, s, k);
-    std::vector<ObjectId> objects;
+    ThreadScratch<LeaveScratch> scratch;  // Reused across calls: no allocation per agent.
+    auto& [objects, finders, by_finder, pick, requests] = *scratch;
+    objects.clear();
     for (const HeldHelp& h : s.held)
       if (h.agent == k) objects.push_back(h.object);
     for (const Envelope& e : s.in_flight)
@@ -227,26 +238,26 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
         objects.push_back(static_cast<ObjectId>(o));
     std::sort(objects.begin(), objects.end());
     objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
-    // The candidates by finder; a set picks none or one of each finder's.
-    std::vector<AgentId> finders;
-    std::vector<std::vector<ObjectId>> by_finder;
+    // The candidates by finder (by_finder's first finders.size() lists); a set picks none or
+    // one of each finder's.
+    finders.clear();
     for (const ObjectId o : objects) {
       const AgentId j = world_.finder(o);
       const auto at = std::find(finders.begin(), finders.end(), j);
       if (at == finders.end()) {
         finders.push_back(j);
-        by_finder.push_back({o});
+        if (by_finder.size() < finders.size()) by_finder.emplace_back();
+        by_finder[finders.size() - 1].assign(1, o);
       } else {
         by_finder[static_cast<std::size_t>(at - finders.begin())].push_back(o);
       }
     }
     std::uint64_t sets = 1;
-    for (const auto& choices : by_finder) {
-      sets *= choices.size() + 1;
+    for (std::size_t b = 0; b < finders.size(); ++b) {
+      sets *= by_finder[b].size() + 1;
       if (sets > 1024) return true;  // Too many sets to try: assume it may.
     }
-    std::vector<std::size_t> pick(by_finder.size(), 0);  // 0: none; c: choices[c - 1].
-    std::vector<HelpRequest> requests;
+    pick.assign(finders.size(), 0);  // 0: none; c: choices[c - 1].
     for (std::uint64_t set = 1; set < sets; ++set) {
       for (std::size_t b = 0; b < pick.size() && ++pick[b] > by_finder[b].size(); ++b) pick[b] = 0;
       requests.clear();

@@ -31,5 +31,9 @@ struct MalformedState : std::runtime_error {
 /// order of held helps and messages): throws MalformedState on bytes no state encodes to.
 /// The checks are comparisons, cheap enough for the search's store.
 void decode_world_state(const World& world, std::span<const std::uint8_t> bytes, WorldState& s);
+/// decode_world_state for bytes encode_world_state wrote for `world` (a store's own), without
+/// the checks: what it does with any other bytes is undefined.
+void decode_stored_world_state(const World& world, std::span<const std::uint8_t> bytes,
+                               WorldState& s);
 
 }  // namespace sortcheck::model

@@ -2,7 +2,10 @@
 /// The global state: every agent's local state, the objects, and the messages in flight.
 /// A canonical value: ordered containers only, defaulted equality, no clock.
 
+#include <cassert>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "model/geometry.hpp"
@@ -92,5 +95,39 @@ struct WorldState {
   Monitors monitors;
   friend bool operator==(const WorldState&, const WorldState&) = default;
 };
+
+namespace detail {
+/// `to = from` for trivially copyable values: a plain copy when the sizes already agree (a
+/// scratch state reused for the successors of one state mostly has its sizes).
+template <class T>
+void copy_values(std::vector<T>& to, const std::vector<T>& from) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  if (to.size() != from.size())
+    to = from;
+  else if (!from.empty())
+    std::memcpy(to.data(), from.data(), from.size() * sizeof(T));
+}
+}  // namespace detail
+
+/// `to = from`, faster on a `to` whose storage is reused (a successor's scratch state). It
+/// names every field: a field added to WorldState is added here.
+inline void copy_state(WorldState& to, const WorldState& from) {
+  detail::copy_values(to.agents, from.agents);
+  detail::copy_values(to.objects, from.objects);
+  detail::copy_values(to.held, from.held);
+  detail::copy_values(to.in_flight, from.in_flight);
+  detail::copy_values(to.sub_fin, from.sub_fin);
+  to.overflow = from.overflow;
+  to.protocol_error = from.protocol_error;
+  Monitors& m = to.monitors;
+  const Monitors& n = from.monitors;
+  detail::copy_values(m.waited, n.waited);
+  detail::copy_values(m.reached, n.reached);
+  detail::copy_values(m.found_batch, n.found_batch);
+  m.batches = n.batches;
+  detail::copy_values(m.w_size, n.w_size);
+  detail::copy_values(m.w_steady, n.w_steady);
+  assert(to == from);
+}
 
 }  // namespace sortcheck::model
