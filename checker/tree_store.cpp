@@ -15,6 +15,28 @@ namespace {
 [[nodiscard]] std::uint64_t hash_pair(std::uint64_t pair) {
   return mix64(pair + 0x9e3779b97f4a7c15ULL);
 }
+/// Whether the `n` bytes at `a` and `b` are equal; parts are short, so up to 16 bytes are
+/// compared in two (overlapping) words each, without a call.
+[[nodiscard]] bool same_bytes(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
+  const auto word = [](const std::uint8_t* p) {
+    std::uint64_t w;
+    std::memcpy(&w, p, sizeof w);
+    return w;
+  };
+  const auto half = [](const std::uint8_t* p) {
+    std::uint32_t w;
+    std::memcpy(&w, p, sizeof w);
+    return w;
+  };
+  if (n >= 8 && n <= 16) return word(a) == word(b) && word(a + n - 8) == word(b + n - 8);
+  if (n >= 4 && n < 8) return half(a) == half(b) && half(a + n - 4) == half(b + n - 4);
+  if (n < 4) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (a[i] != b[i]) return false;
+    return true;
+  }
+  return std::memcmp(a, b, n) == 0;
+}
 }  // namespace
 
 std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
@@ -66,7 +88,7 @@ std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
     const std::uint32_t end = part_ends[leaf], base_end = base_ends_[leaf];
     const std::uint32_t size = end - begin;
     if (base_ids[leaf] != no_state && size == base_end - base_begin &&
-        (size == 0 || std::memcmp(bytes.data() + begin, base + base_begin, size) == 0)) {
+        same_bytes(bytes.data() + begin, base + base_begin, size)) {
       found = {base_ids[leaf], false};
     } else {
       const auto part = bytes.subspan(begin, size);

@@ -72,8 +72,8 @@ class Reader {
 /// (its local state, the helps it holds, the messages to it, the sub-fin it has seen) and a
 /// last part for the objects and flags. When `ends` is given, `ends[k]` gets the offset from
 /// `p` where part k ends: a store can then keep each part once (docs/model.md "State
-/// encoding"). Returns the end. Fields are read into locals first: a byte store may alias
-/// anything, and would make the compiler load them again.
+/// encoding"). Returns the end. The write pointer and the vectors' bounds are locals: a
+/// byte store may alias anything, and would make the compiler load members again.
 [[nodiscard]] std::uint8_t* write_world_state(const World& world, const WorldState& s,
                                               std::uint8_t* p, std::uint32_t* ends) {
   std::uint8_t* const base = p;
@@ -85,7 +85,7 @@ class Reader {
   const std::uint64_t* sub_fin = s.sub_fin.data();
   const std::size_t agents = s.agents.size();
   for (std::size_t a = 0; a < agents; ++a) {
-    const AgentState g = s.agents[a];
+    const AgentState& g = s.agents[a];
     const bool implied =
         position_implied(g.phase) && g.pos == world.sweep(static_cast<AgentId>(a))[g.sweep];
     p = put(p, static_cast<std::uint64_t>(g.phase) << 1 | (implied ? 1 : 0));
@@ -98,11 +98,12 @@ class Reader {
     p = put(p, g.partners);
     // Rarely set: one flag byte, then only the fields the flags name.
     const bool has_own = g.own != no_object;
-    const bool has_detect = g.waited != 0 || g.heard != 0 || g.best != no_object || g.detect != 0;
+    const bool has_detect =
+        (g.waited | g.heard | static_cast<std::uint16_t>(g.best ^ no_object) | g.detect) != 0;
     const bool has_slack = g.slack != 0;
     const bool has_offered = g.offered != no_object;
-    p = put(p, (has_own ? 1u : 0u) | (has_detect ? 2u : 0u) | (has_slack ? 4u : 0u) |
-                   (has_offered ? 8u : 0u));
+    *p++ = static_cast<std::uint8_t>((has_own ? 1u : 0u) | (has_detect ? 2u : 0u) |
+                                     (has_slack ? 4u : 0u) | (has_offered ? 8u : 0u));
     if (has_own) p = put(p, g.own);
     if (has_slack) p = put(p, g.slack);
     if (has_offered) p = put(p, g.offered);
@@ -121,7 +122,7 @@ class Reader {
     while (flight_end != flight_last && flight_end->to == a) ++flight_end;
     p = put(p, static_cast<std::uint64_t>(flight_end - flight));
     for (; flight != flight_end; ++flight) {
-      const Envelope e = *flight;
+      const Envelope& e = *flight;
       p = put(p, e.from);
       static_assert(message_kind_count <= 16, "the kind takes the low 4 bits");
       p = put(p, static_cast<std::uint64_t>(e.age) << 5 | (e.waiting ? 16u : 0u) |
@@ -132,7 +133,10 @@ class Reader {
         p = put(p, static_cast<std::uint64_t>(e.pos.y));
       }
     }
-    for (std::size_t k = 0; k < words; ++k) p = put(p, sub_fin[a * words + k]);
+    if (words == 1)
+      p = put(p, sub_fin[a]);
+    else
+      for (std::size_t k = 0; k < words; ++k) p = put(p, sub_fin[a * words + k]);
     if (ends != nullptr) ends[a] = static_cast<std::uint32_t>(p - base);
   }
   assert(held == held_last && flight == flight_last);
