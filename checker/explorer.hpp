@@ -499,8 +499,7 @@ template <StorableSystem M>
     }
     result.stats.depth = std::max(result.stats.depth, depth);
     try {
-      store.read(id, current_bytes);
-      decode_state(model, current_bytes, s);
+      store.read_state(id, current_bytes, s);  // The store's own bytes: decoded unchecked.
       bool terminal = true;
       const Property<M>* failed = nullptr;
       StateId failed_id = no_state;
