@@ -124,12 +124,16 @@ agents = 1
       {"check", line.string(), "--time-limit", "1", "--memory-limit", "300", "--json", "--quiet"});
   ASSERT_TRUE(r.exit == 0 || r.exit == 3) << r.err;
   const auto j = last_line_json(r.out);
-  // Whatever the search finished, nothing after it ran past the bound: the summary's
-  // seconds are the whole command's.
+  // Whatever the search finished, nothing after it ran past the bounds: the summary's
+  // seconds are the whole command's. The resident set is polled, so the memory bound may be
+  // passed by what one poll's interval allocates.
   EXPECT_LT(j["seconds"].get<double>(), 1.5) << r.out;
-  EXPECT_LT(j["peak_memory_mb"].get<double>(), 300.0) << r.out;
+  EXPECT_LT(j["peak_memory_mb"].get<double>(), 300.0 * 1.05) << r.out;
   if (r.exit == 0) {
-    EXPECT_EQ(j["run_not_built"], "time-limit") << r.out;
+    // On a fast machine the search ends early and building the run meets the memory bound
+    // before the time limit: either bound, whichever comes first, stops it.
+    EXPECT_TRUE(j["run_not_built"] == "time-limit" || j["run_not_built"] == "memory-limit")
+        << r.out;
   }
 }
 
