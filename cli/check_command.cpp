@@ -39,8 +39,9 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
       ->capture_default_str();
   check
       ->add_option("--detection", req.run.detection,
-                   "--strategy detection only: timeout (2(N-1)MTT) or probe (is-blocked)")
-      ->check(CLI::IsMember({"timeout", "probe"}))
+                   "--strategy detection only: timeout (2(N-1)MTT), probe (is-blocked) or "
+                   "ideal (an oracle, async only; 'sortcheck variants')")
+      ->check(CLI::IsMember({"timeout", "probe", "ideal"}))
       ->capture_default_str();
   check
       ->add_option("--variant", req.run.variants,

@@ -55,7 +55,7 @@ struct Illegal : std::runtime_error {
   const auto kind = field(j, "kind", json::value_t::string, where).get<std::string>();
   bool known = false;
   for (const auto k : {model::ActionKind::Tick, model::ActionKind::Deliver, model::ActionKind::Step,
-                       model::ActionKind::Carry})
+                       model::ActionKind::Carry, model::ActionKind::Receive})
     if (model::kind_name(k) == kind) {
       a.kind = k;
       known = true;

@@ -164,7 +164,8 @@ std::string messages_text(const model::MessageTally& counts) {
 }
 
 std::string_view detection_name(model::DetectionMode mode) {
-  return mode == model::DetectionMode::Probe ? "probe" : "timeout";
+  constexpr std::string_view names[] = {"timeout", "probe", "ideal"};
+  return names[static_cast<int>(mode)];
 }
 
 std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHeader& header) {

@@ -70,7 +70,7 @@ inline constexpr int trace_version = 2;
 /// Every variant's value, as a JSON object (the summary's and the trace's `readings`).
 [[nodiscard]] nlohmann::json readings_json(const model::Readings& r);
 
-/// "timeout" or "probe".
+/// "timeout", "probe" or "ideal".
 [[nodiscard]] std::string_view detection_name(model::DetectionMode mode);
 
 /// For a state in the paper's deadlock configuration: whether it is permanent (stuck) or

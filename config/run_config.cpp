@@ -39,9 +39,11 @@ namespace {
                                           const model::StrategyTable& strategy,
                                           std::vector<std::string>& notes) {
   model::Readings r = file;
-  if (s.detection != "timeout" && s.detection != "probe")
-    throw ConfigError(fmt::format("unknown detection '{}' (expected timeout|probe)", s.detection));
-  if (s.detection != "timeout") (void)model::set_variant(r, "detection", s.detection);
+  if (s.detection != "timeout") {
+    if (const std::string error = model::set_variant(r, "detection", s.detection); !error.empty())
+      throw ConfigError(
+          fmt::format("unknown detection '{}' (expected timeout|probe|ideal)", s.detection));
+  }
   for (const std::string& kv : s.variants) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)

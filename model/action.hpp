@@ -14,17 +14,19 @@ enum class ActionKind : std::uint8_t {
   Deliver,  ///< async: the oldest message from `peer` to `agent` is delivered and handled.
   Step,     ///< async: agent `agent` takes one step of its own activity.
   Carry,    ///< async: the group carrying object `agent` moves it one cell.
+  /// async, `delivery=inbox`: every message waiting for `agent` is delivered and handled.
+  Receive,
 };
 
 [[nodiscard]] constexpr std::string_view kind_name(ActionKind k) {
-  constexpr std::string_view names[] = {"tick", "deliver", "step", "carry"};
+  constexpr std::string_view names[] = {"tick", "deliver", "step", "carry", "receive"};
   return names[static_cast<int>(k)];
 }
 
 struct Action {
   ActionKind kind = ActionKind::Tick;
   std::uint16_t agent = 0;  ///< Receiver, stepping agent, or carried object.
-  std::uint16_t peer = 0;   ///< Sender, for Deliver.
+  std::uint16_t peer = 0;   ///< Sender, for Deliver (0 otherwise).
   std::vector<std::uint16_t> choices;
   friend bool operator==(const Action&, const Action&) = default;
 };

@@ -599,6 +599,7 @@ bool Engine::step(AgentId a) {
     case Phase::IReturning: enter(a, Phase::Idle); return true;  // Stays put.
     case Phase::Waiting:
     case Phase::IWaiting: {
+      if (detection_off_) return false;
       const bool counted = count_waiting(a);
       const bool detected = strategies_.handling == DeadlockHandling::Detection && wait(a);
       return counted || detected;

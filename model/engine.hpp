@@ -38,6 +38,11 @@ class Engine {
                                      const Readings& readings, const WorldState& s, AgentId a);
   /// Motion module: the complete group carrying object `o` moves it one cell.
   bool carry(ObjectId o);
+  /// `detection=ideal`'s oracle: no message is in flight, no group moves, and no agent's
+  /// step would act but by declaring a deadlock (or counting Theorem 1's clock).
+  [[nodiscard]] static bool only_detection_can_act(const World& world,
+                                                   const StrategyTable& strategies,
+                                                   const Readings& readings, const WorldState& s);
 
   /// Messages sent from now on wait in an outbox until `flush_outbox`, if `buffer` is set.
   void buffer_sends(bool buffer) { buffer_ = buffer; }
@@ -122,6 +127,7 @@ class Engine {
   StepLog* log_;
   const Readings& readings_;
   bool buffer_ = false;
+  bool detection_off_ = false;  ///< The oracle's probes: steps without detection's own part.
   MessageTally* tally_ = nullptr;
   std::vector<Envelope> outbox_;
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.

@@ -9,8 +9,19 @@
 
 #include "model/engine.hpp"
 #include "model/names.hpp"
+#include "model/thread_scratch.hpp"
 
 namespace sortcheck::model {
+
+namespace {
+
+/// Resolves every choice inside an action by its first option.
+class FirstChoice final : public Chooser {
+ public:
+  std::size_t choose(std::size_t) override { return 0; }
+};
+
+}  // namespace
 
 // ---- leaving a group (Lin & Hsu §4.1-§4.3) ---------------------------------------------
 
@@ -52,9 +63,34 @@ void Engine::clear_detection(AgentId a) {
   me.detect = 0;
 }
 
+bool Engine::only_detection_can_act(const World& world, const StrategyTable& strategies,
+                                    const Readings& readings, const WorldState& s) {
+  if (!s.in_flight.empty()) return false;  // A delivery can act.
+  for (const ObjectState& o : s.objects)
+    if (o.status == ObjectStatus::Carried) return false;  // A group moves.
+  ThreadScratch<WorldState> probe;
+  for (int b = 0; b < world.agent_count(); ++b) {
+    const auto agent = static_cast<AgentId>(b);
+    if (!may_step(world, strategies, readings, s, agent)) continue;
+    copy_state(*probe, s);
+    FirstChoice chooser;  // Whether it acts at all, not how: any choice will do.
+    Engine engine(world, strategies, *probe, chooser, nullptr, readings);
+    engine.detection_off_ = true;
+    if (engine.step(agent)) return false;
+  }
+  return true;
+}
+
 bool Engine::wait(AgentId a) {
   AgentState& me = s_.agents[a];
   if ((me.detect & kDetected) != 0) return false;  // Awaits the others' blocked messages.
+  if (readings_.detection == DetectionMode::Ideal) {
+    // An oracle, not the protocol: the deadlock is declared the moment it exists.
+    if (!only_detection_can_act(world_, strategies_, readings_, s_)) return false;
+    note(a, "communication", "detection (ideal oracle): no other action is enabled anywhere");
+    declare_deadlock(a);
+    return true;
+  }
   if (readings_.detection == DetectionMode::Timeout) {
     // Theorem 1: waiting 2(N-1)MTT time units means deadlock.
     const std::uint32_t limit = world_.deadlock_timeout();

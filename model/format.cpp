@@ -39,6 +39,15 @@ std::string action_text(const ObjectSortingModel& m, const WorldState& s, const 
       text = fmt::format("deliver {} {}->{}", what, agent_name(a.peer), agent_name(a.agent));
       break;
     }
+    case ActionKind::Receive: {
+      std::vector<std::string> what;
+      for (const Envelope& e : s.in_flight)
+        if (e.to == a.agent)
+          what.push_back(fmt::format("{} {}->{}", message_text(e), agent_name(e.from),
+                                     agent_name(e.to)));
+      text = fmt::format("receive all: {}", fmt::join(what, ", "));
+      break;
+    }
   }
   (void)m;
   if (!a.choices.empty()) text += fmt::format(" [choices {}]", fmt::join(a.choices, ","));

@@ -105,6 +105,14 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
     throw std::invalid_argument(
         "variant sorted-sequence=kept keeps the sequence of L_t: it needs "
         "feasible-l=found-together");
+  if (options_.semantics == Semantics::Sync && r.delivery != Delivery::One)
+    throw std::invalid_argument(
+        "variant delivery applies to --semantics async: a sync time unit already delivers "
+        "every message due to an agent together");
+  if (options_.semantics == Semantics::Sync && r.detection == DetectionMode::Ideal)
+    throw std::invalid_argument(
+        "variant detection=ideal applies to --semantics async: under sync the timeout of "
+        "Theorem 1 is exact, and a time unit has no single moment to judge the oracle at");
   if (r.travel_slack > max_travel_slack)
     throw std::invalid_argument(
         fmt::format("variant travel-slack must be at most {}", max_travel_slack));
@@ -144,10 +152,13 @@ void ObjectSortingModel::candidates(const State& s, std::vector<Action>& out) co
     out.push_back({.kind = ActionKind::Tick});
     return;
   }
+  const bool inbox = options_.readings.delivery == Delivery::Inbox;
   for (std::size_t i = 0; i < s.in_flight.size(); ++i) {
     const Envelope& e = s.in_flight[i];
-    if (i == 0 || s.in_flight[i - 1].to != e.to || s.in_flight[i - 1].from != e.from)
-      out.push_back({.kind = ActionKind::Deliver, .agent = e.to, .peer = e.from});
+    const bool new_receiver = i == 0 || s.in_flight[i - 1].to != e.to;
+    if (inbox ? new_receiver : new_receiver || s.in_flight[i - 1].from != e.from)
+      out.push_back(inbox ? Action{.kind = ActionKind::Receive, .agent = e.to}
+                          : Action{.kind = ActionKind::Deliver, .agent = e.to, .peer = e.from});
   }
   for (int a = 0; a < world_.agent_count(); ++a)
     out.push_back({.kind = ActionKind::Step, .agent = static_cast<std::uint16_t>(a)});
@@ -274,23 +285,59 @@ bool ObjectSortingModel::apply(State& s, const Action& a, Chooser& chooser, Step
   engine.count_sends(tally);
   switch (a.kind) {
     case ActionKind::Tick: tick(s, chooser, log, tally); return true;
-    case ActionKind::Deliver: deliver(s, a, chooser, log, tally); return true;
+    case ActionKind::Deliver:
+    case ActionKind::Receive: deliver(s, a, chooser, log, tally); return true;
     case ActionKind::Step: return engine.step(a.agent);
     case ActionKind::Carry: return engine.carry(a.agent);
   }
   return false;
 }
 
+namespace {
+
+/// The communication module on `due`, sorted by receiver and FIFO per pair: each receiver
+/// handles its messages in order, and its will-helps together by one select-partner.
+void communicate(Engine& engine, std::span<const Envelope> due) {
+  ThreadScratch<std::vector<Envelope>> offers;
+  for (std::size_t i = 0; i < due.size();) {
+    std::size_t j = i;
+    offers->clear();
+    for (; j < due.size() && due[j].to == due[i].to; ++j) {
+      if (due[j].kind == MessageKind::WillHelp)
+        offers->push_back(due[j]);
+      else
+        engine.receive(due[j]);
+    }
+    if (!offers->empty()) engine.receive_offers(due[i].to, *offers);
+    i = j;
+  }
+}
+
+}  // namespace
+
 void ObjectSortingModel::deliver(State& s, const Action& a, Chooser& chooser, StepLog* log,
                                  MessageTally* tally) const {
+  Engine engine(world_, strategies_, s, chooser, log, options_.readings);
+  engine.count_sends(tally);
+  if (a.kind == ActionKind::Receive) {
+    // `delivery=inbox`: every message to the agent, in (from, send) order. What it sends
+    // goes to others, so the range taken out is the whole of its inbox.
+    const auto [first, last] =
+        std::equal_range(s.in_flight.begin(), s.in_flight.end(), Envelope{.to = a.agent},
+                         [](const Envelope& x, const Envelope& y) { return x.to < y.to; });
+    assert(first != last);
+    ThreadScratch<std::vector<Envelope>> due;
+    due->assign(first, last);
+    s.in_flight.erase(first, last);
+    communicate(engine, *due);
+    return;
+  }
   const auto it = std::find_if(s.in_flight.begin(), s.in_flight.end(), [&](const Envelope& e) {
     return e.to == a.agent && e.from == a.peer;
   });
   assert(it != s.in_flight.end());
   const Envelope e = *it;
   s.in_flight.erase(it);
-  Engine engine(world_, strategies_, s, chooser, log, options_.readings);
-  engine.count_sends(tally);
   if (e.kind == MessageKind::WillHelp)
     engine.receive_offers(e.to, {&e, 1});
   else
@@ -319,20 +366,6 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log, MessageT
   Engine engine(world_, strategies_, s, chooser, log, options_.readings);
   engine.count_sends(tally);
   engine.buffer_sends(true);  // What is sent in this unit arrives in a later one.
-  auto communicate = [&] {
-    for (std::size_t i = 0; i < due.size();) {
-      std::size_t j = i;
-      std::vector<Envelope> offers;
-      for (; j < due.size() && due[j].to == due[i].to; ++j) {
-        if (due[j].kind == MessageKind::WillHelp)
-          offers.push_back(due[j]);
-        else
-          engine.receive(due[j]);
-      }
-      if (!offers.empty()) engine.receive_offers(due[i].to, offers);
-      i = j;
-    }
-  };
   // `module-order` (Lin & Hsu §5 lists "search, motion and communication"): by default the
   // unit's deliveries come first, so an agent acts on a message in the unit it arrives.
   const bool communication_first =
@@ -342,7 +375,7 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log, MessageT
   std::vector<bool> carrying(s.objects.size());
   for (std::size_t o = 0; o < s.objects.size(); ++o)
     carrying[o] = s.objects[o].status == ObjectStatus::Carried;
-  if (communication_first) communicate();
+  if (communication_first) communicate(engine, due);
   // 2. Groups that are complete carry their objects one cell.
   std::vector<bool> acted(s.agents.size(), false);
   for (int o = 0; o < world_.object_count(); ++o) {
@@ -355,7 +388,7 @@ void ObjectSortingModel::tick(State& s, Chooser& chooser, StepLog* log, MessageT
   // the order (docs/model.md "Sync semantics").
   for (std::size_t a = 0; a < s.agents.size(); ++a)
     if (!acted[a]) engine.step(static_cast<AgentId>(a));
-  if (!communication_first) communicate();
+  if (!communication_first) communicate(engine, due);
   engine.flush_outbox();
   if (s.monitors.tracks_batches()) update_monitors(s);
 }

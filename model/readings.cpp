@@ -13,12 +13,25 @@ namespace {
 const std::vector<VariantInfo>& catalogue() {
   static const std::vector<VariantInfo> variants{
       {.key = "detection",
-       .values = {"timeout", "probe"},
-       .applies = "--strategy detection",
+       .values = {"timeout", "probe", "ideal"},
+       .applies = "--strategy detection (ideal: --semantics async)",
        .passage = "§4.1, Theorem 1: \"When any agent stays in WAITING or I-WAITING state for "
                   "2(N-1)MTT, the system is deadlocked\"; and the improved scheme with is-blocked",
        .meaning = "timeout: declare after 2(N-1)MTT units in (I-)WAITING; probe: an is-blocked "
-                  "broadcast every 2MTT, declare when one drew no not-blocked"},
+                  "broadcast every 2MTT, declare when one drew no not-blocked; ideal: an oracle, "
+                  "a waiting agent declares exactly when no action but a declaration is enabled "
+                  "anywhere (no message in flight, no group moving, no agent able to act), then "
+                  "the blocked messages and the recovery run as under timeout"},
+      {.key = "delivery",
+       .values = {"one", "inbox"},
+       .applies = "--semantics async",
+       .passage = "§5: \"At each time step, each agent executes its search, motion and "
+                  "communication modules\": one communication step handles what has arrived",
+       .meaning = "one: a delivery takes the oldest message of one channel (the finest "
+                  "interleaving); inbox: a coarser atomicity, an agent's delivery takes every "
+                  "message waiting for it, each sender's in FIFO order and the senders in id "
+                  "order, the will-helps answered by one select-partner, as a sync time unit "
+                  "does; its verdicts are about fewer interleavings"},
       {.key = "priority-leave",
        .values = {"any-waiting", "finder-only"},
        .applies = "--strategy priority",
@@ -100,7 +113,9 @@ std::string set_enum(E& field, std::string_view key, std::string_view value,
 }
 
 constexpr Named<DetectionMode> detection_names[] = {{"timeout", DetectionMode::Timeout},
-                                                    {"probe", DetectionMode::Probe}};
+                                                    {"probe", DetectionMode::Probe},
+                                                    {"ideal", DetectionMode::Ideal}};
+constexpr Named<Delivery> delivery_names[] = {{"one", Delivery::One}, {"inbox", Delivery::Inbox}};
 constexpr Named<PriorityLeave> priority_leave_names[] = {
     {"any-waiting", PriorityLeave::AnyWaiting}, {"finder-only", PriorityLeave::FinderOnly}};
 constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
@@ -129,6 +144,8 @@ template <class R, class F>
 bool with_enum_field(R& r, std::string_view key, F&& f) {
   if (key == "detection")
     f(r.detection, detection_names);
+  else if (key == "delivery")
+    f(r.delivery, delivery_names);
   else if (key == "priority-leave")
     f(r.priority_leave, priority_leave_names);
   else if (key == "stale-help")

@@ -16,6 +16,14 @@ namespace sortcheck::model {
 enum class DetectionMode : std::uint8_t {
   Timeout,  ///< After 2(N-1)MTT time units in (I-)WAITING (Theorem 1).
   Probe,    ///< An is-blocked broadcast every 2MTT drew no not-blocked.
+  /// An oracle: exactly when nothing but detection itself can act anywhere (async only).
+  Ideal,
+};
+
+/// `delivery`: what one async communication step of an agent takes from its channels.
+enum class Delivery : std::uint8_t {
+  One,    ///< The oldest message of one channel.
+  Inbox,  ///< Every message waiting for it, then select-partner once (as a sync unit does).
 };
 
 /// `priority-leave`: which waiting agents may leave for a higher-priority object (§4.2).
@@ -33,6 +41,7 @@ enum class SortedSequence : std::uint8_t { Recompute, Kept };
 
 struct Readings {
   DetectionMode detection = DetectionMode::Timeout;
+  Delivery delivery = Delivery::One;
   PriorityLeave priority_leave = PriorityLeave::AnyWaiting;
   StaleHelp stale_help = StaleHelp::Keep;
   Leave leave = Leave::Immediate;

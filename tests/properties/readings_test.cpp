@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <unordered_set>
+
 #include "tests/properties/example_fixture.hpp"
 
 namespace sortcheck::testing {
@@ -89,9 +93,9 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.passage.empty()) << v.key;
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
-  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "priority-leave", "stale-help", "leave",
-                                            "module-order", "feasible-l", "sorted-sequence",
-                                            "travel-slack"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "delivery", "priority-leave", "stale-help",
+                                            "leave", "module-order", "feasible-l",
+                                            "sorted-sequence", "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
 
@@ -223,6 +227,118 @@ TEST(Readings, DetectionProbeIsAReadingToo) {
   EXPECT_EQ(probe.verdict, Verdict::Holds);
   EXPECT_EQ(timeout.verdict, Verdict::Holds);
   EXPECT_NE(probe.stats.states, timeout.stats.states);
+}
+
+/// An async model of `scenario` under `strategy` and `readings`.
+[[nodiscard]] ObjectSortingModel async_model(model::Scenario scenario, const char* strategy,
+                                             const model::Readings& readings) {
+  return ObjectSortingModel(model::World(std::move(scenario)), *model::find_strategy(strategy),
+                            {.semantics = Semantics::Async, .readings = readings});
+}
+
+[[nodiscard]] model::Scenario test_data(const char* name) {
+  return config::load_scenario(std::string(SORTCHECK_TESTS_DATA_DIR) + "/" + name + ".toml");
+}
+
+/// The §4 example under async after r1 and r2 have found their objects: r3 and r4 each
+/// have a help from both finders in flight.
+[[nodiscard]] model::WorldState both_found(const ObjectSortingModel& m) {
+  std::vector<model::WorldState> init;
+  m.init_states(init);
+  model::WorldState s = init.front();
+  for (const int a : {0, 0, 1, 1})
+    s = m.next_state(s, {.kind = model::ActionKind::Step, .agent = static_cast<model::AgentId>(a)});
+  return s;
+}
+
+TEST(Readings, DeliveryInboxTakesAnAgentsWholeInboxInOneAction) {
+  // Lin & Hsu §5, "each agent executes its ... communication module": one step for what
+  // has arrived.
+  const auto scenario = config::load_scenario(example_path("paper-section4"));
+  const auto one = async_model(scenario, "base", {});
+  const auto inbox = async_model(scenario, "base", reading({"delivery=inbox"}));
+  const model::WorldState s = both_found(one);
+  ASSERT_EQ(s.in_flight.size(), 6u);  // help(o1) and help(o2) to each other agent.
+  const auto deliveries_to = [&](const ObjectSortingModel& m, model::AgentId to,
+                                 model::ActionKind kind) {
+    std::vector<model::Action> enabled;
+    m.actions(s, enabled);
+    return std::count_if(enabled.begin(), enabled.end(),
+                         [&](const model::Action& a) { return a.kind == kind && a.agent == to; });
+  };
+  EXPECT_EQ(deliveries_to(one, 2, model::ActionKind::Deliver), 2);
+  EXPECT_EQ(deliveries_to(one, 2, model::ActionKind::Receive), 0);
+  EXPECT_EQ(deliveries_to(inbox, 2, model::ActionKind::Deliver), 0);
+  EXPECT_EQ(deliveries_to(inbox, 2, model::ActionKind::Receive), 1);
+  const auto t = inbox.next_state(s, {.kind = model::ActionKind::Receive, .agent = 2});
+  EXPECT_EQ(t.in_flight.size(), 4u);
+  EXPECT_TRUE(std::none_of(t.in_flight.begin(), t.in_flight.end(),
+                           [](const model::Envelope& e) { return e.to == 2; }));
+  ASSERT_EQ(t.held.size(), 2u);  // r3 now holds both helps.
+  EXPECT_TRUE(t.held[0].agent == 2 && t.held[0].object == 0);
+  EXPECT_TRUE(t.held[1].agent == 2 && t.held[1].object == 1);
+}
+
+TEST(Readings, DeliveryInboxAndIdealDetectionAreAsyncReadings) {
+  const auto scenario = config::load_scenario(example_path("paper-section4"));
+  for (const char* kv : {"delivery=inbox", "detection=ideal"})
+    EXPECT_THROW(model_of(scenario, "detection", reading({kv})), std::invalid_argument) << kv;
+}
+
+TEST(Readings, IdealDetectionDeclaresExactlyWhenNothingElseCanAct) {
+  // The oracle's definition, checked on every reachable state independently of the engine's
+  // own test: a declaring step (detect bit set, blocked broadcast) occurs only where every
+  // enabled action is a waiting agent's step, and then every waiting agent may declare.
+  const auto m = async_model(test_data("three-on-a-line"), "detection", reading({"detection=ideal"}));
+  std::vector<model::WorldState> frontier;
+  m.init_states(frontier);
+  std::unordered_set<std::string> seen;
+  std::vector<std::uint8_t> bytes;
+  int declarations = 0;
+  while (!frontier.empty()) {
+    const model::WorldState s = std::move(frontier.back());
+    frontier.pop_back();
+    bytes.clear();
+    m.encode(s, bytes);
+    if (!seen.emplace(bytes.begin(), bytes.end()).second) continue;
+    bool only_waiting_steps = true;
+    std::vector<model::Action> declaring;
+    m.for_each_successor(s, [&](const model::Action& a, const model::WorldState& t) {
+      const bool waiting_step =
+          a.kind == model::ActionKind::Step && model::is_waiting(s.agents[a.agent].phase);
+      if (!waiting_step) only_waiting_steps = false;
+      if (waiting_step && (s.agents[a.agent].detect & model::kDetected) == 0 &&
+          (t.agents[a.agent].detect & model::kDetected) != 0 && s.in_flight.empty())
+        declaring.push_back(a);
+      frontier.push_back(t);
+    });
+    if (declaring.empty()) continue;
+    ++declarations;
+    EXPECT_TRUE(only_waiting_steps);
+  }
+  EXPECT_GT(declarations, 0);
+  EXPECT_EQ(seen.size(), 34248u);
+}
+
+TEST(Readings, CoarseReadingsPinTheirCounts) {
+  // Pinned: a change to either reading's semantics shows here.
+  struct Case {
+    model::Scenario scenario;
+    const char* variant;
+    std::uint64_t states, transitions;
+  };
+  const Case cases[] = {
+      {test_data("two-objects-one-finder"), "delivery=inbox", 2433, 5479},
+      {test_data("two-objects-one-finder"), "detection=ideal", 326, 473},
+      {test_data("three-on-a-line"), "detection=ideal", 34248, 125215},
+  };
+  for (const Case& c : cases) {
+    const auto r = check(async_model(c.scenario, "detection", reading({c.variant})),
+                         "safety,stuck,termination");
+    EXPECT_EQ(r.verdict, Verdict::Holds) << c.variant;
+    EXPECT_EQ(r.stats.states, c.states) << c.variant;
+    EXPECT_EQ(r.stats.transitions, c.transitions) << c.variant;
+  }
 }
 
 }  // namespace
