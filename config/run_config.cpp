@@ -63,6 +63,8 @@ namespace {
     notes.emplace_back("variant priority-leave applies to --strategy priority; no effect here");
   if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
     notes.emplace_back("variant feasible-l applies to --strategy feasible; no effect here");
+  if (r.timer != defaults.timer && strategy.handling != model::DeadlockHandling::Detection)
+    notes.emplace_back("variant timer applies to --strategy detection; no effect here");
   return r;
 }
 

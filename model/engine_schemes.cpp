@@ -94,6 +94,12 @@ bool Engine::wait(AgentId a) {
   if (readings_.detection == DetectionMode::Timeout) {
     // Theorem 1: waiting 2(N-1)MTT time units means deadlock.
     const std::uint32_t limit = world_.deadlock_timeout();
+    if (readings_.timer == Timer::AnyStep) {
+      // Its counting steps collapsed: the clock runs out now (docs/reduction.md).
+      note(a, "communication", "detection: the clock may run out at any waiting step");
+      declare_deadlock(a);
+      return true;
+    }
     if (me.waited < limit) ++me.waited;
     note(a, "communication",
          [&] { return fmt::format("detection: waited {} of {} time units", me.waited, limit); });
@@ -102,7 +108,7 @@ bool Engine::wait(AgentId a) {
   }
   // The improved scheme: is-blocked every 2MTT; a period without not-blocked is deadlock.
   const auto period = static_cast<std::uint32_t>(std::max(1, 2 * world_.mtt()));
-  if (++me.waited < period) {
+  if (readings_.timer == Timer::Counted && ++me.waited < period) {
     note(a, "communication", [&] {
       return fmt::format("detection: waited {} of {} time units to the next probe", me.waited,
                          period);

@@ -109,6 +109,10 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
     throw std::invalid_argument(
         "variant delivery applies to --semantics async: a sync time unit already delivers "
         "every message due to an agent together");
+  if (r.timer != Timer::Counted && (options_.semantics == Semantics::Sync || options_.monitors))
+    throw std::invalid_argument(
+        "variant timer=any-step applies to --semantics async without the timed claims: a sync "
+        "time unit is a real unit, and theorem1 and lemma1 read the wait clock");
   if (options_.semantics == Semantics::Sync && r.detection == DetectionMode::Ideal)
     throw std::invalid_argument(
         "variant detection=ideal applies to --semantics async: under sync the timeout of "

@@ -32,6 +32,16 @@ const std::vector<VariantInfo>& catalogue() {
                   "message waiting for it, each sender's in FIFO order and the senders in id "
                   "order, the will-helps answered by one select-partner, as a sync time unit "
                   "does; its verdicts are about fewer interleavings"},
+      {.key = "timer",
+       .values = {"counted", "any-step"},
+       .applies = "--strategy detection, --semantics async",
+       .passage = "§4.1: \"When any agent stays in WAITING or I-WAITING state for 2(N-1)MTT\" "
+                  "(and the improved scheme's period 2MTT): async has no time units to count",
+       .meaning = "counted: a waiting agent's clock advances one unit per step it takes; "
+                  "any-step: the clock may run out at any waiting step (each step that would "
+                  "count is the period's last). Without the timed claims both give the same "
+                  "verdicts (docs/reduction.md \"Detection's clock\"); any-step has fewer "
+                  "states"},
       {.key = "priority-leave",
        .values = {"any-waiting", "finder-only"},
        .applies = "--strategy priority",
@@ -115,6 +125,7 @@ std::string set_enum(E& field, std::string_view key, std::string_view value,
 constexpr Named<DetectionMode> detection_names[] = {{"timeout", DetectionMode::Timeout},
                                                     {"probe", DetectionMode::Probe},
                                                     {"ideal", DetectionMode::Ideal}};
+constexpr Named<Timer> timer_names[] = {{"counted", Timer::Counted}, {"any-step", Timer::AnyStep}};
 constexpr Named<Delivery> delivery_names[] = {{"one", Delivery::One}, {"inbox", Delivery::Inbox}};
 constexpr Named<PriorityLeave> priority_leave_names[] = {
     {"any-waiting", PriorityLeave::AnyWaiting}, {"finder-only", PriorityLeave::FinderOnly}};
@@ -146,6 +157,8 @@ bool with_enum_field(R& r, std::string_view key, F&& f) {
     f(r.detection, detection_names);
   else if (key == "delivery")
     f(r.delivery, delivery_names);
+  else if (key == "timer")
+    f(r.timer, timer_names);
   else if (key == "priority-leave")
     f(r.priority_leave, priority_leave_names);
   else if (key == "stale-help")

@@ -20,6 +20,12 @@ enum class DetectionMode : std::uint8_t {
   Ideal,
 };
 
+/// `timer`: how detection's clock runs under async, which has no time units.
+enum class Timer : std::uint8_t {
+  Counted,  ///< One unit per step of the waiting agent: 2(N-1)MTT of its own steps.
+  AnyStep,  ///< The clock may run out at any waiting step (its counting steps collapsed).
+};
+
 /// `delivery`: what one async communication step of an agent takes from its channels.
 enum class Delivery : std::uint8_t {
   One,    ///< The oldest message of one channel.
@@ -42,6 +48,7 @@ enum class SortedSequence : std::uint8_t { Recompute, Kept };
 struct Readings {
   DetectionMode detection = DetectionMode::Timeout;
   Delivery delivery = Delivery::One;
+  Timer timer = Timer::Counted;
   PriorityLeave priority_leave = PriorityLeave::AnyWaiting;
   StaleHelp stale_help = StaleHelp::Keep;
   Leave leave = Leave::Immediate;

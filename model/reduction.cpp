@@ -151,13 +151,14 @@ bool partners_within_slots(const StrategyTable& strategies) {
 bool ObjectSortingModel::reduction_applies(const ModelOptions& options, std::uint32_t reads) {
   // `stale-help=expire` lets a step read other agents' state (its oracle), and under
   // `leave=when-accepted` the answer to a waiting agent's offer can complete its group:
-  // the sets' rules cover neither, so no set is known to be safe. `detection=ideal` is an
-  // oracle over every agent, and `delivery=inbox` takes many channels in one action: the
-  // sets' dependency rules are written for neither.
+  // the sets' rules cover neither, so no set is known to be safe. `delivery=inbox` takes
+  // many channels in one action: the sets' dependency rules are written per channel.
+  // `detection=ideal` reads every agent, but its declaring step is enabled only where no
+  // other action is, so no action outside a set (whose key action stays enabled) can be
+  // one: docs/reduction.md "The ideal detector".
   return options.semantics == Semantics::Async && !options.monitors &&
          options.readings.stale_help == StaleHelp::Keep &&
          options.readings.leave == Leave::Immediate &&
-         options.readings.detection != DetectionMode::Ideal &&
          options.readings.delivery == Delivery::One && (reads & ~reduction_safe_reads) == 0;
 }
 

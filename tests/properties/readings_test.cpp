@@ -93,8 +93,8 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.passage.empty()) << v.key;
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
-  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "delivery", "priority-leave", "stale-help",
-                                            "leave", "module-order", "feasible-l",
+  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "delivery", "timer", "priority-leave",
+                                            "stale-help", "leave", "module-order", "feasible-l",
                                             "sorted-sequence", "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
@@ -339,6 +339,37 @@ TEST(Readings, CoarseReadingsPinTheirCounts) {
     EXPECT_EQ(r.stats.states, c.states) << c.variant;
     EXPECT_EQ(r.stats.transitions, c.transitions) << c.variant;
   }
+}
+
+TEST(Readings, TimerAnyStepGivesTheCountedVerdictsWithFewerStates) {
+  // docs/reduction.md "Detection's clock": a waiting agent's counting steps change only its
+  // own clock, so collapsing them keeps every untimed verdict. Cases where the counted
+  // clock's search completes in well under a second, one violated.
+  struct Case {
+    model::Scenario scenario;
+    const char* detection;
+    Verdict verdict;
+    std::uint64_t counted_states, any_step_states;
+  };
+  const Case cases[] = {
+      {test_data("two-objects-one-finder"), "detection=timeout", Verdict::Holds, 2488, 1357},
+      {test_data("two-objects-one-finder"), "detection=probe", Verdict::Violated, 20949, 8469},
+      {config::load_scenario(example_path("single-large")), "detection=timeout", Verdict::Holds,
+       241157, 70500},
+  };
+  for (const Case& c : cases) {
+    const auto counted = check(async_model(c.scenario, "detection", reading({c.detection})),
+                               "safety,stuck,termination");
+    const auto any =
+        check(async_model(c.scenario, "detection", reading({c.detection, "timer=any-step"})),
+              "safety,stuck,termination");
+    EXPECT_EQ(counted.verdict, c.verdict) << c.detection;
+    EXPECT_EQ(any.verdict, counted.verdict) << c.detection;
+    EXPECT_EQ(any.property, counted.property) << c.detection;
+    EXPECT_EQ(counted.stats.states, c.counted_states) << c.detection;
+    EXPECT_EQ(any.stats.states, c.any_step_states) << c.detection;
+  }
+  EXPECT_THROW(section4("detection", reading({"timer=any-step"})), std::invalid_argument);
 }
 
 }  // namespace
