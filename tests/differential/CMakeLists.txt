@@ -1,7 +1,7 @@
 # The differential test (docs/reduction.md "Differential test"): small random scenarios,
 # every strategy set under async, reduced vs unreduced, one thread vs two, BFS vs DFS; and,
 # where sortcheck-mpi is built, one rank vs two. Label `differential`.
-add_library(differential_scenarios STATIC small_scenarios.cpp)
+add_library(differential_scenarios STATIC small_scenarios.cpp checks.cpp)
 target_include_directories(differential_scenarios PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(differential_scenarios PUBLIC sortcheck_config)
 
@@ -12,6 +12,14 @@ target_compile_definitions(differential_tests PRIVATE
   SORTCHECK_DIFF_SANITIZED=$<BOOL:${SORTCHECK_SANITIZE}>
   SORTCHECK_DIFF_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/failures")
 gtest_discover_tests(differential_tests PROPERTIES LABELS differential TIMEOUT 600)
+
+# The audit of the coarse readings against the fine model (docs/findings.md, issue 22).
+add_executable(reading_audit_tests reading_audit_test.cpp)
+target_link_libraries(reading_audit_tests PRIVATE differential_scenarios GTest::gtest_main)
+target_compile_definitions(reading_audit_tests PRIVATE
+  SORTCHECK_DIFF_SANITIZED=$<BOOL:${SORTCHECK_SANITIZE}>
+  SORTCHECK_AUDIT_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/reading_audit")
+gtest_discover_tests(reading_audit_tests PROPERTIES LABELS differential TIMEOUT 600)
 
 # The same scenarios as files, for sortcheck-mpi.
 add_executable(differential_scenarios_writer write_scenarios.cpp)
@@ -41,4 +49,5 @@ foreach(set base detection priority feasible)
   set(name AllStrategySets/Differential.SearchesAgreeOnSmallRandomScenarios/${set})
   list(APPEND costs ${name} 200 "${name}  # GetParam() = \"${set}\"" 200)
 endforeach()
+list(APPEND costs ReadingAudit.CoarseReadingsAgainstTheFineModel 100)
 sortcheck_test_costs(${costs})

@@ -23,11 +23,11 @@
 #include <vector>
 
 #include "checker/explorer.hpp"
-#include "checker/path.hpp"
 #include "config/run_config.hpp"
 #include "config/scenario_file.hpp"
 #include "model/strategies/registry.hpp"
 #include "properties/catalogue.hpp"
+#include "tests/differential/checks.hpp"
 #include "tests/differential/small_scenarios.hpp"
 
 namespace sortcheck::differential {
@@ -46,12 +46,6 @@ constexpr std::uint64_t default_count = 12;
 constexpr std::uint64_t budget = 20'000;
 #endif
 constexpr std::uint64_t default_seed = 20;
-
-/// The environment variable `name` as a number, else `fallback`.
-std::uint64_t env_number(const char* name, std::uint64_t fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::strtoull(v, nullptr, 10) : fallback;
-}
 
 /// One of the six searches.
 struct Search {
@@ -95,33 +89,6 @@ struct Outcome {
 [[nodiscard]] bool failed_inside(const Outcome& o) {
   return !o.exception.empty() || o.result.stop == checker::Stop::InternalError ||
          o.result.stop == checker::Stop::OutOfMemory;
-}
-
-/// A search that ran to its end: holds, or violated termination (judged on the whole graph).
-[[nodiscard]] bool complete(const CheckResult& r) {
-  if (r.verdict == Verdict::Holds) return true;
-  const auto* p = r.verdict == Verdict::Violated ? properties::find(r.property) : nullptr;
-  return p != nullptr && p->expectation == checker::Expectation::Terminates;
-}
-
-/// Why the counterexample of `r` is not one, or "".
-[[nodiscard]] std::string counterexample_error(const model::ObjectSortingModel& m,
-                                               const CheckResult& r) {
-  const auto* p = properties::find(r.property);
-  if (p == nullptr) return "no property " + r.property;
-  std::string why;
-  const auto path = checker::replay_indices(m, r.path, &why);
-  if (!path) return "does not replay: " + why;
-  if (const auto fails = properties::fails_at(m, *p, path->states.back())) {
-    return *fails ? "" : "its last state does not fail " + r.property;
-  }
-  // Termination: a lasso's cycle closes; a run to a state with no way to a valid end is
-  // only replayed.
-  if (r.cycle_start) {
-    if (*r.cycle_start >= path->actions.size()) return "a cycle without a step";
-    if (!(path->states[*r.cycle_start] == path->states.back())) return "its cycle does not close";
-  }
-  return "";
 }
 
 /// Two searches compared. `same_graph`: both search the same graph (unreduced, or reduced
