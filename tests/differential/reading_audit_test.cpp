@@ -13,9 +13,9 @@
 /// counterexample replayed).
 ///
 /// SORTCHECK_AUDIT_SEED, SORTCHECK_AUDIT_COUNT (scenarios of 3-4 agents), or one scenario
-/// file: SORTCHECK_AUDIT_FILE; SORTCHECK_AUDIT_STATES, the bound; SORTCHECK_AUDIT_VERBOSE
-/// prints every cell. Differences are written to reading_audit/ in this test's
-/// build folder.
+/// file: SORTCHECK_AUDIT_FILE; SORTCHECK_AUDIT_STATES, the bound; SORTCHECK_AUDIT_SETS, a
+/// comma list of strategy sets; SORTCHECK_AUDIT_VERBOSE prints every cell. Differences are written
+/// to reading_audit/ in this test's build folder.
 
 #include <gtest/gtest.h>
 
@@ -190,8 +190,12 @@ std::string write_scenario(const std::string& toml, const std::string& name) {
 void audit_scenario(const model::Scenario& scenario, const std::string& toml, std::uint64_t index,
                     Tally& tally) {
   ++tally.scenarios;
+  const char* only = std::getenv("SORTCHECK_AUDIT_SETS");  // A comma list, else every set.
   for (const auto& table : model::AllStrategySets::tables) {
     const std::string strategy(table.name);
+    if (only != nullptr && *only != '\0' &&
+        ("," + std::string(only) + ",").find("," + strategy + ",") == std::string::npos)
+      continue;
     std::vector<const Coarse*> readings;
     for (const Coarse& c : coarse_readings)
       if (!c.detection_only || strategy == "detection") readings.push_back(&c);
