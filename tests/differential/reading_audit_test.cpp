@@ -5,17 +5,17 @@
 /// applies (`delivery=inbox`; `detection=ideal` under `detection`) are searched, each with
 /// a state bound. Where both end with a verdict they are compared.
 ///
-/// A coarse reading's runs are among the fine model's, so it may miss a fine violation (a
-/// difference, listed, not a failure), but a property the fine model's complete search
-/// holds must hold under it: a coarse-only violation fails the test, as does a
-/// counterexample that does not replay, or an exception. A bounded search skips its cell;
-/// where only the fine search is bounded, the coarse verdict is still counted (and its
-/// counterexample replayed).
+/// A coarse reading's runs should be among the fine model's, so it may miss a fine
+/// violation (a difference, listed, not a failure), but a property the fine model's
+/// complete search holds must hold under it: a coarse-only violation fails the test, as
+/// does a counterexample that does not replay, or an exception. A bounded search skips its
+/// cell; where only the fine search is bounded, the coarse verdict is still counted (and
+/// its counterexample replayed).
 ///
 /// SORTCHECK_AUDIT_SEED, SORTCHECK_AUDIT_COUNT (scenarios of 3-4 agents), or one scenario
 /// file: SORTCHECK_AUDIT_FILE; SORTCHECK_AUDIT_STATES, the bound; SORTCHECK_AUDIT_SETS, a
-/// comma list of strategy sets; SORTCHECK_AUDIT_VERBOSE prints every cell. Differences are written
-/// to reading_audit/ in this test's build folder.
+/// comma list of strategy sets; SORTCHECK_AUDIT_VERBOSE prints every cell. Differences are
+/// written to reading_audit/ in this test's build folder.
 
 #include <gtest/gtest.h>
 
