@@ -111,9 +111,11 @@ constexpr Pair pairs[] = {
 /// The comparisons of one (scenario, strategy, property group).
 class Case {
  public:
-  Case(const model::Scenario& scenario, const std::string& strategy, const std::string& group)
+  Case(const model::Scenario& scenario, const std::string& strategy,
+       const std::vector<std::string>& variants, const std::string& group)
       : config_(config::configure(scenario, {.strategy = strategy,
                                              .semantics = "async",
+                                             .variants = variants,
                                              .properties = group,
                                              .max_states = budget})),
         model_(config_.build()) {}
@@ -234,10 +236,22 @@ struct Tally {
   int scenarios_compared = 0, scenarios_partly = 0, scenarios_skipped = 0, scenarios_failed = 0;
 };
 
-/// Compares every group on `scenario` (its file text `toml`) under `strategy`; a
+/// A strategy set under one reading: the defaults, or a reading the reduction must keep
+/// sound too.
+struct Subject {
+  std::string name;  ///< The test's parameter name.
+  std::string strategy;
+  std::vector<std::string> variants;
+  std::uint64_t count_divisor = 1;  ///< Fewer scenarios: a reading's runs cost CI time.
+};
+
+/// Compares every group on `scenario` (its file text `toml`) under `subject`; a
 /// disagreement fails the test with the scenario printed and written out.
 void compare_scenario(const model::Scenario& scenario, const std::string& toml,
-                      const std::string& strategy, Tally& tally) {
+                      const Subject& subject, Tally& tally) {
+  const std::string& strategy = subject.strategy;
+  std::string variant_args;
+  for (const auto& v : subject.variants) variant_args += " --variant " + v;
   int compared = 0, skipped = 0;
   bool failed = false;
   for (const char* group : groups) {
@@ -250,27 +264,28 @@ void compare_scenario(const model::Scenario& scenario, const std::string& toml,
     std::vector<std::string> problems;
     std::optional<Case> c;
     try {
-      c.emplace(scenario, strategy, group);
+      c.emplace(scenario, strategy, subject.variants, group);
       problems = c->run(compared, skipped);
     } catch (const std::exception& e) {
       problems.push_back(std::string("exception outside the searches: ") + e.what());
     }
     const std::string report = c ? c->report() : "";
     if (std::getenv("SORTCHECK_DIFF_VERBOSE") != nullptr)
-      std::printf("%s %s %s:\n%s", scenario.name.c_str(), strategy.c_str(), group, report.c_str());
+      std::printf("%s %s %s:\n%s", scenario.name.c_str(), subject.name.c_str(), group,
+                  report.c_str());
     if (problems.empty()) continue;
     failed = true;
-    const std::string file = write_failure(toml, scenario.name + "-" + strategy);
+    const std::string file = write_failure(toml, scenario.name + "-" + subject.name);
     std::string what;
     for (const auto& p : problems) what += "  " + p + "\n";
     ADD_FAILURE() << "differential: " << scenario.name << ", --strategy " << strategy
-                  << " --semantics async --property " << group << ":\n"
+                  << variant_args << " --semantics async --property " << group << ":\n"
                   << what << "searches:\n"
                   << report << "scenario (written to " << file << "):\n"
                   << toml << "rerun: SORTCHECK_DIFF_FILE=" << file
-                  << " differential_tests --gtest_filter='*/" << strategy
+                  << " differential_tests --gtest_filter='*/" << subject.name
                   << "', or: sortcheck check " << file << " --semantics async --strategy "
-                  << strategy << " --property " << group << " --reduce none|por";
+                  << strategy << variant_args << " --property " << group << " --reduce none|por";
   }
   tally.pairs_compared += compared;
   tally.pairs_skipped += skipped;
@@ -280,49 +295,54 @@ void compare_scenario(const model::Scenario& scenario, const std::string& toml,
                      : tally.scenarios_partly);
 }
 
-class Differential : public ::testing::TestWithParam<std::string> {};
+class Differential : public ::testing::TestWithParam<Subject> {};
 
 TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
-  const std::string strategy = GetParam();
+  const Subject& subject = GetParam();
+  const char* name = subject.name.c_str();
   Tally tally;
   if (const char* file = std::getenv("SORTCHECK_DIFF_FILE"); file != nullptr && *file != '\0') {
-    std::printf("differential %s: the scenario %s\n", strategy.c_str(), file);
+    std::printf("differential %s: the scenario %s\n", name, file);
     const auto scenario = config::load_scenario(file);
     std::ifstream in(file);
-    compare_scenario(scenario, std::string(std::istreambuf_iterator<char>(in), {}), strategy,
-                     tally);
+    compare_scenario(scenario, std::string(std::istreambuf_iterator<char>(in), {}), subject, tally);
   } else {
     const std::uint64_t seed = env_number("SORTCHECK_DIFF_SEED", default_seed);
-    const std::uint64_t count = env_number("SORTCHECK_DIFF_COUNT", default_count);
+    const std::uint64_t count =
+        env_number("SORTCHECK_DIFF_COUNT", default_count / subject.count_divisor);
     std::printf(
         "differential %s: SORTCHECK_DIFF_SEED=%llu SORTCHECK_DIFF_COUNT=%llu, "
         "at most %llu states a search\n",
-        strategy.c_str(), static_cast<unsigned long long>(seed),
-        static_cast<unsigned long long>(count), static_cast<unsigned long long>(budget));
+        name, static_cast<unsigned long long>(seed), static_cast<unsigned long long>(count),
+        static_cast<unsigned long long>(budget));
     std::fflush(stdout);
     for (std::uint64_t i = 0; i < count; ++i) {
       const auto generated = small_scenario(seed, i);
       const std::string toml = scenario_file(generated, seed, i);
       // The file's scenario, so that the one written out is the one compared.
-      compare_scenario(config::parse_scenario(toml, generated.name), toml, strategy, tally);
+      compare_scenario(config::parse_scenario(toml, generated.name), toml, subject, tally);
     }
   }
   std::printf(
       "differential %s: scenarios: %d compared, %d partly (some pair bounded), "
       "%d skipped (every pair bounded), %d failed; pairs of searches: %d compared, "
       "%d skipped\n",
-      strategy.c_str(), tally.scenarios_compared, tally.scenarios_partly, tally.scenarios_skipped,
+      name, tally.scenarios_compared, tally.scenarios_partly, tally.scenarios_skipped,
       tally.scenarios_failed, tally.pairs_compared, tally.pairs_skipped);
 }
 
-std::vector<std::string> strategy_names() {
-  std::vector<std::string> out;
-  for (const auto& t : model::AllStrategySets::tables) out.emplace_back(t.name);
+/// Every strategy set under the defaults, and detection under the readings partial-order
+/// reduction also covers (docs/reduction.md "Detection's clock", the ideal detector).
+std::vector<Subject> subjects() {
+  std::vector<Subject> out;
+  for (const auto& t : model::AllStrategySets::tables) out.push_back({std::string(t.name), std::string(t.name), {}, 1});
+  out.push_back({"detection_ideal", "detection", {"detection=ideal"}, 6});
+  out.push_back({"detection_any_step", "detection", {"timer=any-step"}, 6});
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllStrategySets, Differential, ::testing::ValuesIn(strategy_names()),
-                         [](const auto& param_info) { return param_info.param; });
+INSTANTIATE_TEST_SUITE_P(AllStrategySets, Differential, ::testing::ValuesIn(subjects()),
+                         [](const auto& param_info) { return param_info.param.name; });
 
 TEST(SmallScenarios, AreValidAndReproducible) {
   for (std::uint64_t i = 0; i < 200; ++i) {
