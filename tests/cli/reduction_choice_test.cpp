@@ -60,7 +60,8 @@ TEST(ReductionChoice, CheckSweepAndTheApiPickTheSameReduction) {
     for (const auto& f : flags(s)) sweep_args.push_back(f);
     const testing::Run sweep = run(sweep_args);
     ASSERT_NE(sweep.exit, 2) << where << "\n" << sweep.err;
-    for (const auto& cell : last_line_json(sweep.out).at("cells"))
+    const auto summary = last_line_json(sweep.out);  // Outlives the loop over its cells.
+    for (const auto& cell : summary.at("cells"))
       EXPECT_EQ(cell.at("reduction"), s.expected) << where;
 
     Check c{.scenario = load_scenario(scenario),
