@@ -336,8 +336,8 @@ TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
 std::vector<Subject> subjects() {
   std::vector<Subject> out;
   for (const auto& t : model::AllStrategySets::tables) out.push_back({std::string(t.name), std::string(t.name), {}, 1});
-  out.push_back({"detection_ideal", "detection", {"detection=ideal"}, 6});
-  out.push_back({"detection_any_step", "detection", {"timer=any-step"}, 6});
+  out.push_back({"detection_ideal", "detection", {"detection=ideal"}, 12});
+  out.push_back({"detection_any_step", "detection", {"timer=any-step"}, 12});
   return out;
 }
 

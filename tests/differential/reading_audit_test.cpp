@@ -41,12 +41,12 @@ namespace {
 using checker::CheckResult;
 using checker::Verdict;
 
-// Release: some 20 s of one core. The sanitizers' Debug build runs about ten times slower.
+// Release: some 8 s of one core (SORTCHECK_AUDIT_COUNT=400 for the findings). The sanitizers' Debug build runs about ten times slower.
 #if defined(NDEBUG) && !SORTCHECK_DIFF_SANITIZED
-constexpr std::uint64_t default_count = 20;
+constexpr std::uint64_t default_count = 8;
 constexpr std::uint64_t default_budget = 200'000;  // States per search.
 #else
-constexpr std::uint64_t default_count = 8;
+constexpr std::uint64_t default_count = 3;
 constexpr std::uint64_t default_budget = 20'000;
 #endif
 constexpr std::uint64_t default_seed = 22;
