@@ -7,7 +7,7 @@
 #   examples/feasible-3-2.toml    (--property safety,stuck)
 # under --strategy base, detection, priority, feasible, each with the default readings and
 # with --variant delivery=inbox; detection also with --variant detection=ideal and with
-# both. Each cell is one single-threaded check, run one after another (never two at once):
+# both, and with timer=any-step (docs/reduction.md "Detection's clock"), alone and with inbox. Each cell is one single-threaded check, run one after another (never two at once):
 #   BIN check F --semantics async --strategy S --property P [--variant ...]
 #       --threads 1 --time-limit T --memory-limit 16000 --json --quiet
 # and the table is read from its last line (the JSON summary). Exit 0/1/3 (holds, violated,
@@ -48,7 +48,8 @@ strategies=(base detection priority feasible)
 # Readings as space-separated KEY=VALUE lists ("" = the defaults).
 readings_for() {
   printf '%s\n' "" "delivery=inbox"
-  [[ $1 == detection ]] && printf '%s\n' "detection=ideal" "delivery=inbox detection=ideal"
+  [[ $1 == detection ]] && printf '%s\n' "detection=ideal" "delivery=inbox detection=ideal" \
+    "timer=any-step" "delivery=inbox timer=any-step"
   return 0
 }
 

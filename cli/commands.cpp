@@ -115,6 +115,7 @@ struct Outcome {
   const bool detection = c.strategy.handling == model::DeadlockHandling::Detection;
   if (detection) j["detection"] = model::variant_value(c.model.readings, "detection");
   j["readings"] = readings_json(c.model.readings);
+  j["coarse_readings"] = model::coarse_readings(c.model.readings);
   if (!o.run_not_built.empty()) j["run_not_built"] = o.run_not_built;
   if (const auto& m = o.messages; !m.run.empty()) {
     nlohmann::json counts = {{"run", m.run}};
@@ -171,6 +172,10 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
   if (c.strategy.handling == model::DeadlockHandling::Detection)
     out << fmt::format("detection: {}\n", model::variant_value(c.model.readings, "detection"));
   out << fmt::format("readings: {}\n", config::readings_text(c.model.readings));
+  if (const auto coarse = model::coarse_readings(c.model.readings); !coarse.empty())
+    out << fmt::format(
+        "coarse: {} (a verdict about fewer interleavings than the default model's)\n",
+        fmt::join(coarse, ", "));
   out << fmt::format("reduction: {}\n", o.reduction.name);
   if (st.reduced)
     out << fmt::format("reduced_expansions: {} of {}\n", st.reduced_expanded, st.expanded);

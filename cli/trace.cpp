@@ -186,8 +186,12 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
     out += fmt::format(", detection {}", detection_name(m.options().readings.detection));
   for (const std::string& kv : model::non_default_readings(m.options().readings))
     if (!kv.starts_with("detection=")) out += ", " + kv;
-  out += fmt::format(", {} steps{}\n\n", path.actions.size(),
+  out += fmt::format(", {} steps{}\n", path.actions.size(),
                      header.search == "bfs" ? " (bfs: shortest)" : "");
+  if (const auto coarse = model::coarse_readings(m.options().readings); !coarse.empty())
+    out += fmt::format("coarse readings: {}: a run of a coarser model than the default\n",
+                       fmt::join(coarse, ", "));
+  out += "\n";
   out += fmt::format("initial state{}\n", sync ? " (t=0)" : "");
   full_state(out, m, path.states.front());
   std::vector<int> local_time(static_cast<std::size_t>(m.world().agent_count()), 0);

@@ -210,6 +210,13 @@ std::string variant_value(const Readings& r, std::string_view key) {
   return "";
 }
 
+std::vector<std::string> coarse_readings(const Readings& r) {
+  std::vector<std::string> out;
+  if (r.delivery == Delivery::Inbox) out.emplace_back("delivery=inbox");
+  if (r.detection == DetectionMode::Ideal) out.emplace_back("detection=ideal");
+  return out;
+}
+
 std::vector<std::string> non_default_readings(const Readings& r) {
   const Readings defaults;
   std::vector<std::string> out;

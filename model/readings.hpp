@@ -81,6 +81,10 @@ struct VariantInfo {
 /// The value `r` gives `key` (a catalogue key).
 [[nodiscard]] std::string variant_value(const Readings& r, std::string_view key);
 
+/// "key=value" for each reading of `r` coarser than the default model (`delivery=inbox`,
+/// `detection=ideal`): its verdicts are about fewer interleavings, or an oracle's.
+[[nodiscard]] std::vector<std::string> coarse_readings(const Readings& r);
+
 /// "key=value" for every variant whose value differs from its default, in catalogue order.
 [[nodiscard]] std::vector<std::string> non_default_readings(const Readings& r);
 
