@@ -282,7 +282,7 @@ TEST(Readings, DeliveryInboxTakesAnAgentsWholeInboxInOneAction) {
 TEST(Readings, DeliveryInboxAndIdealDetectionAreAsyncReadings) {
   const auto scenario = config::load_scenario(example_path("paper-section4"));
   for (const char* kv : {"delivery=inbox", "detection=ideal"})
-    EXPECT_THROW(model_of(scenario, "detection", reading({kv})), std::invalid_argument) << kv;
+    EXPECT_THROW((void)model_of(scenario, "detection", reading({kv})), std::invalid_argument) << kv;
 }
 
 TEST(Readings, IdealDetectionDeclaresExactlyWhenNothingElseCanAct) {
@@ -369,7 +369,7 @@ TEST(Readings, TimerAnyStepGivesTheCountedVerdictsWithFewerStates) {
     EXPECT_EQ(counted.stats.states, c.counted_states) << c.detection;
     EXPECT_EQ(any.stats.states, c.any_step_states) << c.detection;
   }
-  EXPECT_THROW(section4("detection", reading({"timer=any-step"})), std::invalid_argument);
+  EXPECT_THROW((void)section4("detection", reading({"timer=any-step"})), std::invalid_argument);
 }
 
 }  // namespace
