@@ -163,11 +163,6 @@ std::string messages_text(const model::MessageTally& counts) {
   return out;
 }
 
-std::string_view detection_name(model::DetectionMode mode) {
-  constexpr std::string_view names[] = {"timeout", "probe", "ideal"};
-  return names[static_cast<int>(mode)];
-}
-
 std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHeader& header) {
   const Path& path = run.path;
   const bool sync = m.options().semantics == model::Semantics::Sync;
@@ -183,7 +178,7 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
                      model::semantics_name(m.options().semantics));
   if (sync && m.options().latency > 1) out += fmt::format(", latency {}", m.options().latency);
   if (m.strategies().handling == model::DeadlockHandling::Detection)
-    out += fmt::format(", detection {}", detection_name(m.options().readings.detection));
+    out += fmt::format(", detection {}", model::variant_value(m.options().readings, "detection"));
   for (const std::string& kv : model::non_default_readings(m.options().readings))
     if (!kv.starts_with("detection=")) out += ", " + kv;
   out += fmt::format(", {} steps{}\n", path.actions.size(),
@@ -341,7 +336,7 @@ nlohmann::json json_trace(const Model& m, const RecordedRun& run, const TraceHea
           {"time", sync ? "time units" : "steps"},
           {"detail", full ? "full" : "compact"},
           {"latency", m.options().latency},
-          {"detection", detection_name(m.options().readings.detection)},
+          {"detection", model::variant_value(m.options().readings, "detection")},
           {"readings", readings_json(m.options().readings)},
           {"monitors", m.options().monitors},
           {"inbox_capacity", m.world().inbox_capacity()},

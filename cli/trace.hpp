@@ -70,9 +70,6 @@ inline constexpr int trace_version = 2;
 /// Every variant's value, as a JSON object (the summary's and the trace's `readings`).
 [[nodiscard]] nlohmann::json readings_json(const model::Readings& r);
 
-/// "timeout", "probe" or "ideal".
-[[nodiscard]] std::string_view detection_name(model::DetectionMode mode);
-
 /// For a state in the paper's deadlock configuration: whether it is permanent (stuck) or
 /// transient, and then each action that still moves it on, with the rule behind it.
 [[nodiscard]] std::string deadlock_persistence(const Model& m, const model::WorldState& s);
