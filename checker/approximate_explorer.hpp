@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <span>
@@ -48,12 +49,16 @@ struct SwarmShared {
 };
 
 /// One depth-first search over `visited`. `order` (if set) shuffles each state's new
-/// successors before they are entered. Fills `result` (verdict, path, stats).
+/// successors before they are entered, else `last_first` reverses them (the order the exact
+/// search's stack takes them in); states deeper than `max_depth` are judged but not
+/// expanded. The race (checker/race.hpp) uses both. Fills `result` (verdict, path, stats).
 template <StorableSystem M, class Visited>
 void approximate_dfs(const M& model, std::span<const Property<M>> properties,
                      const CheckOptions& options, Visited& visited, Random* order,
                      SwarmShared* shared, Clock::time_point start, Progress& progress,
-                     CheckResult& result) {
+                     CheckResult& result,
+                     std::uint32_t max_depth = std::numeric_limits<std::uint32_t>::max(),
+                     bool last_first = false) {
   using State = typename M::State;
   const Judge<M> judge(model, properties);
   const StateBound state_bound(options.max_states);
@@ -135,6 +140,7 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
         encode_state(model, initial[i], bytes);
         admit(initial[i], i, root);  // Its path is [i], the initial state's index.
       }
+      if (last_first) std::reverse(root.children.begin(), root.children.end());
     }
     while (height > 0 && !stopped()) {
       const auto now = Clock::now();
@@ -150,6 +156,8 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
         continue;
       }
       const DfsFrame::Child child = top.children[top.next++];
+      // Frame `height` would hold a state of depth height - 1.
+      if (height - 1 > max_depth) continue;
       DfsFrame& f = push();
       // `top` may have moved: read the child from the frame below by index.
       const DfsFrame& below = stack[height - 2];
@@ -183,6 +191,8 @@ void approximate_dfs(const M& model, std::span<const Property<M>> properties,
       if (order != nullptr)
         for (std::size_t k = f.children.size(); k > 1; --k)
           std::swap(f.children[k - 1], f.children[order->below(k)]);
+      else if (last_first)
+        std::reverse(f.children.begin(), f.children.end());
     }
   } catch (...) {
     record_exception(result);

@@ -33,7 +33,9 @@ void request_stop() { stop_requested.store(true); }
 void clear_interrupt() { stop_requested.store(false); }
 
 Bounds::Bounds(const CheckOptions& options, Clock::time_point start)
-    : memory_bytes_(mib_to_bytes(options.memory_limit_mb)), budget_(memory_bytes_) {
+    : memory_bytes_(mib_to_bytes(options.memory_limit_mb)),
+      cancel_(options.cancel),
+      budget_(memory_bytes_) {
   if (options.time_limit_seconds > 0) {
     const auto origin = options.time_origin.value_or(start);
     deadline_ = origin + std::chrono::duration_cast<Clock::duration>(
@@ -45,6 +47,7 @@ Bound Bounds::passed() { return passed(Clock::now()); }
 
 Bound Bounds::passed(Clock::time_point now) {
   if (interrupted()) return Bound::Interrupted;
+  if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) return Bound::Cancelled;
   if (deadline_ && now >= *deadline_) return Bound::TimeLimit;
   if (budget_.refused()) return Bound::MemoryLimit;
   if (memory_bytes_ != 0 && calls_++ % 1024 == 0 && current_rss_bytes() >= memory_bytes_)

@@ -35,7 +35,7 @@ void clear_interrupt();
 }
 
 /// What stopped a run before its verdict.
-enum class Bound { None, MaxStates, TimeLimit, MemoryLimit, Interrupted };
+enum class Bound { None, MaxStates, TimeLimit, MemoryLimit, Interrupted, Cancelled };
 /// As the summary's `bound:` names it ("" for None).
 [[nodiscard]] constexpr const char* bound_name(Bound b) {
   switch (b) {
@@ -44,6 +44,7 @@ enum class Bound { None, MaxStates, TimeLimit, MemoryLimit, Interrupted };
     case Bound::TimeLimit: return "time-limit";
     case Bound::MemoryLimit: return "memory-limit";
     case Bound::Interrupted: return "interrupted";
+    case Bound::Cancelled: return "cancelled";
   }
   return "";
 }
@@ -56,6 +57,7 @@ enum class Bound { None, MaxStates, TimeLimit, MemoryLimit, Interrupted };
     case Bound::TimeLimit: return Stop::TimeLimit;
     case Bound::MemoryLimit: return Stop::MemoryLimit;
     case Bound::Interrupted: return Stop::Interrupted;
+    case Bound::Cancelled: return Stop::Cancelled;
   }
   return Stop::None;
 }
@@ -77,6 +79,7 @@ class Bounds {
  private:
   std::optional<Clock::time_point> deadline_;
   std::uint64_t memory_bytes_ = 0;  ///< 0: none.
+  const std::atomic<bool>* cancel_ = nullptr;
   std::uint64_t calls_ = 0;
   GrowthBudget budget_;
 };

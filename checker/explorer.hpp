@@ -265,6 +265,11 @@ template <StorableSystem M>
 [[nodiscard]] CheckResult explore_parallel(const M& model, std::span<const Property<M>> properties,
                                            const CheckOptions& options);
 
+/// The parallel BFS raced by a depth-first worker (checker/race.hpp).
+template <StorableSystem M>
+[[nodiscard]] CheckResult explore_racing(const M& model, std::span<const Property<M>> properties,
+                                         const CheckOptions& options);
+
 }  // namespace detail
 
 namespace detail {
@@ -575,7 +580,8 @@ template <StorableSystem M>
       return detail::explore_approximate(model, properties, options);
     if (options.threads > 1 && options.order == SearchOrder::Bfs && options.graph == nullptr &&
         options.checkpoint.empty() && options.resume.empty())
-      return detail::explore_parallel(model, properties, options);
+      return options.race_seconds > 0 ? detail::explore_racing(model, properties, options)
+                                      : detail::explore_parallel(model, properties, options);
     return detail::explore_sequential(model, properties, options);
   } catch (const CheckpointError&) {
     throw;
@@ -592,3 +598,4 @@ template <StorableSystem M>
 
 #include "checker/approximate_explorer.hpp"
 #include "checker/parallel_explorer.hpp"
+#include "checker/race.hpp"

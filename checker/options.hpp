@@ -1,11 +1,12 @@
 #pragma once
 /// Options and results of one exploration.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <optional>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -91,6 +92,17 @@ struct CheckOptions {
   /// and successor order), run again with new seeds until a violation or a bound.
   unsigned swarm = 0;
   std::uint64_t seed = 1;  ///< The approximate searches' seed.
+  /// The counterexample race (checker/race.hpp): with `threads` > 1, a breadth-first exact
+  /// search, a depth-first bitstate worker searches beside it for the first `race_seconds`
+  /// (0: no race). A counterexample it finds first is reported, marked as not the shortest,
+  /// unless the breadth-first search finds one during the grace that follows.
+  double race_seconds = 0;
+  /// Set by the caller to stop the search (Stop::Cancelled): the race, once its grace has
+  /// passed. Null: never.
+  const std::atomic<bool>* cancel = nullptr;
+  /// Threads lent away for now (to the race's worker): the parallel search starts `threads`
+  /// minus this many workers at each level. Null: none.
+  const std::atomic<unsigned>* lent_threads = nullptr;
 };
 
 enum class Verdict { Holds, Violated, Incomplete };
@@ -113,6 +125,8 @@ enum class Stop {
   /// std::bad_alloc inside the search: the machine's memory ran out (`--memory-limit`, when
   /// given, is MemoryLimit).
   OutOfMemory,
+  /// Its caller stopped it (CheckOptions::cancel): the race's worker had a counterexample.
+  Cancelled,
 };
 
 /// As the summary's `bound:` names it ("" for None).
@@ -127,6 +141,7 @@ enum class Stop {
     case Stop::Stopped: return "stopped";
     case Stop::InternalError: return "internal-error";
     case Stop::OutOfMemory: return "memory";
+    case Stop::Cancelled: return "cancelled";
   }
   return "";
 }
@@ -155,6 +170,28 @@ struct Stats {
   [[nodiscard]] double states_per_second() const {
     return seconds > 0 ? static_cast<double>(states) / seconds : 0;
   }
+};
+
+/// Which search of a race found the counterexample reported (CheckResult::race).
+enum class Finder { Bfs, Dfs };
+
+[[nodiscard]] constexpr const char* finder_name(Finder f) {
+  return f == Finder::Dfs ? "dfs" : "bfs";
+}
+
+/// What the counterexample race did (checker/race.hpp).
+struct Race {
+  double seconds = 0;               ///< How long its depth-first worker ran.
+  std::uint64_t worker_states = 0;  ///< States the worker took for new, its runs summed.
+  std::uint64_t worker_runs = 0;    ///< Depth-first runs it started.
+  /// Seconds from the search's start to the worker's first counterexample, and its steps.
+  std::optional<double> first_found_seconds;
+  std::size_t first_steps = 0;
+  std::size_t steps = 0;  ///< The worker's reported counterexample, after shortening.
+  /// The search whose counterexample `path` is: a breadth-first one is a shortest, a
+  /// depth-first one need not be. Unset: no violation was found.
+  std::optional<Finder> found_by;
+  std::uint32_t bfs_depth = 0;  ///< The breadth-first search's depth when it stopped.
 };
 
 /// What an approximate search may have missed (CheckResult::approximation).
@@ -195,6 +232,8 @@ struct CheckResult {
   Stats stats;
   /// Set by an approximate search, whose verdict is then never `Holds`.
   std::optional<Approximation> approximation;
+  /// Set when the counterexample race ran (CheckOptions::race_seconds).
+  std::optional<Race> race;
 };
 
 /// Ends `result` on an exception recorded as `stop` (InternalError or OutOfMemory) and

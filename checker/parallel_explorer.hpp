@@ -200,9 +200,12 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       }
     };
     if (level_size >= threads * 8) {
+      // Threads lent to the race's worker (checker/race.hpp) sit this level out.
+      const unsigned lent = options.lent_threads != nullptr ? options.lent_threads->load() : 0;
+      const unsigned active = threads - std::min(lent, threads - 1);
       std::vector<std::jthread> pool;
       try {
-        for (std::size_t w = 1; w < threads; ++w) pool.emplace_back(work, w);
+        for (std::size_t w = 1; w < active; ++w) pool.emplace_back(work, w);
       } catch (...) {  // A thread that cannot start: the others stop; joined on the way out.
         stop_for(Bound::Interrupted);
         throw;

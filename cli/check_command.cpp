@@ -64,6 +64,14 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
       ->check(CLI::Range(0u, config::max_threads))
       ->capture_default_str();
   check
+      ->add_option("--race", req.run.race,
+                   "with --threads 2 or more: a depth-first worker looks for a counterexample "
+                   "beside the breadth-first search for the first SECONDS (0: none); one it "
+                   "finds first is reported, marked as not the shortest, unless the "
+                   "breadth-first search finds one soon after")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
+  check
       ->add_option("--reduce", req.run.reduce,
                    "async only: none, or por (partial-order reduction; the default wherever "
                    "every selected property is preserved)")

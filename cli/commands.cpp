@@ -69,6 +69,36 @@ struct Outcome {
   }
 };
 
+/// The search whose run a trace shows: "race" for the race's depth-first worker.
+[[nodiscard]] std::string search_name(const checker::CheckOptions& o,
+                                      const checker::CheckResult& r) {
+  if (r.race && r.race->found_by == checker::Finder::Dfs) return "race";
+  return checker::order_name(o.order);
+}
+
+/// The race's line of the summary (checker/race.hpp).
+[[nodiscard]] std::string race_text(const checker::Race& race) {
+  std::string text;
+  if (race.found_by == checker::Finder::Dfs)
+    text = fmt::format(
+        "the depth-first worker found the counterexample ({} steps after {:.1f} s{}); not "
+        "known to be the shortest: the breadth-first search was at depth {}",
+        race.first_steps, race.first_found_seconds.value_or(0),
+        race.steps == race.first_steps ? "" : fmt::format(", shortened to {}", race.steps),
+        race.bfs_depth);
+  else if (race.found_by == checker::Finder::Bfs)
+    text = race.first_found_seconds
+               ? fmt::format(
+                     "the breadth-first search found the shortest counterexample; the "
+                     "depth-first worker had found one of {} steps after {:.1f} s",
+                     race.first_steps, *race.first_found_seconds)
+               : "the breadth-first search found the counterexample first: the shortest";
+  else
+    text = "the depth-first worker found no counterexample";
+  return fmt::format("{} ({} runs, {} states, {:.1f} s)", text, race.worker_runs,
+                     race.worker_states, race.seconds);
+}
+
 /// The summary of cli.md as one JSON object.
 [[nodiscard]] nlohmann::json summary_json(const Outcome& o, const config::RunConfig& c) {
   const auto& r = o.result;
@@ -117,6 +147,18 @@ struct Outcome {
   j["readings"] = readings_json(c.model.readings);
   j["coarse_readings"] = model::coarse_readings(c.model.readings);
   if (!o.run_not_built.empty()) j["run_not_built"] = o.run_not_built;
+  if (const auto& race = r.race) {
+    j["race"] = {{"found_by", race->found_by ? nlohmann::json(checker::finder_name(*race->found_by))
+                                             : nlohmann::json(nullptr)},
+                 {"shortest", race->found_by == checker::Finder::Bfs},
+                 {"worker_seconds", race->seconds},
+                 {"worker_runs", race->worker_runs},
+                 {"worker_states", race->worker_states},
+                 {"bfs_depth", race->bfs_depth}};
+    if (race->first_found_seconds)
+      j["race"]["worker_first"] = {{"seconds", *race->first_found_seconds},
+                                   {"steps", race->first_steps}};
+  }
   if (const auto& m = o.messages; !m.run.empty()) {
     nlohmann::json counts = {{"run", m.run}};
     for (std::size_t k = 0; k < m.counts.size(); ++k)
@@ -182,6 +224,7 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
   if (!o.reduction.audit.empty())
     out << fmt::format("audit: {} (unreduced: {})\n", o.reduction.audit, o.reduction.audit_detail);
   out << fmt::format("threads: {}\n", st.threads);
+  if (r.race) out << fmt::format("race: {}\n", race_text(*r.race));
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
                      st.depth);
   out << fmt::format("seconds: {:.3f}\nstates_per_second: {:.0f}\npeak_memory_mb: {:.1f}\n",
@@ -201,6 +244,7 @@ void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::Che
     return;
   }
   options.reduce = checker::Reduction::None;
+  options.race_seconds = 0;  // The plain exhaustive search: the shortest, if any.
   options.graph = nullptr;
   options.checkpoint.clear();  // The reduced search's files, not this one's.
   options.resume.clear();
@@ -354,7 +398,7 @@ struct Loaded {
                       readable_trace(m, *run,
                                      {.scenario_file = req.scenario,
                                       .scenario_text = text,
-                                      .search = checker::order_name(options.order),
+                                      .search = search_name(options, result),
                                       .internal_error = result.detail}));
     return finished(std::move(o), origin);
   }
@@ -372,7 +416,7 @@ struct Loaded {
                            .scenario_text = text,
                            .property = failed != nullptr ? result.property : std::string(),
                            .property_cite = failed != nullptr ? std::string(failed->cite) : "",
-                           .search = checker::order_name(options.order),
+                           .search = search_name(options, result),
                            .cycle_start = result.cycle_start,
                            .detail = result.detail};
   const auto write_trace = [&](const std::string& trace) {

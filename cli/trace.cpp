@@ -182,7 +182,10 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
   for (const std::string& kv : model::non_default_readings(m.options().readings))
     if (!kv.starts_with("detection=")) out += ", " + kv;
   out += fmt::format(", {} steps{}\n", path.actions.size(),
-                     header.search == "bfs" ? " (bfs: shortest)" : "");
+                     header.search == "bfs"    ? " (bfs: shortest)"
+                     : header.search == "race" ? " (found by the race's depth-first worker: "
+                                                 "not known to be the shortest)"
+                                               : "");
   if (const auto coarse = model::coarse_readings(m.options().readings); !coarse.empty())
     out += fmt::format("coarse readings: {}: a run of a coarser model than the default\n",
                        fmt::join(coarse, ", "));

@@ -22,7 +22,7 @@ struct TraceHeader {
   std::string scenario_text;  ///< The TOML itself, so a JSON trace replays on its own.
   std::string property;       ///< The violated property's name ("" if none).
   std::string property_cite;
-  std::string search;                      ///< "bfs" or "dfs".
+  std::string search;  ///< "bfs", "dfs", or "race" (the race's depth-first worker: no shortest).
   std::optional<std::size_t> cycle_start;  ///< Livelock: the cycle starts after this many steps.
   std::string detail;                      ///< How a whole-graph property failed.
   /// Set: the run leads to the state whose expansion raised this exception (an internal

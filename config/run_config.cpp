@@ -220,6 +220,12 @@ RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, con
               .threads = threads};
   approximate(s, c);
   reduction(s, c);
+  if (!(s.race >= 0 && s.race <= 1e9))
+    throw ConfigError("--race must be between 0 and 1e9 seconds");
+  // The race runs beside the parallel exact BFS only (checker/explorer.hpp, explore).
+  if (c.search.threads > 1 && c.search.order == checker::SearchOrder::Bfs &&
+      c.search.store == checker::StoreKind::Exact)
+    c.search.race_seconds = s.race;
   return c;
 }
 

@@ -60,6 +60,10 @@ struct RunSettings {
   /// (async semantics, no timed claim, the readings its sets cover), else none. Decided by
   /// configure() into RunConfig::search.reduce, for every command and the C++ API alike.
   std::optional<checker::Reduction> reduce;
+  /// `--race`: with two or more threads and the exact breadth-first search, a depth-first
+  /// worker looks for a counterexample beside it for the first this many seconds
+  /// (checker/race.hpp); 0: none.
+  double race = 20;
   /// How messages name the approximate search asked for: "--swarm" or "--store NAME".
   [[nodiscard]] std::string approximate_mode() const {
     return swarm > 0 ? "--swarm" : "--store " + store;

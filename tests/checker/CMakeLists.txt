@@ -7,6 +7,7 @@ add_executable(checker_tests
   checkpoint_test.cpp
   approximate_test.cpp
   distributed_explorer_test.cpp
+  race_test.cpp
 )
 target_include_directories(checker_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(checker_tests PRIVATE sortcheck_checker GTest::gtest_main)

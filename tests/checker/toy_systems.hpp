@@ -127,4 +127,29 @@ struct FailingCounters : Counters {
   }
 };
 
+/// A needle deep in a haystack: `a` climbs to `top` one step at a time while `b`, 20 bits,
+/// takes any of 16 new values a step. The advance is the last action listed, so a
+/// depth-first search that takes the last successor first (the exact DFS's stack, the
+/// race's worker) climbs straight to a = top, while a breadth-first search must store about
+/// 2^20 states per value of `a` before it gets there (the race's test case).
+struct DeepNeedle {
+  struct State {
+    std::uint32_t a = 0, b = 0;
+    friend bool operator==(const State&, const State&) = default;
+  };
+  using Action = std::uint32_t;  // 0..15: b's new low digit; 16: advance.
+  std::uint32_t top = 40;
+
+  void init_states(std::vector<State>& out) const { out.push_back({}); }
+  void actions(const State& s, std::vector<Action>& out) const {
+    for (Action v = 0; v < 16; ++v) out.push_back(v);
+    if (s.a < top) out.push_back(16);
+  }
+  [[nodiscard]] State next_state(const State& s, Action v) const {
+    if (v == 16) return {s.a + 1, s.b};
+    return {s.a, ((s.b << 4) | v) & 0xFFFFFu};
+  }
+  [[nodiscard]] bool is_valid_end(const State&) const { return false; }
+};
+
 }  // namespace sortcheck::testing

@@ -311,6 +311,32 @@ TEST(CheckCommand, ThreadsAreReportedAndGiveTheSameCounts) {
   EXPECT_TRUE(contains(dfs.err, "one thread")) << dfs.err;
 }
 
+TEST(CheckCommand, WithTwoThreadsADepthFirstWorkerRacesTheBreadthFirstSearch) {
+  // Five agents, two objects of n = 4: a breadth-first search finds no deadlock in 300 s
+  // (depth 18 at 60 s), a depth-first one finds one in under a second (checker/race.hpp).
+  const std::string file = std::string(SORTCHECK_TEST_DATA_DIR) + "/five-agents-two-large.toml";
+  const auto json = temp_dir() / "raced.json";
+  const auto r = run({"check", file, "--semantics", "async", "--threads", "2", "--trace-json",
+                      json.string(), "--json", "--quiet"});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  const auto summary = last_line_json(r.out);
+  EXPECT_EQ(summary["result"], "violated");
+  EXPECT_EQ(summary["race"]["found_by"], "dfs") << summary.dump();
+  EXPECT_EQ(summary["race"]["shortest"], false);
+  EXPECT_TRUE(contains(r.out, "not known to be the shortest")) << r.out;
+  EXPECT_TRUE(contains(r.out, "replay: ok")) << r.out;  // Validated before it was printed.
+  const auto replayed = run({"replay", json.string()});
+  EXPECT_EQ(replayed.exit, 0) << replayed.err;
+  // --race 0, or one thread: no race, and no race line.
+  const auto plain = run({"check", example("paper-section4.toml"), "--threads", "2", "--race", "0",
+                          "--json", "--quiet"});
+  EXPECT_FALSE(last_line_json(plain.out).contains("race")) << plain.out;
+  const auto shortest =
+      run({"check", example("paper-section4.toml"), "--threads", "2", "--json", "--quiet"});
+  EXPECT_EQ(last_line_json(shortest.out)["race"]["found_by"], "bfs") << shortest.out;
+  EXPECT_EQ(last_line_json(shortest.out)["race"]["shortest"], true);
+}
+
 TEST(CheckCommand, MemoryLimitHoldsInTheTerminationPhase) {
   // The search itself fits in 40 MB (about 24 MB); with the graph analysis on top it would
   // not (about 30 MB peak unbounded, estimated higher): the whole space is explored, then
