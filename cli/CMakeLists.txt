@@ -2,6 +2,7 @@
 sortcheck_library(cli
   files.cpp
   trace.cpp
+  execute.cpp
   commands.cpp
   replay.cpp
   sweep.cpp

@@ -2,15 +2,18 @@
 
 #include <fmt/format.h>
 
-#include <stdexcept>
+#include <sstream>
 
-#include "checker/explorer.hpp"
+#include "cli/execute.hpp"
 #include "cli/trace.hpp"
 #include "config/run_config.hpp"
 #include "config/scenario_file.hpp"
 #include "properties/catalogue.hpp"
 
 namespace sortcheck {
+
+using cli::Execution;
+using cli::execute;
 
 model::Scenario load_scenario(const std::string& path) { return config::load_scenario(path); }
 
@@ -30,26 +33,25 @@ Report check(const Check& c) {
                                                    .seed = c.seed,
                                                    .reduce = c.reduce});
   const model::ObjectSortingModel m = run.build();
-  const auto result = checker::explore(m, run.properties(), run.search);
+  std::ostringstream notes;  // An audit's; the API runs none.
+  Execution e = execute(m, run, {}, notes);
+  const auto& result = e.result;
   Report r{.verdict = result.verdict,
            .property = result.property,
            .states = result.stats.states,
            .transitions = result.stats.transitions,
-           .reduction = run.search.reduce,
+           .reduction = e.options.reduce,
            .approximation = result.approximation};
-  const bool violated = result.verdict == Verdict::Violated;
-  if (const auto& indices = violated ? result.path : result.end_path; !indices.empty()) {
-    std::string why;
-    r.run = checker::replay_indices(m, indices, &why);
-    if (!r.run) throw std::logic_error("explored run does not replay: " + why);
+  if (e.run && !e.failed_inside()) {
     const auto* p = properties::find(result.property);
-    r.trace = cli::readable_trace(m, cli::record(m, *r.run),
+    r.trace = cli::readable_trace(m, *e.run,
                                   {.scenario_file = c.scenario.name,
                                    .property = result.property,
                                    .property_cite = p != nullptr ? std::string(p->cite) : "",
-                                   .search = checker::order_name(run.search.order),
+                                   .search = e.search_name(),
                                    .cycle_start = result.cycle_start,
                                    .detail = result.detail});
+    r.run = std::move(e.run->path);
   }
   r.summary =
       fmt::format("{} under {}: {}{}, {} states", c.scenario.name, c.strategy.name,

@@ -38,29 +38,21 @@ struct RunMessages {
   std::size_t steps = 0;  ///< The run's actions.
 };
 
-/// Which reduction ran, and what the audit found.
-struct ReductionReport {
-  std::string name = "none";  ///< none|por
-  std::string audit;          ///< "" = no audit; else agrees|disagrees|inconclusive.
-  std::string audit_detail;   ///< The unreduced search's verdict and states.
-  bool audit_failed = false;  ///< The unreduced search ended on an internal error.
-};
-
-/// What one check found: its search, the run it reports and the reduction's audit. The
-/// summary and the comparison table of `--strategy all` both read it.
+/// What one check found: its execution (search, audit, the reported run) and the figures
+/// the summary and the comparison table of `--strategy all` read.
 struct Outcome {
-  checker::CheckResult result;
+  Execution exec;
   RunMessages messages;
-  ReductionReport reduction;
   /// Seconds and peak memory of the whole check (loading, search, outputs); the search's
-  /// own are in result.stats.
+  /// own are in exec.result.stats.
   double seconds = 0, peak_memory_mb = 0;
   /// Why the reported run was not built ("" if it was, or there is none): a bound passed.
   std::string run_not_built;
+  [[nodiscard]] const checker::CheckResult& result() const { return exec.result; }
   [[nodiscard]] int status() const {
-    if (result.stop == checker::Stop::InternalError || reduction.audit_failed) return exit_internal;
-    if (reduction.audit == "disagrees") return exit_violated;
-    switch (result.verdict) {
+    if (exec.failed_inside() || exec.audit_failed) return exit_internal;
+    if (exec.audit == Audit::Disagrees) return exit_violated;
+    switch (exec.result.verdict) {
       case checker::Verdict::Holds: return exit_holds;
       case checker::Verdict::Violated: return exit_violated;
       case checker::Verdict::Incomplete: return exit_incomplete;
@@ -68,13 +60,6 @@ struct Outcome {
     return exit_incomplete;
   }
 };
-
-/// The search whose run a trace shows: "race" for the race's depth-first worker.
-[[nodiscard]] std::string search_name(const checker::CheckOptions& o,
-                                      const checker::CheckResult& r) {
-  if (r.race && r.race->found_by == checker::Finder::Dfs) return "race";
-  return checker::order_name(o.order);
-}
 
 /// The race's line of the summary (checker/race.hpp).
 [[nodiscard]] std::string race_text(const checker::Race& race) {
@@ -101,7 +86,7 @@ struct Outcome {
 
 /// The summary of cli.md as one JSON object.
 [[nodiscard]] nlohmann::json summary_json(const Outcome& o, const config::RunConfig& c) {
-  const auto& r = o.result;
+  const auto& r = o.result();
   const auto& st = r.stats;
   const auto& sel = c.selection;
   nlohmann::json j = {
@@ -119,12 +104,12 @@ struct Outcome {
       {"states_per_second", st.states_per_second()},
       {"peak_memory_mb", o.peak_memory_mb},
       {"checked", sel.groups},
-      {"reduction", o.reduction.name},
+      {"reduction", checker::reduction_name(o.exec.options.reduce)},
       {"threads", st.threads},
   };
   if (st.reduced) j["reduced_expansions"] = {{"reduced", st.reduced_expanded}, {"of", st.expanded}};
-  if (!o.reduction.audit.empty())
-    j["audit"] = {{"result", o.reduction.audit}, {"unreduced", o.reduction.audit_detail}};
+  if (o.exec.audit != Audit::NotRun)
+    j["audit"] = {{"result", audit_name(o.exec.audit)}, {"unreduced", o.exec.audit_detail}};
   if (!r.property.empty()) j["rule"] = r.property;
   if (!r.detail.empty()) j["detail"] = r.detail;
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = checker::stop_name(r.stop);
@@ -175,7 +160,7 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
     out << summary_json(o, c).dump() << "\n";
     return;
   }
-  const auto& r = o.result;
+  const auto& r = o.result();
   const auto& st = r.stats;
   const auto& sel = c.selection;
   out << fmt::format("result: {}\n", checker::verdict_name(r.verdict));
@@ -218,11 +203,12 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
     out << fmt::format(
         "coarse: {} (a verdict about fewer interleavings than the default model's)\n",
         fmt::join(coarse, ", "));
-  out << fmt::format("reduction: {}\n", o.reduction.name);
+  out << fmt::format("reduction: {}\n", checker::reduction_name(o.exec.options.reduce));
   if (st.reduced)
     out << fmt::format("reduced_expansions: {} of {}\n", st.reduced_expanded, st.expanded);
-  if (!o.reduction.audit.empty())
-    out << fmt::format("audit: {} (unreduced: {})\n", o.reduction.audit, o.reduction.audit_detail);
+  if (o.exec.audit != Audit::NotRun)
+    out << fmt::format("audit: {} (unreduced: {})\n", audit_name(o.exec.audit),
+                       o.exec.audit_detail);
   out << fmt::format("threads: {}\n", st.threads);
   if (r.race) out << fmt::format("race: {}\n", race_text(*r.race));
   out << fmt::format("states: {}\ntransitions: {}\ndepth: {}\n", st.states, st.transitions,
@@ -233,37 +219,6 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
     out << fmt::format("run: not built, {} passed after the search\n", o.run_not_built);
   if (!o.messages.run.empty())
     out << fmt::format("messages ({}): {}\n", o.messages.run, messages_text(o.messages.counts));
-}
-
-/// --audit: the same search without reduction; their verdicts must agree wherever both
-/// searches are complete (docs/reduction.md "Audit").
-void audit(const ObjectSortingModel& m, const config::RunConfig& c, checker::CheckOptions options,
-           const checker::CheckResult& reduced, ReductionReport& report, std::ostream& err) {
-  if (!reduced.stats.reduced) {
-    err << "note: --audit: no reduction ran, nothing to compare\n";
-    return;
-  }
-  options.reduce = checker::Reduction::None;
-  options.race_seconds = 0;  // The plain exhaustive search: the shortest, if any.
-  options.graph = nullptr;
-  options.checkpoint.clear();  // The reduced search's files, not this one's.
-  options.resume.clear();
-  const auto full = checker::explore(m, c.properties(), options);
-  report.audit_detail =
-      fmt::format("{}{}, {} states", checker::verdict_name(full.verdict),
-                  full.property.empty() ? "" : " (" + full.property + ")", full.stats.states);
-  if (full.stop == checker::Stop::InternalError) {
-    report.audit_failed = true;
-    err << "sortcheck: internal error in the unreduced search of --audit: " << full.detail << "\n";
-  }
-  if (full.verdict == checker::Verdict::Incomplete ||
-      reduced.verdict == checker::Verdict::Incomplete)
-    report.audit = "inconclusive";
-  else
-    report.audit = full.verdict == reduced.verdict ? "agrees" : "disagrees";
-  if (report.audit == "disagrees")
-    err << fmt::format("sortcheck: --audit: the reduced search says {}, the unreduced {}\n",
-                       checker::verdict_name(reduced.verdict), report.audit_detail);
 }
 
 /// What an approximate search (docs/approximate.md) cannot do besides what configure()
@@ -325,88 +280,71 @@ struct Loaded {
   for (const auto& note : c.notes) err << "note: " << note << "\n";
   if (!c.selection.not_checked.empty())
     err << fmt::format("note: not checked: {}\n", fmt::join(c.selection.not_checked, ", "));
-  checker::CheckOptions options = c.search;
-  options.time_origin = origin;
-  refuse_with_approximate(req, options);
-  if (!req.checkpoint_file.empty() || !req.resume_file.empty()) {
-    if (options.threads > 1)
-      err << "note: --checkpoint and --resume run the search on one thread\n";
-    options.threads = 1;
-    options.checkpoint = req.checkpoint_file;
-    options.checkpoint_seconds = req.checkpoint_seconds;
-    options.resume = req.resume_file;
-    // What is searched, all of it: a checkpoint of anything else is refused.
-    options.fingerprint =
-        nlohmann::json{
-            {"sortcheck", SORTCHECK_VERSION},  // Another build may step the model otherwise.
-            {"scenario", text},
-            {"inbox_capacity", m.world().inbox_capacity()},
-            {"strategy", c.strategy.name},
-            {"semantics", config::semantics_name(c.model.semantics)},
-            {"latency", c.model.latency},
-            {"readings", readings_json(c.model.readings)},
-            {"monitors", c.model.monitors},
-            {"properties", c.selection.groups},
-            {"search", req.run.search},
-            {"reduce", checker::reduction_name(c.search.reduce)}}
-            .dump();
-  }
-  // --graph explores on one thread.
-  if (options.threads > 1 && !req.graph_file.empty()) {
-    if (req.run.threads > 1)
-      err << fmt::format("note: --graph explores on one thread; --threads {} ignored\n",
-                         req.run.threads);
-    options.threads = 1;
-  }
-
-  Outcome o;
-  o.reduction.name = checker::reduction_name(options.reduce);  // As configure() decided.
-
+  refuse_with_approximate(req, c.search);
   checker::Graph graph{.max_states = max_graph_states};
-  options.progress = req.progress ? stderr : nullptr;
-  options.graph = req.graph_file.empty() ? nullptr : &graph;
-  o.result = req.explorer ? req.explorer(m, c.properties(), options)
-                          : checker::explore(m, c.properties(), options);
-  const auto& result = o.result;
-  if (req.audit) audit(m, c, options, result, o.reduction, err);
-
-  // The reported run: the counterexample, else a shortest finishing run; after an internal
-  // error, the run to the state whose expansion raised it. Executed once with logs; every
-  // output below reads it.
-  const bool violated = result.verdict == checker::Verdict::Violated;
-  const bool failed_inside = result.stop == checker::Stop::InternalError;
-  if (failed_inside)
-    err << fmt::format("sortcheck: internal error during the search: {}\n", result.detail);
-  const auto& indices = violated || failed_inside ? result.path : result.end_path;
-  std::optional<RecordedRun> run;
-  checker::Bounds bounds(options, origin);
-  checker::Bound bound = checker::Bound::None;
-  const auto stop = [&] {
-    bound = bounds.passed();
-    return bound != checker::Bound::None;
+  const auto adjust = [&](checker::CheckOptions& options) {
+    if (!req.checkpoint_file.empty() || !req.resume_file.empty()) {
+      if (options.threads > 1)
+        err << "note: --checkpoint and --resume run the search on one thread\n";
+      options.threads = 1;
+      options.checkpoint = req.checkpoint_file;
+      options.checkpoint_seconds = req.checkpoint_seconds;
+      options.resume = req.resume_file;
+      // What is searched, all of it: a checkpoint of anything else is refused.
+      options.fingerprint =
+          nlohmann::json{
+              {"sortcheck", SORTCHECK_VERSION},  // Another build may step the model otherwise.
+              {"scenario", text},
+              {"inbox_capacity", m.world().inbox_capacity()},
+              {"strategy", c.strategy.name},
+              {"semantics", config::semantics_name(c.model.semantics)},
+              {"latency", c.model.latency},
+              {"readings", readings_json(c.model.readings)},
+              {"monitors", c.model.monitors},
+              {"properties", c.selection.groups},
+              {"search", req.run.search},
+              {"reduce", checker::reduction_name(c.search.reduce)}}
+              .dump();
+    }
+    // --graph explores on one thread.
+    if (options.threads > 1 && !req.graph_file.empty()) {
+      if (req.run.threads > 1)
+        err << fmt::format("note: --graph explores on one thread; --threads {} ignored\n",
+                           req.run.threads);
+      options.threads = 1;
+    }
   };
-  if (!indices.empty()) {
-    std::string why;
-    if (auto path = checker::replay_indices(m, indices, &why, stop))
-      run = record(m, std::move(*path), stop);
-    else if (bound == checker::Bound::None)
-      throw std::logic_error("explored run does not replay: " + why);
-  }
-  if (run && failed_inside) {
+  Outcome o;
+  o.exec = execute(m, c,
+                   {.audit = req.audit,
+                    .progress = req.progress ? stderr : nullptr,
+                    .graph = req.graph_file.empty() ? nullptr : &graph,
+                    .explorer = req.explorer,
+                    .origin = origin,
+                    .adjust = adjust},
+                   err);
+  const Execution& e = o.exec;
+  const auto& result = e.result;
+  const bool violated = e.violated();
+  if (e.failed_inside())
+    err << fmt::format("sortcheck: internal error during the search: {}\n", result.detail);
+  const auto& indices = e.indices();
+  const auto& run = e.run;
+  if (run && e.failed_inside()) {
     // The trace to the failing state, for the report; no other output claims anything.
     write_text_output(req.trace_file, out,
                       readable_trace(m, *run,
                                      {.scenario_file = req.scenario,
                                       .scenario_text = text,
-                                      .search = search_name(options, result),
+                                      .search = e.search_name(),
                                       .internal_error = result.detail}));
     return finished(std::move(o), origin);
   }
   if (run) {
     o.messages = {violated ? "counterexample" : "shortest finishing run", count_messages(*run),
                   run->path.actions.size()};
-  } else if (bound != checker::Bound::None) {
-    o.run_not_built = checker::bound_name(bound);
+  } else if (e.run_bound != checker::Bound::None) {
+    o.run_not_built = checker::bound_name(e.run_bound);
     err << fmt::format("note: {} passed after the search: the {} was not built\n", o.run_not_built,
                        violated ? "counterexample" : "shortest finishing run");
   }
@@ -416,7 +354,7 @@ struct Loaded {
                            .scenario_text = text,
                            .property = failed != nullptr ? result.property : std::string(),
                            .property_cite = failed != nullptr ? std::string(failed->cite) : "",
-                           .search = search_name(options, result),
+                           .search = e.search_name(),
                            .cycle_start = result.cycle_start,
                            .detail = result.detail};
   const auto write_trace = [&](const std::string& trace) {
@@ -424,15 +362,9 @@ struct Loaded {
     if (!req.trace_json_file.empty())
       write_file(req.trace_json_file, json_trace(m, *run, header, indices.front()).dump(1) + "\n");
   };
-  if (violated && run) {
-    // Validate before printing: the final state must violate the property (for one judged
-    // at terminal states, it must also be terminal and unfinished).
-    for (const auto& p : c.selection.properties)
-      if (p.name == result.property && properties::fails_at(m, p, run->path.states.back()) == false)
-        throw std::logic_error("replayed counterexample does not violate " + result.property);
+  if (violated && run)  // execute() confirmed it.
     write_trace(readable_trace(m, *run, header) +
                 fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/")));
-  }
   if (!req.graph_file.empty()) {
     if (graph.total_states > max_graph_states && run) {
       err << fmt::format(
@@ -523,7 +455,7 @@ struct Loaded {
                         : status == exit_holds  ? "holds"
                                                 : "incomplete";
   // An approximate store's rows are all approximate: the table says so at its top level too.
-  const bool approximate = rows.front().second.result.approximation.has_value();
+  const bool approximate = rows.front().second.result().approximation.has_value();
   if (req.json) {
     nlohmann::json table = nlohmann::json::array();
     for (const auto& [c, o] : rows) table.push_back(summary_json(o, c));
@@ -541,7 +473,7 @@ struct Loaded {
   for (int k = 0; k < model::message_kind_count; ++k) out << "---|";
   out << "\n";
   for (const auto& [c, o] : rows) {
-    const auto& r = o.result;
+    const auto& r = o.result();
     const bool has_run = !o.messages.run.empty();
     std::string counts;
     for (const auto n : o.messages.counts)

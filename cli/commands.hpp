@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "checker/options.hpp"
+#include "cli/execute.hpp"
 #include "cli/files.hpp"
 #include "config/run_config.hpp"
 #include "model/strategies/strategy_set.hpp"
@@ -28,12 +29,6 @@ enum ExitCode : int {
 
 /// Bad usage or a setting that cannot be used: reported with exit 2.
 using UsageError = config::ConfigError;
-
-/// The search `check` runs on a built model: `checker::explore` unless the caller gives
-/// another (the distributed search of `sortcheck-mpi`).
-using Explorer = std::function<checker::CheckResult(
-    const model::ObjectSortingModel&, std::span<const properties::Property>,
-    const checker::CheckOptions&)>;
 
 struct CheckRequest {
   std::string scenario;
