@@ -103,6 +103,9 @@ struct CheckOptions {
   /// Threads lent away for now (to the race's worker): the parallel search starts `threads`
   /// minus this many workers at each level. Null: none.
   const std::atomic<unsigned>* lent_threads = nullptr;
+  /// Tests of the race: its worker's first run ends before the breadth-first search starts,
+  /// with no grace, so that every counterexample the worker finds is the one reported.
+  bool race_worker_first = false;
 };
 
 enum class Verdict { Holds, Violated, Incomplete };

@@ -44,8 +44,8 @@
 
 namespace sortcheck::checker::detail {
 
-/// The race's worker: its bit array (2^27 bits, 16 MiB, whatever `--bits` says: it is a
-/// side search, not the store the user sized) and the shortest grace.
+/// The race's worker: its bit array (2^27 bits, 16 MiB: a side search; fewer if
+/// `CheckOptions::bitstate_log2_bits` says so, as small tests do) and the shortest grace.
 inline constexpr unsigned race_log2_bits = 27;
 inline constexpr double min_grace_seconds = 1.0;
 
@@ -103,7 +103,7 @@ CheckResult explore_racing(const M& model, std::span<const Property<M>> properti
     o.cancel = &bfs_over;
     o.time_origin = start;
     o.time_limit_seconds = std::max(1e-3, std::chrono::duration<double>(deadline - start).count());
-    BitstateSet visited(race_log2_bits, options.seed + seed);
+    BitstateSet visited(std::min(race_log2_bits, options.bitstate_log2_bits), options.seed + seed);
     std::optional<Random> order;  // Odd runs shuffle; even ones keep `--search dfs`'s order.
     if (seed % 2 == 1) order.emplace(options.seed + seed);
     Progress silent(nullptr, start);
@@ -129,6 +129,7 @@ CheckResult explore_racing(const M& model, std::span<const Property<M>> properti
           break;
         }
         if (r.stop != Stop::Approximate) break;  // A bound, or the exact search is over.
+        if (options.race_worker_first) break;    // Tests: one run.
       }
       if (best) {
         const double found = std::chrono::duration<double>(Clock::now() - start).count();
@@ -136,7 +137,8 @@ CheckResult explore_racing(const M& model, std::span<const Property<M>> properti
         race.first_steps = best->path.size() - 1;
         // The grace: shorter counterexamples, while the breadth-first search may still
         // find the shortest.
-        auto grace_end = at(Clock::now(), std::max(found, min_grace_seconds));
+        auto grace_end =
+            at(Clock::now(), options.race_worker_first ? 0 : std::max(found, min_grace_seconds));
         if (options.time_limit_seconds > 0)
           grace_end = std::min(grace_end,
                                at(options.time_origin.value_or(start), options.time_limit_seconds));
@@ -169,7 +171,10 @@ CheckResult explore_racing(const M& model, std::span<const Property<M>> properti
   bfs.cancel = &cancel;
   bfs.lent_threads = &lent;
   CheckResult result;
-  {
+  if (options.race_worker_first) {
+    work();  // Its first run, then no grace: a counterexample cancels the search at once.
+    result = explore_parallel(model, properties, bfs);
+  } else {
     std::jthread worker(work);
     result = explore_parallel(model, properties, bfs);
     bfs_over.store(true);

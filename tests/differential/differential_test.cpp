@@ -1,10 +1,11 @@
 /// The differential test (docs/reduction.md "Differential test"): on small random
 /// scenarios, for every strategy set under async and the property groups safety,stuck,
-/// deadlock and termination, six searches of one model must agree: unreduced and reduced
-/// (por), each BFS on one thread, BFS on two, and DFS. Verdicts agree; every counterexample
-/// replays and fails its property; a complete search's counts agree where they must (BFS on
-/// one or two threads and DFS, unreduced; BFS on one or two threads, reduced); an exception
-/// is a failure. A bounded search counts its case as skipped.
+/// deadlock and termination, eight searches of one model must agree: unreduced and reduced
+/// (por), each BFS on one thread, BFS on two, DFS, and BFS raced by a depth-first worker
+/// (checker/race.hpp) whose counterexample, when it finds one, is the one reported. Verdicts agree;
+/// every counterexample replays and fails its property; a complete search's counts agree where they
+/// must (BFS on one or two threads and DFS, unreduced; BFS on one or two threads, reduced); an
+/// exception is a failure. A bounded search counts its case as skipped.
 ///
 /// Rerun a failure with the seed and count it printed (SORTCHECK_DIFF_SEED,
 /// SORTCHECK_DIFF_COUNT), or one scenario file it wrote (SORTCHECK_DIFF_FILE).
@@ -47,12 +48,15 @@ constexpr std::uint64_t budget = 20'000;
 #endif
 constexpr std::uint64_t default_seed = 20;
 
-/// One of the six searches.
+/// One of the eight searches.
 struct Search {
   const char* name;
   bool reduce;
   checker::SearchOrder order;
   unsigned threads;
+  /// The counterexample race (checker/race.hpp), its worker's run first: a counterexample
+  /// the worker finds is the one reported.
+  bool race = false;
 };
 constexpr Search searches[] = {
     {"none bfs", false, checker::SearchOrder::Bfs, 1},
@@ -61,6 +65,8 @@ constexpr Search searches[] = {
     {"por bfs", true, checker::SearchOrder::Bfs, 1},
     {"por bfs 2 threads", true, checker::SearchOrder::Bfs, 2},
     {"por dfs", true, checker::SearchOrder::Dfs, 1},
+    {"none race", false, checker::SearchOrder::Bfs, 2, true},
+    {"por race", true, checker::SearchOrder::Bfs, 2, true},
 };
 constexpr std::size_t unreduced = 0, reduced = 3;  // The baselines of each kind.
 
@@ -80,7 +86,8 @@ struct Outcome {
   if (!r.detail.empty()) out << " [" << r.detail << "]";
   out << ", " << r.stats.seconds << " s, " << r.stats.states << " states, " << r.stats.transitions
       << " transitions, depth " << r.stats.depth << ", path " << r.path.size()
-      << (r.stats.reduced ? ", reduced" : "");
+      << (r.stats.reduced ? ", reduced" : "")
+      << (r.race && r.race->found_by == checker::Finder::Dfs ? ", the race's worker's" : "");
   return out.str();
 }
 
@@ -106,6 +113,10 @@ constexpr Pair pairs[] = {
     {0, 3, false, false},  // none or por
     {3, 4, true, true},    // por: one thread or two
     {3, 5, false, false},  // por: BFS or DFS (the cycle proviso depends on the order)
+    // The race: the same verdict; a worker's counterexample need not be the shortest, and
+    // its search was cancelled, so neither counts nor lengths compare.
+    {0, 6, false, false},
+    {3, 7, false, false},
 };
 
 /// The comparisons of one (scenario, strategy, property group).
@@ -118,7 +129,10 @@ class Case {
                                              .variants = variants,
                                              .properties = group,
                                              .max_states = budget})),
-        model_(config_.build()) {}
+        model_(config_.build()),
+        // Termination is judged on the whole graph, after the search: the race's worker
+        // cannot find it, so a raced search would be the two-thread one again.
+        race_(group != std::string("termination")) {}
 
   /// Runs the searches; returns the disagreements, one a line, and counts the pairs
   /// compared and skipped. A search whose baseline (none bfs, por bfs) hit the bound is
@@ -127,8 +141,8 @@ class Case {
     for (std::size_t i = 0; i < std::size(searches); ++i) {
       const std::size_t base = searches[i].reduce ? reduced : unreduced;
       const bool bounded = i != base && ran_[base] && bounded_(outcomes_[base]);
-      ran_[i] = !bounded;
-      outcomes_[i] = bounded ? Outcome{} : search(searches[i]);
+      ran_[i] = !bounded && (race_ || !searches[i].race);
+      outcomes_[i] = ran_[i] ? search(searches[i]) : Outcome{};
     }
     std::vector<std::string> problems;
     for (std::size_t i = 0; i < std::size(searches); ++i) {
@@ -148,6 +162,7 @@ class Case {
     }
     if (!problems.empty()) return problems;
     for (const Pair& p : pairs) {
+      if (!race_ && (searches[p.a].race || searches[p.b].race)) continue;  // Not a case.
       if (!ran_[p.a] || !ran_[p.b] || bounded_(outcomes_[p.a]) || bounded_(outcomes_[p.b])) {
         ++skipped;
         continue;
@@ -161,11 +176,23 @@ class Case {
     return problems;
   }
 
+  /// Raced searches that reported their worker's counterexample.
+  [[nodiscard]] int worker_reported() const {
+    int n = 0;
+    for (std::size_t i = 0; i < std::size(searches); ++i)
+      if (ran_[i] && outcomes_[i].result.race &&
+          outcomes_[i].result.race->found_by == checker::Finder::Dfs)
+        ++n;
+    return n;
+  }
+
   [[nodiscard]] std::string report() const {
     std::string out;
     for (std::size_t i = 0; i < std::size(searches); ++i) {
       out += std::string("  ") + searches[i].name + ": " +
-             (ran_[i] ? describe(outcomes_[i]) : "not run (its baseline was bounded)") + "\n";
+             (ran_[i] ? describe(outcomes_[i])
+                      : "not run (its baseline was bounded, or a race for termination)") +
+             "\n";
     }
     return out;
   }
@@ -180,6 +207,11 @@ class Case {
     options.reduce = s.reduce ? checker::Reduction::Por : checker::Reduction::None;
     options.order = s.order;
     options.threads = s.threads;
+    if (s.race) {
+      options.race_seconds = 20;
+      options.race_worker_first = true;
+      options.bitstate_log2_bits = 22;  // 512 KiB: ample for the budget's states.
+    }
     Outcome o;
     try {
       o.result = checker::explore(model_, config_.properties(), options);
@@ -217,6 +249,7 @@ class Case {
   model::ObjectSortingModel model_;
   std::array<Outcome, std::size(searches)> outcomes_{};
   std::array<bool, std::size(searches)> ran_{};
+  bool race_;  ///< The raced searches run.
 };
 
 const char* const groups[] = {"safety,stuck", "deadlock", "termination"};
@@ -234,6 +267,7 @@ std::string write_failure(const std::string& toml, const std::string& name) {
 struct Tally {
   int pairs_compared = 0, pairs_skipped = 0;
   int scenarios_compared = 0, scenarios_partly = 0, scenarios_skipped = 0, scenarios_failed = 0;
+  int race_worker_reported = 0;  ///< Raced searches that reported the worker's counterexample.
 };
 
 /// A strategy set under one reading: the defaults, or a reading the reduction must keep
@@ -270,6 +304,7 @@ void compare_scenario(const model::Scenario& scenario, const std::string& toml,
       problems.push_back(std::string("exception outside the searches: ") + e.what());
     }
     const std::string report = c ? c->report() : "";
+    if (c) tally.race_worker_reported += c->worker_reported();
     if (std::getenv("SORTCHECK_DIFF_VERBOSE") != nullptr)
       std::printf("%s %s %s:\n%s", scenario.name.c_str(), subject.name.c_str(), group,
                   report.c_str());
@@ -326,9 +361,10 @@ TEST_P(Differential, SearchesAgreeOnSmallRandomScenarios) {
   std::printf(
       "differential %s: scenarios: %d compared, %d partly (some pair bounded), "
       "%d skipped (every pair bounded), %d failed; pairs of searches: %d compared, "
-      "%d skipped\n",
+      "%d skipped; raced searches that reported the worker's counterexample: %d\n",
       name, tally.scenarios_compared, tally.scenarios_partly, tally.scenarios_skipped,
-      tally.scenarios_failed, tally.pairs_compared, tally.pairs_skipped);
+      tally.scenarios_failed, tally.pairs_compared, tally.pairs_skipped,
+      tally.race_worker_reported);
 }
 
 /// Every strategy set under the defaults, and detection under the readings partial-order
