@@ -74,7 +74,7 @@ Execution execute(const model::ObjectSortingModel& m, const config::RunConfig& c
 
   // The reported run, executed once with logs, within the same bounds.
   const auto& indices = e.indices();
-  if (indices.empty()) return e;
+  if (indices.empty() || (!how.finishing_run && !e.violated() && !e.failed_inside())) return e;
   checker::Bounds bounds(e.options, origin);
   const auto stop = [&] {
     e.run_bound = bounds.passed();

@@ -45,6 +45,9 @@ struct ExecuteOptions {
   std::optional<checker::Clock::time_point> origin;
   /// The search's options after `config.search`: checkpoints, one thread for the graph.
   std::function<void(checker::CheckOptions&)> adjust;
+  /// Without a violation, also build the shortest finishing run (`check`'s witness, its
+  /// chart); a sweep needs only its counterexamples confirmed.
+  bool finishing_run = true;
 };
 
 /// What one check found.

@@ -12,11 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "checker/bounds.hpp"
 #include "checker/explorer.hpp"
 #include "cli/commands.hpp"
+#include "cli/execute.hpp"
 #include "cli/parallel.hpp"
 #include "config/family.hpp"
 #include "config/run_config.hpp"
@@ -257,8 +259,11 @@ class Progress {
     if (checker::interrupted()) return;  // SIGINT, SIGTERM: no new check starts.
     const std::uint64_t i = j / cells.size();
     const std::size_t c = j % cells.size();
+    // Each counterexample replayed and confirmed (cli/execute.hpp) before it is counted.
+    std::ostringstream no_notes;  // execute() writes only an audit's, and none runs.
     const auto r =
-        checker::explore(configs[c].build(plan.at(i)), configs[c].properties(), configs[c].search);
+        execute(configs[c].build(plan.at(i)), configs[c], {.finishing_run = false}, no_notes)
+            .result;
     {
       const std::lock_guard lock(tally);
       Cell& cell = cells[c];
