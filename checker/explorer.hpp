@@ -18,11 +18,13 @@
 
 #include "checker/bounds.hpp"
 #include "checker/checkpoint.hpp"
+#include "checker/frontier.hpp"
 #include "checker/options.hpp"
 #include "checker/process_memory.hpp"
 #include "checker/property.hpp"
 #include "checker/search_core.hpp"
 #include "checker/search_store.hpp"
+#include "checker/sequential_modules.hpp"
 #include "checker/state_store.hpp"
 #include "checker/termination.hpp"
 #include "checker/transition_system.hpp"
@@ -64,118 +66,6 @@ class Progress {
  private:
   std::FILE* out_;
   Clock::time_point start_, last_;
-};
-
-/// The frontier. DFS keeps a stack of (id, depth). BFS needs no storage: the store hands
-/// out ids in discovery order, so the FIFO is the id range [head, pushed), and depths are
-/// kept as the first id of each level.
-class Frontier {
- public:
-  explicit Frontier(SearchOrder order) : order_(order) {}
-  void push(StateId id, std::uint32_t depth) {
-    if (order_ == SearchOrder::Dfs) {
-      stack_.push_back({id, depth});
-      return;
-    }
-    assert(id == pushed_ && "BFS pushes every new id, in order");
-    if (levels_.empty() || levels_.back().second != depth) levels_.push_back({id, depth});
-    ++pushed_;
-  }
-  [[nodiscard]] bool empty() const { return size() == 0; }
-  [[nodiscard]] std::size_t size() const {
-    return order_ == SearchOrder::Dfs ? stack_.size() : pushed_ - head_;
-  }
-  /// The frontier as a checkpoint keeps it.
-  void save(CheckpointWriter& w) const {
-    w.number(head_);
-    w.number(pushed_);
-    w.number(level_);
-    for (const auto* list : {&levels_, &stack_}) {
-      w.number(list->size());
-      for (const auto& [id, depth] : *list) {
-        w.number(id);
-        w.number(depth);
-      }
-    }
-  }
-  /// What a restored frontier implies for the rest of the checkpoint.
-  struct Restored {
-    std::vector<bool> expanded;   ///< By id: popped, so expanded, before the checkpoint.
-    std::uint32_t max_depth = 0;  ///< The deepest expanded state's depth (0 if none).
-    /// BFS: the depth being expanded and the first id of the level after it.
-    std::optional<std::pair<std::uint32_t, StateId>> level;
-  };
-  /// Restores what save() wrote for a store whose state v is `depths[v]` actions from an
-  /// initial state, checking it against them (r.fail() otherwise): a checkpoint is written
-  /// between two expansions with every stored state pushed and the frontier not empty.
-  /// BFS: ids [head, pushed) with pushed the store's size, levels from {0, 0} on, one depth
-  /// more each, each id at its level's depth, `level_` the level of id head - 1. DFS: a stack
-  /// of distinct ids at their depths.
-  Restored restore(CheckpointReader& r, std::span<const std::uint32_t> depths) {
-    const std::uint64_t n = depths.size();
-    head_ = static_cast<StateId>(r.number_below(n + 1, "the frontier's head"));
-    pushed_ = static_cast<StateId>(r.number_below(n + 1, "the frontier's end"));
-    level_ = r.number_below(n + 1, "the frontier's level");
-    for (auto* list : {&levels_, &stack_}) {
-      list->resize(r.count_below(n + 1, 2, "the frontier's length"));
-      for (auto& [id, depth] : *list) {
-        id = static_cast<StateId>(r.number_below(n, "a frontier state"));
-        depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32, "a depth"));
-        if (depth != depths[id]) r.fail("a frontier depth differs from its state's");
-      }
-    }
-    Restored out{.expanded = std::vector<bool>(n, order_ == SearchOrder::Dfs)};
-    if (order_ == SearchOrder::Dfs) {
-      if (head_ != 0 || pushed_ != 0 || level_ != 0 || !levels_.empty())
-        r.fail("a breadth-first frontier in a depth-first search");
-      if (stack_.empty()) r.fail("an empty frontier");
-      for (const auto& [id, depth] : stack_) {
-        if (!out.expanded[id]) r.fail("a state twice on the frontier");
-        out.expanded[id] = false;
-      }
-    } else {
-      if (!stack_.empty()) r.fail("a depth-first frontier in a breadth-first search");
-      if (pushed_ != n) r.fail("the frontier's end is not the number of states");
-      if (head_ >= pushed_) r.fail("an empty frontier");
-      if (levels_.empty() || levels_.front() != std::pair<StateId, std::uint32_t>{0, 0})
-        r.fail("the first level is not the initial states'");
-      for (std::size_t l = 1; l < levels_.size(); ++l)
-        if (levels_[l].first <= levels_[l - 1].first ||
-            levels_[l].second != levels_[l - 1].second + 1)
-          r.fail("levels out of order");
-      for (std::size_t l = 0; l < levels_.size(); ++l) {
-        const StateId last = l + 1 < levels_.size() ? levels_[l + 1].first : pushed_;
-        for (StateId v = levels_[l].first; v < last; ++v)
-          if (depths[v] != levels_[l].second) r.fail("a state outside its level");
-      }
-      std::size_t level = 0;
-      if (head_ > 0)
-        while (level + 1 < levels_.size() && levels_[level + 1].first <= head_ - 1) ++level;
-      if (level_ != level) r.fail("the frontier's level is not its head's");
-      for (StateId v = 0; v < head_; ++v) out.expanded[v] = true;
-      out.level = {levels_[level].second,
-                   level + 1 < levels_.size() ? levels_[level + 1].first : pushed_};
-    }
-    for (StateId v = 0; v < n; ++v)
-      if (out.expanded[v]) out.max_depth = std::max(out.max_depth, depths[v]);
-    return out;
-  }
-  std::pair<StateId, std::uint32_t> pop() {
-    if (order_ == SearchOrder::Dfs) {
-      auto top = stack_.back();
-      stack_.pop_back();
-      return top;
-    }
-    const StateId id = head_++;
-    while (level_ + 1 < levels_.size() && levels_[level_ + 1].first <= id) ++level_;
-    return {id, levels_[level_].second};
-  }
-
- private:
-  SearchOrder order_;
-  std::vector<std::pair<StateId, std::uint32_t>> stack_, levels_;
-  StateId head_ = 0, pushed_ = 0;
-  std::size_t level_ = 0;
 };
 
 /// Why a state after `steps` steps is a termination counterexample.
@@ -303,15 +193,13 @@ template <StorableSystem M>
   bool keep_edges = terminates != nullptr || options.graph != nullptr;
   const ReductionLayer<M> layer(model, options, judge.reads());
   const bool reduce = layer.active();
+  // What the modules (checkpoints, the drawing; checker/sequential_modules.hpp) read.
+  std::uint32_t expanding_depth = 0;
+  StateId next_level_first = 0;
+  SequentialSearch<M> modules_view{store, frontier,     first_end,       ends,
+                                   edges, result.stats, expanding_depth, next_level_first};
   auto finish = [&](Verdict verdict) {
-    if (options.graph != nullptr) {  // The drawing: the store's states and the edge list.
-      options.graph->total_states = store.size();
-      if (options.graph->max_states == 0 || store.size() <= options.graph->max_states) {
-        for (StateId v = 0; v < store.size(); ++v)
-          store.read(v, options.graph->states.emplace_back());
-        for (const Edge& e : edges) options.graph->arcs.push_back({e.from, e.to});
-      }
-    }
+    if (options.graph != nullptr) draw_graph(*options.graph, modules_view);
     std::optional<std::vector<std::uint32_t>> end;
     if (first_end != no_state) end = detail::path_to(store, first_end);
     return finish_search(result, verdict, layer, std::move(end), figures_of(store), state_bound,
@@ -335,133 +223,10 @@ template <StorableSystem M>
     return result.stop != Stop::None;
   };
 
-  std::uint32_t expanding_depth = 0;
-  StateId next_level_first = 0;
-  // A checkpoint (checker/checkpoint.hpp): the store in id order with parents, the frontier,
-  // the ends and edges so far, the counters. Written only between two expansions. One that
-  // cannot be written is a warning on stderr: the search goes on without it.
-  auto save = [&] {
-    try {
-      CheckpointWriter w(options.checkpoint, options.fingerprint);
-      std::vector<std::uint8_t> held;
-      w.number(store.size());
-      for (StateId v = 0; v < store.size(); ++v) {
-        const Parent p = store.parent(v);
-        w.number(p.parent == no_state ? 0 : std::uint64_t{p.parent} + 1);
-        w.number(p.action);
-        store.read(v, held);
-        w.bytes(held);
-      }
-      frontier.save(w);
-      w.number(first_end == no_state ? 0 : std::uint64_t{first_end} + 1);
-      w.number(ends.size());
-      for (const StateId e : ends) w.number(e);
-      w.number(edges.size());
-      for (const Edge& e : edges) {
-        w.number(e.from);
-        w.number(e.to);
-        w.number(e.action);
-      }
-      for (const std::uint64_t v :
-           {std::uint64_t{result.stats.transitions}, std::uint64_t{result.stats.depth},
-            result.stats.expanded, result.stats.reduced_expanded, std::uint64_t{expanding_depth},
-            std::uint64_t{next_level_first}})
-        w.number(v);
-      w.commit();
-    } catch (const CheckpointError& e) {
-      std::fprintf(stderr, "warning: %s\n", e.what());
-      std::fflush(stderr);
-    }
-  };
+  auto save = [&] { save_checkpoint(options, modules_view); };
   auto last_save = start;
   if (!options.resume.empty()) {
-    // Checked whole (its checksum) on open, then each part against the others and the model
-    // before any state is expanded: a file that passes is one this search could have written.
-    CheckpointReader r(options.resume, options.fingerprint);
-    std::vector<State> initial;
-    model.init_states(initial);
-    const std::uint64_t n = r.count_below(no_state, 3, "the number of states");
-    std::vector<std::uint32_t> depths(n);  // Actions from an initial state, by id.
-    std::vector<std::uint8_t> held, root;
-    std::vector<StateId> valid_ends;  // Every valid end, in id order.
-    StateId roots = 0, last_parent = 0;
-    for (StateId v = 0; v < n; ++v) {
-      const std::uint64_t parent = r.number_below(v + 1, "a parent");  // Parents come first.
-      const auto action =
-          static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32, "an action"));
-      r.bytes(held);
-      if constexpr (!HasCodec<M>)
-        if (held.size() != sizeof(State)) r.fail("a state of the wrong size");
-      try {
-        decode_state(model, held, s);
-      } catch (const std::exception& e) {
-        r.fail("state " + std::to_string(v) + ": " + e.what());
-      }
-      // The store splits a state as `encode` leaves it: decoded and encoded again.
-      store.encode(s, bytes);
-      if (bytes != held) r.fail("a state not encoded as this search encodes it");
-      if (parent == 0) {  // The initial states come first, in order, each as the model has it.
-        if (v != roots || action >= initial.size() || (v > 0 && action <= last_parent))
-          r.fail("an initial state out of place");
-        store.encode(initial[action], root);
-        if (root != held) r.fail("an initial state that is not one");
-        roots = v + 1;
-        last_parent = action;
-      } else {
-        // BFS expands in id order: the parents of later states come later.
-        if (options.order == SearchOrder::Bfs && v > roots && parent - 1 < last_parent)
-          r.fail("parents out of breadth-first order");
-        last_parent = static_cast<StateId>(parent - 1);
-        depths[v] = depths[last_parent] + 1;
-      }
-      // The search stops at a violation, before any checkpoint.
-      if (const auto* p = judge.first_failing(s, Expectation::Always))
-        r.fail("a state that violates " + std::string(p->name));
-      if (model.is_valid_end(s)) valid_ends.push_back(v);
-      const auto [id, fresh] = store.insert(
-          bytes, Parent{parent == 0 ? no_state : static_cast<StateId>(parent - 1), action});
-      if (!fresh || id != v) r.fail("a state stored twice");
-    }
-    const auto restored = frontier.restore(r, depths);
-    for (StateId v = roots; v < n; ++v)
-      if (!restored.expanded[store.parent(v).parent]) r.fail("a parent never expanded");
-    const std::uint64_t end = r.number_below(n + 1, "the first valid end");
-    first_end = end == 0 ? no_state : static_cast<StateId>(end - 1);
-    if (first_end != (valid_ends.empty() ? no_state : valid_ends.front()))
-      r.fail("the first valid end is not the first state that is one");
-    if (terminates == nullptr) valid_ends.clear();  // Kept for termination alone.
-    ends.resize(r.count_below(n + 1, 1, "the number of valid ends"));
-    for (StateId& e : ends) e = static_cast<StateId>(r.number_below(n, "a valid end"));
-    if (ends != valid_ends) r.fail("the valid ends are not the states that are ones");
-    // Edges from expanded states, none to themselves; none kept unless asked for.
-    edges.resize(r.count_below(keep_edges ? std::uint64_t{1} << 40 : 1, 3, "the number of edges"));
-    for (Edge& e : edges) {
-      e = {static_cast<StateId>(r.number_below(n, "an edge")),
-           static_cast<StateId>(r.number_below(n, "an edge")),
-           static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32, "an action"))};
-      if (e.from == e.to || !restored.expanded[e.from]) r.fail("an edge the search never drew");
-    }
-    // The counters: every state but the initial ones found by a transition, every expanded
-    // state popped once, BFS's level bookkeeping as the frontier has it.
-    result.stats.transitions = r.number();
-    result.stats.depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
-    result.stats.expanded = r.number();
-    result.stats.reduced_expanded = r.number();
-    expanding_depth = static_cast<std::uint32_t>(r.number_below(std::uint64_t{1} << 32));
-    next_level_first = static_cast<StateId>(r.number_below(n + 1, "the next level's start"));
-    if (result.stats.transitions < std::max<std::uint64_t>(n - roots, edges.size()))
-      r.fail("fewer transitions than states or edges found");
-    if (result.stats.depth != restored.max_depth)
-      r.fail("the depth is not the deepest expanded state's");
-    if (result.stats.expanded != static_cast<std::uint64_t>(std::count(
-                                     restored.expanded.begin(), restored.expanded.end(), true)))
-      r.fail("the states expanded are not those off the frontier");
-    if (result.stats.reduced_expanded > (reduce ? result.stats.expanded : 0))
-      r.fail("more states expanded by stubborn sets than expanded");
-    if (restored.level ? *restored.level != std::pair{expanding_depth, next_level_first}
-                       : expanding_depth > restored.max_depth || next_level_first > n)
-      r.fail("the level being expanded is not the frontier's");
-    r.end();
+    restore_checkpoint(model, judge, options, keep_edges, reduce, modules_view);
   } else {
     std::vector<State> initial;
     model.init_states(initial);
