@@ -13,6 +13,11 @@
 # and the table is read from its last line (the JSON summary). Exit 0/1/3 (holds, violated,
 # incomplete) are results; any other exit, or a missing summary, is recorded as an error.
 # A cell that reaches T is a result: incomplete (its bound named), never holds.
+# GRID_SET=five-agents runs instead the five-agent cells of issue 22's last grid:
+# tests/data/five-agents-async.toml and bench/scenarios/five-agents-four-objects.toml,
+# --property safety,stuck, each set, the defaults and delivery=inbox. GRID_THREADS=N runs
+# each cell on N threads (default 1; with 2 or more the counterexample race runs beside the
+# breadth-first search, and the table's `found by` column says which search found it).
 #   bench/readings-grid.sh [BIN [T [OUT [COMMIT]]]]
 # BIN the sortcheck binary (default build/sortcheck), T the time limit per cell in seconds
 # (default 300), OUT the markdown table (default bench/results/readings-grid.md), COMMIT the
@@ -25,7 +30,13 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 abspath() { case $1 in /*) printf '%s\n' "$1" ;; *) printf '%s\n' "$PWD/$1" ;; esac; }
 bin=$(abspath "${1:-$root/build/sortcheck}")
 limit=${2:-300}
-out=$(abspath "${3:-$root/bench/results/readings-grid.md}")
+grid=${GRID_SET:-four-agents}
+threads=${GRID_THREADS:-1}
+[[ $grid == four-agents || $grid == five-agents ]] || { echo "readings-grid: GRID_SET is four-agents or five-agents" >&2; exit 2; }
+[[ $threads =~ ^[1-9][0-9]*$ ]] || { echo "readings-grid: bad GRID_THREADS '$threads'" >&2; exit 2; }
+default_out=$root/bench/results/readings-grid.md
+[[ $grid == five-agents ]] && default_out=$root/bench/results/five-agents-grid.md
+out=$(abspath "${3:-$default_out}")
 commit=${4:-unknown}
 
 [[ -x $bin ]] || { echo "readings-grid: no executable $bin (build first, or pass the binary)" >&2; exit 2; }
@@ -44,10 +55,16 @@ declare -A props=(
   [examples/infeasible-4-4.toml]=safety,stuck
   [examples/feasible-3-2.toml]=safety,stuck
 )
+if [[ $grid == five-agents ]]; then
+  examples=(tests/data/five-agents-async.toml bench/scenarios/five-agents-four-objects.toml)
+  props=([tests/data/five-agents-async.toml]=safety,stuck
+    [bench/scenarios/five-agents-four-objects.toml]=safety,stuck)
+fi
 strategies=(base detection priority feasible)
 # Readings as space-separated KEY=VALUE lists ("" = the defaults).
 readings_for() {
   printf '%s\n' "" "delivery=inbox"
+  [[ $grid == five-agents ]] && return 0
   [[ $1 == detection ]] && printf '%s\n' "detection=ideal" "delivery=inbox detection=ideal" \
     "timer=any-step" "delivery=inbox timer=any-step"
   return 0
@@ -76,7 +93,7 @@ for f in "${examples[@]}"; do
       label=${reading:-defaults}
       label=${label// /, }
       cmd=("$bin" check "$f" --semantics async --strategy "$s" --property "$p" "${variants[@]}"
-        --threads 1 --time-limit "$limit" --memory-limit 16000 --json --quiet)
+        --threads "$threads" --time-limit "$limit" --memory-limit 16000 --json --quiet)
       t0=$(date +%s.%N)
       rc=0
       # A hard stop well past the checker's own bound, in case it never returns (exit 124).
@@ -104,14 +121,15 @@ for f in "${examples[@]}"; do
           [ $f, $s, $r,
             (.result + (if .result == "incomplete" and .bound then " (" + .bound + ")" else "" end)),
             (.property // "-"), (.states | tostring), (.transitions | tostring),
-            (.seconds | secs | tostring), (.peak_memory_mb | mb | tostring), (.reduction // "-") ]
+            (.seconds | secs | tostring), (.peak_memory_mb | mb | tostring), (.reduction // "-"),
+            (.race.found_by // "-") ]
           | "| " + join(" | ") + " |"' <<<"$summary")
         verdict=$(jq -r '.result + (if .property then " (" + .property + ")" else "" end)' <<<"$summary")
       else
         why=$(tail -n 1 "$tmp/err" | tr '|' '/' | cut -c1-200)
         [[ $rc == 0 || $rc == 1 || $rc == 3 ]] && why="no JSON summary on the last line${why:+; stderr: $why}"
         errors+=("$f $s $label: exit $rc${why:+: $why}")
-        row="| $f | $s | $label | error (exit $rc) | - | - | - | $wall | - | - |"
+        row="| $f | $s | $label | error (exit $rc) | - | - | - | $wall | - | - | - |"
         verdict="error (exit $rc)"
       fi
       rows+=("$row")
@@ -125,20 +143,24 @@ end_s=$(date +%s)
 end_load=$(loadavg)
 elapsed=$((end_s - start_s))
 {
-  echo "# Issue 22: the async verdict grid under its readings"
+  if [[ $grid == five-agents ]]; then
+    echo "# Issue 22: the five-agent async cells, in both delivery readings"
+  else
+    echo "# Issue 22: the async verdict grid under its readings"
+  fi
   echo
   echo "Run $start_date on \`$(uname -n)\`, nproc $(nproc), sortcheck commit $commit," \
-    "time limit ${limit} s per cell, memory limit 16000 MB, one thread, cells one after another;" \
+    "time limit ${limit} s per cell, memory limit 16000 MB, $threads thread(s), cells one after another;" \
     "load average (1, 5, 15 min) at start $start_load, at end $end_load;" \
     "total wall time ${elapsed} s ($((elapsed / 60)) min $((elapsed % 60)) s), $total cells."
   echo
   echo "Each cell: \`sortcheck check F --semantics async --strategy S --property P [--variant K=V ...]" \
-    "--threads 1 --time-limit $limit --memory-limit 16000 --json --quiet\`, P = safety,stuck,termination" \
+    "--threads $threads --time-limit $limit --memory-limit 16000 --json --quiet\`, P = safety,stuck,termination" \
     "for paper-section4, safety,stuck otherwise. \`incomplete\` is a bound stopping the search (never holds);" \
     "seconds and peak MB are the checker's own (an error row's seconds are wall time)."
   echo
-  echo "| example | strategy | readings | result | violated property | states | transitions | seconds | peak MB | reduction |"
-  echo "|---|---|---|---|---|---:|---:|---:|---:|---|"
+  echo "| example | strategy | readings | result | violated property | states | transitions | seconds | peak MB | reduction | found by |"
+  echo "|---|---|---|---|---|---:|---:|---:|---:|---|---|"
   printf '%s\n' "${rows[@]}"
   if ((${#errors[@]})); then
     echo
