@@ -63,7 +63,7 @@ struct RunSettings {
   /// `--race`: with two or more threads and the exact breadth-first search, a depth-first
   /// worker looks for a counterexample beside it for the first this many seconds
   /// (checker/race.hpp); 0: none.
-  double race = 20;
+  double race = 10;
   /// How messages name the approximate search asked for: "--swarm" or "--store NAME".
   [[nodiscard]] std::string approximate_mode() const {
     return swarm > 0 ? "--swarm" : "--store " + store;
