@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "checker/concurrent_tree_store.hpp"
 #include "checker/hash.hpp"
 #include "checker/length_prefix.hpp"
 #include "checker/page_memory.hpp"
@@ -132,6 +133,204 @@ std::size_t ConcurrentStateStore::memory_bytes() const {
 std::size_t ConcurrentStateStore::payload_bytes() const {
   std::size_t total = 0;
   for (const Arena& a : arenas_) total += a.payload;
+  return total;
+}
+
+}  // namespace sortcheck::checker
+
+// ---- ConcurrentIndex, ConcurrentTreeStore (checker/concurrent_tree_store.hpp) ----------
+
+namespace sortcheck::checker {
+
+namespace {
+constexpr std::size_t index_initial_slots = 16;  // Per shard.
+}  // namespace
+
+ConcurrentIndex::ConcurrentIndex() : shards_(std::make_unique<Shard[]>(shard_count)) {
+  for (std::size_t k = 0; k < shard_count; ++k)
+    shards_[k].table.store(
+        new Table{index_initial_slots - 1, filled_pages(index_initial_slots, empty_slot)},
+        std::memory_order_relaxed);
+}
+
+ConcurrentIndex::~ConcurrentIndex() {
+  reclaim();
+  for (std::size_t k = 0; k < shard_count; ++k)
+    delete shards_[k].table.load(std::memory_order_relaxed);
+}
+
+void ConcurrentIndex::grow(Shard& shard) {
+  // The home is the tag's low bits: growing re-homes every slot from itself.
+  Table* old = shard.table.load(std::memory_order_relaxed);
+  const std::size_t slots = (old->mask + 1) * 2, mask = slots - 1;
+  auto table = std::make_unique<Table>(Table{mask, filled_pages(slots, empty_slot)});
+  for (std::size_t s = 0; s <= old->mask; ++s) {
+    const std::uint64_t entry = load(old->slots[s]);
+    if (entry == empty_slot) continue;
+    std::size_t slot = (entry >> 32) & mask;
+    while (table->slots[slot] != empty_slot) slot = (slot + 1) & mask;
+    table->slots[slot] = entry;
+  }
+  shard.retired.push_back(old);  // Lookups may still be reading it.
+  shard.table.store(table.release(), std::memory_order_release);
+}
+
+void ConcurrentIndex::reclaim() {
+  for (std::size_t k = 0; k < shard_count; ++k) {
+    for (Table* t : shards_[k].retired) delete t;
+    shards_[k].retired.clear();
+  }
+}
+
+std::size_t ConcurrentIndex::memory_bytes() const {
+  std::size_t total = shard_count * sizeof(Shard);
+  for (std::size_t k = 0; k < shard_count; ++k)
+    total += (shards_[k].table.load(std::memory_order_relaxed)->mask + 1) * sizeof(std::uint64_t);
+  return total;
+}
+
+ConcurrentTreeStore::ConcurrentTreeStore(std::size_t parts, std::size_t workers)
+    : layout_(parts),
+      leaves_(parts),
+      nodes_(layout_.nodes.size()),
+      workers_(workers == 0 ? 1 : workers) {
+  for (Worker& w : workers_) {
+    w.arenas.resize(parts);
+    w.ids.resize(layout_.slots());
+    w.base_ids.assign(layout_.slots(), no_state);
+    w.base_ends.assign(parts, 0);
+  }
+}
+
+ConcurrentTreeStore::~ConcurrentTreeStore() = default;
+
+const std::uint8_t* ConcurrentTreeStore::append(Worker::Arena& arena,
+                                                std::span<const std::uint8_t> bytes) {
+  constexpr std::size_t block_bytes = std::size_t{1} << 20;
+  std::uint8_t prefix[max_length_prefix];
+  const std::size_t n = write_length_prefix(bytes.size(), prefix);
+  const std::size_t need = n + bytes.size();
+  if (arena.used + need > arena.capacity) {
+    // Blocks grow from 4 KiB to 1 MiB, as a ByteTable's; a larger part gets its own.
+    const std::size_t next = std::size_t{4096} << std::min<std::size_t>(arena.blocks.size(), 8);
+    arena.capacity = std::max(need, std::min(block_bytes, next));
+    arena.blocks.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(arena.capacity));
+    arena.bytes += arena.capacity;
+    arena.used = 0;
+  }
+  std::uint8_t* p = arena.blocks.back().get() + arena.used;
+  std::memcpy(p, prefix, n);
+  if (!bytes.empty()) std::memcpy(p + n, bytes.data(), bytes.size());
+  arena.used += need;
+  arena.payload += bytes.size();
+  return p;
+}
+
+std::pair<StateId, bool> ConcurrentTreeStore::insert(std::size_t worker,
+                                                     std::span<const std::uint8_t> bytes,
+                                                     std::span<const std::uint32_t> part_ends,
+                                                     Parent parent) {
+  using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_bytes;
+  assert(part_ends.size() == leaves_.size() && part_ends.back() == bytes.size());
+  Worker& me = workers_[worker];
+  const std::size_t k = leaves_.size(), root = layout_.root();
+  StateId* const ids = me.ids.data();
+  const StateId* const base_ids = me.base_ids.data();
+  const std::uint8_t* const base = me.base_bytes.data();
+  // The root's entry also gets its parent, before its id is published.
+  const auto write_parent = [&](std::size_t slot, StateId id) {
+    if (slot == root) parents_.at(id) = parent;
+  };
+  std::pair<StateId, bool> found{};
+  bool changed = false;  // Some part differs from the base's.
+  std::uint32_t begin = 0, base_begin = 0;
+  for (std::size_t leaf = 0; leaf < k; ++leaf) {
+    const std::uint32_t end = part_ends[leaf], base_end = me.base_ends[leaf];
+    const std::uint32_t size = end - begin;
+    if (base_ids[leaf] != no_state && size == base_end - base_begin &&
+        same_bytes(bytes.data() + begin, base + base_begin, size)) {
+      found = {base_ids[leaf], false};
+    } else {
+      const auto part = bytes.subspan(begin, size);
+      Leaf& table = leaves_[leaf];
+      found = table.index.find_or_add(
+          hash_bytes(part),
+          [&](StateId id) {
+            const auto stored = read_length_prefixed(table.where[id]);
+            return stored.size() == size && same_bytes(stored.data(), part.data(), size);
+          },
+          [&](StateId id) {
+            table.where.at(id) = append(me.arenas[leaf], part);
+            write_parent(leaf, id);
+          });
+      changed = true;
+    }
+    ids[leaf] = found.first;
+    begin = end;
+    base_begin = base_end;
+  }
+  if (!changed) return {base_ids[root], false};  // The base itself.
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    const auto [left_slot, right_slot] = layout_.nodes[n];
+    const StateId left = ids[left_slot], right = ids[right_slot];
+    if (left == base_ids[left_slot] && right == base_ids[right_slot]) {
+      found = {base_ids[k + n], false};
+    } else {
+      Node& table = nodes_[n];
+      const std::uint64_t pair = pair_of(left, right);
+      found = table.index.find_or_add(
+          hash_pair(pair), [&](StateId id) { return table.pairs[id] == pair; },
+          [&](StateId id) {
+            table.pairs.at(id) = pair;
+            write_parent(k + n, id);
+          });
+    }
+    ids[k + n] = found.first;
+  }
+  return found;  // The root's.
+}
+
+void ConcurrentTreeStore::append_bytes(Worker& me, std::size_t slot, StateId id,
+                                       std::vector<std::uint8_t>& out) {
+  me.base_ids[slot] = id;
+  if (slot < layout_.parts) {
+    const auto b = read_length_prefixed(leaves_[slot].where[id]);
+    out.insert(out.end(), b.begin(), b.end());
+    me.base_ends[slot] = static_cast<std::uint32_t>(out.size());  // Leaves come in order.
+    return;
+  }
+  const auto [left, right] = layout_.nodes[slot - layout_.parts];
+  const std::uint64_t pair = nodes_[slot - layout_.parts].pairs[id];
+  append_bytes(me, left, static_cast<StateId>(pair), out);
+  append_bytes(me, right, static_cast<StateId>(pair >> 32), out);
+}
+
+void ConcurrentTreeStore::read(std::size_t worker, StateId id, std::vector<std::uint8_t>& out) {
+  assert(id < size());
+  Worker& me = workers_[worker];
+  out.clear();
+  append_bytes(me, layout_.root(), id, out);
+  me.base_bytes = out;
+}
+
+void ConcurrentTreeStore::reclaim() {
+  for (Leaf& leaf : leaves_) leaf.index.reclaim();
+  for (Node& node : nodes_) node.index.reclaim();
+}
+
+std::size_t ConcurrentTreeStore::memory_bytes() const {
+  std::size_t total = parents_.memory_bytes();
+  for (const Leaf& leaf : leaves_) total += leaf.index.memory_bytes() + leaf.where.memory_bytes();
+  for (const Node& node : nodes_) total += node.index.memory_bytes() + node.pairs.memory_bytes();
+  for (const Worker& w : workers_)
+    for (const Worker::Arena& a : w.arenas) total += a.bytes + a.blocks.capacity() * sizeof(void*);
+  return total;
+}
+
+std::size_t ConcurrentTreeStore::payload_bytes() const {
+  std::size_t total = 0;
+  for (const Worker& w : workers_)
+    for (const Worker::Arena& a : w.arenas) total += a.payload;
   return total;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 /// The parallel exact search (`CheckOptions::threads > 1`): a level-synchronous BFS.
 ///
-/// The ids of one BFS level form a range of the `ConcurrentStateStore`; workers take chunks
-/// of it from an atomic counter, expand them, and insert successors into the shared store.
+/// The ids of one BFS level form a range of the shared store (`ParallelStore`: a
+/// `ConcurrentTreeStore` of shared parts, or a `ConcurrentStateStore`); workers take chunks
+/// of it from an atomic counter, expand them, and insert successors into the store.
 /// The next level is the range of ids first handed out during this one. So every level
 /// holds the same states as the sequential BFS's: the cycle proviso's "new or one level
 /// deeper" is "id at least the level's end", decided by the insert itself (a state another
@@ -22,8 +23,8 @@
 #include <tuple>
 #include <vector>
 
-#include "checker/concurrent_state_store.hpp"
 #include "checker/explorer.hpp"
+#include "checker/parallel_store.hpp"
 
 namespace sortcheck::checker::detail {
 
@@ -50,7 +51,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   Progress progress(options.progress, start);
   CheckResult result;
   result.stats.threads = threads;
-  ConcurrentStateStore store(threads);
+  ParallelStore<M> store(model, threads);
   // Termination's edge lists ask it before they double, as the one-thread search's does.
   GrowthBudget edge_budget(mib_to_bytes(options.memory_limit_mb));
 
@@ -119,7 +120,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     std::vector<State> initial;
     model.init_states(initial);
     for (std::uint32_t i = 0; i < initial.size(); ++i) {
-      encode_state(model, initial[i], me.bytes);
+      store.encode(0, initial[i], me.bytes);
       const auto [id, fresh] = store.insert(0, me.bytes, Parent{no_state, i});
       if (!fresh) continue;
       if (!admit(me, initial[i], id)) return finish(Verdict::Incomplete);
@@ -131,15 +132,13 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   // Expands state `id` of the level at `depth`, whose next level starts at `next_first`.
   auto expand = [&](Worker& me, std::size_t w, StateId id, std::uint32_t depth,
                     StateId next_first) {
-    const auto stored = store.bytes(id);
-    me.current_bytes.assign(stored.begin(), stored.end());
-    decode_state(model, me.current_bytes, me.s);
+    store.read_state(w, id, me.current_bytes, me.s);
     const State& s = me.s;
     bool terminal = true;
     auto stopped = [&] { return stop.load(std::memory_order_relaxed) != Bound::None; };
     auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
       ++me.transitions;
-      encode_state(model, next, me.bytes);
+      store.encode(w, next, me.bytes);
       if (is_self_loop(me.bytes, me.current_bytes)) return {id, false};
       terminal = false;
       const auto [next_id, fresh] = store.insert(w, me.bytes, Parent{id, code});
@@ -230,6 +229,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return violated(*failed.property, failed.state);
     }
     if (stop.load() != Bound::None) return finish(Verdict::Incomplete);
+    store.reclaim();  // Every worker is joined: no lookup reads a replaced table.
     level_first = level_end;
     level_end = static_cast<StateId>(store.size());
   }

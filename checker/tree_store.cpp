@@ -8,36 +8,7 @@
 
 namespace sortcheck::checker {
 
-namespace {
-[[nodiscard]] std::uint64_t pair_of(StateId left, StateId right) {
-  return static_cast<std::uint64_t>(right) << 32 | left;
-}
-[[nodiscard]] std::uint64_t hash_pair(std::uint64_t pair) {
-  return mix64(pair + 0x9e3779b97f4a7c15ULL);
-}
-/// Whether the `n` bytes at `a` and `b` are equal; parts are short, so up to 16 bytes are
-/// compared in two (overlapping) words each, without a call.
-[[nodiscard]] bool same_bytes(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
-  const auto word = [](const std::uint8_t* p) {
-    std::uint64_t w;
-    std::memcpy(&w, p, sizeof w);
-    return w;
-  };
-  const auto half = [](const std::uint8_t* p) {
-    std::uint32_t w;
-    std::memcpy(&w, p, sizeof w);
-    return w;
-  };
-  if (n >= 8 && n <= 16) return word(a) == word(b) && word(a + n - 8) == word(b + n - 8);
-  if (n >= 4 && n < 8) return half(a) == half(b) && half(a + n - 4) == half(b + n - 4);
-  if (n < 4) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (a[i] != b[i]) return false;
-    return true;
-  }
-  return std::memcmp(a, b, n) == 0;
-}
-}  // namespace
+using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_bytes;
 
 std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
   const auto found = index_.find_or_add(
@@ -47,30 +18,31 @@ std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
   return found;
 }
 
-TreeStore::TreeStore(std::size_t parts) : leaves_(parts) {
+TreeLayout::TreeLayout(std::size_t leaves) : parts(leaves) {
   assert(parts >= 1);
-  build(0, parts);
-  for (Node& node : nodes_) {
-    node.left_slot = slot_of(node.left);
-    node.right_slot = slot_of(node.right);
-  }
-  ids_.resize(parts + nodes_.size());
+  // Builds the subtree over leaves [lo, hi) and returns its slot; nodes are numbered from
+  // `parts` on, after their children.
+  const auto build = [&](const auto& self, std::size_t lo, std::size_t hi) -> std::size_t {
+    if (hi - lo == 1) return lo;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    const std::size_t left = self(self, lo, mid);
+    const std::size_t right = self(self, mid, hi);
+    nodes.emplace_back(left, right);
+    return parts + nodes.size() - 1;
+  };
+  build(build, 0, parts);
+}
+
+TreeStore::TreeStore(std::size_t parts)
+    : layout_(parts), leaves_(parts), nodes_(layout_.nodes.size()) {
+  ids_.resize(layout_.slots());
   base_ids_.assign(ids_.size(), no_state);
   base_ends_.assign(parts, 0);
 }
 
 void TreeStore::set_budget(GrowthBudget* budget) {
   for (ByteTable& leaf : leaves_) leaf.set_budget(budget);
-  for (Node& node : nodes_) node.table.set_budget(budget);
-}
-
-TreeStore::Ref TreeStore::build(std::size_t lo, std::size_t hi) {
-  if (hi - lo == 1) return -static_cast<Ref>(lo) - 1;
-  const std::size_t mid = lo + (hi - lo) / 2;
-  const Ref left = build(lo, mid);
-  const Ref right = build(mid, hi);
-  nodes_.push_back({.left = left, .right = right, .left_slot = 0, .right_slot = 0, .table = {}});
-  return static_cast<Ref>(nodes_.size() - 1);
+  for (PairTable& node : nodes_) node.set_budget(budget);
 }
 
 std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
@@ -101,12 +73,12 @@ std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
   }
   if (!changed) return {base_ids_.back(), false};  // The base itself.
   for (std::size_t n = 0; n < nodes_.size(); ++n) {
-    Node& node = nodes_[n];
-    const StateId left = ids[node.left_slot], right = ids[node.right_slot];
-    if (left == base_ids[node.left_slot] && right == base_ids[node.right_slot])
+    const auto [left_slot, right_slot] = layout_.nodes[n];
+    const StateId left = ids[left_slot], right = ids[right_slot];
+    if (left == base_ids[left_slot] && right == base_ids[right_slot])
       found = {base_ids[k + n], false};
     else
-      found = node.table.insert(pair_of(left, right));
+      found = nodes_[n].insert(pair_of(left, right));
     ids[k + n] = found.first;
   }
   // `found` is the root's: a leaf's when there is one part, else the last node's.
@@ -117,32 +89,31 @@ std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
   return found;
 }
 
-void TreeStore::append(Ref ref, StateId id, std::vector<std::uint8_t>& out) {
-  base_ids_[slot_of(ref)] = id;
-  if (ref < 0) {
-    const auto leaf = static_cast<std::size_t>(-ref - 1);
-    const auto b = leaves_[leaf].bytes(id);
+void TreeStore::append(std::size_t slot, StateId id, std::vector<std::uint8_t>& out) {
+  base_ids_[slot] = id;
+  if (slot < layout_.parts) {
+    const auto b = leaves_[slot].bytes(id);
     out.insert(out.end(), b.begin(), b.end());
-    base_ends_[leaf] = static_cast<std::uint32_t>(out.size());  // Leaves come in order.
+    base_ends_[slot] = static_cast<std::uint32_t>(out.size());  // Leaves come in order.
     return;
   }
-  const Node& node = nodes_[static_cast<std::size_t>(ref)];
-  const std::uint64_t pair = node.table.pair(id);
-  append(node.left, static_cast<StateId>(pair), out);
-  append(node.right, static_cast<StateId>(pair >> 32), out);
+  const auto [left, right] = layout_.nodes[slot - layout_.parts];
+  const std::uint64_t pair = nodes_[slot - layout_.parts].pair(id);
+  append(left, static_cast<StateId>(pair), out);
+  append(right, static_cast<StateId>(pair >> 32), out);
 }
 
 void TreeStore::read(StateId id, std::vector<std::uint8_t>& out) {
   assert(id < size());
   out.clear();
-  append(nodes_.empty() ? Ref{-1} : static_cast<Ref>(nodes_.size() - 1), id, out);
+  append(layout_.root(), id, out);
   base_bytes_ = out;
 }
 
 std::size_t TreeStore::memory_bytes() const {
   std::size_t bytes = parents_.memory_bytes() + ids_.capacity() * sizeof(StateId);
   for (const ByteTable& t : leaves_) bytes += t.memory_bytes();
-  for (const Node& n : nodes_) bytes += n.table.memory_bytes();
+  for (const PairTable& n : nodes_) bytes += n.memory_bytes();
   return bytes;
 }
 

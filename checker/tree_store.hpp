@@ -9,14 +9,60 @@
 /// bytes, and equal ids mean equal bytes.
 
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <utility>
 #include <vector>
 
 #include "checker/chunked_array.hpp"
+#include "checker/hash.hpp"
 #include "checker/state_store.hpp"
 
 namespace sortcheck::checker {
+
+/// What both tree stores use: a node's pair of child ids, its hash, part comparison.
+namespace tree_detail {
+[[nodiscard]] inline std::uint64_t pair_of(StateId left, StateId right) {
+  return static_cast<std::uint64_t>(right) << 32 | left;
+}
+[[nodiscard]] inline std::uint64_t hash_pair(std::uint64_t pair) {
+  return mix64(pair + 0x9e3779b97f4a7c15ULL);
+}
+/// Whether the `n` bytes at `a` and `b` are equal; parts are short, so up to 16 bytes are
+/// compared in two (overlapping) words each, without a call.
+[[nodiscard]] inline bool same_bytes(const std::uint8_t* a, const std::uint8_t* b, std::size_t n) {
+  const auto word = [](const std::uint8_t* p) {
+    std::uint64_t w;
+    std::memcpy(&w, p, sizeof w);
+    return w;
+  };
+  const auto half = [](const std::uint8_t* p) {
+    std::uint32_t w;
+    std::memcpy(&w, p, sizeof w);
+    return w;
+  };
+  if (n >= 8 && n <= 16) return word(a) == word(b) && word(a + n - 8) == word(b + n - 8);
+  if (n >= 4 && n < 8) return half(a) == half(b) && half(a + n - 4) == half(b + n - 4);
+  if (n < 4) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (a[i] != b[i]) return false;
+    return true;
+  }
+  return std::memcmp(a, b, n) == 0;
+}
+}  // namespace tree_detail
+
+/// The balanced binary tree over K parts that the tree stores share. Slots 0..K-1 are the
+/// leaves, then the nodes, children before parents; the root is the last slot (leaf 0
+/// when K is 1).
+struct TreeLayout {
+  /// The tree over `leaves` parts (at least 1).
+  explicit TreeLayout(std::size_t leaves);
+  std::size_t parts;
+  std::vector<std::pair<std::size_t, std::size_t>> nodes;  ///< Each node's child slots.
+  [[nodiscard]] std::size_t slots() const { return parts + nodes.size(); }
+  [[nodiscard]] std::size_t root() const { return slots() - 1; }
+};
 
 class TreeStore {
  public:
@@ -44,8 +90,6 @@ class TreeStore {
   void set_budget(GrowthBudget* budget);
 
  private:
-  /// A child: a node's index (>= 0) or leaf k as -(k + 1).
-  using Ref = int;
   /// Interned pairs of child ids.
   class PairTable {
    public:
@@ -60,28 +104,18 @@ class TreeStore {
     HashIndex index_;
     ChunkedArray<std::uint64_t> pairs_;
   };
-  struct Node {
-    Ref left = 0, right = 0;
-    std::size_t left_slot = 0, right_slot = 0;  ///< slot_of(left), slot_of(right).
-    PairTable table;
-  };
 
-  /// Builds the balanced tree over leaves [lo, hi); returns its root.
-  Ref build(std::size_t lo, std::size_t hi);
-  /// Appends the bytes under `ref`, whose id is `id`, recording the ids met in base_ids_.
-  void append(Ref ref, StateId id, std::vector<std::uint8_t>& out);
-  /// Where `ref`'s id lies in ids_ and base_ids_: leaves first, then nodes.
-  [[nodiscard]] std::size_t slot_of(Ref ref) const {
-    return ref < 0 ? static_cast<std::size_t>(-ref - 1)
-                   : leaves_.size() + static_cast<std::size_t>(ref);
-  }
+  /// Appends the bytes under tree slot `slot`, whose id is `id`, recording the ids met in
+  /// base_ids_.
+  void append(std::size_t slot, StateId id, std::vector<std::uint8_t>& out);
 
+  TreeLayout layout_;
   std::vector<ByteTable> leaves_;
-  std::vector<Node> nodes_;  ///< Children before parents; the root last.
+  std::vector<PairTable> nodes_;  ///< As layout_.nodes.
   ChunkedArray<Parent> parents_;
-  std::vector<StateId> ids_;  ///< Scratch: the leaf ids, then the node ids, of one insert.
+  std::vector<StateId> ids_;  ///< Scratch: the ids of one insert, by tree slot.
   // The base (the state `read` last): its bytes, where its parts end, and its leaf and node
-  // ids, laid out as ids_.
+  // ids, by tree slot.
   std::vector<std::uint8_t> base_bytes_;
   std::vector<std::uint32_t> base_ends_;
   std::vector<StateId> base_ids_;
