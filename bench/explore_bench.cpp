@@ -260,8 +260,9 @@ constexpr Case section4_async_2m{.scenario = "examples/paper-section4.toml",
                                  .max_states = 2'000'000,
                                  .expected = Verdict::Incomplete};
 
-/// Explores the async §4 case up to 2 M states at 1 and then 2 threads, each iteration;
-/// reports both rates and the median speedup of the explorer's own seconds.
+/// Explores the async §4 case up to 2 M states (unreduced) at 1 and then 2 threads, each
+/// iteration; reports both rates, each per core, the store's bytes per state at each, and
+/// the median speedup of the explorer's own seconds.
 void explore_threads_1_vs_2(benchmark::State& state) {
   const Case& c = section4_async_2m;
   auto loaded = load_case(state, c);
@@ -269,7 +270,7 @@ void explore_threads_1_vs_2(benchmark::State& state) {
   const ObjectSortingModel* model = &loaded->model;
   const std::span<const sortcheck::properties::Property> properties(loaded->config.properties());
   std::vector<double> ratios;
-  double rate[2] = {0, 0};
+  double rate[2] = {0, 0}, bytes[2] = {0, 0};
   std::uint64_t states[2] = {0, 0};
   for (auto _ : state) {
     double seconds[2] = {0, 0};
@@ -282,6 +283,7 @@ void explore_threads_1_vs_2(benchmark::State& state) {
       }
       seconds[t - 1] = r.stats.seconds;
       states[t - 1] = r.stats.states;
+      bytes[t - 1] = static_cast<double>(r.stats.store_bytes) / static_cast<double>(r.stats.states);
       rate[t - 1] += r.stats.states_per_second();
     }
     ratios.push_back(seconds[1] > 0 ? seconds[0] / seconds[1] : 0.0);
@@ -292,6 +294,10 @@ void explore_threads_1_vs_2(benchmark::State& state) {
   state.counters["states_2"] = benchmark::Counter(static_cast<double>(states[1]));
   state.counters["states_per_second_1"] = benchmark::Counter(rate[0] / n);
   state.counters["states_per_second_2"] = benchmark::Counter(rate[1] / n);
+  state.counters["states_per_second_per_core_1"] = benchmark::Counter(rate[0] / n);
+  state.counters["states_per_second_per_core_2"] = benchmark::Counter(rate[1] / n / 2);
+  state.counters["bytes_per_state_1"] = benchmark::Counter(bytes[0]);
+  state.counters["bytes_per_state_2"] = benchmark::Counter(bytes[1]);
   state.counters["speedup_median"] = benchmark::Counter(ratios[ratios.size() / 2]);
   state.SetLabel("bounded (max-states) max_states=2000000, threads 1 vs 2");
 }

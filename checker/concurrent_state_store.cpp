@@ -196,6 +196,7 @@ ConcurrentTreeStore::ConcurrentTreeStore(std::size_t parts, std::size_t workers)
       workers_(workers == 0 ? 1 : workers) {
   for (Worker& w : workers_) {
     w.arenas.resize(parts);
+    w.recent.resize(layout_.nodes.size());
     w.ids.resize(layout_.slots());
     w.base_ids.assign(layout_.slots(), no_state);
     w.base_ends.assign(parts, 0);
@@ -277,13 +278,18 @@ std::pair<StateId, bool> ConcurrentTreeStore::insert(std::size_t worker,
       found = {base_ids[k + n], false};
     } else {
       Node& table = nodes_[n];
-      const std::uint64_t pair = pair_of(left, right);
-      found = table.index.find_or_add(
-          hash_pair(pair), [&](StateId id) { return table.pairs[id] == pair; },
-          [&](StateId id) {
-            table.pairs.at(id) = pair;
-            write_parent(k + n, id);
-          });
+      const std::uint64_t pair = pair_of(left, right), h = hash_pair(pair);
+      if (const StateId cached = me.recent[n].find(pair, h); cached != no_state) {
+        found = {cached, false};
+      } else {
+        found = table.index.find_or_add(
+            h, [&](StateId id) { return table.pairs[id] == pair; },
+            [&](StateId id) {
+              table.pairs.at(id) = pair;
+              write_parent(k + n, id);
+            });
+        me.recent[n].remember(pair, h, found.first);
+      }
     }
     ids[k + n] = found.first;
   }
@@ -324,6 +330,7 @@ std::size_t ConcurrentTreeStore::memory_bytes() const {
   for (const Node& node : nodes_) total += node.index.memory_bytes() + node.pairs.memory_bytes();
   for (const Worker& w : workers_)
     for (const Worker::Arena& a : w.arenas) total += a.bytes + a.blocks.capacity() * sizeof(void*);
+  for (const Worker& w : workers_) total += w.recent.size() * RecentPairs::memory_bytes();
   return total;
 }
 

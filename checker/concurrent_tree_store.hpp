@@ -230,7 +230,8 @@ class ConcurrentTreeStore {
       std::vector<std::unique_ptr<std::uint8_t[]>> blocks;
       std::size_t used = 0, capacity = 0, bytes = 0, payload = 0;
     };
-    std::vector<Arena> arenas;  ///< One per leaf.
+    std::vector<Arena> arenas;        ///< One per leaf.
+    std::vector<RecentPairs> recent;  ///< One per node: this worker's pairs met last.
     std::vector<StateId> ids;   ///< Scratch: the leaf ids, then the node ids, of one insert.
     // The base: its bytes, where its parts end, its leaf and node ids (laid out as ids).
     std::vector<std::uint8_t> base_bytes;

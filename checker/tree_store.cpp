@@ -11,10 +11,13 @@ namespace sortcheck::checker {
 using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_bytes;
 
 std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
+  const std::uint64_t h = hash_pair(pair);
+  if (const StateId id = recent_.find(pair, h); id != no_state) return {id, false};
   const auto found = index_.find_or_add(
-      hash_pair(pair), pairs_.size(), [&](StateId id) { return pairs_[id] == pair; },
+      h, pairs_.size(), [&](StateId id) { return pairs_[id] == pair; },
       [&](StateId id) { return hash_pair(pairs_[id]); });
   if (found.second) pairs_.push_back(pair);
+  recent_.remember(pair, h, found.first);
   return found;
 }
 

@@ -52,6 +52,31 @@ namespace tree_detail {
 }
 }  // namespace tree_detail
 
+/// The pair last met in each of a few thousand buckets, with its id: a cache in front of a
+/// node's index. A successor's pairs were mostly met a few expansions before (two
+/// independent actions taken in the other order), and the cache answers them without the
+/// index's cache misses. Exact: an entry is a pair and the id the index gave it.
+class RecentPairs {
+ public:
+  /// The id cached for `pair`, whose hash is `h`, or no_state.
+  [[nodiscard]] StateId find(std::uint64_t pair, std::uint64_t h) const {
+    const Entry& e = entries_[h & (size - 1)];
+    return e.pair == pair ? e.id : no_state;
+  }
+  void remember(std::uint64_t pair, std::uint64_t h, StateId id) {
+    entries_[h & (size - 1)] = {pair, id};
+  }
+  [[nodiscard]] static constexpr std::size_t memory_bytes() { return size * sizeof(Entry); }
+
+ private:
+  static constexpr std::size_t size = 4096;
+  struct Entry {
+    std::uint64_t pair = ~std::uint64_t{0};  // No pair: ids are below no_state.
+    StateId id = no_state;
+  };
+  std::vector<Entry> entries_ = std::vector<Entry>(size);
+};
+
 /// The balanced binary tree over K parts that the tree stores share. Slots 0..K-1 are the
 /// leaves, then the nodes, children before parents; the root is the last slot (leaf 0
 /// when K is 1).
@@ -96,13 +121,14 @@ class TreeStore {
     std::pair<StateId, bool> insert(std::uint64_t pair);
     [[nodiscard]] std::uint64_t pair(StateId id) const { return pairs_[id]; }
     [[nodiscard]] std::size_t memory_bytes() const {
-      return pairs_.memory_bytes() + index_.memory_bytes();
+      return pairs_.memory_bytes() + index_.memory_bytes() + recent_.memory_bytes();
     }
     void set_budget(GrowthBudget* budget) { index_.set_budget(budget); }
 
    private:
     HashIndex index_;
     ChunkedArray<std::uint64_t> pairs_;
+    RecentPairs recent_;
   };
 
   /// Appends the bytes under tree slot `slot`, whose id is `id`, recording the ids met in

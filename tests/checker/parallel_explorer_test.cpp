@@ -1,5 +1,5 @@
 /// The parallel BFS (CheckOptions::threads > 1) against the sequential one, on toy systems
-/// whose BFS levels are wide enough to be shared; and the concurrent store alone.
+/// whose BFS levels are wide enough to be shared; and the concurrent stores alone.
 
 #include <gtest/gtest.h>
 
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "checker/concurrent_state_store.hpp"
+#include "checker/concurrent_tree_store.hpp"
 #include "checker/explorer.hpp"
 #include "checker/path.hpp"
 #include "tests/checker/toy_systems.hpp"
@@ -177,6 +178,65 @@ TEST(ConcurrentStateStore, OverlappingInsertsGiveOneDenseIdPerState) {
     ASSERT_EQ(store.parent(id).action, i);
   }
   EXPECT_EQ(ids.size(), n);
+  EXPECT_GT(store.payload_bytes(), 0u);
+  EXPECT_GE(store.memory_bytes(), store.payload_bytes());
+}
+
+/// State i in three parts that many states share: 1-3 bytes, 0-10 bytes, 4 bytes.
+std::vector<std::uint8_t> parted(std::uint32_t i, std::vector<std::uint32_t>& ends) {
+  std::vector<std::uint8_t> k(1 + i % 3, static_cast<std::uint8_t>(i % 7));
+  ends = {static_cast<std::uint32_t>(k.size())};
+  k.insert(k.end(), i % 11, static_cast<std::uint8_t>(i % 5));
+  ends.push_back(static_cast<std::uint32_t>(k.size()));
+  for (std::size_t b = 0; b < 4; ++b) k.push_back(static_cast<std::uint8_t>((i / 77) >> (8 * b)));
+  ends.push_back(static_cast<std::uint32_t>(k.size()));
+  return k;
+}
+
+TEST(ConcurrentTreeStore, OverlappingInsertsGiveOneDenseIdPerState) {
+  constexpr std::uint32_t n = 100'000;
+  constexpr unsigned workers = 4;
+  ConcurrentTreeStore store(3, workers);
+  std::vector<std::vector<StateId>> seen(workers, std::vector<StateId>(n, no_state));
+  std::vector<std::uint32_t> fresh_count(workers, 0);
+  {
+    std::vector<std::jthread> pool;
+    for (unsigned w = 0; w < workers; ++w)
+      pool.emplace_back([&, w] {
+        std::vector<std::uint32_t> ends;
+        std::vector<std::uint8_t> out;
+        for (std::uint32_t j = 0; j < n; ++j) {
+          const std::uint32_t i = (j * 7919u + w * 104729u) % n;  // Each worker's own order.
+          const auto bytes = parted(i, ends);
+          const auto [id, fresh] = store.insert(w, bytes, ends, {no_state, i});
+          seen[w][i] = id;
+          fresh_count[w] += fresh ? 1 : 0;
+          // Now and then a new base, as an expansion reads one: later inserts skip the
+          // parts they share with it.
+          if (j % 16 == 0) store.read(w, id, out);
+        }
+      });
+  }
+  ASSERT_EQ(store.size(), n);
+  EXPECT_EQ(fresh_count[0] + fresh_count[1] + fresh_count[2] + fresh_count[3], n);
+  std::set<StateId> ids;
+  std::vector<std::uint32_t> ends;
+  std::vector<std::uint8_t> out;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (unsigned w = 1; w < workers; ++w) ASSERT_EQ(seen[w][i], seen[0][i]);
+    const StateId id = seen[0][i];
+    ASSERT_LT(id, n);
+    ids.insert(id);
+    store.read(0, id, out);
+    const auto bytes = parted(i, ends);
+    ASSERT_EQ(out, bytes);
+    ASSERT_EQ(store.parent(id).action, i);
+    // Inserted again from its own base, and from another's: found, never new.
+    ASSERT_EQ(store.insert(0, out, ends, {}), std::pair(id, false));
+    ASSERT_EQ(store.insert(1, out, ends, {}), std::pair(id, false));
+  }
+  EXPECT_EQ(ids.size(), n);
+  store.reclaim();
   EXPECT_GT(store.payload_bytes(), 0u);
   EXPECT_GE(store.memory_bytes(), store.payload_bytes());
 }
