@@ -162,9 +162,11 @@ class ConcurrentIndex {
     std::size_t mask = 0;  ///< Slots - 1.
     PageBuffer<std::uint64_t> slots;
   };
+  /// The table, read by every lookup, has a cache line of its own: the writes under the
+  /// lock do not take it from the other workers' caches.
   struct alignas(64) Shard {
     std::atomic<Table*> table{nullptr};
-    SpinLock lock;
+    alignas(64) SpinLock lock;
     std::size_t count = 0;        ///< Entries; under the lock.
     std::vector<Table*> retired;  ///< Replaced tables; under the lock.
   };

@@ -182,7 +182,8 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
           const StateId last = std::min<StateId>(level_end, first + chunk);
           for (StateId id = first; id < last; ++id) {
             const auto now = Clock::now();  // Every expansion: one can be slow at scale.
-            if (w == 0)
+            // Only when asked for: its figures read counters the workers keep writing.
+            if (w == 0 && options.progress != nullptr)
               progress.maybe_print(
                   now, store.size(), depth,
                   level_end - std::min(level_end, next_chunk.load()) + (store.size() - level_end));
