@@ -29,6 +29,21 @@ inline constexpr std::uint64_t hash_p2 = 0xc2b2ae3d27d4eb4fULL;
   std::memcpy(&w, p, 8);
   return w;
 }
+/// The `n` < 8 bytes at `p` as a little-endian word, zero above them (what a memcpy into a
+/// zeroed word gives on a little-endian machine), in at most two loads, without a call.
+[[nodiscard]] inline std::uint64_t load_tail(const std::uint8_t* p, std::size_t n) {
+  const auto load32 = [](const std::uint8_t* q) {
+    std::uint32_t w;
+    std::memcpy(&w, q, 4);
+    return std::uint64_t{w};
+  };
+  if (n >= 4)  // Bytes [0, 4), then [4, n) from the last four.
+    return load32(p) | (load32(p + n - 4) >> (8 * (8 - n))) << 32;
+  if (n == 0) return 0;
+  // Bytes 0, n / 2 and n - 1: each of the one to three, some read twice.
+  return std::uint64_t{p[0]} | std::uint64_t{p[n / 2]} << (8 * (n / 2)) |
+         std::uint64_t{p[n - 1]} << (8 * (n - 1));
+}
 }  // namespace detail
 
 /// Hashes `bytes` sixteen at a time in two independent lanes; the length is folded in so
@@ -47,9 +62,7 @@ inline constexpr std::uint64_t hash_p2 = 0xc2b2ae3d27d4eb4fULL;
     a = hash_round(a, load64(p + i));
     i += 8;
   }
-  std::uint64_t tail = 0;
-  if (i < n) std::memcpy(&tail, p + i, n - i);
-  b = hash_round(b, tail);
+  b = hash_round(b, detail::load_tail(p + i, n - i));
   return mix64(a ^ std::rotl(b, 27));
 }
 

@@ -9,6 +9,7 @@
 #include "checker/hash.hpp"
 #include "checker/length_prefix.hpp"
 #include "checker/page_memory.hpp"
+#include "checker/tree_store.hpp"
 
 namespace sortcheck::checker {
 
@@ -90,7 +91,7 @@ std::pair<StateId, bool> ByteTable::insert(std::span<const std::uint8_t> bytes, 
       [&](StateId id) {
         const auto stored = this->bytes(id);
         return stored.size() == bytes.size() &&
-               (bytes.empty() || std::memcmp(stored.data(), bytes.data(), bytes.size()) == 0);
+               tree_detail::same_bytes(stored.data(), bytes.data(), bytes.size());
       },
       [&](StateId id) { return hash_bytes(this->bytes(id)); });
   if (found.second) {
