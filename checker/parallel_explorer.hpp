@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <span>
 #include <thread>
@@ -41,6 +42,40 @@ struct Candidate {
     if (property == nullptr || c.key() < key()) *this = c;
   }
 };
+
+/// Moves every worker's edges (`w.edges.edges()`) into `out`, in the sequential search's
+/// order: by source, then by action. Each worker's come in the order it expanded (its
+/// chunks are taken in id order, a state's actions in order), so a merge gives that order
+/// without sorting them all; a list out of order is sorted with the rest instead.
+template <class Worker>
+void merge_edges(std::vector<Worker>& workers, std::vector<Edge>& out) {
+  const auto before = [](const Edge& a, const Edge& b) {
+    return std::tie(a.from, a.action) < std::tie(b.from, b.action);
+  };
+  std::vector<std::vector<Edge>*> lists;
+  bool sorted = true;
+  for (Worker& w : workers)
+    if (!w.edges.edges().empty()) {
+      lists.push_back(&w.edges.edges());
+      sorted = sorted && std::is_sorted(lists.back()->begin(), lists.back()->end(), before);
+    }
+  if (!sorted || lists.size() > 2) {
+    for (auto* list : lists) {
+      const bool was_sorted = out.empty() || before(out.back(), list->front());
+      out.insert(out.end(), list->begin(), list->end());
+      *list = {};
+      sorted = sorted && was_sorted;
+    }
+    if (!sorted) std::sort(out.begin(), out.end(), before);
+    return;
+  }
+  if (lists.size() == 2)
+    std::merge(lists[0]->begin(), lists[0]->end(), lists[1]->begin(), lists[1]->end(),
+               std::back_inserter(out), before);
+  else if (lists.size() == 1)
+    out.insert(out.end(), lists[0]->begin(), lists[0]->end());
+  for (auto* list : lists) *list = {};
+}
 
 template <StorableSystem M>
 CheckResult explore_parallel(const M& model, std::span<const Property<M>> properties,
@@ -246,16 +281,11 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return finish(Verdict::Incomplete);
     }
     edges.reserve(total);
+    merge_edges(workers, edges);
     for (Worker& me : workers) {
-      edges.insert(edges.end(), me.edges.edges().begin(), me.edges.edges().end());
       ends.insert(ends.end(), me.ends.begin(), me.ends.end());
-      me.edges.edges() = {};
       me.ends = {};
     }
-    // The sequential search's order: by source, then by action.
-    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
-      return std::tie(a.from, a.action) < std::tie(b.from, b.action);
-    });
     std::sort(ends.begin(), ends.end());
     if (const auto verdict = judge_termination(result, store, edges, ends, options, start, progress,
                                                terminates->name))
