@@ -155,7 +155,9 @@ class ConcurrentIndex {
   [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
-  static constexpr int shard_bits = 6;
+  /// Few shards: a shard's table passes 2 MiB (a huge page) early, and a big table on
+  /// small pages misses the TLB on most probes. Two workers seldom want one shard's lock.
+  static constexpr int shard_bits = 3;
   static constexpr std::size_t shard_count = std::size_t{1} << shard_bits;
   static constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
   struct Table {
