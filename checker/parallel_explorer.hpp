@@ -1,8 +1,9 @@
 #pragma once
 /// The parallel exact search (`CheckOptions::threads > 1`): a level-synchronous BFS.
 ///
-/// The ids of one BFS level form a range of the `ConcurrentStateStore`; workers take chunks
-/// of it from an atomic counter, expand them, and insert successors into the shared store.
+/// The ids of one BFS level form a range of the shared store (`ParallelStore`: a
+/// `ConcurrentTreeStore` of shared parts, or a `ConcurrentStateStore`); workers take chunks
+/// of it from an atomic counter, expand them, and insert successors into the store.
 /// The next level is the range of ids first handed out during this one. So every level
 /// holds the same states as the sequential BFS's: the cycle proviso's "new or one level
 /// deeper" is "id at least the level's end", decided by the insert itself (a state another
@@ -16,14 +17,15 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <span>
 #include <thread>
 #include <tuple>
 #include <vector>
 
-#include "checker/concurrent_state_store.hpp"
 #include "checker/explorer.hpp"
+#include "checker/parallel_store.hpp"
 
 namespace sortcheck::checker::detail {
 
@@ -41,6 +43,40 @@ struct Candidate {
   }
 };
 
+/// Moves every worker's edges (`w.edges.edges()`) into `out`, in the sequential search's
+/// order: by source, then by action. Each worker's come in the order it expanded (its
+/// chunks are taken in id order, a state's actions in order), so a merge gives that order
+/// without sorting them all; a list out of order is sorted with the rest instead.
+template <class Worker>
+void merge_edges(std::vector<Worker>& workers, std::vector<Edge>& out) {
+  const auto before = [](const Edge& a, const Edge& b) {
+    return std::tie(a.from, a.action) < std::tie(b.from, b.action);
+  };
+  std::vector<std::vector<Edge>*> lists;
+  bool sorted = true;
+  for (Worker& w : workers)
+    if (!w.edges.edges().empty()) {
+      lists.push_back(&w.edges.edges());
+      sorted = sorted && std::is_sorted(lists.back()->begin(), lists.back()->end(), before);
+    }
+  if (!sorted || lists.size() > 2) {
+    for (auto* list : lists) {
+      const bool was_sorted = out.empty() || before(out.back(), list->front());
+      out.insert(out.end(), list->begin(), list->end());
+      *list = {};
+      sorted = sorted && was_sorted;
+    }
+    if (!sorted) std::sort(out.begin(), out.end(), before);
+    return;
+  }
+  if (lists.size() == 2)
+    std::merge(lists[0]->begin(), lists[0]->end(), lists[1]->begin(), lists[1]->end(),
+               std::back_inserter(out), before);
+  else if (lists.size() == 1)
+    out.insert(out.end(), lists[0]->begin(), lists[0]->end());
+  for (auto* list : lists) *list = {};
+}
+
 template <StorableSystem M>
 CheckResult explore_parallel(const M& model, std::span<const Property<M>> properties,
                              const CheckOptions& options) {
@@ -50,7 +86,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   Progress progress(options.progress, start);
   CheckResult result;
   result.stats.threads = threads;
-  ConcurrentStateStore store(threads);
+  ParallelStore<M> store(model, threads);
   // Termination's edge lists ask it before they double, as the one-thread search's does.
   GrowthBudget edge_budget(mib_to_bytes(options.memory_limit_mb));
 
@@ -119,7 +155,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
     std::vector<State> initial;
     model.init_states(initial);
     for (std::uint32_t i = 0; i < initial.size(); ++i) {
-      encode_state(model, initial[i], me.bytes);
+      store.encode(0, initial[i], me.bytes);
       const auto [id, fresh] = store.insert(0, me.bytes, Parent{no_state, i});
       if (!fresh) continue;
       if (!admit(me, initial[i], id)) return finish(Verdict::Incomplete);
@@ -131,15 +167,13 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   // Expands state `id` of the level at `depth`, whose next level starts at `next_first`.
   auto expand = [&](Worker& me, std::size_t w, StateId id, std::uint32_t depth,
                     StateId next_first) {
-    const auto stored = store.bytes(id);
-    me.current_bytes.assign(stored.begin(), stored.end());
-    decode_state(model, me.current_bytes, me.s);
+    store.read_state(w, id, me.current_bytes, me.s);
     const State& s = me.s;
     bool terminal = true;
     auto stopped = [&] { return stop.load(std::memory_order_relaxed) != Bound::None; };
     auto visit = [&](const State& next, std::uint32_t code) -> std::pair<StateId, bool> {
       ++me.transitions;
-      encode_state(model, next, me.bytes);
+      store.encode(w, next, me.bytes);
       if (is_self_loop(me.bytes, me.current_bytes)) return {id, false};
       terminal = false;
       const auto [next_id, fresh] = store.insert(w, me.bytes, Parent{id, code});
@@ -183,7 +217,8 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
           const StateId last = std::min<StateId>(level_end, first + chunk);
           for (StateId id = first; id < last; ++id) {
             const auto now = Clock::now();  // Every expansion: one can be slow at scale.
-            if (w == 0)
+            // Only when asked for: its figures read counters the workers keep writing.
+            if (w == 0 && options.progress != nullptr)
               progress.maybe_print(
                   now, store.size(), depth,
                   level_end - std::min(level_end, next_chunk.load()) + (store.size() - level_end));
@@ -233,6 +268,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return violated(*failed.property, failed.state);
     }
     if (stop.load() != Bound::None) return finish(Verdict::Incomplete);
+    store.reclaim();  // Every worker is joined: no lookup reads a replaced table.
     level_first = level_end;
     level_end = static_cast<StateId>(store.size());
   }
@@ -248,16 +284,11 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
       return finish(Verdict::Incomplete);
     }
     edges.reserve(total);
+    merge_edges(workers, edges);
     for (Worker& me : workers) {
-      edges.insert(edges.end(), me.edges.edges().begin(), me.edges.edges().end());
       ends.insert(ends.end(), me.ends.begin(), me.ends.end());
-      me.edges.edges() = {};
       me.ends = {};
     }
-    // The sequential search's order: by source, then by action.
-    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
-      return std::tie(a.from, a.action) < std::tie(b.from, b.action);
-    });
     std::sort(ends.begin(), ends.end());
     if (const auto verdict = judge_termination(result, store, edges, ends, options, start, progress,
                                                terminates->name))
