@@ -21,7 +21,7 @@ using testing::GridWalk;
 bool below_top(const DeepNeedle& m, const DeepNeedle::State& s) { return s.a < m.top; }
 bool never(const Counter&, const Counter::State&) { return false; }
 
-constexpr CheckOptions racing{.threads = 2, .race_seconds = 20};
+const CheckOptions racing{.threads = 2, .race_seconds = 20};
 
 TEST(Race, TheWorkersCounterexampleWinsWhereBreadthFirstCannotReachItsDepth) {
   const DeepNeedle needle{.top = 40};
