@@ -127,8 +127,8 @@ struct Outcome {
           {"workers", a->swarm}, {"runs", a->swarm_runs}, {"covered_states", a->covered_states}};
   }
   if (!sel.not_checked.empty()) j["not_checked"] = sel.not_checked;
-  const bool detection = c.strategy.handling == model::DeadlockHandling::Detection;
-  if (detection) j["detection"] = model::variant_value(c.model.readings, "detection");
+  if (c.strategy.declares("detection"))
+    j["detection"] = model::variant_value(c.model.readings, "detection");
   j["readings"] = readings_json(c.model.readings);
   j["coarse_readings"] = model::coarse_readings(c.model.readings);
   if (!o.run_not_built.empty()) j["run_not_built"] = o.run_not_built;
@@ -196,7 +196,7 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
     out << fmt::format("not checked: {}\n", fmt::join(sel.not_checked, ","));
   out << fmt::format("strategy: {}\nsemantics: {}\n", c.strategy.name,
                      config::semantics_name(c.model.semantics));
-  if (c.strategy.handling == model::DeadlockHandling::Detection)
+  if (c.strategy.declares("detection"))
     out << fmt::format("detection: {}\n", model::variant_value(c.model.readings, "detection"));
   out << fmt::format("readings: {}\n", config::readings_text(c.model.readings));
   if (const auto coarse = model::coarse_readings(c.model.readings); !coarse.empty())
@@ -439,7 +439,7 @@ struct Loaded {
   for (const auto& t : model::AllStrategySets::tables) {
     config::RunSettings one = req.run;
     one.strategy = std::string(t.name);
-    if (t.handling != model::DeadlockHandling::Detection) one.detection = "timeout";
+    if (!t.declares("detection")) one.detection = "timeout";
     const config::RunConfig c = config::configure(file.scenario, one);
     std::ostringstream no_trace;  // A violation's trace is not part of the table.
     // Each set's bounds and seconds from its own start.

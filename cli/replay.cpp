@@ -150,7 +150,7 @@ struct Illegal : std::runtime_error {
     } catch (const config::ConfigError& e) {
       throw Unusable(std::string("--strategy: ") + e.what());
     }
-    if (config::strategy_named(under, extra).handling != model::DeadlockHandling::Detection) {
+    if (!config::strategy_named(under, extra).declares("detection")) {
       // Detection's reading only.
       settings.detection = "timeout";
       std::erase_if(settings.variants,

@@ -71,8 +71,9 @@ void step_block(std::string& out, const model::WorldState& before, const model::
             : fmt::format("{} -> {}", model::cell_name(was.pos), model::cell_name(now.pos));
     const std::string module =
         !l.module.empty() ? l.module : std::string(model::module_of(was.phase));
-    const std::string waited =
-        now.waited != was.waited && now.waited != 0 ? fmt::format(", waited {}", now.waited) : "";
+    const std::string waited = now.scheme.waited != was.scheme.waited && now.scheme.waited != 0
+                                   ? fmt::format(", waited {}", now.scheme.waited)
+                                   : "";
     out += fmt::format("  {} [{}] {} {}{}\n", model::agent_name(static_cast<AgentId>(a)), module,
                        change, where, waited);
     if (!l.received.empty()) {
@@ -177,7 +178,7 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
                      header.scenario_file, m.strategies().name,
                      model::semantics_name(m.options().semantics));
   if (sync && m.options().latency > 1) out += fmt::format(", latency {}", m.options().latency);
-  if (m.strategies().handling == model::DeadlockHandling::Detection)
+  if (m.strategies().declares("detection"))
     out += fmt::format(", detection {}", model::variant_value(m.options().readings, "detection"));
   for (const std::string& kv : model::non_default_readings(m.options().readings))
     if (!kv.starts_with("detection=")) out += ", " + kv;

@@ -53,8 +53,7 @@ namespace {
         !error.empty())
       throw ConfigError("--variant " + kv + ": " + error);
   }
-  if (r.detection != model::DetectionMode::Timeout &&
-      strategy.handling != model::DeadlockHandling::Detection)
+  if (r.detection != model::DetectionMode::Timeout && !strategy.declares("detection"))
     throw ConfigError(
         "--detection applies to --strategy detection only (as does variant detection)");
   // A reading of another strategy set's rule changes nothing here: say so.
@@ -63,7 +62,7 @@ namespace {
     notes.emplace_back("variant priority-leave applies to --strategy priority; no effect here");
   if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
     notes.emplace_back("variant feasible-l applies to --strategy feasible; no effect here");
-  if (r.timer != defaults.timer && strategy.handling != model::DeadlockHandling::Detection)
+  if (r.timer != defaults.timer && !strategy.declares("timer"))
     notes.emplace_back("variant timer applies to --strategy detection; no effect here");
   return r;
 }

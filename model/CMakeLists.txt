@@ -13,5 +13,6 @@ sortcheck_library(model
   strategies/strategy_set.cpp
   strategies/feasible_sequence.cpp
   strategies/feasible.cpp
+  strategies/detection.cpp
 )
 target_link_libraries(sortcheck_model PUBLIC sortcheck_checker fmt::fmt)

@@ -6,6 +6,7 @@
 #include <cassert>
 
 #include "model/names.hpp"
+#include "model/scheme_context.hpp"
 #include "model/thread_scratch.hpp"
 
 namespace sortcheck::model {
@@ -74,7 +75,7 @@ void Engine::flush_outbox() {
 
 void Engine::enter(AgentId a, Phase p) {
   if (is_waiting(s_.agents[a].phase) && !is_waiting(p)) {
-    clear_detection(a);
+    if (strategies_.scheme != nullptr) strategies_.scheme->on_stop_waiting(s_.agents[a].scheme);
     if (s_.monitors.on()) s_.monitors.waited[a] = 0;
   }
   s_.agents[a].phase = p;
@@ -195,25 +196,14 @@ void Engine::receive(const Envelope& e) {
       if (me.phase == Phase::SubFinish) enter(e.to, Phase::Idle);
       break;
     case MessageKind::Blocked:
-      // Lin & Hsu §3 strategy 5: the waiting agents exchange their states. One that no
-      // longer waits ignores it (docs/model.md "Deadlock detection").
-      if (!is_waiting(me.phase)) break;
-      ++me.heard;
-      if (me.best == no_object || priority_of(world_, e.object) < priority_of(world_, me.best))
-        me.best = e.object;
-      if ((me.detect & kDetected) == 0)
-        declare_deadlock(e.to);  // Another's detection proves the deadlock (Theorem 1).
-      else if (me.heard + 1 >= world_.agent_count())
-        resolve_deadlock(e.to);
-      break;
     case MessageKind::IsBlocked:
-      // Lin & Hsu §4.1: "the other agents not in (I-)WAITING reply with not-blocked".
-      if (!is_waiting(me.phase) && me.phase != Phase::Finish)
-        send({.to = e.from, .from = e.to, .kind = MessageKind::NotBlocked});
+    case MessageKind::NotBlocked: {
+      // The waiting scheme's own messages: only a set with one sends them.
+      if (strategies_.scheme == nullptr) return unexpected(e);
+      SchemeContext context(*this);
+      strategies_.scheme->on_message(context, e);
       break;
-    case MessageKind::NotBlocked:
-      if (is_waiting(me.phase) && (me.detect & kProbing) != 0) me.detect |= kAnswered;
-      break;
+    }
     case MessageKind::WillHelp: break;
   }
 }
@@ -568,8 +558,8 @@ bool Engine::may_step(const World& world, const StrategyTable& strategies, const
     case Phase::IWaiting:
       if (s.monitors.on() && s.monitors.waited[a] < world.deadlock_timeout())
         return true;  // count_waiting.
-      if (strategies.handling == DeadlockHandling::Detection && (me.detect & kDetected) == 0)
-        return true;  // wait.
+      if (strategies.scheme != nullptr && strategies.scheme->may_wait(me.scheme))
+        return true;  // The waiting scheme's step.
       break;
     default: break;
   }
@@ -581,6 +571,16 @@ bool Engine::may_step(const World& world, const StrategyTable& strategies, const
   const auto it = std::lower_bound(s.held.begin(), s.held.end(), HeldHelp{a, 0});
   return it != s.held.end() && it->agent == a &&
          strategies.when_help(local_view(world, readings, s, a));
+}
+
+bool Engine::count_waiting(AgentId a) {
+  if (!s_.monitors.on()) return false;
+  // Theorem 1's threshold: beyond it the count changes no verdict.
+  const std::uint32_t cap = world_.deadlock_timeout();
+  std::uint32_t& waited = s_.monitors.waited[a];
+  if (waited >= cap) return false;
+  if (++waited == cap) s_.monitors.reached[a] = 1;
+  return true;
 }
 
 bool Engine::step(AgentId a) {
@@ -599,10 +599,11 @@ bool Engine::step(AgentId a) {
     case Phase::IReturning: enter(a, Phase::Idle); return true;  // Stays put.
     case Phase::Waiting:
     case Phase::IWaiting: {
-      if (detection_off_) return false;
+      if (scheme_off_) return false;
       const bool counted = count_waiting(a);
-      const bool detected = strategies_.handling == DeadlockHandling::Detection && wait(a);
-      return counted || detected;
+      if (strategies_.scheme == nullptr) return counted;
+      SchemeContext context(*this);
+      return strategies_.scheme->on_waiting(context, a) || counted;
     }
     default: return false;
   }

@@ -39,10 +39,9 @@ class Engine {
   /// Motion module: the complete group carrying object `o` moves it one cell.
   bool carry(ObjectId o);
   /// `detection=ideal`'s oracle: no message is in flight, no group moves, and no agent's
-  /// step would act but by declaring a deadlock (or counting Theorem 1's clock).
-  [[nodiscard]] static bool only_detection_can_act(const World& world,
-                                                   const StrategyTable& strategies,
-                                                   const Readings& readings, const WorldState& s);
+  /// step would act but by its waiting scheme (or by counting Theorem 1's clock).
+  [[nodiscard]] static bool only_scheme_can_act(const World& world, const StrategyTable& strategies,
+                                                const Readings& readings, const WorldState& s);
 
   /// Messages sent from now on wait in an outbox until `flush_outbox`, if `buffer` is set.
   void buffer_sends(bool buffer) { buffer_ = buffer; }
@@ -52,6 +51,8 @@ class Engine {
   void count_sends(MessageTally* tally) { tally_ = tally; }
 
  private:
+  friend class SchemeContext;  // A set's waiting scheme acts through it (model/scheme_context.hpp).
+
   void send(Envelope e);
   /// Messages in flight (or buffered) to `to`, this send included from the next call on.
   [[nodiscard]] int queued_to(AgentId to);
@@ -99,12 +100,6 @@ class Engine {
   void send_offer(AgentId a, AgentId requester, ObjectId o, bool from_waiting);
   /// Agent `a` arrives at `o`: it waits there, or the group is complete and moves.
   void join_group(AgentId a, ObjectId o, bool done);
-  /// Deadlock detection (Lin & Hsu §4.1): one time unit of waiting.
-  bool wait(AgentId a);
-  void declare_deadlock(AgentId a);
-  /// After blocked from every other agent: the lower-priority agents help the highest.
-  void resolve_deadlock(AgentId a);
-  void clear_detection(AgentId a);
   /// Theorem 1's monitor: one more time unit in (I-)WAITING. False once saturated.
   bool count_waiting(AgentId a);
   bool search(AgentId a);
@@ -127,7 +122,7 @@ class Engine {
   StepLog* log_;
   const Readings& readings_;
   bool buffer_ = false;
-  bool detection_off_ = false;  ///< The oracle's probes: steps without detection's own part.
+  bool scheme_off_ = false;  ///< The oracle's probes: steps without the waiting scheme's part.
   MessageTally* tally_ = nullptr;
   std::vector<Envelope> outbox_;
   std::vector<int> queued_;  ///< Messages in flight to each agent, counted on first send.

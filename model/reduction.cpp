@@ -44,7 +44,7 @@ struct Arrivals {
   bool sub_fin = false;    ///< Some such k has not broadcast sub-fin yet.
   bool busy = false;       ///< i has broadcast sub-fin: busy replies may follow.
   bool reply = false;      ///< i awaits accept/reject and its requester's channel is empty.
-  bool detection = false;  ///< blocked, is-blocked, not-blocked: the detection set.
+  bool detection = false;  ///< blocked, is-blocked, not-blocked: a set with a waiting scheme.
 };
 
 /// What the scenario fixes and every state shares, computed once per state (cheap: O(N+M)).
@@ -117,8 +117,9 @@ using Successors = std::span<const std::pair<Action, WorldState>>;
 std::vector<bool> inboxes_that_cannot_overflow(const World& world,
                                                const StrategyTable& strategies) {
   const auto n = static_cast<std::size_t>(world.agent_count());
-  // Under detection the probes repeat: no bound.
-  if (strategies.handling == DeadlockHandling::Detection) return std::vector<bool>(n, false);
+  // A waiting scheme's messages repeat (detection's probes and blocked rounds): no bound.
+  if (strategies.scheme != nullptr && strategies.scheme->unbounded_messages)
+    return std::vector<bool>(n, false);
   std::vector<int> large(n, 0);
   for (int o = 0; o < world.object_count(); ++o)
     if (world.object(static_cast<ObjectId>(o)).agents > 1)
@@ -367,14 +368,13 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     // group, a partner that leaves its finder). A waiting finder that cannot leave is
     // reducible while its group cannot complete before it acts (too few agents waiting,
     // helping or accepted) and no partner can leave; offers for its object that may still
-    // arrive compete with those delivered here, so then none may be.
+    // arrive compete with those delivered here, so then none may be. Under a waiting
+    // scheme no waiting agent is: a blocked message that may still arrive changes its step.
     if (is_moving(me.phase)) continue;
     bool mine_offers_may_arrive = false;
     if (is_waiting(me.phase)) {
       const ObjectId o = me.object;
-      if (strategies_.handling == DeadlockHandling::Detection || world_.finder(o) != i ||
-          may_leave(i))
-        continue;
+      if (strategies_.scheme != nullptr || world_.finder(o) != i || may_leave(i)) continue;
       int committed = 0;
       bool leaver = false;
       for (std::size_t k = 0; k < n; ++k) {
@@ -401,7 +401,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     // arrive compete with those delivered here and may meet a different step of i.
     bool own_offers_may_arrive = false;
     if (me.own != no_object) {
-      if (strategies_.handling == DeadlockHandling::Detection) continue;
+      if (strategies_.scheme != nullptr) continue;
       const bool leaver = std::any_of(s.agents.begin(), s.agents.end(), [&](const AgentState& k) {
         return &k != &me && is_waiting(k.phase) && k.object == me.own &&
                may_leave(static_cast<AgentId>(&k - s.agents.data()));
@@ -426,7 +426,7 @@ bool ObjectSortingModel::stubborn_set(const State& s, std::uint32_t reads,
     may.busy = sent_sub_fin(world_, s, i);
     may.reply = is_reply(me.phase) && me.object != no_object &&
                 f.channel[i * n + world_.finder(me.object)] == 0;
-    may.detection = strategies_.handling == DeadlockHandling::Detection;
+    may.detection = strategies_.scheme != nullptr;
     const bool reads_help = when_help(i);
     const bool finishing_phase = me.phase == Phase::SubFinish || me.phase == Phase::Idle;
     // A helper's arrival joins the group at its object and may complete it, writing the

@@ -98,8 +98,7 @@ class Reader {
     p = put(p, g.partners);
     // Rarely set: one flag byte, then only the fields the flags name.
     const bool has_own = g.own != no_object;
-    const bool has_detect =
-        (g.waited | g.heard | static_cast<std::uint16_t>(g.best ^ no_object) | g.detect) != 0;
+    const bool has_detect = g.scheme != SchemeState{};
     const bool has_slack = g.slack != 0;
     const bool has_offered = g.offered != no_object;
     *p++ = static_cast<std::uint8_t>((has_own ? 1u : 0u) | (has_detect ? 2u : 0u) |
@@ -108,10 +107,10 @@ class Reader {
     if (has_slack) p = put(p, g.slack);
     if (has_offered) p = put(p, g.offered);
     if (has_detect) {
-      p = put(p, g.waited);
-      p = put(p, g.heard);
-      p = put(p, static_cast<std::uint16_t>(g.best + 1));
-      p = put(p, g.detect);
+      p = put(p, g.scheme.waited);
+      p = put(p, g.scheme.heard);
+      p = put(p, static_cast<std::uint16_t>(g.scheme.best + 1));
+      p = put(p, g.scheme.detect);
     }
     // Held helps and messages in flight are sorted by agent: each agent's run is next.
     const HeldHelp* held_end = held;
@@ -233,15 +232,13 @@ void decode(const World& world, std::span<const std::uint8_t> bytes, WorldState&
     g.slack = (extras & 4) != 0 ? in.template below<std::uint8_t>(u8, "a slack") : 0;
     g.offered = (extras & 8) != 0 ? in.template below<ObjectId>(objects, "an object") : no_object;
     if ((extras & 2) != 0) {
-      g.waited = in.template below<std::uint32_t>(u32, "a wait");
-      g.heard = in.template below<std::uint16_t>(u16, "a count of blocked messages");
-      g.best =
+      g.scheme.waited = in.template below<std::uint32_t>(u32, "a wait");
+      g.scheme.heard = in.template below<std::uint16_t>(u16, "a count of blocked messages");
+      g.scheme.best =
           static_cast<ObjectId>(in.template below<std::uint16_t>(objects + 1, "an object") - 1);
-      g.detect = in.template below<std::uint8_t>(8, "detection flags");
+      g.scheme.detect = in.template below<std::uint8_t>(8, "detection flags");
     } else {
-      g.waited = g.heard = 0;
-      g.best = no_object;
-      g.detect = 0;
+      g.scheme = {};
     }
     // Held helps and messages in flight: sorted, as WorldState keeps them.
     for (std::uint64_t n = in.get(); n > 0; --n) {

@@ -14,6 +14,20 @@
 
 namespace sortcheck::model {
 
+/// What a strategy set's waiting scheme (model/strategies/waiting_scheme.hpp) keeps in an
+/// agent: deadlock detection's (Lin & Hsu §4.1), the only one. The engine never reads it; a
+/// set without a scheme leaves it zero.
+struct SchemeState {
+  /// Time units in (I-)WAITING (since the last probe, for probe). 32 bits: the timeout
+  /// 2(N-1)MTT reaches 2 * 10^9 within the loader's bounds, and a wrapped count would turn
+  /// a long wait into a cycle.
+  std::uint32_t waited = 0;
+  std::uint16_t heard = 0;    ///< blocked messages heard in this detection round.
+  ObjectId best = no_object;  ///< Highest-priority object named in this round.
+  std::uint8_t detect = 0;    ///< DetectFlag bits.
+  friend constexpr bool operator==(const SchemeState&, const SchemeState&) = default;
+};
+
 /// One agent's local state.
 struct AgentState {
   Phase phase = Phase::Searching;
@@ -24,14 +38,7 @@ struct AgentState {
   /// A large object it found and left unmoved to help another (Lin & Hsu §4.1-§4.3): it
   /// goes back to it once free (docs/model.md "Leaving a group").
   ObjectId own = no_object;
-  // Deadlock detection (Lin & Hsu §4.1), `detection` set only; all zero otherwise.
-  /// Time units in (I-)WAITING (since the last probe, for probe). 32 bits: the timeout
-  /// 2(N-1)MTT reaches 2 * 10^9 within the loader's bounds, and a wrapped count would turn
-  /// a long wait into a cycle.
-  std::uint32_t waited = 0;
-  std::uint16_t heard = 0;    ///< blocked messages heard in this detection round.
-  ObjectId best = no_object;  ///< Highest-priority object named in this round.
-  std::uint8_t detect = 0;    ///< DetectFlag bits.
+  SchemeState scheme{};  ///< Its strategy set's waiting scheme's own state, if the set has one.
   std::uint8_t slack = 0;     ///< `travel-slack`: extra time units taken on the current leg.
   /// `leave=when-accepted`: the object a waiting agent offered to help with, its place kept
   /// until the answer.
@@ -39,7 +46,7 @@ struct AgentState {
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
 };
 
-/// Bits of AgentState::detect.
+/// Bits of SchemeState::detect.
 enum DetectFlag : std::uint8_t {
   kProbing = 1,   ///< An is-blocked probe is out.
   kAnswered = 2,  ///< A not-blocked arrived since the probe went out.

@@ -16,6 +16,7 @@
 #include "model/message.hpp"
 #include "model/phase.hpp"
 #include "model/readings.hpp"
+#include "model/strategies/waiting_scheme.hpp"
 
 namespace sortcheck::model {
 
@@ -87,12 +88,14 @@ struct PartnerChoice {
   std::string_view rule;
 };
 
-/// Lin & Hsu §3 strategy 5 and §4: what the set does about deadlock. Prevention and
-/// avoidance live in the other strategies; detection is run by the engine (§4.1).
+/// Lin & Hsu §3 strategy 5 and §4: what the set does about deadlock, as a label. Prevention
+/// and avoidance live in the other strategies; detection in the set's waiting scheme (§4.1).
 enum class DeadlockHandling : std::uint8_t { None, Prevention, Avoidance, Detection };
 
 /// A bundle of when-help, select-help and select-partner (load-balancing is embedded in
-/// select-partner, Lin & Hsu §3 strategy 4), plus its deadlock handling.
+/// select-partner, Lin & Hsu §3 strategy 4), plus its deadlock handling. A set may add a
+/// waiting scheme, `static constexpr const WaitingScheme* scheme`: it must exactly when its
+/// handling is Detection.
 template <class S>
 concept StrategySet = requires(const LocalView& me, std::span<const HelpRequest> requests,
                                std::span<const Offer> offers, int slots) {
@@ -102,7 +105,8 @@ concept StrategySet = requires(const LocalView& me, std::span<const HelpRequest>
   { S::when_help(me) } -> std::same_as<bool>;
   { S::select_help(me, requests) } -> std::same_as<HelpChoice>;
   { S::select_partners(me, offers, slots) } -> std::same_as<PartnerChoice>;
-};
+}
+&&(requires { S::scheme; } == (S::handling == DeadlockHandling::Detection));
 
 /// A strategy set erased to function pointers, so the model is compiled once.
 struct StrategyTable {
@@ -112,11 +116,20 @@ struct StrategyTable {
   bool (*when_help)(const LocalView&) = nullptr;
   HelpChoice (*select_help)(const LocalView&, std::span<const HelpRequest>) = nullptr;
   PartnerChoice (*select_partners)(const LocalView&, std::span<const Offer>, int) = nullptr;
+  const WaitingScheme* scheme = nullptr;  ///< Null: waiting agents only wait.
+
+  /// True if `key` is a reading of this set's scheme.
+  [[nodiscard]] constexpr bool declares(std::string_view key) const {
+    return scheme != nullptr && scheme->declares(key);
+  }
 };
 
 template <StrategySet S>
 [[nodiscard]] constexpr StrategyTable table_of() {
-  return {S::name, S::summary, S::handling, &S::when_help, &S::select_help, &S::select_partners};
+  StrategyTable t{S::name,       S::summary,      S::handling,
+                  &S::when_help, &S::select_help, &S::select_partners};
+  if constexpr (requires { S::scheme; }) t.scheme = S::scheme;
+  return t;
 }
 
 /// Helpers shared by the strategy sets.

@@ -184,7 +184,7 @@ static_assert(max_agents - 1 < no_agent);
 static_assert(max_objects - 1 < no_object);
 // Partners and blocked messages heard count agents; the sweep index counts cells.
 static_assert(max_agents <= std::numeric_limits<decltype(AgentState::partners)>::max());
-static_assert(max_agents <= std::numeric_limits<decltype(AgentState::heard)>::max());
+static_assert(max_agents <= std::numeric_limits<decltype(SchemeState::heard)>::max());
 static_assert(max_cells <= std::numeric_limits<decltype(AgentState::sweep)>::max());
 // Time units with a large find, and |W_b|, count objects and agents (Monitors).
 static_assert(max_objects <= std::numeric_limits<decltype(Monitors::batches)>::max());
@@ -199,7 +199,7 @@ TEST(Limits, TheLongestDetectionTimeoutTheLoaderAllowsFitsTheWaitCounters) {
   const World world(config::parse_scenario(text, "longest.toml"));
   const std::uint64_t exact = 2 * std::uint64_t{max_agents - 1} * std::uint64_t{max_cells - 1};
   EXPECT_EQ(world.deadlock_timeout(), exact);
-  EXPECT_LE(exact, std::numeric_limits<decltype(AgentState::waited)>::max());
+  EXPECT_LE(exact, std::numeric_limits<decltype(SchemeState::waited)>::max());
   EXPECT_LE(exact, std::numeric_limits<decltype(Monitors::waited)::value_type>::max());
   EXPECT_LE(exact, std::numeric_limits<decltype(Monitors::w_steady)::value_type>::max());
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "model/scheme_context.hpp"
 #include "tests/model/model_fixture.hpp"
 
 namespace sortcheck::testing {
@@ -59,7 +60,7 @@ TEST(Detection, TimeoutDeclaresDeadlockAfterTwiceNMinusOneMtt) {
     ASSERT_EQ(sent(s, MessageKind::Blocked), 0) << "at t=" << found + t;
   }
   s = tick(m, s);
-  EXPECT_EQ(s.agents[0].waited, limit);
+  EXPECT_EQ(s.agents[0].scheme.waited, limit);
   EXPECT_EQ(messages(s, MessageKind::Blocked, 0, 1), 1);  // r1 broadcasts blocked(o1).
 }
 
@@ -123,6 +124,55 @@ TEST(Detection, NotBlockedKeepsTheProberWaiting) {
   // one (r2 is sweeping). Under async a late not-blocked looks like none.
   EXPECT_EQ(messages(s, MessageKind::Blocked, 0, 2), 1);
   EXPECT_EQ(s.agents[1].phase, Phase::Searching);
+}
+
+// ---- waiting schemes: detection is its set's own rules -----------------------------------
+
+TEST(WaitingScheme, OnlyDetectionHasOneAndItDeclaresItsReadings) {
+  EXPECT_EQ(find_strategy("detection")->scheme, &detection_scheme);
+  EXPECT_TRUE(find_strategy("detection")->declares("detection"));
+  EXPECT_TRUE(find_strategy("detection")->declares("timer"));
+  for (const char* name : {"base", "priority", "feasible"}) {
+    EXPECT_EQ(find_strategy(name)->scheme, nullptr) << name;
+    EXPECT_FALSE(find_strategy(name)->declares("detection")) << name;
+  }
+}
+
+/// A scheme of a test's own: it counts its waiting steps and sends nothing.
+bool counting_wait(SchemeContext& engine, AgentId a) {
+  ++engine.agent(a).scheme.waited;
+  return true;
+}
+constexpr WaitingScheme counting{.may_wait = [](const SchemeState&) { return true; },
+                                 .on_waiting = counting_wait,
+                                 .on_message = [](SchemeContext&, const Envelope&) {},
+                                 .on_stop_waiting = [](SchemeState& me) { me = {}; }};
+
+TEST(WaitingScheme, TheEngineRunsASetsSchemeThroughItsHooksAlone) {
+  // `base` with a scheme that only counts: the same run as `base` but for the count, which
+  // grows by one a waiting unit and is cleared when the agent stops waiting.
+  StrategyTable counted = *find_strategy("base");
+  counted.scheme = &counting;
+  const auto file = std::string(SORTCHECK_EXAMPLES_DIR) + "/infeasible-4-4.toml";
+  const ModelOptions sync{.semantics = Semantics::Sync};
+  const ObjectSortingModel plain(World(config::load_scenario(file)), *find_strategy("base"), sync);
+  const ObjectSortingModel with(World(config::load_scenario(file)), counted, sync);
+  WorldState a = initial(plain), b = initial(with);
+  bool counted_once = false;
+  for (int t = 0; t < 60; ++t) {
+    for (std::size_t i = 0; i < b.agents.size(); ++i) {
+      if (!is_waiting(b.agents[i].phase)) {
+        EXPECT_EQ(b.agents[i].scheme.waited, 0u);
+      }
+      counted_once = counted_once || b.agents[i].scheme.waited > 1;
+      AgentState without = b.agents[i];
+      without.scheme = {};
+      ASSERT_EQ(without, a.agents[i]) << "agent " << i << " at t=" << t;
+    }
+    a = tick(plain, a);
+    b = tick(with, b);
+  }
+  EXPECT_TRUE(counted_once);
 }
 
 // ---- priority (Lin & Hsu §4.2) ---------------------------------------------------------
@@ -274,14 +324,14 @@ agents = 2
   const int ticks = tick_until(
       m, s,
       [&](const WorldState& x) {
-        monotone = monotone && x.agents[0].waited >= last;
-        last = x.agents[0].waited;
-        return (x.agents[0].detect & kDetected) != 0;
+        monotone = monotone && x.agents[0].scheme.waited >= last;
+        last = x.agents[0].scheme.waited;
+        return (x.agents[0].scheme.detect & kDetected) != 0;
       },
       100'000);
   EXPECT_TRUE(monotone);
   EXPECT_EQ(ticks, 80'000);  // A sweep step, the find, then 79,998 units of waiting.
-  EXPECT_EQ(s.agents[0].waited, 79'998u);
+  EXPECT_EQ(s.agents[0].scheme.waited, 79'998u);
 }
 
 }  // namespace

@@ -307,8 +307,8 @@ TEST(Readings, IdealDetectionDeclaresExactlyWhenNothingElseCanAct) {
       const bool waiting_step =
           a.kind == model::ActionKind::Step && model::is_waiting(s.agents[a.agent].phase);
       if (!waiting_step) only_waiting_steps = false;
-      if (waiting_step && (s.agents[a.agent].detect & model::kDetected) == 0 &&
-          (t.agents[a.agent].detect & model::kDetected) != 0 && s.in_flight.empty())
+      if (waiting_step && (s.agents[a.agent].scheme.detect & model::kDetected) == 0 &&
+          (t.agents[a.agent].scheme.detect & model::kDetected) != 0 && s.in_flight.empty())
         declaring.push_back(a);
       frontier.push_back(t);
     });
