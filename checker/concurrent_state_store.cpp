@@ -78,25 +78,11 @@ std::pair<StateId, bool> ConcurrentStateStore::insert(std::size_t worker,
     if (tag_of(entry) == tag && equal(id_of(entry), bytes)) return {id_of(entry), false};
   }
   // New: append to this worker's arena, take an id, publish it in the shard.
-  std::uint8_t prefix[max_length_prefix];
-  const std::size_t n = write_length_prefix(bytes.size(), prefix);
-  const std::size_t need = n + bytes.size();
   const std::size_t raw_id = next_id_.fetch_add(1, std::memory_order_acq_rel);
   if (raw_id >= no_state) throw std::length_error("state store full (2^32 - 1 states)");
   const auto id = static_cast<StateId>(raw_id);
-  Arena& arena = arenas_.at(worker);
-  if (arena.used + need > arena.capacity) {
-    // A state larger than a block gets a block of its own.
-    arena.capacity = std::max(need, block_bytes);
-    arena.blocks.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(arena.capacity));
-    arena.bytes += arena.capacity;
-    arena.used = 0;
-  }
-  std::uint8_t* p = arena.blocks.back().get() + arena.used;
-  std::memcpy(p, prefix, n);
-  if (!bytes.empty()) std::memcpy(p + n, bytes.data(), bytes.size());
-  arena.used += need;
-  arena.payload += bytes.size();
+  // A state larger than a block gets a block of its own.
+  const std::uint8_t* p = arenas_.at(worker).append(bytes, block_bytes);
   set_record(id, {p, parent});
   std::size_t slot = tag & shard.mask;
   while (shard.table[slot] != empty_slot) slot = (slot + 1) & shard.mask;
@@ -126,13 +112,13 @@ std::size_t ConcurrentStateStore::memory_bytes() const {
     if (record_blocks_[b].load(std::memory_order_relaxed) != nullptr)
       total += records_per_block * sizeof(Record);
   for (std::size_t k = 0; k < shards; ++k) total += (shards_[k].mask + 1) * sizeof(std::uint64_t);
-  for (const Arena& a : arenas_) total += a.bytes + a.blocks.capacity() * sizeof(void*);
+  for (const PrefixedArena& a : arenas_) total += a.bytes + a.blocks.capacity() * sizeof(void*);
   return total;
 }
 
 std::size_t ConcurrentStateStore::payload_bytes() const {
   std::size_t total = 0;
-  for (const Arena& a : arenas_) total += a.payload;
+  for (const PrefixedArena& a : arenas_) total += a.payload;
   return total;
 }
 
@@ -205,33 +191,20 @@ ConcurrentTreeStore::ConcurrentTreeStore(std::size_t parts, std::size_t workers)
 
 ConcurrentTreeStore::~ConcurrentTreeStore() = default;
 
-const std::uint8_t* ConcurrentTreeStore::append(Worker::Arena& arena,
+const std::uint8_t* ConcurrentTreeStore::append(PrefixedArena& arena,
                                                 std::span<const std::uint8_t> bytes) {
+  // Blocks grow from 4 KiB to 1 MiB, as a ByteTable's; a larger part gets its own.
   constexpr std::size_t block_bytes = std::size_t{1} << 20;
-  std::uint8_t prefix[max_length_prefix];
-  const std::size_t n = write_length_prefix(bytes.size(), prefix);
-  const std::size_t need = n + bytes.size();
-  if (arena.used + need > arena.capacity) {
-    // Blocks grow from 4 KiB to 1 MiB, as a ByteTable's; a larger part gets its own.
-    const std::size_t next = std::size_t{4096} << std::min<std::size_t>(arena.blocks.size(), 8);
-    arena.capacity = std::max(need, std::min(block_bytes, next));
-    arena.blocks.push_back(std::make_unique_for_overwrite<std::uint8_t[]>(arena.capacity));
-    arena.bytes += arena.capacity;
-    arena.used = 0;
-  }
-  std::uint8_t* p = arena.blocks.back().get() + arena.used;
-  std::memcpy(p, prefix, n);
-  if (!bytes.empty()) std::memcpy(p + n, bytes.data(), bytes.size());
-  arena.used += need;
-  arena.payload += bytes.size();
-  return p;
+  const std::size_t next = std::size_t{4096} << std::min<std::size_t>(arena.blocks.size(), 8);
+  return arena.append(bytes, std::min(block_bytes, next));
 }
 
 std::pair<StateId, bool> ConcurrentTreeStore::insert(std::size_t worker,
                                                      std::span<const std::uint8_t> bytes,
                                                      std::span<const std::uint32_t> part_ends,
                                                      Parent parent) {
-  using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_bytes;
+  using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_as_base,
+      tree_detail::same_bytes;
   assert(part_ends.size() == leaves_.size() && part_ends.back() == bytes.size());
   Worker& me = workers_[worker];
   const std::size_t k = leaves_.size(), root = layout_.root();
@@ -248,11 +221,10 @@ std::pair<StateId, bool> ConcurrentTreeStore::insert(std::size_t worker,
   for (std::size_t leaf = 0; leaf < k; ++leaf) {
     const std::uint32_t end = part_ends[leaf], base_end = me.base_ends[leaf];
     const std::uint32_t size = end - begin;
-    if (base_ids[leaf] != no_state && size == base_end - base_begin &&
-        same_bytes(bytes.data() + begin, base + base_begin, size)) {
+    const auto part = bytes.subspan(begin, size);
+    if (same_as_base(base_ids[leaf], part, base + base_begin, base_end - base_begin)) {
       found = {base_ids[leaf], false};
     } else {
-      const auto part = bytes.subspan(begin, size);
       Leaf& table = leaves_[leaf];
       found = table.index.find_or_add(
           hash_bytes(part),
@@ -329,7 +301,7 @@ std::size_t ConcurrentTreeStore::memory_bytes() const {
   for (const Leaf& leaf : leaves_) total += leaf.index.memory_bytes() + leaf.where.memory_bytes();
   for (const Node& node : nodes_) total += node.index.memory_bytes() + node.pairs.memory_bytes();
   for (const Worker& w : workers_)
-    for (const Worker::Arena& a : w.arenas) total += a.bytes + a.blocks.capacity() * sizeof(void*);
+    for (const PrefixedArena& a : w.arenas) total += a.bytes + a.blocks.capacity() * sizeof(void*);
   for (const Worker& w : workers_) total += w.recent.size() * RecentPairs::memory_bytes();
   return total;
 }
@@ -337,7 +309,7 @@ std::size_t ConcurrentTreeStore::memory_bytes() const {
 std::size_t ConcurrentTreeStore::payload_bytes() const {
   std::size_t total = 0;
   for (const Worker& w : workers_)
-    for (const Worker::Arena& a : w.arenas) total += a.payload;
+    for (const PrefixedArena& a : w.arenas) total += a.payload;
   return total;
 }
 

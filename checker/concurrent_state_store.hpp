@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "checker/length_prefix.hpp"
 #include "checker/state_store.hpp"
 
 namespace sortcheck::checker {
@@ -65,12 +66,8 @@ class ConcurrentStateStore {
     std::size_t mask = 0;  ///< Slots - 1.
     std::size_t count = 0;
   };
-  struct alignas(64) Arena {
-    std::vector<std::unique_ptr<std::uint8_t[]>> blocks;
-    std::size_t used = 0, capacity = 0;  ///< Of the last block.
-    std::size_t payload = 0;
-    std::size_t bytes = 0;  ///< Of every block.
-  };
+  /// A worker's arena, on a cache line of its own.
+  struct alignas(64) Arena : PrefixedArena {};
 
   [[nodiscard]] const Record& record(StateId id) const {
     return record_blocks_[id >> record_bits].load(

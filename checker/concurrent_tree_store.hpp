@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "checker/length_prefix.hpp"
 #include "checker/state_store.hpp"
 #include "checker/tree_store.hpp"
 
@@ -230,11 +231,7 @@ class ConcurrentTreeStore {
     ConcurrentArray<std::uint64_t> pairs;  ///< Right id << 32 | left id.
   };
   struct alignas(64) Worker {
-    struct Arena {
-      std::vector<std::unique_ptr<std::uint8_t[]>> blocks;
-      std::size_t used = 0, capacity = 0, bytes = 0, payload = 0;
-    };
-    std::vector<Arena> arenas;        ///< One per leaf.
+    std::vector<PrefixedArena> arenas;  ///< One per leaf.
     std::vector<RecentPairs> recent;  ///< One per node: this worker's pairs met last.
     std::vector<StateId> ids;   ///< Scratch: the leaf ids, then the node ids, of one insert.
     // The base: its bytes, where its parts end, its leaf and node ids (laid out as ids).
@@ -247,7 +244,7 @@ class ConcurrentTreeStore {
     return nodes_.empty() ? leaves_[0].index : nodes_.back().index;
   }
   /// Copies `bytes` into `arena` with their length prefix; returns where the prefix is.
-  static const std::uint8_t* append(Worker::Arena& arena, std::span<const std::uint8_t> bytes);
+  static const std::uint8_t* append(PrefixedArena& arena, std::span<const std::uint8_t> bytes);
   void append_bytes(Worker& me, std::size_t slot, StateId id, std::vector<std::uint8_t>& out);
 
   TreeLayout layout_;

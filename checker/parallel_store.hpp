@@ -53,10 +53,7 @@ class ParallelStore {
       const auto stored = store_.bytes(id);
       bytes.assign(stored.begin(), stored.end());
     }
-    if constexpr (requires { model_.decode_stored(std::span<const std::uint8_t>(bytes), s); })
-      model_.decode_stored(bytes, s);
-    else
-      decode_state(model_, bytes, s);
+    decode_stored_state(model_, bytes, s);
   }
   [[nodiscard]] Parent parent(StateId id) const { return store_.parent(id); }
   [[nodiscard]] std::size_t size() const { return store_.size(); }

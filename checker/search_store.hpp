@@ -45,10 +45,7 @@ class SearchStore {
   /// (a checkpoint, through decode_state) need.
   void read_state(StateId id, std::vector<std::uint8_t>& bytes, typename M::State& s) {
     store_.read(id, bytes);
-    if constexpr (requires { model_.decode_stored(std::span<const std::uint8_t>(bytes), s); })
-      model_.decode_stored(bytes, s);
-    else
-      decode_state(model_, bytes, s);
+    decode_stored_state(model_, bytes, s);
   }
   [[nodiscard]] Parent parent(StateId id) const { return store_.parent(id); }
   [[nodiscard]] std::size_t size() const { return store_.size(); }

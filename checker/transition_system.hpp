@@ -131,4 +131,16 @@ void decode_state(const M& model, std::span<const std::uint8_t> bytes, typename 
   }
 }
 
+/// `decode_state` of bytes this search's store holds, which the model encoded itself: a
+/// model's `decode_stored` may skip the checks that bytes from elsewhere (a checkpoint)
+/// need.
+template <StorableSystem M>
+void decode_stored_state(const M& model, std::span<const std::uint8_t> bytes,
+                         typename M::State& s) {
+  if constexpr (requires { model.decode_stored(bytes, s); })
+    model.decode_stored(bytes, s);
+  else
+    decode_state(model, bytes, s);
+}
+
 }  // namespace sortcheck::checker

@@ -8,7 +8,7 @@
 
 namespace sortcheck::checker {
 
-using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_bytes;
+using tree_detail::hash_pair, tree_detail::pair_of, tree_detail::same_as_base;
 
 std::pair<StateId, bool> TreeStore::PairTable::insert(std::uint64_t pair) {
   const std::uint64_t h = hash_pair(pair);
@@ -62,11 +62,10 @@ std::pair<StateId, bool> TreeStore::insert(std::span<const std::uint8_t> bytes,
   for (std::size_t leaf = 0; leaf < k; ++leaf) {
     const std::uint32_t end = part_ends[leaf], base_end = base_ends_[leaf];
     const std::uint32_t size = end - begin;
-    if (base_ids[leaf] != no_state && size == base_end - base_begin &&
-        same_bytes(bytes.data() + begin, base + base_begin, size)) {
+    const auto part = bytes.subspan(begin, size);
+    if (same_as_base(base_ids[leaf], part, base + base_begin, base_end - base_begin)) {
       found = {base_ids[leaf], false};
     } else {
-      const auto part = bytes.subspan(begin, size);
       found = leaves_[leaf].insert(part, hash_bytes(part));
       changed = true;
     }

@@ -50,6 +50,13 @@ namespace tree_detail {
   }
   return std::memcmp(a, b, n) == 0;
 }
+/// Whether a part is the base state's own, so its leaf id is the base's: the shortcut by
+/// which an insert stores only the parts a successor changed.
+[[nodiscard]] inline bool same_as_base(StateId base_id, std::span<const std::uint8_t> part,
+                                       const std::uint8_t* base_part, std::uint32_t base_size) {
+  return base_id != no_state && part.size() == base_size &&
+         same_bytes(part.data(), base_part, part.size());
+}
 }  // namespace tree_detail
 
 /// The pair last met in each of a few thousand buckets, with its id: a cache in front of a
