@@ -7,6 +7,7 @@ sortcheck_library(cli
   replay.cpp
   sweep.cpp
   simulate.cpp
+  paired_stats.cpp
   graph_file.cpp
   msc.cpp
   html_view.cpp

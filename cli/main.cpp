@@ -114,6 +114,12 @@ int main(int argc, char** argv) {
   simulate->add_option("--seed", sim.seed, "the seed every draw derives from")
       ->capture_default_str();
   simulate
+      ->add_option("--draws", sim.draws,
+                   "common: the strategy sets share each case's random draws (paired "
+                   "comparisons); independent: each set its own")
+      ->check(CLI::IsMember({"common", "independent"}))
+      ->capture_default_str();
+  simulate
       ->add_option("--threads", sim.threads,
                    "worker threads (0 = all cores); output does not depend on it")
       ->capture_default_str();

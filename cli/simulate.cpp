@@ -25,6 +25,7 @@
 #include "checker/output_file.hpp"
 #include "checker/simulator.hpp"
 #include "cli/commands.hpp"
+#include "cli/paired_stats.hpp"
 #include "cli/parallel.hpp"
 #include "cli/trace.hpp"
 #include "config/family.hpp"
@@ -44,8 +45,9 @@ using RunResult = checker::RunResult<ObjectSortingModel>;
 
 /// The random streams of a simulation, so that any run is drawn the same way whatever the
 /// thread count, the other strategy sets or the number of runs: point p, run r owns
-/// Random(seed, p << 40 | r << 4 | k), k = 0 for its scenario, 1 + the set's index for the
-/// run of that set.
+/// Random(seed, p << 40 | r << 4 | k), k = 0 for its scenario, and for the run of a set
+/// 1 under `--draws common` (every set the same draws: common random numbers), 1 + the
+/// set's index under `--draws independent`.
 [[nodiscard]] std::uint64_t stream(std::uint64_t point, std::uint64_t run, std::uint64_t k) {
   return point << 40 | run << 4 | k;
 }
@@ -60,7 +62,7 @@ void check_seed(std::uint64_t seed) {
     throw UsageError(fmt::format("--seed must be between 0 and {}", config::max_seed));
 }
 
-/// The set's place in the registry, then in `extra`: its stream is 1 + that.
+/// The set's place in the registry, then in `extra`: its independent stream is 1 + that.
 [[nodiscard]] std::uint64_t set_index(std::string_view name,
                                       std::span<const model::StrategyTable> extra) {
   std::uint64_t i = 0;
@@ -139,7 +141,7 @@ struct Plan {
 [[nodiscard]] std::string csv_header() {
   std::string h =
       "point,run,strategy,semantics,agents,objects,width,height,outcome,property,steps,"
-      "time_units,deadlock_seen,first_deadlock";
+      "time_units,deadlock_seen,first_deadlock,draws";
   for (int k = 0; k < model::message_kind_count; ++k)
     h += fmt::format(",{}", model::paper_name(static_cast<model::MessageKind>(k)));
   return h + ",trace\n";
@@ -256,12 +258,12 @@ struct Plan {
 
 [[nodiscard]] std::string csv_row(const Plan& plan, const RunRecord& rec) {
   std::string row = fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{}", rec.point, rec.run,
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", rec.point, rec.run,
       plan.strategies[rec.strategy].table.name, model::semantics_name(plan.semantics), rec.agents,
       rec.objects, rec.width, rec.height, checker::run_end_name(rec.end), rec.property, rec.steps,
       plan.semantics == model::Semantics::Sync ? std::to_string(rec.steps) : std::string(),
       rec.first_deadlock ? 1 : 0,
-      rec.first_deadlock ? std::to_string(*rec.first_deadlock) : std::string());
+      rec.first_deadlock ? std::to_string(*rec.first_deadlock) : std::string(), plan.req.draws);
   for (const auto n : rec.messages) row += fmt::format(",{}", n);
   return row + "," + rec.trace + "\n";
 }
@@ -286,6 +288,31 @@ struct Tally {
     }
     if (r.first_deadlock) ++deadlocks;
     for (std::size_t m = 0; m < messages.size(); ++m) messages[m] += r.messages[m];
+  }
+};
+
+/// The cases, each a drawn scenario run under every selected set: in how many some set's
+/// run met the paper's deadlock configuration, and every later set's finish time paired
+/// with the first set's on the cases both finished, apart for cases with and without a
+/// deadlock (Lin & Hsu §5 compares the sets on each kind).
+struct Pairing {
+  std::uint64_t cases = 0, deadlock_cases = 0;
+  /// By set (the first's is unused), then [0] cases without a deadlock, [1] with one.
+  std::vector<std::array<PairedDifferences, 2>> by_set;
+
+  void add(std::span<const RunRecord> records) {
+    if (records.empty()) return;
+    if (by_set.size() < records.size()) by_set.resize(records.size());
+    ++cases;
+    const bool deadlock = std::any_of(records.begin(), records.end(), [](const RunRecord& r) {
+      return r.first_deadlock.has_value();
+    });
+    if (deadlock) ++deadlock_cases;
+    const RunRecord& first = records[0];
+    for (std::size_t k = 1; k < records.size(); ++k)
+      if (first.end == checker::RunEnd::Finished && records[k].end == checker::RunEnd::Finished)
+        by_set[k][deadlock ? 1 : 0].add(static_cast<double>(first.steps),
+                                        static_cast<double>(records[k].steps));
   }
 };
 
@@ -348,8 +375,8 @@ class ProgressBar {
 /// `bound`: "interrupted" (SIGINT or SIGTERM) or "memory" (std::bad_alloc in a run) stopped
 /// the runs, "" if none did; `tallies` (one per set) count those that ran.
 void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>& tallies,
-                   const std::vector<std::pair<int, int>>& sizes, double seconds, unsigned threads,
-                   const std::string& bound) {
+                   const Pairing& pairing, const std::vector<std::pair<int, int>>& sizes,
+                   double seconds, unsigned threads, const std::string& bound) {
   std::uint64_t runs = 0, violated = 0, cut = 0;
   for (const Tally& t : tallies) {
     runs += t.runs;
@@ -378,9 +405,14 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
     nlohmann::json s = {{"runs", t.runs},   {"finished", t.finished},
                         {"stuck", t.stuck}, {"violated", t.violated},
                         {"cut", t.cut},     {"deadlock_seen", t.deadlocks}};
+    const Interval dl = wilson_interval(t.deadlocks, t.runs);
+    s["deadlock_seen_ci95"] = {dl.low, dl.high};
     std::string line = fmt::format(
-        "strategy {}: {} runs, {} finished, {} stuck, {} violated, {} cut; paper's deadlock in {}",
-        name, t.runs, t.finished, t.stuck, t.violated, t.cut, t.deadlocks);
+        "strategy {}: {} runs, {} finished, {} stuck, {} violated, {} cut; paper's deadlock in {} "
+        "({:.1f}%, 95% CI {:.1f}-{:.1f}%)",
+        name, t.runs, t.finished, t.stuck, t.violated, t.cut, t.deadlocks,
+        t.runs == 0 ? 0.0 : 100.0 * static_cast<double>(t.deadlocks) / static_cast<double>(t.runs),
+        100 * dl.low, 100 * dl.high);
     const std::string unit = plan.semantics == model::Semantics::Sync ? "time units" : "steps";
     if (!t.finish_steps.empty()) {
       const Spread f = spread(t.finish_steps);
@@ -397,6 +429,59 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
     lines.push_back(line);
   }
   j["strategies"] = per;
+  j["draws"] = plan.req.draws;
+  // Each later set against the first, case by case (docs/simulation.md "Comparing
+  // strategy sets"): meaningful as a paired comparison under common draws.
+  const std::string unit = plan.semantics == model::Semantics::Sync ? "time" : "steps";
+  const Interval cases_dl = wilson_interval(pairing.deadlock_cases, pairing.cases);
+  j["cases"] = {{"cases", pairing.cases},
+                {"deadlock_cases", pairing.deadlock_cases},
+                {"deadlock_cases_ci95", {cases_dl.low, cases_dl.high}}};
+  if (plan.strategies.size() > 1)
+    lines.push_back(fmt::format(
+        "cases: {}, of which {} with the paper's deadlock under some set ({:.1f}%, 95% CI "
+        "{:.1f}-{:.1f}%)",
+        pairing.cases, pairing.deadlock_cases,
+        pairing.cases == 0 ? 0.0
+                           : 100.0 * static_cast<double>(pairing.deadlock_cases) /
+                                 static_cast<double>(pairing.cases),
+        100 * cases_dl.low, 100 * cases_dl.high));
+  nlohmann::json paired = nlohmann::json::array();
+  const auto first = std::string(plan.strategies.front().table.name);
+  for (std::size_t k = 1; k < plan.strategies.size() && k < pairing.by_set.size(); ++k) {
+    const auto name = std::string(plan.strategies[k].table.name);
+    for (int kind = 0; kind < 2; ++kind) {
+      const PairedDifferences& d = pairing.by_set[k][kind];
+      const char* cases = kind == 0 ? "without a deadlock" : "with a deadlock";
+      if (d.cases() == 0) continue;
+      const Interval ci = d.mean_interval();
+      // The sign test's question: of the cases where the two differ, how often is it faster?
+      const Interval share = wilson_interval(d.b_less(), d.b_less() + d.b_more());
+      paired.push_back({{"set", name},
+                        {"against", first},
+                        {"cases", kind == 0 ? "no_deadlock" : "deadlock"},
+                        {"both_finished", d.cases()},
+                        {"equal", d.equal()},
+                        {"faster", d.b_less()},
+                        {"slower", d.b_more()},
+                        {"faster_share_ci95", {share.low, share.high}},
+                        {"mean_percent", d.mean_percent()},
+                        {"sd_percent", d.sd_percent()},
+                        {"ci95_percent", {ci.low, ci.high}},
+                        {"cases_to_resolve_3_percent", d.cases_to_resolve(3)}});
+      const std::uint64_t unequal = d.b_less() + d.b_more();
+      lines.push_back(fmt::format(
+          "paired {} against {}, {} cases {} (both finished): {} equal, {} faster, {} slower "
+          "(faster in {:.1f}% of the others, 95% CI {:.1f}-{:.1f}%); {} {:+.2f}% (95% CI {:+.2f} "
+          "to {:+.2f}%, sd {:.2f}); cases to tell 3% from none: {}",
+          name, first, d.cases(), cases, d.equal(), d.b_less(), d.b_more(),
+          unequal == 0 ? 0.0
+                       : 100.0 * static_cast<double>(d.b_less()) / static_cast<double>(unequal),
+          100 * share.low, 100 * share.high, unit, d.mean_percent(), ci.low, ci.high,
+          d.sd_percent(), d.cases_to_resolve(3)));
+    }
+  }
+  if (!paired.empty()) j["paired"] = paired;
   if (plan.req.json) {
     out << j.dump() << "\n";
     return;
@@ -420,8 +505,8 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
     out << fmt::format("random family: {} ({} points: {})\n", plan.source.family.name, sizes.size(),
                        fmt::join(pts, ", "));
   }
-  out << fmt::format("runs: {} ({} per point and strategy set), seed {}\n", runs,
-                     plan.req.runs, plan.req.seed);
+  out << fmt::format("runs: {} ({} per point and strategy set), seed {}, {} draws\n", runs,
+                     plan.req.runs, plan.req.seed, plan.req.draws);
   for (const auto& l : lines) out << l << "\n";
   out << fmt::format("threads: {}\nseconds: {:.3f}\n", threads, seconds);
   if (violated > 0)
@@ -466,6 +551,8 @@ class Results {
       pending_.emplace(c, std::move(records));
       while (!pending_.empty() && pending_.begin()->first == next_) {
         for (RunRecord& rec : pending_.begin()->second) take_in(rec);
+        if (pending_.begin()->second.size() == plan_.strategies.size())
+          pairing_.add(pending_.begin()->second);
         pending_.erase(pending_.begin());
         ++next_;
       }
@@ -511,6 +598,7 @@ class Results {
   }
   [[nodiscard]] const std::string& bound() const { return bound_; }
   [[nodiscard]] const std::vector<Tally>& tallies() const { return tallies_; }
+  [[nodiscard]] const Pairing& pairing() const { return pairing_; }
   /// Writes the rows not yet written and completes the CSV file.
   void commit_csv() {
     if (!csv_) return;
@@ -562,6 +650,7 @@ class Results {
   std::optional<Failure> failure_;
   std::exception_ptr error_;
   std::vector<Tally> tallies_;
+  Pairing pairing_;
   std::uint64_t traces_ = 0;
   std::optional<checker::OutputFile> csv_;
   std::string rows_;  ///< CSV rows not yet written.
@@ -596,7 +685,7 @@ class Results {
                     [&](const Strategy& s) { return s.table.name == t.name; }))
       throw UsageError(fmt::format("--strategy {} is named twice", name));
     if (index + 1 >= 16) throw UsageError("too many strategy sets for one simulation");
-    plan.strategies.push_back({t, index + 1, std::nullopt});
+    plan.strategies.push_back({t, req.draws == "common" ? 1 : index + 1, std::nullopt});
   }
   // One configuration per set, on the first scenario; then every point's first scenario
   // builds a model per set: bad readings and scenarios fail here, once, with exit 2, not
@@ -694,7 +783,7 @@ class Results {
   results.commit_csv();
   std::string bound = results.bound();
   if (bound.empty() && checker::interrupted()) bound = "interrupted";
-  print_summary(out, plan, results.tallies(), sizes, seconds, threads, bound);
+  print_summary(out, plan, results.tallies(), results.pairing(), sizes, seconds, threads, bound);
   std::uint64_t violated = 0, cut = 0;
   for (const Tally& t : results.tallies()) {
     violated += t.violated;

@@ -22,6 +22,9 @@ struct SimulateRequest {
   std::string properties = "safety,stuck";
   std::uint64_t runs = 100;  ///< Per point of the family (per scenario).
   std::uint64_t seed = 1;
+  /// "common": every set draws a case's run from the same random stream, so sets that act
+  /// alike run alike (common random numbers); "independent": each set from its own.
+  std::string draws = "common";
   unsigned threads = 0;                  ///< 0 = all cores. The output does not depend on it.
   std::uint64_t max_steps = 1'000'000;   ///< Per run; a run cut there has no verdict.
   std::string csv_file;                  ///< "" = none; else one row per run.

@@ -7,6 +7,7 @@ add_executable(cli_tests
   replay_command_test.cpp
   sweep_command_test.cpp
   simulate_command_test.cpp
+  paired_stats_test.cpp
   approximate_command_test.cpp
   output_file_test.cpp
   reduction_choice_test.cpp

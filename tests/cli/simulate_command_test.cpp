@@ -94,6 +94,49 @@ TEST(SimulateCommand, ASetsRunsDoNotDependOnWhichOtherSetsRun) {
   EXPECT_EQ(text.substr(text.find('\n') + 1), priority_rows);
 }
 
+TEST(SimulateCommand, CommonDrawsGiveSetsThatActAlikeIdenticalRuns) {
+  // examples/random/figure2.toml (n_i in 1..3) never deadlocks: base and detection then
+  // act alike, so under common draws each case's two runs are one run; under independent
+  // draws they are not (so the test could fail).
+  const auto figure2 = example("random/figure2.toml");
+  std::string csv[2];
+  std::string out[2];
+  const char* draws[] = {"common", "independent"};
+  for (int d = 0; d < 2; ++d) {
+    const auto file = temp_dir() / fmt::format("draws-{}.csv", draws[d]);
+    const auto r = run({"simulate", figure2, "--runs", "1", "--strategy", "base,detection",
+                        "--draws", draws[d], "--csv", file.string(), "--quiet"});
+    ASSERT_EQ(r.exit, 0) << r.err << r.out;
+    csv[d] = read_text(file);
+    out[d] = r.out;
+  }
+  // Rows in (point, run, set) order: base's, then detection's, of each of the 50 cases.
+  const auto same_runs = [](const std::string& text) {
+    std::istringstream lines(text);
+    std::string line, base;
+    std::getline(lines, line);
+    int cases = 0, same = 0;
+    while (std::getline(lines, base) && std::getline(lines, line)) {
+      ++cases;
+      auto without_set = [](const std::string& row, const std::string& set) {
+        const std::size_t at = row.find("," + set + ",");
+        return at == std::string::npos ? row : row.substr(0, at) + row.substr(at + set.size() + 1);
+      };
+      if (without_set(base, "base") == without_set(line, "detection")) ++same;
+    }
+    return std::pair(cases, same);
+  };
+  EXPECT_EQ(same_runs(csv[0]), std::pair(50, 50));
+  EXPECT_LT(same_runs(csv[1]).second, 50);
+  EXPECT_NE(out[0].find("paired detection against base, 50 cases without a deadlock (both "
+                        "finished): 50 equal, 0 faster, 0 slower"),
+            std::string::npos)
+      << out[0];
+  EXPECT_NE(out[0].find("time +0.00% (95% CI +0.00 to +0.00%"), std::string::npos) << out[0];
+  EXPECT_NE(out[0].find("seed 1, common draws"), std::string::npos) << out[0];
+  EXPECT_NE(csv[0].find(",common,"), std::string::npos);
+}
+
 using sortcheck::testing::TakesEveryOffer;
 
 TEST(SimulateCommand, CatchesABrokenSetOnAScenarioTooLargeToExploreAndTheTraceReplays) {
