@@ -1,7 +1,9 @@
 #include "properties/timed.hpp"
 
 #include <algorithm>
-#include <cassert>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include "model/strategies/feasible_sequence.hpp"
 #include "properties/deadlock.hpp"
@@ -9,6 +11,20 @@
 namespace sortcheck::properties {
 
 using model::MessageKind;
+
+namespace {
+
+/// The timed claims read the monitors, which only a model built for them keeps
+/// (ModelOptions::monitors; config::configure sets it when one is selected). Without them a
+/// claim has nothing to read: a defect of the caller, reported as one, never a verdict.
+void require_monitors(const WorldState& s, std::string_view claim) {
+  if (!s.monitors.on())
+    throw std::logic_error(std::string(claim) +
+                           " reads the timed claims' monitors, and the model was built "
+                           "without them (ModelOptions::monitors)");
+}
+
+}  // namespace
 
 bool all_blocked(const WorldState& s) {
   const auto detection_only = [](const model::Envelope& e) {
@@ -22,7 +38,7 @@ bool all_blocked(const WorldState& s) {
 }
 
 bool fact1(const ObjectSortingModel& m, const WorldState& s) {
-  assert(s.monitors.on());
+  require_monitors(s, "fact1");
   if (!is_paper_deadlock(s)) return true;
   int batch = -1;
   for (const model::AgentState& a : s.agents) {
@@ -35,7 +51,7 @@ bool fact1(const ObjectSortingModel& m, const WorldState& s) {
 }
 
 bool lemma1(const ObjectSortingModel& m, const WorldState& s) {
-  assert(s.monitors.on());
+  require_monitors(s, "lemma1");
   const auto& mon = s.monitors;
   for (std::size_t b = 0; b < mon.w_size.size(); ++b)
     if (mon.w_size[b] > 0 && mon.w_steady[b] >= static_cast<std::uint32_t>(2 * m.world().mtt())) return all_blocked(s);
@@ -43,7 +59,7 @@ bool lemma1(const ObjectSortingModel& m, const WorldState& s) {
 }
 
 bool theorem1(const ObjectSortingModel& m, const WorldState& s) {
-  assert(s.monitors.on());
+  require_monitors(s, "theorem1");
   (void)m;
   // Evaluated when an agent's wait reaches 2(N-1)MTT: the moment the theorem speaks of and
   // detection acts on. Afterwards the scheme may already be breaking the deadlock.

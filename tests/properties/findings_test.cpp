@@ -80,5 +80,47 @@ TEST(Findings, PriorityReachesThePaperDeadlockConfigurationUnderAsyncButMovesOn)
                           [&](const auto& n) { return !(n.second == path->states.back()); }));
 }
 
+/// docs/findings.md, "The 4x2 family under every reading": Fact 1 ("a deadlock is caused by
+/// large objects found at the same time") holds on the 4x2 family for every set but
+/// priority read finder-only, not beyond it. On the five-columns family with three objects
+/// (examples/families/columns-5x3-three.toml, 23,296 scenarios) it fails for priority on 5
+/// and feasible on 1; these are the smallest, as the sweep wrote them.
+TEST(Findings, FactOneFailsForPriorityAndFeasibleOnFiveColumnsWithThreeObjects) {
+  const struct {
+    const char* file;
+    const char* fails;
+    std::uint64_t states;
+  } cases[] = {{"columns-three-priority-fact1", "priority", 15},
+               {"columns-three-feasible-fact1", "feasible", 42}};
+  for (const auto& c : cases) {
+    const auto scenario =
+        config::load_scenario(std::string(SORTCHECK_TESTS_DATA_DIR) + "/" + c.file + ".toml");
+    for (const char* s : {"base", "detection", "priority", "feasible"}) {
+      const auto m =
+          config::configure(scenario, {.strategy = s, .semantics = "sync", .properties = "fact1"})
+              .build();
+      const auto r = check(m, "fact1");
+      if (std::string(s) == c.fails) {
+        EXPECT_EQ(r.verdict, Verdict::Violated) << c.file << " " << s;
+        EXPECT_EQ(r.property, "fact1") << c.file;
+        EXPECT_EQ(r.stats.states, c.states) << c.file;
+      } else {
+        EXPECT_EQ(r.verdict, Verdict::Holds) << c.file << " " << s;
+      }
+    }
+  }
+}
+
+TEST(TimedClaims, OnAModelBuiltWithoutMonitorsAreAnInternalErrorNotACrash) {
+  // example_model() builds without the monitors, as a caller that skips configure()'s
+  // property selection would; the claim must say so rather than read what is not there.
+  const auto m = example_model("paper-section4", Semantics::Sync, *find_strategy("base"));
+  for (const char* claim : {"fact1", "lemma1", "theorem1"}) {
+    const auto r = check(m, claim);
+    EXPECT_EQ(r.stop, checker::Stop::InternalError) << claim;
+    EXPECT_NE(r.verdict, Verdict::Holds) << claim;
+  }
+}
+
 }  // namespace
 }  // namespace sortcheck::testing
