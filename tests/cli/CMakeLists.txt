@@ -52,3 +52,10 @@ sortcheck_test_costs(
   Checkpoint.ACheckStoppedByItsTimeLimitAndResumedEndsAsAnUninterruptedOne 20
   SweepCommand.TheFourByTwoFamilyGivesThePinnedMatrix 20
   CheckCommand.TheTerminationEdgeListKeepsToTheMemoryLimit 10)
+
+# The documented figures against the commands beside them (`# expect:` lines in README.md
+# and docs/*.md): tests/cli/findings_test.py.
+add_test(NAME Findings.DocumentedFiguresMatchTheirCommands
+  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Findings.DocumentedFiguresMatchTheirCommands PROPERTIES LABELS cli)
