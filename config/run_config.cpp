@@ -147,7 +147,7 @@ void reduction(const RunSettings& s, RunConfig& c) {
           "--reduce por does not preserve {} (timed claims read every step); use --reduce none",
           fmt::join(c.selection.groups, ",")));
     throw ConfigError(
-        "--reduce por does not cover --monitors or the readings stale-help=expire and "
+        "--reduce por does not cover --monitors or the readings stale-help=expire|sub-fin and "
         "leave=when-accepted (docs/reduction.md); use --reduce none");
   }
   c.search.reduce = s.reduce.value_or(checker::Reduction::Por) == checker::Reduction::Por && applies

@@ -190,6 +190,14 @@ void Engine::receive(const Envelope& e) {
       break;
     case MessageKind::SubFin:
       set_sub_fin(e.to, e.from);
+      if (readings_.stale_help == StaleHelp::SubFin) {
+        // `stale-help=sub-fin`: FIFO per pair, so every help held from e.from is older than
+        // its sub-fin, sent once its own objects had left (Lin & Hsu §3: a subtask ends with
+        // the sweep, and a finder sweeps on only after its object is moved).
+        std::erase_if(s_.held, [&](const HeldHelp& h) {
+          return h.agent == e.to && world_.finder(h.object) == e.from;
+        });
+      }
       if (!subtask_done(me.phase)) send({.to = e.from, .from = e.to, .kind = MessageKind::Busy});
       break;
     case MessageKind::Busy:

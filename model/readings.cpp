@@ -50,13 +50,16 @@ const std::vector<VariantInfo>& catalogue() {
        .meaning = "any-waiting: every waiting agent may leave for a higher-priority object; "
                   "finder-only: only a waiting finder may (helpers keep waiting)"},
       {.key = "stale-help",
-       .values = {"keep", "expire"},
+       .values = {"keep", "expire", "sub-fin"},
        .applies = "every strategy set",
        .passage = "§3 strategy 1: \"otherwise the message is queued for later processing\"",
        .meaning = "keep: a queued help is answered even when its object no longer needs help "
                   "(the answer is rejected); expire: an oracle reading, an agent drops a queued "
                   "help once its object is carried or delivered or its finder has accepted all "
-                  "the partners it needs (no message of the protocol tells the agent so)"},
+                  "the partners it needs (no message of the protocol tells the agent so); sub-fin: an agent "
+                  "drops the helps it holds from an agent whose sub-fin arrives (channels are "
+                  "FIFO, so those helps are older, and a finder ends its sweep only after its "
+                  "objects have left: each is stale)"},
       {.key = "leave",
        .values = {"immediate", "when-accepted"},
        .applies = "--strategy priority, --strategy feasible (a waiting agent that offers help)",
@@ -130,7 +133,8 @@ constexpr Named<Delivery> delivery_names[] = {{"one", Delivery::One}, {"inbox", 
 constexpr Named<PriorityLeave> priority_leave_names[] = {
     {"any-waiting", PriorityLeave::AnyWaiting}, {"finder-only", PriorityLeave::FinderOnly}};
 constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
-                                                 {"expire", StaleHelp::Expire}};
+                                                 {"expire", StaleHelp::Expire},
+                                                 {"sub-fin", StaleHelp::SubFin}};
 constexpr Named<Leave> leave_names[] = {{"immediate", Leave::Immediate},
                                         {"when-accepted", Leave::WhenAccepted}};
 constexpr Named<ModuleOrder> module_order_names[] = {

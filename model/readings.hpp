@@ -35,7 +35,7 @@ enum class Delivery : std::uint8_t {
 /// `priority-leave`: which waiting agents may leave for a higher-priority object (§4.2).
 enum class PriorityLeave : std::uint8_t { AnyWaiting, FinderOnly };
 /// `stale-help`: whether a queued help outlives the object's need (§3 strategy 1).
-enum class StaleHelp : std::uint8_t { Keep, Expire };
+enum class StaleHelp : std::uint8_t { Keep, Expire, SubFin };
 /// `module-order`: within a sync time unit, communication before search and motion (§5).
 enum class ModuleOrder : std::uint8_t { CommunicationFirst, SearchFirst };
 /// `feasible-l`: which help requests make up feasible's L (§4.3).

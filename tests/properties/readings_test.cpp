@@ -372,5 +372,30 @@ TEST(Readings, TimerAnyStepGivesTheCountedVerdictsWithFewerStates) {
   EXPECT_THROW((void)section4("detection", reading({"timer=any-step"})), std::invalid_argument);
 }
 
+TEST(Readings, StaleHelpSubFinDropsTheHelpsOfAFinisherAndChangesNoVerdictHere) {
+  // An agent drops the helps it holds from an agent whose sub-fin arrives. On this
+  // scenario of the five-columns family it is what feasible's runs meet: the state count
+  // moves (25 -> 27), the verdicts of the safety and liveness groups do not. Over the 4x2
+  // and five-columns three-object families (25,872 scenarios, sync) it changes no verdict
+  // either (docs/findings.md "Readings").
+  const auto scenario = test_data("columns-three-stale-subfin");
+  std::uint64_t states[2] = {};
+  checker::Verdict verdict[2]{};
+  for (int r = 0; r < 2; ++r) {
+    const auto m = config::configure(
+                       scenario, {.strategy = "feasible",
+                                  .semantics = "sync",
+                                  .variants = {r == 0 ? "stale-help=keep" : "stale-help=sub-fin"},
+                                  .properties = "safety,stuck,termination"})
+                       .build();
+    const auto result = check(m, "safety,stuck,termination");
+    states[r] = result.stats.states;
+    verdict[r] = result.verdict;
+  }
+  EXPECT_EQ(states[0], 25u);
+  EXPECT_EQ(states[1], 27u);
+  EXPECT_EQ(verdict[0], verdict[1]);
+}
+
 }  // namespace
 }  // namespace sortcheck::testing
