@@ -5,7 +5,8 @@ followed on the next line by
 
     # expect: result=violated rule=stuck states=98164 depth=20
 
-is run (with --json --quiet added) and every KEY=VALUE compared with its JSON summary; a
+is run (with --json --quiet added) and every KEY=VALUE compared with its JSON summary (a
+dotted KEY, such as audit.result, names a field of a field); a
 command taken in a loop or a pipe is not. `# expect (bench): ...` marks a run too long for
 the suite: it is listed, not run (bench/findings-expensive.sh runs those). The test fails
 when a number printed in the docs and the output differ, so a change of the model's
@@ -56,7 +57,9 @@ def main():
             failures.append(f"{name}:{line}: no JSON summary (exit {done.returncode}): {done.stderr.strip()}")
             continue
         for key, want in expected.items():
-            got = summary.get(key)
+            got = summary
+            for part in key.split("."):  # audit.result: a field of a field
+                got = got.get(part) if isinstance(got, dict) else None
             if str(got) != want:
                 failures.append(f"{name}:{line}: {key} is {got}, the docs say {want}: "
                                 f"build/sortcheck {' '.join(words)}")
