@@ -38,6 +38,9 @@ using namespace sortcheck;
   if (req.run.search != "bfs") return "--search dfs: the distributed search is breadth-first";
   if (req.run.threads != 1)
     return "--threads: sortcheck-mpi runs one thread per rank; start more ranks instead";
+  if (req.run.race != config::RunSettings{}.race)
+    return "--race: the counterexample race runs beside a multi-threaded search, and "
+           "sortcheck-mpi runs one thread per rank (use sortcheck check --threads 2)";
   if (!req.checkpoint_file.empty() || !req.resume_file.empty())
     return "--checkpoint and --resume are not distributed: use sortcheck check";
   if (!req.graph_file.empty())

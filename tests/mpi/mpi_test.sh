@@ -145,6 +145,7 @@ unknown option|2|check $ex --frobnicate
 termination|2 4|check $ex --property termination
 dfs|2|check $ex --search dfs
 threads|2|check $ex --threads 2
+race|2|check $ex --race 5
 checkpoint|2|check $ex --checkpoint $work/c.ckpt
 graph|2|check $ex --graph $work/g.dot
 audit|2|check $ex --semantics async --audit
