@@ -64,6 +64,8 @@ namespace {
     notes.emplace_back("variant feasible-l applies to --strategy feasible; no effect here");
   if (r.timer != defaults.timer && !strategy.declares("timer"))
     notes.emplace_back("variant timer applies to --strategy detection; no effect here");
+  if (r.recovery != defaults.recovery && !strategy.declares("recovery"))
+    notes.emplace_back("variant recovery applies to --strategy detection; no effect here");
   return r;
 }
 

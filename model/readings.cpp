@@ -42,6 +42,15 @@ const std::vector<VariantInfo>& catalogue() {
                   "count is the period's last). Without the timed claims both give the same "
                   "verdicts (docs/reduction.md \"Detection's clock\"); any-step has fewer "
                   "states"},
+      {.key = "recovery",
+       .values = {"any-waiting", "finder-only"},
+       .applies = "--strategy detection",
+       .passage = "§3 strategy 5: \"The lower priority agents will help the highest priority "
+                  "agent\"",
+       .meaning = "any-waiting: once the blocked round is complete every waiting agent of a "
+                  "lower-priority object leaves to help the highest one's finder; finder-only: "
+                  "only the lower-priority finders leave, helpers keep waiting where they are "
+                  "(as priority-leave=finder-only reads §4.2)"},
       {.key = "priority-leave",
        .values = {"any-waiting", "finder-only"},
        .applies = "--strategy priority",
@@ -56,7 +65,8 @@ const std::vector<VariantInfo>& catalogue() {
        .meaning = "keep: a queued help is answered even when its object no longer needs help "
                   "(the answer is rejected); expire: an oracle reading, an agent drops a queued "
                   "help once its object is carried or delivered or its finder has accepted all "
-                  "the partners it needs (no message of the protocol tells the agent so); sub-fin: an agent "
+                  "the partners it needs (no message of the protocol tells the agent so); sub-fin: "
+                  "an agent "
                   "drops the helps it holds from an agent whose sub-fin arrives (channels are "
                   "FIFO, so those helps are older, and a finder ends its sweep only after its "
                   "objects have left: each is stale)"},
@@ -130,6 +140,8 @@ constexpr Named<DetectionMode> detection_names[] = {{"timeout", DetectionMode::T
                                                     {"ideal", DetectionMode::Ideal}};
 constexpr Named<Timer> timer_names[] = {{"counted", Timer::Counted}, {"any-step", Timer::AnyStep}};
 constexpr Named<Delivery> delivery_names[] = {{"one", Delivery::One}, {"inbox", Delivery::Inbox}};
+constexpr Named<Recovery> recovery_names[] = {{"any-waiting", Recovery::AnyWaiting},
+                                              {"finder-only", Recovery::FinderOnly}};
 constexpr Named<PriorityLeave> priority_leave_names[] = {
     {"any-waiting", PriorityLeave::AnyWaiting}, {"finder-only", PriorityLeave::FinderOnly}};
 constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
@@ -163,6 +175,8 @@ bool with_enum_field(R& r, std::string_view key, F&& f) {
     f(r.delivery, delivery_names);
   else if (key == "timer")
     f(r.timer, timer_names);
+  else if (key == "recovery")
+    f(r.recovery, recovery_names);
   else if (key == "priority-leave")
     f(r.priority_leave, priority_leave_names);
   else if (key == "stale-help")

@@ -32,6 +32,9 @@ enum class Delivery : std::uint8_t {
   Inbox,  ///< Every message waiting for it, then select-partner once (as a sync unit does).
 };
 
+/// `recovery`: which waiting agents leave for the highest-priority object once a deadlock
+/// is detected (§3 strategy 5; the detection set's own reading).
+enum class Recovery : std::uint8_t { AnyWaiting, FinderOnly };
 /// `priority-leave`: which waiting agents may leave for a higher-priority object (§4.2).
 enum class PriorityLeave : std::uint8_t { AnyWaiting, FinderOnly };
 /// `stale-help`: whether a queued help outlives the object's need (§3 strategy 1).
@@ -49,6 +52,7 @@ struct Readings {
   DetectionMode detection = DetectionMode::Timeout;
   Delivery delivery = Delivery::One;
   Timer timer = Timer::Counted;
+  Recovery recovery = Recovery::AnyWaiting;
   PriorityLeave priority_leave = PriorityLeave::AnyWaiting;
   StaleHelp stale_help = StaleHelp::Keep;
   Leave leave = Leave::Immediate;

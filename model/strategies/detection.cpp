@@ -15,7 +15,7 @@ namespace sortcheck::model {
 
 namespace {
 
-constexpr std::string_view detection_readings[] = {"detection", "timer"};
+constexpr std::string_view detection_readings[] = {"detection", "timer", "recovery"};
 
 void clear(SchemeState& me) { me = {}; }
 
@@ -33,6 +33,14 @@ void resolve(SchemeContext& engine, AgentId a) {
     return;
   }
   const AgentId requester = engine.world().finder(target);
+  if (engine.readings().recovery == Recovery::FinderOnly && engine.world().finder(me.object) != a) {
+    // `recovery=finder-only`: a helper keeps its place; only the finders leave.
+    engine.note(a, [&] {
+      return fmt::format("{} has the highest priority; a helper, keeps waiting",
+                         object_name(target));
+    });
+    return;
+  }
   engine.note(a, [&] {
     return fmt::format("{} has the highest priority: helps {}", object_name(target),
                        agent_name(requester));

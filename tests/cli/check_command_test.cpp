@@ -360,8 +360,8 @@ namespace {
 TEST(CheckCommand, VariantsAreListedAndNamedInTheSummary) {
   const auto list = run({"variants"});
   EXPECT_EQ(list.exit, 0);
-  for (const char* key : {"detection", "priority-leave", "stale-help", "leave", "module-order",
-                          "feasible-l", "sorted-sequence", "travel-slack"})
+  for (const char* key : {"detection", "recovery", "priority-leave", "stale-help", "leave",
+                          "module-order", "feasible-l", "sorted-sequence", "travel-slack"})
     EXPECT_TRUE(contains(list.out, std::string(key) + ": ")) << key;
   const auto plain = run({"check", example("paper-section4.toml"), "--quiet"});
   EXPECT_TRUE(contains(plain.out, "readings: defaults\n")) << plain.out;

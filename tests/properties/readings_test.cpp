@@ -93,9 +93,9 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.passage.empty()) << v.key;
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
-  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "delivery", "timer", "priority-leave",
-                                            "stale-help", "leave", "module-order", "feasible-l",
-                                            "sorted-sequence", "travel-slack"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"detection", "delivery", "timer", "recovery",
+                                            "priority-leave", "stale-help", "leave", "module-order",
+                                            "feasible-l", "sorted-sequence", "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
 
@@ -395,6 +395,30 @@ TEST(Readings, StaleHelpSubFinDropsTheHelpsOfAFinisherAndChangesNoVerdictHere) {
   EXPECT_EQ(states[0], 25u);
   EXPECT_EQ(states[1], 27u);
   EXPECT_EQ(verdict[0], verdict[1]);
+}
+
+TEST(Readings, DetectionsRecoveryWithFindersOnlyNeverEndsOnSomeScenarios) {
+  // Lin & Hsu §3 strategy 5, "the lower priority agents will help the highest": read as
+  // finders only, the helpers keep waiting after each detection; on 179 of the 4x2 family's
+  // 2,576 scenarios the round repeats for ever (termination fails; never stuck). This is
+  // the smallest.
+  const auto scenario = test_data("quadrants-recovery-finder-only");
+  for (const char* reading : {"recovery=any-waiting", "recovery=finder-only"}) {
+    const auto m = config::configure(scenario, {.strategy = "detection",
+                                                .semantics = "sync",
+                                                .variants = {reading},
+                                                .properties = "safety,stuck,termination"})
+                       .build();
+    const auto r = check(m, "safety,stuck,termination");
+    if (std::string(reading) == "recovery=any-waiting") {
+      EXPECT_EQ(r.verdict, Verdict::Holds);
+      EXPECT_EQ(r.stats.states, 92u);
+    } else {
+      EXPECT_EQ(r.verdict, Verdict::Violated);
+      EXPECT_EQ(r.property, "termination");
+      EXPECT_EQ(r.stats.states, 145u);
+    }
+  }
 }
 
 }  // namespace
