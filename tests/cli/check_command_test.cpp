@@ -383,7 +383,7 @@ TEST(CheckCommand, BadVariantsExitTwoNamingThem) {
   const auto value =
       run({"check", example("paper-section4.toml"), "--variant", "stale-help=never", "--quiet"});
   EXPECT_EQ(value.exit, 2);
-  EXPECT_TRUE(contains(value.err, "unknown value 'never' (expected keep|expire)")) << value.err;
+  EXPECT_TRUE(contains(value.err, "unknown value 'never' (expected keep|expire|sub-fin)")) << value.err;
   const auto shape =
       run({"check", example("paper-section4.toml"), "--variant", "stale-help", "--quiet"});
   EXPECT_EQ(shape.exit, 2);
