@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <vector>
+
 #include "config/scenario_error.hpp"
 
 namespace sortcheck::config {
@@ -18,9 +20,10 @@ class Shape {
     while (i_ < text_.size()) {
       const char c = text_[i_];
       if (c == '"' || c == '\'') {
-        // TOML opens a string only where a key or a value begins; elsewhere (`a = 2"x`) toml++
-        // reads on as a bare value and asks of each character whether it is whitespace.
-        if (std::string_view("\n=[,{.").find(last_) == std::string_view::npos)
+        // TOML opens a string only where a key or a value begins; elsewhere (`a = 2"x`,
+        // `[2, 1=="x"]`) toml++ reads on as a bare value and asks of each character whether
+        // it is whitespace.
+        if (!string_may_open())
           throw ScenarioError(origin_, line_, "a quote where no key or value begins");
         skip_string(c);
         last_ = c;
@@ -33,9 +36,14 @@ class Shape {
       if (c == '\n') ++line_;
       if (c == '[' || c == '{') {
         if (++depth_ > max_toml_nesting) fail("arrays and tables nested more than {} deep");
+        // A `[` where no value is due opens a table header; else an array or inline table.
+        const bool header = c == '[' && (scopes_.empty() ? !in_value_ : scopes_.back().kind == 'h');
+        scopes_.push_back({header ? 'h' : c == '[' ? 'a' : 't', false});
       } else if ((c == ']' || c == '}') && depth_ > 0) {
         --depth_;
+        if (!scopes_.empty()) scopes_.pop_back();
       }
+      update_value_state(c);
       // A dotted key's segments: a chain of dots up to the next `=`, separator or line end.
       if (c == '.') {
         if (++dots_ >= max_toml_nesting) fail("a dotted key of more than {} parts");
@@ -47,12 +55,46 @@ class Shape {
       // undefined behaviour on some (`x = 1` followed by a Cyrillic letter).
       if (static_cast<unsigned char>(c) >= 0x80)
         throw ScenarioError(origin_, line_, "a non-ASCII character outside a string or a comment");
-      if (c != ' ' && c != '\t' && c != '\r') last_ = c;
+      // Blanks, and line ends inside an array, do not count: a value may follow them.
+      const bool blank = c == ' ' || c == '\t' || c == '\r' ||
+                         (c == '\n' && !scopes_.empty() && scopes_.back().kind == 'a');
+      // Only a key/value pair's own `=` is where a value begins: any later one (`1==`) is
+      // part of a bare value.
+      if (!blank) last_ = c == '=' && !value_began_ ? '~' : c;
+      value_began_ = false;
       ++i_;
     }
   }
 
  private:
+  /// Whether a quote at this point would open a string in TOML: where a key begins (a line
+  /// start, after `{` or `,` in an inline table, after `.` in a dotted key or header), where
+  /// an array element begins (after `[` or `,`), or right after a pair's `=`.
+  [[nodiscard]] bool string_may_open() const {
+    const char kind = scopes_.empty() ? 'k' : scopes_.back().kind;
+    const bool value = scopes_.empty() ? in_value_ : scopes_.back().in_value;
+    switch (kind) {
+      case 'a': return last_ == '[' || last_ == ',';
+      case 'h': return last_ == '[' || last_ == '.';
+      case 't': return value ? last_ == '=' : last_ == '{' || last_ == ',' || last_ == '.';
+      default: return value ? last_ == '=' : last_ == '\n' || last_ == '.';
+    }
+  }
+
+  /// Whether the pair being read is past its `=`: set by the first `=`, cleared where a new
+  /// key begins (a line end at the top level, `,` in an inline table).
+  void update_value_state(char c) {
+    bool& value = scopes_.empty() ? in_value_ : scopes_.back().in_value;
+    const char kind = scopes_.empty() ? 'k' : scopes_.back().kind;
+    if (kind == 'a' || kind == 'h') return;
+    if (c == '=' && !value) {
+      value = true;
+      value_began_ = true;  // This `=` is the pair's own: a value may begin after it.
+    } else if ((kind == 'k' && c == '\n') || (kind == 't' && c == ',')) {
+      value = false;
+    }
+  }
+
   [[noreturn]] void fail(const char* what) const {
     throw ScenarioError(origin_, line_, fmt::format(fmt::runtime(what), max_toml_nesting));
   }
@@ -99,6 +141,13 @@ class Shape {
   int depth_ = 0;
   int dots_ = 0;
   char last_ = '\n';  // The last byte outside strings but blanks: whether a string may open.
+  struct Scope {
+    char kind;      ///< 'h' a table header, 'a' an array, 't' an inline table.
+    bool in_value;  ///< An inline table's pair is past its `=`.
+  };
+  std::vector<Scope> scopes_;  ///< The open brackets, innermost last.
+  bool in_value_ = false;      ///< The top-level pair is past its `=`.
+  bool value_began_ = false;   ///< The byte just walked was a pair's own `=`.
 };
 
 }  // namespace

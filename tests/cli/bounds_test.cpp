@@ -181,6 +181,17 @@ TEST(Loader, RefusesWhatTomlPlusPlusCannotTakeBeforeItReadsIt) {
                  "quote-in-value.toml:1: a quote where no key or value begins");
   expect_refused("quote-in-key.toml", "\n\nh'\xD2\x90' = 1\n",
                  "quote-in-key.toml:3: a quote where");
+  // Only a pair's own `=` begins a value: after `1==` inside an array toml++ is in a bare
+  // value still (found by the fuzzer: toml-unreachable-quote-after-bare-equals.toml).
+  expect_refused("quote-after-equals.toml", "at = [2, 1==\"\xC3\xBA\"]\n",
+                 "quote-after-equals.toml:1: a quote where no key or value begins");
+  expect_refused("quote-after-value-equals.toml", "a = 1=\"\xC3\xBA\"\n",
+                 "quote-after-value-equals.toml:1: a quote where no key or value begins");
+  // Strings in multi-line arrays, arrays of inline tables, and headers are read as before.
+  expect_refused("arrays-of-strings.toml",
+                 "x = [\n  \"a\",\n  # c\n  \"b\",\n]\ny = [ { k = \"v\" }, \"w\", [ \"z\" ] ]\n"
+                 "[[t]]\n\"q\" = 1\n",
+                 "arrays-of-strings.toml:7: unknown key 't'");
   // Non-ASCII where TOML allows it is read as before, and quotes wherever keys and values begin.
   expect_refused("in-string.toml", "name = \"\xD0\xA2\" # \xD0\xA2\n", "needs 'area'");
   expect_refused("quotes.toml",
