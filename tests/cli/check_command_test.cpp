@@ -316,8 +316,11 @@ TEST(CheckCommand, WithTwoThreadsADepthFirstWorkerRacesTheBreadthFirstSearch) {
   // (depth 18 at 60 s), a depth-first one finds one in under a second (checker/race.hpp).
   const std::string file = std::string(SORTCHECK_TEST_DATA_DIR) + "/five-agents-two-large.toml";
   const auto json = temp_dir() / "raced.json";
-  const auto r = run({"check", file, "--semantics", "async", "--threads", "2", "--trace-json",
-                      json.string(), "--json", "--quiet"});
+  // The worker gets as long as it needs (under the sanitizers on a loaded machine the
+  // default 10 s window was once too short, and the breadth-first search then runs on
+  // without end); the time limit bounds a failure.
+  const auto r = run({"check", file, "--semantics", "async", "--threads", "2", "--race", "600",
+                      "--time-limit", "900", "--trace-json", json.string(), "--json", "--quiet"});
   ASSERT_EQ(r.exit, 1) << r.err;
   const auto summary = last_line_json(r.out);
   EXPECT_EQ(summary["result"], "violated");
