@@ -13,6 +13,11 @@ struct Interval {
   double low = 0, high = 0;
 };
 
+/// `part` of `whole` in percent; 0 of nothing.
+[[nodiscard]] inline double percent(std::uint64_t part, std::uint64_t whole) {
+  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+}
+
 /// Wilson's score interval for `hits` of `trials` (Wilson 1927); [0, 1] for no trials.
 [[nodiscard]] Interval wilson_interval(std::uint64_t hits, std::uint64_t trials);
 

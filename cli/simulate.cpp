@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -296,13 +297,15 @@ struct Tally {
 /// with the first set's on the cases both finished, apart for cases with and without a
 /// deadlock (Lin & Hsu §5 compares the sets on each kind).
 struct Pairing {
+  explicit Pairing(std::size_t sets) : by_set(sets) {}
+
   std::uint64_t cases = 0, deadlock_cases = 0;
   /// By set (the first's is unused), then [0] cases without a deadlock, [1] with one.
   std::vector<std::array<PairedDifferences, 2>> by_set;
 
+  /// One case: a record per set, in the plan's order.
   void add(std::span<const RunRecord> records) {
-    if (records.empty()) return;
-    if (by_set.size() < records.size()) by_set.resize(records.size());
+    assert(records.size() == by_set.size());
     ++cases;
     const bool deadlock = std::any_of(records.begin(), records.end(), [](const RunRecord& r) {
       return r.first_deadlock.has_value();
@@ -411,8 +414,7 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
         "strategy {}: {} runs, {} finished, {} stuck, {} violated, {} cut; paper's deadlock in {} "
         "({:.1f}%, 95% CI {:.1f}-{:.1f}%)",
         name, t.runs, t.finished, t.stuck, t.violated, t.cut, t.deadlocks,
-        t.runs == 0 ? 0.0 : 100.0 * static_cast<double>(t.deadlocks) / static_cast<double>(t.runs),
-        100 * dl.low, 100 * dl.high);
+        percent(t.deadlocks, t.runs), 100 * dl.low, 100 * dl.high);
     const std::string unit = plan.semantics == model::Semantics::Sync ? "time units" : "steps";
     if (!t.finish_steps.empty()) {
       const Spread f = spread(t.finish_steps);
@@ -441,14 +443,11 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
     lines.push_back(fmt::format(
         "cases: {}, of which {} with the paper's deadlock under some set ({:.1f}%, 95% CI "
         "{:.1f}-{:.1f}%)",
-        pairing.cases, pairing.deadlock_cases,
-        pairing.cases == 0 ? 0.0
-                           : 100.0 * static_cast<double>(pairing.deadlock_cases) /
-                                 static_cast<double>(pairing.cases),
+        pairing.cases, pairing.deadlock_cases, percent(pairing.deadlock_cases, pairing.cases),
         100 * cases_dl.low, 100 * cases_dl.high));
   nlohmann::json paired = nlohmann::json::array();
   const auto first = std::string(plan.strategies.front().table.name);
-  for (std::size_t k = 1; k < plan.strategies.size() && k < pairing.by_set.size(); ++k) {
+  for (std::size_t k = 1; k < plan.strategies.size(); ++k) {
     const auto name = std::string(plan.strategies[k].table.name);
     for (int kind = 0; kind < 2; ++kind) {
       const PairedDifferences& d = pairing.by_set[k][kind];
@@ -469,16 +468,13 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
                         {"sd_percent", d.sd_percent()},
                         {"ci95_percent", {ci.low, ci.high}},
                         {"cases_to_resolve_3_percent", d.cases_to_resolve(3)}});
-      const std::uint64_t unequal = d.b_less() + d.b_more();
       lines.push_back(fmt::format(
           "paired {} against {}, {} cases {} (both finished): {} equal, {} faster, {} slower "
           "(faster in {:.1f}% of the others, 95% CI {:.1f}-{:.1f}%); {} {:+.2f}% (95% CI {:+.2f} "
           "to {:+.2f}%, sd {:.2f}); cases to tell 3% from none: {}",
           name, first, d.cases(), cases, d.equal(), d.b_less(), d.b_more(),
-          unequal == 0 ? 0.0
-                       : 100.0 * static_cast<double>(d.b_less()) / static_cast<double>(unequal),
-          100 * share.low, 100 * share.high, unit, d.mean_percent(), ci.low, ci.high,
-          d.sd_percent(), d.cases_to_resolve(3)));
+          percent(d.b_less(), d.b_less() + d.b_more()), 100 * share.low, 100 * share.high, unit,
+          d.mean_percent(), ci.low, ci.high, d.sd_percent(), d.cases_to_resolve(3)));
     }
   }
   if (!paired.empty()) j["paired"] = paired;
@@ -528,7 +524,8 @@ class Results {
   Results(const Plan& plan, unsigned threads)
       : plan_(plan),
         window_(std::max<std::uint64_t>(1024, 8 * std::uint64_t{threads})),
-        tallies_(plan.strategies.size()) {
+        tallies_(plan.strategies.size()),
+        pairing_(plan.strategies.size()) {
     if (plan.req.csv_file.empty()) return;
     try {
       csv_.emplace(plan.req.csv_file);

@@ -62,10 +62,15 @@ namespace {
     notes.emplace_back("variant priority-leave applies to --strategy priority; no effect here");
   if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
     notes.emplace_back("variant feasible-l applies to --strategy feasible; no effect here");
-  if (r.timer != defaults.timer && !strategy.declares("timer"))
-    notes.emplace_back("variant timer applies to --strategy detection; no effect here");
-  if (r.recovery != defaults.recovery && !strategy.declares("recovery"))
-    notes.emplace_back("variant recovery applies to --strategy detection; no effect here");
+  // The readings a set's waiting scheme declares (`detection`'s refused above).
+  for (const model::StrategyTable& owner : model::AllStrategySets::tables) {
+    if (owner.scheme == nullptr) continue;
+    for (const std::string_view key : owner.scheme->readings)
+      if (key != "detection" && !strategy.declares(key) &&
+          model::variant_value(r, key) != model::variant_value(defaults, key))
+        notes.push_back(
+            fmt::format("variant {} applies to --strategy {}; no effect here", key, owner.name));
+  }
   return r;
 }
 

@@ -35,13 +35,14 @@ class Shape {
       }
       if (c == '\n') ++line_;
       if (c == '[' || c == '{') {
-        if (++depth_ > max_toml_nesting) fail("arrays and tables nested more than {} deep");
+        // Below the document's own scope, the brackets open now.
+        if (scopes_.size() > max_toml_nesting) fail("arrays and tables nested more than {} deep");
         // A `[` where no value is due opens a table header; else an array or inline table.
-        const bool header = c == '[' && (scopes_.empty() ? !in_value_ : scopes_.back().kind == 'h');
+        const Scope& at = scopes_.back();
+        const bool header = c == '[' && (at.kind == 'k' ? !at.in_value : at.kind == 'h');
         scopes_.push_back({header ? 'h' : c == '[' ? 'a' : 't', false});
-      } else if ((c == ']' || c == '}') && depth_ > 0) {
-        --depth_;
-        if (!scopes_.empty()) scopes_.pop_back();
+      } else if ((c == ']' || c == '}') && scopes_.size() > 1) {
+        scopes_.pop_back();
       }
       update_value_state(c);
       // A dotted key's segments: a chain of dots up to the next `=`, separator or line end.
@@ -56,8 +57,8 @@ class Shape {
       if (static_cast<unsigned char>(c) >= 0x80)
         throw ScenarioError(origin_, line_, "a non-ASCII character outside a string or a comment");
       // Blanks, and line ends inside an array, do not count: a value may follow them.
-      const bool blank = c == ' ' || c == '\t' || c == '\r' ||
-                         (c == '\n' && !scopes_.empty() && scopes_.back().kind == 'a');
+      const bool blank =
+          c == ' ' || c == '\t' || c == '\r' || (c == '\n' && scopes_.back().kind == 'a');
       // Only a key/value pair's own `=` is where a value begins: any later one (`1==`) is
       // part of a bare value.
       if (!blank) last_ = c == '=' && !value_began_ ? '~' : c;
@@ -71,27 +72,25 @@ class Shape {
   /// start, after `{` or `,` in an inline table, after `.` in a dotted key or header), where
   /// an array element begins (after `[` or `,`), or right after a pair's `=`.
   [[nodiscard]] bool string_may_open() const {
-    const char kind = scopes_.empty() ? 'k' : scopes_.back().kind;
-    const bool value = scopes_.empty() ? in_value_ : scopes_.back().in_value;
-    switch (kind) {
+    const Scope& at = scopes_.back();
+    switch (at.kind) {
       case 'a': return last_ == '[' || last_ == ',';
       case 'h': return last_ == '[' || last_ == '.';
-      case 't': return value ? last_ == '=' : last_ == '{' || last_ == ',' || last_ == '.';
-      default: return value ? last_ == '=' : last_ == '\n' || last_ == '.';
+      case 't': return at.in_value ? last_ == '=' : last_ == '{' || last_ == ',' || last_ == '.';
+      default: return at.in_value ? last_ == '=' : last_ == '\n' || last_ == '.';
     }
   }
 
   /// Whether the pair being read is past its `=`: set by the first `=`, cleared where a new
   /// key begins (a line end at the top level, `,` in an inline table).
   void update_value_state(char c) {
-    bool& value = scopes_.empty() ? in_value_ : scopes_.back().in_value;
-    const char kind = scopes_.empty() ? 'k' : scopes_.back().kind;
-    if (kind == 'a' || kind == 'h') return;
-    if (c == '=' && !value) {
-      value = true;
+    Scope& at = scopes_.back();
+    if (at.kind == 'a' || at.kind == 'h') return;
+    if (c == '=' && !at.in_value) {
+      at.in_value = true;
       value_began_ = true;  // This `=` is the pair's own: a value may begin after it.
-    } else if ((kind == 'k' && c == '\n') || (kind == 't' && c == ',')) {
-      value = false;
+    } else if ((at.kind == 'k' && c == '\n') || (at.kind == 't' && c == ',')) {
+      at.in_value = false;
     }
   }
 
@@ -138,16 +137,17 @@ class Shape {
   const std::string& origin_;
   std::size_t i_ = 0;
   long line_ = 1;
-  int depth_ = 0;
   int dots_ = 0;
   char last_ = '\n';  // The last byte outside strings but blanks: whether a string may open.
   struct Scope {
-    char kind;      ///< 'h' a table header, 'a' an array, 't' an inline table.
-    bool in_value;  ///< An inline table's pair is past its `=`.
+    char kind;      ///< 'k' the document's top level, 'h' a table header, 'a' an array,
+                    ///< 't' an inline table.
+    bool in_value;  ///< ('k', 't') the pair being read is past its `=`.
   };
-  std::vector<Scope> scopes_;  ///< The open brackets, innermost last.
-  bool in_value_ = false;      ///< The top-level pair is past its `=`.
-  bool value_began_ = false;   ///< The byte just walked was a pair's own `=`.
+  /// The document's scope, then the open brackets, innermost last: their number less one
+  /// is the nesting depth.
+  std::vector<Scope> scopes_{{'k', false}};
+  bool value_began_ = false;  ///< The byte just walked was a pair's own `=`.
 };
 
 }  // namespace

@@ -32,7 +32,6 @@ void resolve(SchemeContext& engine, AgentId a) {
     });
     return;
   }
-  const AgentId requester = engine.world().finder(target);
   if (engine.readings().recovery == Recovery::FinderOnly && engine.world().finder(me.object) != a) {
     // `recovery=finder-only`: a helper keeps its place; only the finders leave.
     engine.note(a, [&] {
@@ -41,6 +40,7 @@ void resolve(SchemeContext& engine, AgentId a) {
     });
     return;
   }
+  const AgentId requester = engine.world().finder(target);
   engine.note(a, [&] {
     return fmt::format("{} has the highest priority: helps {}", object_name(target),
                        agent_name(requester));
