@@ -60,6 +60,10 @@ namespace {
   const model::Readings defaults;
   if (r.priority_leave != defaults.priority_leave && strategy.name != "priority")
     notes.emplace_back("variant priority-leave applies to --strategy priority; no effect here");
+  if (r.nested_leave != defaults.nested_leave && strategy.name != "priority" &&
+      strategy.name != "feasible")
+    notes.emplace_back(
+        "variant nested-leave applies to --strategy priority and feasible; no effect here");
   if (r.feasible_l != defaults.feasible_l && strategy.name != "feasible")
     notes.emplace_back("variant feasible-l applies to --strategy feasible; no effect here");
   // The readings a set's waiting scheme declares (`detection`'s refused above).
@@ -154,8 +158,8 @@ void reduction(const RunSettings& s, RunConfig& c) {
           "--reduce por does not preserve {} (timed claims read every step); use --reduce none",
           fmt::join(c.selection.groups, ",")));
     throw ConfigError(
-        "--reduce por does not cover --monitors or the readings stale-help=expire|sub-fin and "
-        "leave=when-accepted (docs/reduction.md); use --reduce none");
+        "--reduce por does not cover --monitors or the readings stale-help=expire|sub-fin, "
+        "leave=when-accepted and nested-leave=forbidden (docs/reduction.md); use --reduce none");
   }
   c.search.reduce = s.reduce.value_or(checker::Reduction::Por) == checker::Reduction::Por && applies
                         ? checker::Reduction::Por
@@ -187,7 +191,7 @@ RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, con
   if (s.inbox_capacity > 0) c.scenario.inbox_capacity = s.inbox_capacity;
 
   try {
-    c.selection = properties::select(s.properties);
+    c.selection = properties::select(s.properties, semantics);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
@@ -197,12 +201,21 @@ RunConfig configure(model::Scenario scenario, model::StrategyTable strategy, con
     if (!c.selection.all)
       throw ConfigError(fmt::format(
           "--property {}: read off the sync clock, these claims do not apply under async "
-          "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time",
+          "(docs/model.md \"Timed claims\"); theorem1 does, in each agent's own time, and "
+          "fact1 in its happens-before form",
           fmt::join(c.selection.sync_only(), ", ")));
     c.notes.push_back(fmt::format("{} do not apply under async, not checked",
                                   fmt::join(c.selection.sync_only(), ", ")));
     c.selection.drop(c.selection.sync_only());
   }
+  const bool fact1 = std::find(c.selection.groups.begin(), c.selection.groups.end(), "fact1") !=
+                     c.selection.groups.end();
+  if (semantics == model::Semantics::Async && fact1 &&
+      c.scenario.objects.size() > model::max_happens_before_objects)
+    throw ConfigError(fmt::format(
+        "--property fact1 under async keeps one bit per object: at most {} objects (the "
+        "scenario has {})",
+        model::max_happens_before_objects, c.scenario.objects.size()));
   c.model = {.semantics = semantics,
              .latency = s.latency,
              .readings = readings,

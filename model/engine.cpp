@@ -80,6 +80,10 @@ void Engine::enter(AgentId a, Phase p) {
   }
   s_.agents[a].phase = p;
   s_.agents[a].slack = 0;  // A new leg, if any, starts with its slack unused.
+  // `nested-leave=forbidden`: free to leave again once the object it left for moves, or
+  // once its offer is rejected (it joined no group).
+  if (is_moving(p) || p == Phase::Returning || p == Phase::Idle || p == Phase::Searching)
+    s_.agents[a].left = false;
   if (log_ != nullptr) log_->agents[a].phases.push_back(p);
 }
 
@@ -301,6 +305,7 @@ bool Engine::offer_help(AgentId a) {
   // Figure 1: will-help goes out only from a state that awaits no reply, so each agent has
   // at most one offer open (docs/model.md "Capacity"; docs/reduction.md relies on it).
   if (is_reply(me.phase) || me.offered != no_object) return false;
+  if (me.left && is_waiting(me.phase)) return false;  // `nested-leave=forbidden`.
   if (first == last || !strategies_.when_help(view_of(a))) return false;
   // A finder that left its object goes back to it before it helps anyone else: there the
   // scheme's rules for a waiting finder decide (docs/model.md "Leaving a group").
@@ -332,9 +337,14 @@ bool Engine::offer_help(AgentId a) {
     offer_keeping_place(a, chosen.requester, chosen.object);
     return true;
   }
-  if (from_waiting) leave_group(a);
+  if (from_waiting) leave_voluntarily(a);
   send_will_help(a, chosen.requester, chosen.object, from_waiting);
   return true;
+}
+
+void Engine::leave_voluntarily(AgentId a) {
+  leave_group(a);
+  s_.agents[a].left = readings_.nested_leave == NestedLeave::Forbidden;
 }
 
 void Engine::offer_keeping_place(AgentId a, AgentId requester, ObjectId o) {
@@ -350,6 +360,7 @@ void Engine::offer_keeping_place(AgentId a, AgentId requester, ObjectId o) {
 
 void Engine::send_offer(AgentId a, AgentId requester, ObjectId o, bool from_waiting) {
   drop_help(a, o);  // Answered, whether from the queue or from a deadlock resolution.
+  if (s_.monitors.tracks_happens_before()) s_.monitors.answered |= std::uint64_t{1} << o;
   send({.to = requester,
         .from = a,
         .kind = MessageKind::WillHelp,
@@ -362,7 +373,7 @@ void Engine::accepted_keeping_place(AgentId a, ObjectId o) {
   AgentState& me = s_.agents[a];
   const bool i_state = me.phase == Phase::IWaiting;
   me.offered = no_object;
-  leave_group(a);
+  leave_voluntarily(a);
   me.object = o;
   enter(a, i_state ? Phase::IHelping : Phase::Helping);
 }
@@ -414,6 +425,7 @@ void Engine::find(AgentId a, ObjectId o) {
     enter(a, Phase::Waiting);
     obj.status = ObjectStatus::Waiting;
     if (s_.monitors.tracks_batches()) s_.monitors.found_batch[o] = s_.monitors.batches + 1;
+    if (s_.monitors.tracks_happens_before()) s_.monitors.answered_at_find[o] = s_.monitors.answered;
     note(a, "search", [&] {
       return fmt::format("found large {} (n={}) at {}, broadcasts help", object_name(o), n,
                          cell_name(me.pos));

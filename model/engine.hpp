@@ -95,6 +95,9 @@ class Engine {
   void expire_stale_helps(AgentId a);
   /// Agent `a` leaves the group at its object to offer help elsewhere (Lin & Hsu §4.1-§4.3).
   void leave_group(AgentId a);
+  /// leave_group for an offer of its own (priority's and feasible's when-help), which
+  /// `nested-leave=forbidden` marks.
+  void leave_voluntarily(AgentId a);
   void send_will_help(AgentId a, AgentId requester, ObjectId o, bool from_waiting);
   /// The will-help itself, answering (and dropping) `a`'s queued help for `o`.
   void send_offer(AgentId a, AgentId requester, ObjectId o, bool from_waiting);

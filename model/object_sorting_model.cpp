@@ -136,6 +136,8 @@ void ObjectSortingModel::init_states(std::vector<State>& out) const {
   if (options_.monitors) {
     s.monitors.waited.assign(s.agents.size(), 0);
     s.monitors.reached.assign(s.agents.size(), 0);
+    if (options_.semantics == Semantics::Async && s.objects.size() <= max_happens_before_objects)
+      s.monitors.answered_at_find.assign(s.objects.size(), 0);
   }
   // Which time unit found each object: for the timed claims, and for the reading of L_t.
   if (options_.monitors || options_.readings.feasible_l == FeasibleL::FoundTogether)

@@ -79,6 +79,14 @@ const std::vector<VariantInfo>& catalogue() {
                   "in R-REPLY; when-accepted: it keeps its place, still waiting, until the "
                   "answer: on accept it leaves and goes HELPING, on reject it stays; its group "
                   "does not move while the answer is out"},
+      {.key = "nested-leave",
+       .values = {"allowed", "forbidden"},
+       .applies = "--strategy priority, --strategy feasible (a waiting agent that offers help)",
+       .passage = "§4.2 \"An agent in (I-)WAITING state also can offer help\": whether one "
+                  "that has already left its object to help may leave again is not said",
+       .meaning = "allowed: every waiting agent may leave by its set's rules; forbidden: an "
+                  "agent that left a group waits where it went until that object moves (or "
+                  "its offer is rejected), and only then may leave again"},
       {.key = "module-order",
        .values = {"communication-first", "search-first"},
        .applies = "--semantics sync",
@@ -149,6 +157,8 @@ constexpr Named<StaleHelp> stale_help_names[] = {{"keep", StaleHelp::Keep},
                                                  {"sub-fin", StaleHelp::SubFin}};
 constexpr Named<Leave> leave_names[] = {{"immediate", Leave::Immediate},
                                         {"when-accepted", Leave::WhenAccepted}};
+constexpr Named<NestedLeave> nested_leave_names[] = {{"allowed", NestedLeave::Allowed},
+                                                     {"forbidden", NestedLeave::Forbidden}};
 constexpr Named<ModuleOrder> module_order_names[] = {
     {"communication-first", ModuleOrder::CommunicationFirst},
     {"search-first", ModuleOrder::SearchFirst}};
@@ -183,6 +193,8 @@ bool with_enum_field(R& r, std::string_view key, F&& f) {
     f(r.stale_help, stale_help_names);
   else if (key == "leave")
     f(r.leave, leave_names);
+  else if (key == "nested-leave")
+    f(r.nested_leave, nested_leave_names);
   else if (key == "module-order")
     f(r.module_order, module_order_names);
   else if (key == "feasible-l")

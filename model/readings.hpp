@@ -45,6 +45,9 @@ enum class ModuleOrder : std::uint8_t { CommunicationFirst, SearchFirst };
 enum class FeasibleL : std::uint8_t { Held, FoundTogether };
 /// `leave`: when a waiting agent that offers help elsewhere gives up its place (§4.1-§4.3).
 enum class Leave : std::uint8_t { Immediate, WhenAccepted };
+/// `nested-leave`: whether an agent that left a group to help another may leave again
+/// before the object it left for has moved (§4.2-§4.3).
+enum class NestedLeave : std::uint8_t { Allowed, Forbidden };
 /// `sorted-sequence`: whether feasible sorts L anew at each decision or keeps L_t's (§4.3).
 enum class SortedSequence : std::uint8_t { Recompute, Kept };
 
@@ -56,6 +59,7 @@ struct Readings {
   PriorityLeave priority_leave = PriorityLeave::AnyWaiting;
   StaleHelp stale_help = StaleHelp::Keep;
   Leave leave = Leave::Immediate;
+  NestedLeave nested_leave = NestedLeave::Allowed;
   ModuleOrder module_order = ModuleOrder::CommunicationFirst;
   FeasibleL feasible_l = FeasibleL::Held;
   SortedSequence sorted_sequence = SortedSequence::Recompute;

@@ -152,7 +152,8 @@ bool partners_within_slots(const StrategyTable& strategies) {
 bool ObjectSortingModel::reduction_applies(const ModelOptions& options, std::uint32_t reads) {
   // `stale-help=expire` lets a step read other agents' state (its oracle), and under
   // `leave=when-accepted` the answer to a waiting agent's offer can complete its group:
-  // the sets' rules cover neither, so no set is known to be safe. `delivery=inbox` takes
+  // the sets' rules cover neither, so no set is known to be safe; nor `nested-leave=forbidden`,
+  // whose flag the rules for a waiting agent's leaving do not read. `delivery=inbox` takes
   // many channels in one action: the sets' dependency rules are written per channel.
   // `detection=ideal` reads every agent, but its declaring step is enabled only where no
   // other action is, so no action outside a set (whose key action stays enabled) can be
@@ -160,6 +161,7 @@ bool ObjectSortingModel::reduction_applies(const ModelOptions& options, std::uin
   return options.semantics == Semantics::Async && !options.monitors &&
          options.readings.stale_help == StaleHelp::Keep &&
          options.readings.leave == Leave::Immediate &&
+         options.readings.nested_leave == NestedLeave::Allowed &&
          options.readings.delivery == Delivery::One && (reads & ~reduction_safe_reads) == 0;
 }
 

@@ -102,7 +102,8 @@ class Reader {
     const bool has_slack = g.slack != 0;
     const bool has_offered = g.offered != no_object;
     *p++ = static_cast<std::uint8_t>((has_own ? 1u : 0u) | (has_detect ? 2u : 0u) |
-                                     (has_slack ? 4u : 0u) | (has_offered ? 8u : 0u));
+                                     (has_slack ? 4u : 0u) | (has_offered ? 8u : 0u) |
+                                     (g.left ? 16u : 0u));
     if (has_own) p = put(p, g.own);
     if (has_slack) p = put(p, g.slack);
     if (has_offered) p = put(p, g.offered);
@@ -150,7 +151,7 @@ class Reader {
   const Monitors& mon = s.monitors;
   const bool batches_only = !mon.on() && mon.tracks_batches();
   p = put(p, (s.overflow ? 1 : 0) | (s.protocol_error ? 2 : 0) | (mon.on() ? 4 : 0) |
-                 (batches_only ? 8 : 0));
+                 (batches_only ? 8 : 0) | (mon.tracks_happens_before() ? 16 : 0));
   if (batches_only) {
     for (const std::uint16_t v : mon.found_batch) p = put(p, v);
     p = put(p, mon.batches);
@@ -165,6 +166,10 @@ class Reader {
       p = put(p, mon.w_steady[b]);
     }
   }
+  if (mon.tracks_happens_before()) {
+    for (const std::uint64_t v : mon.answered_at_find) p = put(p, v);
+    p = put(p, mon.answered);
+  }
   if (ends != nullptr) ends[agents] = static_cast<std::uint32_t>(p - base);
   return p;
 }
@@ -176,7 +181,7 @@ class Reader {
   return small_field * (s.agents.size() * 15 + s.objects.size() * 3 + s.held.size() +
                         s.in_flight.size() * 5 + 6 + 2 * s.monitors.waited.size() +
                         s.monitors.found_batch.size() + 2 * s.monitors.w_size.size()) +
-         word_field * s.sub_fin.size();
+         word_field * (s.sub_fin.size() + s.monitors.answered_at_find.size() + 1);
 }
 
 }  // namespace
@@ -227,7 +232,8 @@ void decode(const World& world, std::span<const std::uint8_t> bytes, WorldState&
     g.object =
         static_cast<ObjectId>(in.template below<std::uint16_t>(objects + 1, "an object") - 1);
     g.partners = in.template below<std::uint16_t>(agents + 1, "a partner count");
-    const auto extras = in.template below<std::uint64_t>(16, "an agent's flags");
+    const auto extras = in.template below<std::uint64_t>(32, "an agent's flags");
+    g.left = (extras & 16) != 0;
     g.own = (extras & 1) != 0 ? in.template below<ObjectId>(objects, "an object") : no_object;
     g.slack = (extras & 4) != 0 ? in.template below<std::uint8_t>(u8, "a slack") : 0;
     g.offered = (extras & 8) != 0 ? in.template below<ObjectId>(objects, "an object") : no_object;
@@ -278,8 +284,10 @@ void decode(const World& world, std::span<const std::uint8_t> bytes, WorldState&
     else
       obj.pos = obj.status == ObjectStatus::Delivered ? spec.to : spec.at;
   }
-  const auto flags = in.template below<std::uint64_t>(16, "the state's flags");
+  const auto flags = in.template below<std::uint64_t>(32, "the state's flags");
   in.check((flags & 12) != 12, "the state's flags");
+  in.check((flags & 16) == 0 || ((flags & 4) != 0 && objects <= max_happens_before_objects),
+           "the state's flags");
   s.overflow = (flags & 1) != 0;
   s.protocol_error = (flags & 2) != 0;
   Monitors& mon = s.monitors;
@@ -304,6 +312,16 @@ void decode(const World& world, std::span<const std::uint8_t> bytes, WorldState&
     }
   } else {
     mon = {};
+  }
+  if ((flags & 16) != 0) {
+    const std::uint64_t all = objects == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << objects) - 1;
+    mon.answered_at_find.resize(objects);
+    for (std::uint64_t& v : mon.answered_at_find) {
+      v = in.get();
+      in.check((v & ~all) == 0, "an object set");
+    }
+    mon.answered = in.get();
+    in.check((mon.answered & ~all) == 0, "an object set");
   }
   in.check(in.done(), "bytes past the state");
 }

@@ -43,6 +43,8 @@ struct AgentState {
   /// `leave=when-accepted`: the object a waiting agent offered to help with, its place kept
   /// until the answer.
   ObjectId offered = no_object;
+  /// `nested-leave=forbidden`: it left a group, and the object it left for has not moved.
+  bool left = false;
   friend constexpr bool operator==(const AgentState&, const AgentState&) = default;
 };
 
@@ -70,6 +72,9 @@ struct HeldHelp {
   friend constexpr auto operator<=>(const HeldHelp&, const HeldHelp&) = default;
 };
 
+/// The most objects Monitors::answered_at_find keeps a bit for.
+inline constexpr std::size_t max_happens_before_objects = 64;
+
 /// History that the paper's timed claims need (Fact 1, Lemma 1, Theorem 1), kept only when
 /// one of them is checked (ModelOptions::monitors); empty otherwise, so it costs nothing.
 /// Bounded: every counter saturates at the claim's threshold. docs/model.md "Timed claims".
@@ -85,7 +90,13 @@ struct Monitors {
   /// the last time unit, and the units since it last fell or was 0, capped at 2MTT.
   std::vector<std::uint16_t> w_size;
   std::vector<std::uint32_t> w_steady;  ///< Capped at 2MTT, which may pass 2^16.
+  /// Fact 1's happens-before form, kept with the monitors under async when there are at
+  /// most 64 objects (docs/model.md "Fact 1 under async"): per object, the objects whose
+  /// help some agent had answered with will-help when it was found (bit o).
+  std::vector<std::uint64_t> answered_at_find;
+  std::uint64_t answered = 0;  ///< The objects whose help some agent has answered (bit o).
   [[nodiscard]] bool on() const { return !waited.empty(); }
+  [[nodiscard]] bool tracks_happens_before() const { return !answered_at_find.empty(); }
   /// found_batch and batches are kept: with the monitors, or for `feasible-l=found-together`.
   [[nodiscard]] bool tracks_batches() const { return !found_batch.empty(); }
   friend bool operator==(const Monitors&, const Monitors&) = default;
@@ -134,6 +145,8 @@ inline void copy_state(WorldState& to, const WorldState& from) {
   m.batches = n.batches;
   detail::copy_values(m.w_size, n.w_size);
   detail::copy_values(m.w_steady, n.w_steady);
+  detail::copy_values(m.answered_at_find, n.answered_at_find);
+  m.answered = n.answered;
   assert(to == from);
 }
 

@@ -60,12 +60,21 @@ const std::array entries{
                    {"fact1",
                     "Lin & Hsu §4, Fact 1: the objects of a deadlock are large and were found "
                     "in the same time unit",
-                    Expectation::Always, &fact1}},
+                    Expectation::Always, &fact1},
+                   model::Semantics::Sync},
+    CatalogueEntry{"fact1",
+                   {"fact1_concurrent",
+                    "Lin & Hsu §4, Fact 1 under async: the objects of a deadlock are large and "
+                    "were found concurrently (no agent answered the help for one before "
+                    "another was found)",
+                    Expectation::Always, &fact1_concurrent},
+                   model::Semantics::Async},
     CatalogueEntry{"lemma1",
                    {"lemma1",
                     "Lin & Hsu §4.1, Lemma 1: |W| > 0 not falling for 2MTT time units means "
                     "deadlock",
-                    Expectation::Always, &lemma1}},
+                    Expectation::Always, &lemma1},
+                   model::Semantics::Sync},
     CatalogueEntry{"theorem1",
                    {"theorem1",
                     "Lin & Hsu §4.1, Theorem 1: an agent in (I-)WAITING for 2(N-1)MTT time "
@@ -121,8 +130,15 @@ bool Selection::needs_monitors() const {
 
 std::vector<std::string> Selection::sync_only() const {
   std::vector<std::string> out;
+  const auto in = [](std::string_view g) {
+    return [g](const CatalogueEntry& e) { return e.group == g; };
+  };
   for (const auto& g : groups)
-    if (g == "fact1" || g == "lemma1") out.push_back(g);
+    if (std::any_of(entries.begin(), entries.end(), in(g)) &&
+        std::all_of(entries.begin(), entries.end(), [&](const CatalogueEntry& e) {
+          return !in(g)(e) || e.only == model::Semantics::Sync;
+        }))
+      out.push_back(g);
   return out;
 }
 
@@ -134,7 +150,7 @@ void Selection::drop(const std::vector<std::string>& names) {
   }
 }
 
-Selection select(std::string_view list) {
+Selection select(std::string_view list, model::Semantics semantics) {
   std::vector<std::string_view> wanted;
   for (std::size_t start = 0; start <= list.size();) {
     const std::size_t comma = std::min(list.find(',', start), list.size());
@@ -166,7 +182,8 @@ Selection select(std::string_view list) {
     }
     sel.groups.emplace_back(g);
     for (const auto& e : entries)
-      if (e.group == g) sel.properties.push_back(e.property);
+      if (e.group == g && e.only.value_or(semantics) == semantics)
+        sel.properties.push_back(e.property);
   }
   // A state that overflowed a channel or met an unexpected message has no successors, so
   // without these two it would end its run silently: they are always checked.

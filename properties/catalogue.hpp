@@ -18,6 +18,9 @@ using Property = checker::Property<model::ObjectSortingModel>;
 struct CatalogueEntry {
   std::string_view group;
   Property property;
+  /// The one semantics the property is read under, if it is bound to one: Fact 1 has a
+  /// form for each (time units under sync, happens-before under async).
+  std::optional<model::Semantics> only{};
 };
 
 /// All implemented properties, in checking order.
@@ -46,7 +49,7 @@ struct Selection {
   bool all = false;                      ///< The list said `all`.
   /// A timed claim is selected: the model must keep ModelOptions::monitors.
   [[nodiscard]] bool needs_monitors() const;
-  /// The selected groups that read a global clock, so do not apply under async.
+  /// The selected groups with no form under async: they read the sync clock.
   [[nodiscard]] std::vector<std::string> sync_only() const;
   /// Moves the groups `names` from the checked to the not-checked ones.
   void drop(const std::vector<std::string>& names);
@@ -56,6 +59,9 @@ struct Selection {
 /// group that this build does not implement yet (so nothing unchecked is reported held).
 /// `all` selects every implemented group and lists the rest in `not_checked`. The channel
 /// bound and protocol consistency are always selected ("integrity" when safety is not).
-[[nodiscard]] Selection select(std::string_view list);
+/// A group's properties are those read under `semantics`; one with none under async is
+/// still selected, for the caller to drop (sync_only()).
+[[nodiscard]] Selection select(std::string_view list,
+                               model::Semantics semantics = model::Semantics::Sync);
 
 }  // namespace sortcheck::properties

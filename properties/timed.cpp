@@ -50,6 +50,24 @@ bool fact1(const ObjectSortingModel& m, const WorldState& s) {
   return true;
 }
 
+bool fact1_concurrent(const ObjectSortingModel& m, const WorldState& s) {
+  require_monitors(s, "fact1_concurrent");
+  if (!s.monitors.tracks_happens_before())
+    throw std::logic_error(
+        "fact1_concurrent reads the happens-before monitor, kept under async "
+        "with at most 64 objects");
+  if (!is_paper_deadlock(s)) return true;
+  std::uint64_t waited_on = 0;
+  for (const model::AgentState& a : s.agents) {
+    if (m.world().object(a.object).agents <= 1) return false;  // A small object in W.
+    waited_on |= std::uint64_t{1} << a.object;
+  }
+  // One help answered before another object of W was found: the finds were ordered.
+  for (const model::AgentState& a : s.agents)
+    if ((s.monitors.answered_at_find[a.object] & waited_on) != 0) return false;
+  return true;
+}
+
 bool lemma1(const ObjectSortingModel& m, const WorldState& s) {
   require_monitors(s, "lemma1");
   const auto& mon = s.monitors;

@@ -18,6 +18,12 @@ using model::WorldState;
 /// and were all found in the same time unit.
 [[nodiscard]] bool fact1(const ObjectSortingModel& m, const WorldState& s);
 
+/// Fact 1's happens-before form, for async, where no time unit is shared: in every paper
+/// deadlock the objects agents wait on are large and were found concurrently: no agent
+/// answered the help for one of them before another was found (docs/model.md "Fact 1
+/// under async").
+[[nodiscard]] bool fact1_concurrent(const ObjectSortingModel& m, const WorldState& s);
+
 /// Lemma 1 (Lin & Hsu §4.1): for the objects L_t found in one time unit, if |W_{t,u}| > 0
 /// has not fallen for 2MTT time units, the system is deadlocked.
 [[nodiscard]] bool lemma1(const ObjectSortingModel& m, const WorldState& s);

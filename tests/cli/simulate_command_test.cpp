@@ -238,7 +238,7 @@ TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
       {{"simulate", good, "--strategy", "nosuch"}, "unknown strategy 'nosuch'"},
       {{"simulate", good, "--strategy", "base,base"}, "named twice"},
       {{"simulate", good, "--runs", "0"}, "--runs"},
-      {{"simulate", good, "--semantics", "async", "--property", "fact1"}, "fact1"},
+      {{"simulate", good, "--semantics", "async", "--property", "lemma1"}, "lemma1"},
       {{"simulate", good, "--variant", "nosuch=1"}, "nosuch"},
       {{"simulate", example("families/quadrants-4x2.toml")}, "sweep"},
       {{"simulate", "/nonexistent.toml"}, "not a readable file"},

@@ -55,7 +55,8 @@ TEST(RunConfig, RefusesEachUnusableSettingNamingIt) {
   expect_refused({.variants = {"leave"}}, "expected KEY=VALUE");
   expect_refused({.variants = {"leave=never"}}, "--variant leave=never");
   expect_refused({.properties = "safety,nonesuch"}, "nonesuch");
-  expect_refused({.semantics = "async", .properties = "fact1"}, "do not apply under async");
+  expect_refused({.semantics = "async", .properties = "fact1,lemma1"},
+                 "--property lemma1: read off");
   expect_refused({.inbox_capacity = -1}, "--inbox-capacity");
   expect_refused({.search = "random"}, "unknown search 'random'");
   expect_refused({.time_limit = -1}, "--time-limit");
@@ -73,6 +74,23 @@ TEST(RunConfig, AllUnderAsyncLeavesOutTheClockClaimsAndSaysSo) {
         << group;
   ASSERT_FALSE(c.notes.empty());
   EXPECT_NE(c.notes.front().find("do not apply under async"), std::string::npos);
+}
+
+TEST(RunConfig, Fact1UnderAsyncIsItsHappensBeforeForm) {
+  const auto names = [](const RunConfig& c) {
+    std::vector<std::string> out;
+    for (const auto& p : c.selection.properties) out.emplace_back(p.name);
+    return out;
+  };
+  const RunConfig async =
+      configure(paper_section4(), {.semantics = "async", .properties = "fact1"});
+  EXPECT_EQ(names(async), (std::vector<std::string>{"fact1_concurrent", "safety_channel_bound",
+                                                    "safety_protocol_consistent"}));
+  EXPECT_TRUE(async.model.monitors);
+  const RunConfig sync = configure(paper_section4(), {.properties = "fact1"});
+  EXPECT_EQ(names(sync).front(), "fact1");
+  const RunConfig all = configure(paper_section4(), {.semantics = "async", .properties = "all"});
+  EXPECT_EQ(all.selection.not_checked, (std::vector<std::string>{"lemma1"}));
 }
 
 TEST(RunConfig, MonitorsFollowTheSelectionOrAreKeptOnRequest) {

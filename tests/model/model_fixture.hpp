@@ -38,9 +38,10 @@ agents = 1
 
 [[nodiscard]] inline ObjectSortingModel make_model(const std::string& toml, Semantics semantics,
                                                    const std::string& strategy = "base",
-                                                   int latency = 1) {
+                                                   int latency = 1, bool monitors = false) {
   return ObjectSortingModel(World(config::parse_scenario(toml, "test.toml")),
-                            *find_strategy(strategy), {.semantics = semantics, .latency = latency});
+                            *find_strategy(strategy),
+                            {.semantics = semantics, .latency = latency, .monitors = monitors});
 }
 
 [[nodiscard]] inline WorldState initial(const ObjectSortingModel& m) {

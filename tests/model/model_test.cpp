@@ -116,10 +116,22 @@ TEST(NearestSets, TiesAtTheCutOffGiveEveryCombination) {
   EXPECT_EQ(nearest_sets(offers, 0), (std::vector<std::vector<std::uint16_t>>{{}}));
 }
 
-/// Every reachable state decodes to itself, under both semantics.
+/// Every reachable state decodes to itself, under both semantics, with and without the
+/// timed claims' monitors (under async they keep Fact 1's happens-before sets).
 TEST(StateCodec, RoundTripsEveryReachableState) {
-  for (const auto semantics : {Semantics::Sync, Semantics::Async}) {
-    const auto m = make_model(example("small-objects.toml"), semantics, "priority", 2);
+  struct Case {
+    const char* file;
+    Semantics semantics;
+    bool monitors;
+  };
+  for (const Case& c : {Case{"small-objects.toml", Semantics::Sync, false},
+                        {"small-objects.toml", Semantics::Async, false},
+                        {"single-large.toml", Semantics::Sync, true},
+                        {"single-large.toml", Semantics::Async, true}}) {
+    const auto [file, semantics, monitors] = c;
+    const auto m = make_model(example(file), semantics, "priority",
+                              semantics == Semantics::Sync ? 2 : 1, monitors);
+    bool answered = false;       // Some state kept a help answered before a find.
     std::set<std::string> seen;  // Encodings, as strings.
     std::deque<WorldState> todo{initial(m)};
     std::vector<std::pair<Action, WorldState>> succ;
@@ -130,6 +142,7 @@ TEST(StateCodec, RoundTripsEveryReachableState) {
       m.encode(s, bytes);
       if (!seen.insert(std::string(bytes.begin(), bytes.end())).second) continue;
       ASSERT_EQ(m.decode(bytes), s);
+      answered = answered || s.monitors.answered != 0;
       // The parts tile the same bytes, one per agent and one for the objects.
       std::vector<std::uint8_t> parted;
       std::vector<std::uint32_t> ends(m.part_count());
@@ -142,6 +155,7 @@ TEST(StateCodec, RoundTripsEveryReachableState) {
       for (auto& [a, t] : succ) todo.push_back(std::move(t));
     }
     EXPECT_GT(seen.size(), 10u);
+    EXPECT_EQ(answered, monitors && semantics == Semantics::Async);
   }
 }
 

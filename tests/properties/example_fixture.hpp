@@ -32,7 +32,7 @@ using model::Semantics;
 [[nodiscard]] inline checker::CheckResult check(const ObjectSortingModel& m,
                                                 const std::string& properties,
                                                 checker::CheckOptions options = {}) {
-  const auto selection = properties::select(properties);
+  const auto selection = properties::select(properties, m.options().semantics);
   return checker::explore(m, std::span<const properties::Property>(selection.properties), options);
 }
 

@@ -214,6 +214,25 @@ TEST(Fact1, FailsWhenAgentsThatNeverHelpDeadlockOnObjectsFoundApart) {
   EXPECT_EQ(r.property, "fact1");
 }
 
+TEST(Fact1, UnderAsyncHoldsOnConcurrentFindsAndFailsWhereAHelpWasAnsweredBeforeTheOtherFind) {
+  const auto data = [](const char* name) {
+    return config::load_scenario(std::string(SORTCHECK_TESTS_DATA_DIR) + "/" + name + ".toml");
+  };
+  // Two finders that find at once: the deadlock is of concurrent finds.
+  const auto pair = timed_model(data("two-on-a-line"), *find_strategy("base"), Semantics::Async);
+  EXPECT_EQ(check(pair, "fact1").verdict, Verdict::Holds);
+  EXPECT_EQ(check(pair, "fact1,deadlock").property, "deadlock");
+  // On the line of three the middle agent may answer r1's help before r3 finds its object,
+  // a delay between receiving and acting that sync's time unit has not (Fact 1 holds there).
+  const auto line = data("three-on-a-line");
+  EXPECT_EQ(check(timed_model(line, *find_strategy("base")), "fact1").verdict, Verdict::Holds);
+  const auto r = check(timed_model(line, *find_strategy("base"), Semantics::Async), "fact1");
+  ASSERT_EQ(r.verdict, Verdict::Violated);
+  EXPECT_EQ(r.property, "fact1_concurrent");
+  EXPECT_EQ(r.stats.depth, 10u);
+  EXPECT_EQ(r.stats.states, 4602u);
+}
+
 TEST(Lemma1, HoldsWithUnitLatencyAndFailsWhenMessagesTakeTwoUnits) {
   const auto scenario = config::load_scenario(example_path("single-large"));
   EXPECT_EQ(check(timed_model(scenario, *find_strategy("base")), "lemma1").verdict, Verdict::Holds);

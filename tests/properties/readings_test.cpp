@@ -94,8 +94,9 @@ TEST(Readings, CatalogueListsEveryVariantWithItsDefaultFirst) {
     EXPECT_FALSE(v.applies.empty()) << v.key;
   }
   EXPECT_EQ(keys, (std::vector<std::string>{"detection", "delivery", "timer", "recovery",
-                                            "priority-leave", "stale-help", "leave", "module-order",
-                                            "feasible-l", "sorted-sequence", "travel-slack"}));
+                                            "priority-leave", "stale-help", "leave", "nested-leave",
+                                            "module-order", "feasible-l", "sorted-sequence",
+                                            "travel-slack"}));
   EXPECT_TRUE(model::non_default_readings(defaults).empty());
 }
 
@@ -395,6 +396,29 @@ TEST(Readings, StaleHelpSubFinDropsTheHelpsOfAFinisherAndChangesNoVerdictHere) {
   EXPECT_EQ(states[0], 25u);
   EXPECT_EQ(states[1], 27u);
   EXPECT_EQ(verdict[0], verdict[1]);
+}
+
+TEST(Readings, PriorityGetsStuckUnderAsyncWhenAnAgentThatLeftMayNotLeaveAgain) {
+  // Lin & Hsu §4.2, "an agent in (I-)WAITING state also can offer help": read as once per
+  // leaving (`nested-leave=forbidden`), an agent that left for another object waits there
+  // even when a higher-priority object needs it, and priority gets stuck on 72 of the
+  // columns-3x3 family's 560 scenarios under async (docs/findings.md "Nested leaving").
+  const auto scenario = test_data("columns-3x3-nested-leave");
+  const auto run = [&](const char* reading) {
+    const auto m = config::configure(scenario, {.strategy = "priority",
+                                                .semantics = "async",
+                                                .variants = {reading},
+                                                .properties = "safety,stuck"})
+                       .build();
+    return check(m, "safety,stuck");
+  };
+  const auto allowed = run("nested-leave=allowed");
+  EXPECT_EQ(allowed.verdict, Verdict::Holds);
+  EXPECT_EQ(allowed.stats.states, 648980u);
+  const auto forbidden = run("nested-leave=forbidden");
+  ASSERT_EQ(forbidden.verdict, Verdict::Violated);
+  EXPECT_EQ(forbidden.property, "stuck");
+  EXPECT_EQ(forbidden.stats.depth, 18u);
 }
 
 TEST(Readings, DetectionsRecoveryWithFindersOnlyNeverEndsOnSomeScenarios) {
