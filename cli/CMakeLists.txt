@@ -13,6 +13,7 @@ sortcheck_library(cli
   html_view.cpp
   api.cpp
   check_command.cpp
+  suggest.cpp
 )
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
 # Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file

@@ -17,6 +17,14 @@ inline constexpr const char* exit_status_text =
     "file and line; 3 a bound stopped the search first (incomplete, never holds); 4 an internal "
     "error (an exception inside sortcheck: a defect of ours, reported with its message).";
 
+/// replay's exit statuses, which answer "does the trace show what it claims?".
+inline constexpr const char* replay_exit_status_text =
+    "Exit status: 0 the trace replays and shows its recorded verdict (with --strategy: the "
+    "schedule replays under that set and its final state still violates the property: the "
+    "counterexample carries over); 1 it does not (a step is illegal or a recorded state "
+    "differs; with --strategy: the schedule diverges or the final state no longer violates "
+    "the property); 2 bad usage or a file that is not a JSON trace; 4 an internal error.";
+
 /// `--reduce`'s values, for CLI11's CheckedTransformer (check and sweep).
 [[nodiscard]] const std::map<std::string, checker::Reduction>& reduction_names();
 

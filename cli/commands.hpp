@@ -22,6 +22,9 @@ namespace sortcheck::cli {
 enum ExitCode : int {
   exit_holds = 0,
   exit_violated = 1,
+  /// replay: the trace does not show what it claims (under --strategy: the counterexample
+  /// does not carry over). The code is 1, as cli.md's contract for replay says.
+  exit_replay_differs = 1,
   exit_usage = 2,
   exit_incomplete = 3,
   exit_internal = 4

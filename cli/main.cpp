@@ -8,6 +8,7 @@
 #include "cli/check_command.hpp"
 #include "cli/commands.hpp"
 #include "cli/simulate.hpp"
+#include "cli/suggest.hpp"
 #include "cli/sweep.hpp"
 #include "config/family.hpp"
 #include "model/strategies/registry.hpp"
@@ -151,6 +152,7 @@ int main(int argc, char** argv) {
 
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
     sub->footer(exit_status);
+  replay->footer(cli::replay_exit_status_text);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -160,9 +162,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "sortcheck: " << e.what() << "\n"
-              << "run 'sortcheck --help' for usage\n";
-    return cli::exit_usage;
+    return cli::report_parse_error(app, e, "sortcheck",
+                                   std::vector<std::string>(argv + 1, argv + argc), std::cerr);
   }
   req.progress = !quiet;
   sim.progress = !sim_quiet;

@@ -8,8 +8,8 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
-#include <cstdint>
 #include <csignal>
+#include <cstdint>
 #include <exception>
 #include <iostream>
 #include <ostream>
@@ -20,6 +20,7 @@
 #include "cli/check_command.hpp"
 #include "cli/commands.hpp"
 #include "cli/files.hpp"
+#include "cli/suggest.hpp"
 
 namespace {
 
@@ -86,9 +87,8 @@ int run(checker::mpi::Session& session, int argc, char** argv) {
     const bool usage = e.get_exit_code() != 0;
     if (!lead) return usage ? cli::exit_usage : 0;
     if (!usage) return app.exit(e);  // --help, --version
-    std::cerr << "sortcheck-mpi: " << e.what() << "\n"
-              << "run 'sortcheck-mpi --help' for usage\n";
-    return cli::exit_usage;
+    return cli::report_parse_error(app, e, "sortcheck-mpi",
+                                   std::vector<std::string>(argv + 1, argv + argc), std::cerr);
   }
 
   checker::mpi::MpiTransport net(session);

@@ -87,6 +87,16 @@ struct Illegal : std::runtime_error {
   try {
     root = json::parse(in);
   } catch (const json::parse_error& e) {
+    // The readable trace (`check --trace`) is the likeliest mistake: name it.
+    in.clear();
+    in.seekg(0);
+    std::string first;
+    std::getline(in, first);
+    for (const char* heading : {"counterexample to ", "shortest run to ", "run to the state "})
+      if (first.starts_with(heading))
+        throw Malformed(
+            "this is a readable trace (check --trace); replay reads the JSON one that "
+            "check --trace-json writes");
     throw Malformed(fmt::format("not JSON: {}", e.what()));
   }
   if (field(root, "format", json::value_t::string, "trace").get<std::string>() != "sortcheck-trace")
@@ -206,11 +216,26 @@ struct Illegal : std::runtime_error {
   std::optional<bool> still;
   if (p != nullptr) still = properties::fails_at(m, *p, path.states.back());
   const RecordedRun run = record(m, path);
-  const TraceHeader header{.scenario_file = scenario_file,
-                           .scenario_text = text,
-                           .property = property,
-                           .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
-                           .search = ""};
+  TraceHeader header{.scenario_file = scenario_file,
+                     .scenario_text = text,
+                     .property = property,
+                     .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
+                     .search = ""};
+  // Under another set the run is a schedule replayed, not a counterexample: say what it shows.
+  const bool carries_over = !diverges && still.value_or(false);
+  if (!under.empty()) {
+    const std::string recorded =
+        property.empty() ? "a run" : fmt::format("a counterexample to {}", property);
+    header.heading = fmt::format("the schedule of {} under {}, replayed under {}", recorded,
+                                 strategy_name, under);
+    header.property_cite.clear();
+    header.final_verdict =
+        diverges
+            ? fmt::format("the replay stops: step {} is not enabled under {}", *diverges, under)
+        : property.empty() ? std::string("the schedule replayed")
+        : carries_over     ? fmt::format("{} still violated", property)
+                           : fmt::format("{} not violated", property);
+  }
   if (under.empty()) {
     // Nothing in the file is taken on trust: it must be the trace of the run it replays.
     const bool full = !root.contains("detail") || root["detail"] != "compact";
@@ -240,7 +265,11 @@ struct Illegal : std::runtime_error {
     if (!property.empty() && still)
       out << fmt::format("replay under {}: the final state {} {}\n", under,
                          *still ? "still violates" : "does not violate", property);
-    return !diverges && still.value_or(false) ? exit_holds : exit_violated;
+    // docs/cli-extensions.md "sortcheck replay": 0 the counterexample carries over, 1 not.
+    out << fmt::format("result: the counterexample {} to {} (exit {})\n",
+                       carries_over ? "carries over" : "does not carry over", under,
+                       carries_over ? exit_holds : exit_replay_differs);
+    return carries_over ? exit_holds : exit_replay_differs;
   }
   out << fmt::format("replay: ok, {} steps, every one a legal transition\n", path.actions.size());
   // cli.md: a run that does not show what the file claims is exit 1.

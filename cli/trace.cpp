@@ -171,7 +171,8 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
   const bool witness = header.property.empty() && !failure;
   std::string out = failure
                         ? std::string("run to the state where sortcheck failed (internal error)")
-                    : witness ? std::string("shortest run to the finished task")
+                    : !header.heading.empty() ? header.heading
+                    : witness                 ? std::string("shortest run to the finished task")
                               : fmt::format("counterexample to {}", header.property);
   if (!header.property_cite.empty()) out += fmt::format(" ({})", header.property_cite);
   out += fmt::format("\nscenario {} ({}), strategy {}, semantics {}", m.world().scenario().name,
@@ -214,9 +215,10 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
   }
   out +=
       fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
-                  failure   ? "internal error while expanding it: " + header.internal_error
-                  : witness ? std::string("task finished")
-                            : header.property + " violated");
+                  failure ? "internal error while expanding it: " + header.internal_error
+                  : !header.final_verdict.empty() ? header.final_verdict
+                  : witness                       ? std::string("task finished")
+                                                  : header.property + " violated");
   full_state(out, m, path.states.back());
   if (!header.detail.empty()) out += header.detail + "\n";
   const std::string waits = wait_for_summary(m, path.states.back());

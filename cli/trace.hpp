@@ -28,6 +28,10 @@ struct TraceHeader {
   /// Set: the run leads to the state whose expansion raised this exception (an internal
   /// error); it names no property and finishes no task.
   std::string internal_error;
+  /// `replay --strategy`: in place of "counterexample to P" and of "P violated" after the
+  /// final state, what the replayed schedule shows under the other set.
+  std::string heading;
+  std::string final_verdict;
 };
 
 /// A run as every output reads it, executed once: its path and, per step, what happened in

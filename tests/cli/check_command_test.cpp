@@ -194,6 +194,22 @@ TEST(CheckCommand, EveryStrategySetIsSelectable) {
   }
 }
 
+TEST(CheckCommand, AMistypedCommandOrOptionGetsTheNearestNameAndItsHelp) {
+  const auto command = run({"chek", example("single-large.toml")});
+  EXPECT_EQ(command.exit, 2);
+  EXPECT_TRUE(contains(command.err, "unknown command 'chek'; did you mean 'check'?"))
+      << command.err;
+  const auto option = run({"check", example("single-large.toml"), "--semantic", "async"});
+  EXPECT_EQ(option.exit, 2);
+  EXPECT_TRUE(contains(option.err, "did you mean '--semantics'?")) << option.err;
+  EXPECT_TRUE(contains(option.err, "run 'sortcheck check --help'")) << option.err;
+  const auto equals = run({"sweep", "f.toml", "--time-limt=3"});
+  EXPECT_TRUE(contains(equals.err, "did you mean '--time-limit'?")) << equals.err;
+  // Nothing near: no guess.
+  const auto far = run({"check", example("single-large.toml"), "--frobnicate"});
+  EXPECT_FALSE(contains(far.err, "did you mean")) << far.err;
+}
+
 TEST(CheckCommand, UnknownStrategyExitsTwoListingTheSets) {
   const auto r = run({"check", example("single-large.toml"), "--strategy", "nearest", "--quiet"});
   EXPECT_EQ(r.exit, 2);

@@ -193,6 +193,18 @@ TEST(ReplayCommand, TraceReplaysUnderItsReading) {
 
 }  // namespace
 
+TEST(ReplayCommand, AReadableTraceIsNamedAsOneNotAJsonError) {
+  const auto file = temp_dir() / "section4.trace";
+  ASSERT_EQ(
+      run({"check", example("paper-section4.toml"), "--quiet", "--trace", file.string()}).exit, 1);
+  const auto r = run({"replay", file.string()});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_NE(r.err.find("this is a readable trace (check --trace); replay reads the JSON one that "
+                       "check --trace-json writes"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(ReplayCommand, UnderAnotherStrategyTheScheduleSaysWhetherTheViolationSurvives) {
   const auto file = temp_dir() / "section4-base.json";
   write_text(file, trace("sync").dump(1));
@@ -206,6 +218,20 @@ TEST(ReplayCommand, UnderAnotherStrategyTheScheduleSaysWhetherTheViolationSurviv
   EXPECT_NE(priority.out.find("its states differing from step 3 on"), std::string::npos)
       << priority.out;
   EXPECT_NE(priority.out.find("the final state does not violate deadlock"), std::string::npos);
+  // The run shown is the schedule replayed, not a counterexample, and the verdict says so.
+  EXPECT_TRUE(priority.out.starts_with("the schedule of")) << priority.out;
+  EXPECT_EQ(priority.out.find("deadlock violated"), std::string::npos) << priority.out;
+  EXPECT_NE(priority.out.find("the schedule of a counterexample to deadlock under base, replayed "
+                              "under priority"),
+            std::string::npos);
+  EXPECT_NE(priority.out.find("final state (t=6): deadlock not violated"), std::string::npos);
+  EXPECT_NE(
+      priority.out.find("result: the counterexample does not carry over to priority (exit 1)"),
+      std::string::npos);
+  EXPECT_NE(same.out.find("result: the counterexample carries over to base (exit 0)"),
+            std::string::npos);
+  const auto help = run({"replay", "--help"});
+  EXPECT_NE(help.out.find("the counterexample carries over"), std::string::npos);
   // Under async the schedule names single agents' steps, which another set may not take.
   const auto async_file = temp_dir() / "section4-async.json";
   write_text(async_file, trace("async").dump(1));
