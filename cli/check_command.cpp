@@ -50,9 +50,7 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
       ->take_all()
       ->allow_extra_args(false);
   check
-      ->add_option(
-          "--property", req.run.properties,
-          "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all")
+      ->add_option("--property", req.run.properties, property_help)
       ->capture_default_str();
   check->add_option("--search", req.run.search, "bfs|dfs (bfs gives shortest counterexamples)")
       ->check(CLI::IsMember({"bfs", "dfs"}))

@@ -17,6 +17,12 @@ inline constexpr const char* exit_status_text =
     "file and line; 3 a bound stopped the search first (incomplete, never holds); 4 an internal "
     "error (an exception inside sortcheck: a defect of ours, reported with its message).";
 
+/// What `--property` takes, for every command's help.
+inline constexpr const char* property_help =
+    "comma list of safety,deadlock,stuck,termination,fact1,lemma1,theorem1,theorem2, or all; "
+    "without safety, its integrity rules (channel bound, protocol consistency) are still "
+    "checked, shown as 'integrity'";
+
 /// replay's exit statuses, which answer "does the trace show what it claims?".
 inline constexpr const char* replay_exit_status_text =
     "Exit status: 0 the trace replays and shows its recorded verdict (with --strategy: the "

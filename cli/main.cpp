@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       ->add_option("--variant", sim.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
       ->take_all()
       ->allow_extra_args(false);
-  simulate->add_option("--property", sim.properties, "comma list of property groups, or all")
+  simulate->add_option("--property", sim.properties, cli::property_help)
       ->capture_default_str();
   simulate->add_option("--runs", sim.runs, "runs per scenario (per point of a random family)")
       ->capture_default_str();

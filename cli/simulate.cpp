@@ -276,6 +276,7 @@ struct Tally {
   std::uint64_t runs = 0, finished = 0, stuck = 0, violated = 0, cut = 0, deadlocks = 0;
   model::MessageTally messages{};
   std::map<std::uint64_t, std::uint64_t> finish_steps;  ///< Steps -> runs finished in as many.
+  std::map<std::string, std::uint64_t> violated_by;     ///< Property -> runs violating it.
   void add(const RunRecord& r) {
     ++runs;
     switch (r.end) {
@@ -284,7 +285,10 @@ struct Tally {
         ++finish_steps[r.steps];
         break;
       case checker::RunEnd::Stuck: ++stuck; break;
-      case checker::RunEnd::Violated: ++violated; break;
+      case checker::RunEnd::Violated:
+        ++violated;
+        ++violated_by[r.property];
+        break;
       case checker::RunEnd::Cut: ++cut; break;
     }
     if (r.first_deadlock) ++deadlocks;
@@ -410,10 +414,16 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
                         {"cut", t.cut},     {"deadlock_seen", t.deadlocks}};
     const Interval dl = wilson_interval(t.deadlocks, t.runs);
     s["deadlock_seen_ci95"] = {dl.low, dl.high};
+    // Which property each violation broke: "109 violated (stuck 100, deadlock 9)".
+    std::string by;
+    for (const auto& [property, count] : t.violated_by)
+      by += fmt::format("{}{} {}", by.empty() ? " (" : ", ", property, count);
+    if (!by.empty()) by += ")";
+    s["violated_by"] = t.violated_by;
     std::string line = fmt::format(
-        "strategy {}: {} runs, {} finished, {} stuck, {} violated, {} cut; paper's deadlock in {} "
-        "({:.1f}%, 95% CI {:.1f}-{:.1f}%)",
-        name, t.runs, t.finished, t.stuck, t.violated, t.cut, t.deadlocks,
+        "strategy {}: {} runs, {} finished, {} stuck, {} violated{}, {} cut; paper's deadlock in "
+        "{} ({:.1f}%, 95% CI {:.1f}-{:.1f}%)",
+        name, t.runs, t.finished, t.stuck, t.violated, by, t.cut, t.deadlocks,
         percent(t.deadlocks, t.runs), 100 * dl.low, 100 * dl.high);
     const std::string unit = plan.semantics == model::Semantics::Sync ? "time units" : "steps";
     if (!t.finish_steps.empty()) {

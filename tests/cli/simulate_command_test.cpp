@@ -156,6 +156,7 @@ TEST(SimulateCommand, CatchesABrokenSetOnAScenarioTooLargeToExploreAndTheTraceRe
   const auto summary = nlohmann::json::parse(out.str());
   EXPECT_EQ(summary["result"], "violated");
   EXPECT_GT(summary["strategies"]["takes-every-offer"]["violated"].get<int>(), 0);
+  EXPECT_EQ(summary["strategies"]["takes-every-offer"]["violated_by"].size(), 1u) << summary;
   // Each violating run left a trace and the scenario it was drawn on.
   std::vector<std::filesystem::path> traces;
   for (const auto& f : std::filesystem::directory_iterator(out_dir))
@@ -188,7 +189,9 @@ TEST(SimulateCommand, TheSectionFourDeadlockIsAViolationWithAReplayableTrace) {
   // Each run reaches the paper's configuration after the 6 time units of §4 and stays.
   const std::string rows = read_text(csv);
   EXPECT_NE(rows.find("0,0,base,sync,4,2,4,2,violated,stuck,6,6,1,6,"), std::string::npos) << rows;
-  EXPECT_NE(r.out.find("strategy base: 3 runs, 0 finished, 0 stuck, 3 violated"), std::string::npos)
+  // The summary names the property each violation broke.
+  EXPECT_NE(r.out.find("strategy base: 3 runs, 0 finished, 0 stuck, 3 violated (stuck 3)"),
+            std::string::npos)
       << r.out;
   const auto trace = out_dir / "paper-section4.r0.base.trace.json";
   ASSERT_TRUE(std::filesystem::exists(trace));
