@@ -234,7 +234,7 @@ template <StorableSystem M>
                                               std::span<const Property<M>> properties,
                                               const CheckOptions& options) {
   const auto start = Clock::now();
-  Progress progress(options.progress, start);
+  Progress progress(options.progress, start, options.progress_label);
   CheckResult result;
   Approximation a{.store = options.store};
   if (options.swarm == 0) {
@@ -275,7 +275,7 @@ template <StorableSystem M>
     const auto work = [&](unsigned w) {
       Worker& me = done[w];
       try {
-        Progress progress_of(w == 0 ? options.progress : nullptr, start);
+        Progress progress_of(w == 0 ? options.progress : nullptr, start, options.progress_label);
         for (std::uint64_t seed = options.seed + w;; seed += workers) {
           BitstateSet visited(options.bitstate_log2_bits, seed);
           Random order(seed);

@@ -191,7 +191,7 @@ template <StorableSystem M>
 
   const auto start = detail::Clock::now();
   const unsigned ranks = net.size(), me = net.rank();
-  detail::Progress progress(options.progress, start);
+  detail::Progress progress(options.progress, start, options.progress_label);
   Bounds bounds(options, start);
   CheckResult result;
 

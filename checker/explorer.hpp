@@ -6,6 +6,8 @@
 /// every `AtTerminal` property on every state with no successor other than itself that is
 /// not a valid end. The search stops at the first violation or at the first bound hit.
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -36,36 +38,58 @@ namespace detail {
 using checker::Clock;
 
 /// Prints "states, states/s, depth, frontier, memory" about once a second, as SPIN and TLC
-/// do, and says when the search gives way to the termination analysis.
+/// do, and says when the search gives way to the termination analysis. On a terminal the
+/// line is rewritten in place; elsewhere (a log, a pipe) each is a line of its own.
 class Progress {
  public:
-  Progress(std::FILE* out, Clock::time_point start) : out_(out), start_(start), last_(start) {}
+  Progress(std::FILE* out, Clock::time_point start, std::string label = {})
+      : out_(out),
+        start_(start),
+        last_(start),
+        prefix_(label.empty() ? "progress" : "progress [" + label + "]"),
+        terminal_(out != nullptr && isatty(fileno(out)) != 0) {}
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  ~Progress() { end_line(); }
 
   void maybe_print(Clock::time_point now, std::uint64_t states, std::uint32_t depth,
                    std::size_t frontier) {
     if (out_ == nullptr || now - last_ < std::chrono::seconds(1)) return;
     last_ = now;
     const double secs = std::chrono::duration<double>(now - start_).count();
-    std::fprintf(out_,
-                 "progress: %llu states, %.0f states/s, depth %u, frontier %zu, %.0f MB, %.0fs\n",
-                 static_cast<unsigned long long>(states), static_cast<double>(states) / secs, depth,
-                 frontier, static_cast<double>(current_rss_bytes()) / 1e6, secs);
+    if (terminal_) std::fputs("\r\033[K", out_);  // Back to the line's start, and clear it.
+    std::fprintf(out_, "%s: %llu states, %.0f states/s, depth %u, frontier %zu, %.0f MB, %.0fs%s",
+                 prefix_.c_str(), static_cast<unsigned long long>(states),
+                 static_cast<double>(states) / secs, depth, frontier,
+                 static_cast<double>(current_rss_bytes()) / 1e6, secs, terminal_ ? "" : "\n");
+    pending_ = terminal_;
     std::fflush(out_);
   }
 
   /// The search is over; the graph analysis of `termination` starts (it prints nothing else).
-  void termination(std::size_t states, std::size_t edges) const {
+  void termination(std::size_t states, std::size_t edges) {
     if (out_ == nullptr) return;
+    end_line();
     const double secs = std::chrono::duration<double>(Clock::now() - start_).count();
-    std::fprintf(out_,
-                 "progress: search done at %.0fs; checking termination on %zu states, %zu edges\n",
-                 secs, states, edges);
+    std::fprintf(out_, "%s: search done at %.0fs; checking termination on %zu states, %zu edges\n",
+                 prefix_.c_str(), secs, states, edges);
     std::fflush(out_);
   }
 
  private:
+  /// Ends a line left open on a terminal, so that what is printed next starts on its own.
+  void end_line() {
+    if (!pending_) return;
+    std::fputc('\n', out_);
+    std::fflush(out_);
+    pending_ = false;
+  }
+
   std::FILE* out_;
   Clock::time_point start_, last_;
+  std::string prefix_;
+  bool terminal_;
+  bool pending_ = false;
 };
 
 /// Why a state after `steps` steps is a termination counterexample.
@@ -121,10 +145,12 @@ void report_termination(CheckResult& result, const Store& store, const Terminati
 /// pass the limit) or `Violated` (with the counterexample in `result`), or nothing when
 /// termination holds.
 template <class Store>
-[[nodiscard]] std::optional<Verdict> judge_termination(
-    CheckResult& result, const Store& store, std::span<const Edge> edges,
-    std::span<const StateId> ends, const CheckOptions& options, Clock::time_point start,
-    const Progress& progress, std::string_view name) {
+[[nodiscard]] std::optional<Verdict> judge_termination(CheckResult& result, const Store& store,
+                                                       std::span<const Edge> edges,
+                                                       std::span<const StateId> ends,
+                                                       const CheckOptions& options,
+                                                       Clock::time_point start, Progress& progress,
+                                                       std::string_view name) {
   progress.termination(store.size(), edges.size());
   Bounds bounds(options, start);
   Bound bound = Bound::None;
@@ -171,7 +197,7 @@ template <StorableSystem M>
                                              const CheckOptions& options) {
   using State = typename M::State;
   const auto start = detail::Clock::now();
-  detail::Progress progress(options.progress, start);
+  detail::Progress progress(options.progress, start, options.progress_label);
   CheckResult result;
   Bounds bounds(options, start);
   SearchStore<M> store(model);

@@ -66,6 +66,9 @@ struct CheckOptions {
   std::uint64_t memory_limit_mb = 0;  ///< The process's resident set.
   /// Where the progress line goes, about once a second; null for none.
   std::FILE* progress = nullptr;
+  /// Names the run on the progress line ("progress [priority]: ..."), e.g. the strategy set
+  /// of `--strategy all`; empty for none.
+  std::string progress_label;
   /// If set, receives the explored graph: every state's encoding (by id) and every edge
   /// other than self-loops. For drawing small spaces; it costs memory per state.
   Graph* graph = nullptr;

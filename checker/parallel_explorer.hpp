@@ -83,7 +83,7 @@ CheckResult explore_parallel(const M& model, std::span<const Property<M>> proper
   using State = typename M::State;
   const unsigned threads = options.threads;
   const auto start = Clock::now();
-  Progress progress(options.progress, start);
+  Progress progress(options.progress, start, options.progress_label);
   CheckResult result;
   result.stats.threads = threads;
   ParallelStore<M> store(model, threads);

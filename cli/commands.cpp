@@ -283,6 +283,7 @@ struct Loaded {
   refuse_with_approximate(req, c.search);
   checker::Graph graph{.max_states = max_graph_states};
   const auto adjust = [&](checker::CheckOptions& options) {
+    options.progress_label = req.progress_label;
     if (!req.checkpoint_file.empty() || !req.resume_file.empty()) {
       if (options.threads > 1)
         err << "note: --checkpoint and --resume run the search on one thread\n";
@@ -436,14 +437,27 @@ struct Loaded {
   const Loaded file = load(req);
   std::vector<std::pair<config::RunConfig, Outcome>> rows;
   int status = exit_holds;
-  for (const auto& t : model::AllStrategySets::tables) {
+  // The time limit covers the whole command (README: bounds cover what a command does),
+  // shared: each set gets an equal part of what is left, so one that ends early leaves its
+  // time to the next. Each row's seconds are its own.
+  const auto command_start = checker::Clock::now();
+  const auto& sets = model::AllStrategySets::tables;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const auto& t = sets[k];
     config::RunSettings one = req.run;
     one.strategy = std::string(t.name);
     if (!t.declares("detection")) one.detection = "timeout";
-    const config::RunConfig c = config::configure(file.scenario, one);
+    config::RunConfig c = config::configure(file.scenario, one);
+    const auto start = checker::Clock::now();
+    if (req.run.time_limit > 0) {
+      const double left =
+          req.run.time_limit - std::chrono::duration<double>(start - command_start).count();
+      c.search.time_limit_seconds = std::max(1e-3, left / static_cast<double>(sets.size() - k));
+    }
     std::ostringstream no_trace;  // A violation's trace is not part of the table.
-    // Each set's bounds and seconds from its own start.
-    Outcome o = check(c, req, file.text, no_trace, err, checker::Clock::now());
+    CheckRequest labelled = req;
+    labelled.progress_label = std::string(t.name);
+    Outcome o = check(c, labelled, file.text, no_trace, err, start);
     const int code = o.status();
     // An internal error outranks every verdict; a violation, an incomplete row.
     if (code == exit_internal || (status != exit_internal && code == exit_violated) ||

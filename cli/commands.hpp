@@ -52,8 +52,8 @@ struct CheckRequest {
   bool json = false;
   bool witness = false;  ///< On holds, print a shortest run that finishes the task.
   bool progress = true;
-  Explorer explorer;  ///< Empty: `checker::explore`.
-
+  std::string progress_label;  ///< Names the run on the progress line (--strategy all: the set).
+  Explorer explorer;           ///< Empty: `checker::explore`.
 };
 
 [[nodiscard]] int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err);

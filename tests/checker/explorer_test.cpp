@@ -1,6 +1,11 @@
 #include "checker/explorer.hpp"
 
 #include <gtest/gtest.h>
+#include <pty.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
 
 #include "checker/path.hpp"
 #include "checker/process_memory.hpp"
@@ -135,6 +140,42 @@ TEST(Explorer, ATimeLimitCountsFromTheOriginGiven) {
               {.time_limit_seconds = 60, .time_origin = Clock::now() - std::chrono::hours(1)});
   EXPECT_EQ(r.verdict, Verdict::Incomplete);
   EXPECT_EQ(r.stop, Stop::TimeLimit);
+}
+
+TEST(Progress, OnATerminalRewritesOneLineAndElsewherePrintsLines) {
+  const auto start = Clock::now();
+  const auto two_lines = [&](std::FILE* out) {
+    detail::Progress p(out, start, "priority");
+    p.maybe_print(start + std::chrono::seconds(1), 10, 1, 5);
+    p.maybe_print(start + std::chrono::seconds(2), 20, 2, 5);
+  };  // The destructor ends an open line.
+  int terminal = -1, side = -1;
+  ASSERT_EQ(openpty(&terminal, &side, nullptr, nullptr, nullptr), 0);
+  std::FILE* tty = fdopen(side, "w");
+  ASSERT_NE(tty, nullptr);
+  two_lines(tty);
+  std::fclose(tty);
+  std::string shown;
+  char chunk[512];
+  for (ssize_t n; (n = read(terminal, chunk, sizeof chunk)) > 0;)  // Ends with EIO: closed.
+    shown.append(chunk, static_cast<std::size_t>(n));
+  close(terminal);
+  EXPECT_NE(shown.find("\r\033[Kprogress [priority]: 10 states"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("\r\033[Kprogress [priority]: 20 states"), std::string::npos) << shown;
+  // One line: no newline before the last update, one after it (a terminal may add '\r').
+  EXPECT_EQ(shown.find('\n'), shown.rfind('\n')) << shown;
+  EXPECT_GT(shown.find('\n'), shown.find("20 states")) << shown;
+
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  two_lines(log);
+  std::rewind(log);
+  std::string logged(4096, '\0');
+  logged.resize(std::fread(logged.data(), 1, logged.size(), log));
+  std::fclose(log);
+  EXPECT_EQ(logged.find('\r'), std::string::npos) << logged;
+  EXPECT_EQ(std::count(logged.begin(), logged.end(), '\n'), 2) << logged;
+  EXPECT_TRUE(logged.starts_with("progress [priority]: 10 states")) << logged;
 }
 
 TEST(Bounds, AMemoryLimitInMebibytesSaturatesRatherThanWraps) {

@@ -415,6 +415,22 @@ TEST(CheckCommand, BadVariantsExitTwoNamingThem) {
 
 }  // namespace
 
+TEST(CheckCommand, StrategyAllSharesOneTimeLimitAmongTheSetsAndNamesEachOnItsProgress) {
+  const auto r = run({"check", example("feasible-3-2.toml"), "--strategy", "all", "--semantics",
+                      "async", "--time-limit", "6", "--json"});
+  EXPECT_EQ(r.exit, 3) << r.err;
+  const auto j =
+      nlohmann::json::parse(r.out.substr(r.out.rfind('{', r.out.find("\"comparison\""))));
+  double seconds = 0;
+  for (const auto& row : j["comparison"]) {
+    EXPECT_EQ(row["result"], "incomplete") << row;
+    EXPECT_GT(row["states"].get<std::uint64_t>(), 1u) << row;  // Each set had its share.
+    seconds += row["seconds"].get<double>();
+  }
+  EXPECT_LT(seconds, 6.5) << j;  // The limit is the command's, not each set's.
+  EXPECT_TRUE(contains(r.err, "progress [base]: ")) << r.err;
+}
+
 TEST(CheckCommand, StrategyAllComparesEverySetInOneTable) {
   const auto r = run({"check", example("paper-section4.toml"), "--strategy", "all", "--quiet"});
   EXPECT_EQ(r.exit, 1) << r.err;  // base deadlocks (Lin & Hsu §4).
