@@ -155,6 +155,23 @@ struct Outcome {
 }
 
 /// Prints the summary of cli.md: as `key: value` lines, or as one JSON object.
+/// What may take a search stopped by `stop` further, for the line after "bound:".
+[[nodiscard]] std::string further(checker::Stop stop, const config::RunConfig& c) {
+  std::vector<std::string> tries;
+  switch (stop) {
+    case checker::Stop::TimeLimit: tries.emplace_back("a longer --time-limit"); break;
+    case checker::Stop::MaxStates: tries.emplace_back("a larger --max-states"); break;
+    case checker::Stop::MemoryLimit: tries.emplace_back("a larger --memory-limit"); break;
+    case checker::Stop::Interrupted:
+      tries.emplace_back("--checkpoint FILE, to resume a stopped search with --resume");
+      break;
+    default: break;
+  }
+  if (c.search.threads < 2) tries.emplace_back("--threads 2");
+  tries.emplace_back("--store bitstate --bits 32 for an approximate answer (never holds)");
+  return fmt::format("to go further, try {}", fmt::join(tries, ", "));
+}
+
 void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig& c, bool json) {
   if (json) {
     out << summary_json(o, c).dump() << "\n";
@@ -176,9 +193,12 @@ void print_summary(std::ostream& out, const Outcome& o, const config::RunConfig&
            "sortcheck, not of the scenario; no verdict)\n";
   else if (r.stop == checker::Stop::OutOfMemory)
     out << "bound: memory (the machine's memory ran out during the search; no verdict)\n";
-  else if (r.verdict == checker::Verdict::Incomplete)
+  else if (r.verdict == checker::Verdict::Incomplete) {
     out << fmt::format("bound: {} (the search stopped before a verdict)\n",
                        checker::stop_name(r.stop));
+    out << fmt::format("reached: {} states, depth {}; {}\n", st.states, st.depth,
+                       further(r.stop, c));
+  }
   if (const auto& a = r.approximation) {
     out << fmt::format("approximate: true\nstore: {}\n", checker::store_name(a->store));
     if (a->store == checker::StoreKind::Bitstate)

@@ -431,6 +431,14 @@ TEST(CheckCommand, StrategyAllSharesOneTimeLimitAmongTheSetsAndNamesEachOnItsPro
   EXPECT_TRUE(contains(r.err, "progress [base]: ")) << r.err;
 }
 
+TEST(CheckCommand, IncompleteSaysHowFarItGotAndWhatToTry) {
+  const auto r = run({"check", example("paper-section4.toml"), "--semantics", "async",
+                      "--max-states", "100", "--quiet"});
+  EXPECT_EQ(r.exit, 3);
+  EXPECT_TRUE(contains(r.out, "reached: 100 states, depth ")) << r.out;
+  EXPECT_TRUE(contains(r.out, "to go further, try a larger --max-states, --threads 2")) << r.out;
+}
+
 TEST(CheckCommand, StrategyAllComparesEverySetInOneTable) {
   const auto r = run({"check", example("paper-section4.toml"), "--strategy", "all", "--quiet"});
   EXPECT_EQ(r.exit, 1) << r.err;  // base deadlocks (Lin & Hsu §4).
