@@ -14,6 +14,7 @@ sortcheck_library(cli
   api.cpp
   check_command.cpp
   suggest.cpp
+  diagram.cpp
 )
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
 # Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file

@@ -7,6 +7,7 @@
 #include "checker/bounds.hpp"
 #include "cli/check_command.hpp"
 #include "cli/commands.hpp"
+#include "cli/diagram.hpp"
 #include "cli/simulate.hpp"
 #include "cli/suggest.hpp"
 #include "cli/sweep.hpp"
@@ -147,6 +148,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate->add_option("--out", gen.out_dir, "where the scenario files go")->capture_default_str();
 
+  cli::Figure1Request fig;
+  auto* figure1 = app.add_subcommand(
+      "figure1",
+      "draw the agent state diagram (Lin & Hsu Fig. 1) as the model implements it, "
+      "as Graphviz DOT: every change of state in the scenarios' explored spaces");
+  figure1->add_option("scenarios", fig.scenarios, "scenario files (TOML), explored whole")
+      ->required();
+  figure1->add_option("--strategy", fig.strategy, "a strategy set, or all")->capture_default_str();
+  figure1->add_option("--semantics", fig.semantics, "sync, async, or both")
+      ->check(CLI::IsMember({"sync", "async", "both"}))
+      ->capture_default_str();
+  figure1->add_option("--max-states", fig.max_states, "refuse a space larger than this")
+      ->capture_default_str();
+
   auto* variants = app.add_subcommand(
       "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
 
@@ -171,6 +186,7 @@ int main(int argc, char** argv) {
   const int status = [&] {
     if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
     if (variants->parsed()) return cli::run_variants(std::cout);
+    if (figure1->parsed()) return cli::run_figure1(fig, std::cout, std::cerr);
     if (simulate->parsed()) return cli::run_simulate(sim, std::cout, std::cerr);
     if (generate->parsed()) return cli::run_generate(gen, std::cout, std::cerr);
     if (sweep->parsed()) return cli::run_sweep(sweep_req, std::cout, std::cerr);

@@ -55,6 +55,11 @@ sortcheck_test_costs(
 
 # The documented figures against the commands beside them (`# expect:` lines in README.md
 # and docs/*.md): tests/cli/findings_test.py.
+# docs/figures/figure1.dot is what `sortcheck figure1` draws from the model today.
+add_test(NAME Figure1.TheCommittedDiagramIsTheModels
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/figure1.sh $<TARGET_FILE:sortcheck> --check)
+set_tests_properties(Figure1.TheCommittedDiagramIsTheModels PROPERTIES LABELS cli)
+
 add_test(NAME Findings.DocumentedFiguresMatchTheirCommands
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})

@@ -439,6 +439,18 @@ TEST(CheckCommand, IncompleteSaysHowFarItGotAndWhatToTry) {
   EXPECT_TRUE(contains(r.out, "to go further, try a larger --max-states, --threads 2")) << r.out;
 }
 
+TEST(Figure1Command, DrawsTheStatesTheModelEntersAndRefusesASpaceTooLargeToExplore) {
+  const auto r = run({"figure1", example("single-large.toml"), "--strategy", "base"});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "\"SEARCHING\" -> \"WAITING\" [label=\"search / help\"]")) << r.out;
+  EXPECT_TRUE(contains(r.out, "\"S-REPLY\" -> \"HELPING\" [label=\"accept\"]")) << r.out;
+  EXPECT_FALSE(contains(r.out, "R-REPLY")) << r.out;  // base never leaves a group.
+  const auto big = run(
+      {"figure1", example("paper-section4.toml"), "--semantics", "async", "--max-states", "1000"});
+  EXPECT_EQ(big.exit, 2);
+  EXPECT_TRUE(contains(big.err, "more than 1000 states")) << big.err;
+}
+
 TEST(CheckCommand, StrategyAllComparesEverySetInOneTable) {
   const auto r = run({"check", example("paper-section4.toml"), "--strategy", "all", "--quiet"});
   EXPECT_EQ(r.exit, 1) << r.err;  // base deadlocks (Lin & Hsu §4).
