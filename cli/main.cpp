@@ -135,6 +135,11 @@ int main(int argc, char** argv) {
       ->add_option("--max-traces", sim.max_traces,
                    "traces written: those of the first violating runs in (point, run, set) order")
       ->capture_default_str();
+  simulate
+      ->add_option("--time-limit", sim.time_limit,
+                   "seconds for the whole command, 0 = none: runs not begun by then are not run "
+                   "(incomplete)")
+      ->capture_default_str();
   simulate->add_flag("--json", sim.json, "print the summary as one JSON object");
   bool sim_quiet = false;
   simulate->add_flag("--quiet", sim_quiet, "no progress bar on stderr");

@@ -665,7 +665,10 @@ class Results {
 
 [[nodiscard]] int simulate(const SimulateRequest& req, std::ostream& out, std::ostream& err,
                            std::span<const model::StrategyTable> extra) {
+  const auto command_start = std::chrono::steady_clock::now();  // "seconds" is wall time.
   Plan plan{.req = req, .source = load_source(req.input)};
+  if (!(req.time_limit >= 0 && req.time_limit <= 1e9))  // Also NaN.
+    throw UsageError("--time-limit must be between 0 and 1e9 seconds");
   if (req.runs < 1 || req.runs >= max_runs)
     throw UsageError(fmt::format("--runs must be between 1 and {}", max_runs - 1));
   check_seed(req.seed);
@@ -733,7 +736,12 @@ class Results {
   const unsigned threads = worker_count(wanted, cases);
   const std::uint64_t runs = cases * plan.strategies.size();
   std::atomic<std::uint64_t> done{0};
-  const auto start = std::chrono::steady_clock::now();
+  if (req.progress)  // Said before it starts: --strategy all multiplies the runs.
+    err << fmt::format("simulate: {} runs ({} cases x {} strategy sets), {} threads\n", runs, cases,
+                       plan.strategies.size(), threads);
+  const auto deadline =
+      command_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(req.time_limit));
   const ProgressBar bar(req.progress, runs);
   Results results(plan, threads);
   {
@@ -753,6 +761,11 @@ class Results {
         }
         // An interrupt: the runs not begun are not run; the summary covers those that were.
         if (checker::interrupted()) return results.take(c, {});
+        if (req.time_limit > 0 && std::chrono::steady_clock::now() >= deadline) {
+          results.halt("time-limit");
+          results.take(c, {});
+          throw Halted{};
+        }
         const std::uint64_t p = c / req.runs, r = c % req.runs;
         std::vector<RunRecord> records;
         std::size_t k = 0;
@@ -779,8 +792,6 @@ class Results {
   }  // The ticker stops and joins here.
   bar.show(done.load());
   bar.finish();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.rethrow();
   if (results.internal_error()) {
     err << "sortcheck: internal error (a defect of sortcheck, not of the input): "
@@ -788,6 +799,9 @@ class Results {
     return exit_internal;
   }
   results.commit_csv();
+  // The command's wall time, traces and files written included.
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - command_start).count();
   std::string bound = results.bound();
   if (bound.empty() && checker::interrupted()) bound = "interrupted";
   print_summary(out, plan, results.tallies(), results.pairing(), sizes, seconds, threads, bound);

@@ -30,6 +30,8 @@ struct SimulateRequest {
   std::string csv_file;                  ///< "" = none; else one row per run.
   std::string out_dir = "simulate-out";  ///< Traces of violating runs (and their scenarios).
   std::uint64_t max_traces = 10;         ///< Traces written: the first violating runs.
+  double time_limit =
+      0;  ///< Seconds for the whole command, 0 = none: runs not begun by then are not run.
   bool json = false;
   bool progress = true;
 };

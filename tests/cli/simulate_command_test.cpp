@@ -221,6 +221,18 @@ TEST(SimulateCommand, TerminationIsNotClaimedFromRandomRuns) {
   EXPECT_NE(r.out.find("not checked: termination"), std::string::npos);
 }
 
+TEST(SimulateCommand, ATimeLimitStopsTheWholeCommandAndTheRunCountIsSaidFirst) {
+  const auto timed = run({"simulate", example("random/deadlocks.toml"), "--runs", "1000",
+                          "--time-limit", "1", "--max-traces", "0", "--json", "--quiet"});
+  const auto j = nlohmann::json::parse(timed.out);
+  EXPECT_EQ(j["bound"], "time-limit") << timed.out;
+  EXPECT_LT(j["strategies"]["base"]["runs"].get<std::uint64_t>(), 30000u);
+  EXPECT_GE(j["seconds"].get<double>(), 1.0);  // The command's wall time.
+  const auto said = run({"simulate", example("paper-section4.toml"), "--runs", "3", "--strategy",
+                         "base,priority", "--max-traces", "0"});
+  EXPECT_TRUE(said.err.starts_with("simulate: 6 runs (3 cases x 2 strategy sets)")) << said.err;
+}
+
 TEST(SimulateCommand, BadInputExitsTwoNamingTheProblem) {
   const std::string good = family_file("good.toml", thirty_agents);
   const std::string bad_key = family_file("bad-key.toml",
