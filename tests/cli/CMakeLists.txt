@@ -55,6 +55,12 @@ sortcheck_test_costs(
 
 # The documented figures against the commands beside them (`# expect:` lines in README.md
 # and docs/*.md): tests/cli/findings_test.py.
+# The README's usage block lists every option the parsers define.
+add_test(NAME Usage.TheReadmeListsEveryOptionOfEveryCommand
+  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/usage_test.py
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Usage.TheReadmeListsEveryOptionOfEveryCommand PROPERTIES LABELS cli)
+
 # docs/figures/figure1.dot is what `sortcheck figure1` draws from the model today.
 add_test(NAME Figure1.TheCommittedDiagramIsTheModels
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/figure1.sh $<TARGET_FILE:sortcheck> --check)
