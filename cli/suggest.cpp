@@ -59,7 +59,7 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e, std::string_view
     if (s->parsed()) sub = s;
   const std::string where =
       sub == nullptr ? std::string(program) : fmt::format("{} {}", program, sub->get_name());
-  err << fmt::format("{}: {}\n", where, e.what());
+  err << fmt::format("{}: {}\n", program, e.what());
   if (sub != nullptr) {
     std::vector<std::string> options;
     for (const CLI::Option* o : sub->get_options())
