@@ -28,3 +28,9 @@ add_test(NAME broken_strategy_fails_with_its_trace COMMAND broken_strategy_test)
 set_tests_properties(broken_strategy_fails_with_its_trace PROPERTIES
   PASS_REGULAR_EXPRESSION "counterexample to safety_groups_within_need.*FAILED"
   FAIL_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")
+
+# The skeleton of a strategy set from scratch that docs/api.md shows, compiled and run.
+add_executable(skeleton_test skeleton_test.cpp)
+target_link_libraries(skeleton_test PRIVATE sortcheck::cli GTest::gtest_main)
+target_compile_definitions(skeleton_test PRIVATE SCENARIOS="${scenarios}")
+add_test(NAME skeleton_test COMMAND skeleton_test)

@@ -55,6 +55,11 @@ sortcheck_test_costs(
 
 # The documented figures against the commands beside them (`# expect:` lines in README.md
 # and docs/*.md): tests/cli/findings_test.py.
+# docs/api.md's strategy-set skeleton is the file the user project compiles.
+add_test(NAME Api.TheSkeletonInTheDocsIsTheOneThatCompiles
+  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api_doc_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Api.TheSkeletonInTheDocsIsTheOneThatCompiles PROPERTIES LABELS cli)
+
 # The README's usage block lists every option the parsers define.
 add_test(NAME Usage.TheReadmeListsEveryOptionOfEveryCommand
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/usage_test.py
