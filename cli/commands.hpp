@@ -63,8 +63,15 @@ struct CheckRequest {
 /// `extra` adds strategy sets to the registry's, by name (tests replay sets broken on purpose).
 /// `under`, if set, replays the trace's schedule under that strategy set instead and says
 /// where it diverges and whether the violation survives (exit 0 only if it does).
+/// `msc_file`, `html_file`, if set, draw the replayed run as `check --msc`, `--html` do, so
+/// any JSON trace (from check, simulate, sortcheck-mpi, replay --strategy or the C++ API)
+/// can be drawn.
+struct ReplayDrawings {
+  std::string msc_file;
+  std::string html_file;
+};
 [[nodiscard]] int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err,
                              std::span<const model::StrategyTable> extra = {},
-                             const std::string& under = "");
+                             const std::string& under = "", const ReplayDrawings& draw = {});
 
 }  // namespace sortcheck::cli

@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
   replay->add_option("--strategy", replay_under,
                      "replay the schedule under this strategy set instead: where it diverges, "
                      "and whether the violation survives");
+  cli::ReplayDrawings replay_draw;
+  replay->add_option("--msc", replay_draw.msc_file,
+                     "draw the replayed run as a message-sequence chart (SVG)");
+  replay->add_option("--html", replay_draw.html_file,
+                     "draw the replayed run in a self-contained viewer (HTML)");
 
   cli::SweepRequest sweep_req;
   auto* sweep = app.add_subcommand(
@@ -195,7 +200,7 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return cli::run_simulate(sim, std::cout, std::cerr);
     if (generate->parsed()) return cli::run_generate(gen, std::cout, std::cerr);
     if (sweep->parsed()) return cli::run_sweep(sweep_req, std::cout, std::cerr);
-    return cli::run_replay(trace_json, std::cout, std::cerr, {}, replay_under);
+    return cli::run_replay(trace_json, std::cout, std::cerr, {}, replay_under, replay_draw);
   }();
   // A result that did not reach its reader is no result (docs/cli.md "Exit status").
   if (!cli::flush_stdout()) {

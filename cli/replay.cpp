@@ -7,6 +7,9 @@
 
 #include "checker/path.hpp"
 #include "cli/commands.hpp"
+#include "cli/files.hpp"
+#include "cli/html_view.hpp"
+#include "cli/msc.hpp"
 #include "cli/trace.hpp"
 #include "config/run_config.hpp"
 #include "config/scenario_file.hpp"
@@ -80,7 +83,9 @@ struct Illegal : std::runtime_error {
 }
 
 [[nodiscard]] int replay(const std::string& file, std::ostream& out,
-                         std::span<const model::StrategyTable> extra, const std::string& under) {
+                         std::span<const model::StrategyTable> extra, const std::string& under,
+                         const ReplayDrawings& draw) {
+  check_outputs({{"--msc", draw.msc_file}, {"--html", draw.html_file}}, {file});
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Malformed("cannot open the trace file");
   json root;
@@ -253,6 +258,17 @@ struct Illegal : std::runtime_error {
     }
   }
   out << readable_trace(m, run, header);
+  if (!draw.msc_file.empty() || !draw.html_file.empty()) {
+    const std::string title =
+        fmt::format("{}: {}, {}", m.world().scenario().name,
+                    header.heading.empty() ? "replayed trace of " + strategy_name : header.heading,
+                    config::semantics_name(m.options().semantics));
+    const std::string chart = msc_svg(m, run, title);
+    if (!draw.msc_file.empty()) write_file(draw.msc_file, chart);
+    if (!draw.html_file.empty())
+      write_file(draw.html_file,
+                 html_view(m, json_trace(m, run, header, index, true), chart, title));
+  }
   if (!under.empty()) {
     out << fmt::format("replay under {}: the schedule recorded under {}", under, strategy_name);
     if (diverges)
@@ -281,9 +297,10 @@ struct Illegal : std::runtime_error {
 }  // namespace
 
 int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& err,
-               std::span<const model::StrategyTable> extra, const std::string& under) {
+               std::span<const model::StrategyTable> extra, const std::string& under,
+               const ReplayDrawings& draw) {
   try {
-    return replay(trace_json, out, extra, under);
+    return replay(trace_json, out, extra, under, draw);
   } catch (const Illegal& e) {
     err << fmt::format("sortcheck: {}: replay failed: {}\n", trace_json, e.what());
     return exit_violated;
@@ -291,6 +308,8 @@ int run_replay(const std::string& trace_json, std::ostream& out, std::ostream& e
     err << fmt::format("sortcheck: {}\n", e.what());
   } catch (const Malformed& e) {
     err << fmt::format("sortcheck: {}: malformed trace: {}\n", trace_json, e.what());
+  } catch (const config::ConfigError& e) {  // An output that cannot be written.
+    err << fmt::format("sortcheck: {}\n", e.what());
   } catch (const config::ScenarioError& e) {
     err << fmt::format("sortcheck: {}\n", e.what());
   } catch (const std::invalid_argument& e) {

@@ -193,6 +193,18 @@ TEST(ReplayCommand, TraceReplaysUnderItsReading) {
 
 }  // namespace
 
+TEST(ReplayCommand, DrawsAnyJsonTraceAsCheckDoes) {
+  const auto file = temp_dir() / "section4-draw.json";
+  write_text(file, trace("sync").dump(1));
+  const auto html = temp_dir() / "replayed.html", msc = temp_dir() / "replayed.svg";
+  const auto r = run({"replay", file.string(), "--strategy", "priority", "--html", html.string(),
+                      "--msc", msc.string()});
+  EXPECT_EQ(r.exit, 1) << r.err;  // The drawing is of the schedule replayed under priority.
+  EXPECT_NE(read_text(msc).find("<svg"), std::string::npos);
+  EXPECT_NE(read_text(html).find("replayed under priority"), std::string::npos);
+  EXPECT_EQ(run({"replay", file.string(), "--html", temp_dir().string()}).exit, 2);
+}
+
 TEST(ReplayCommand, AReadableTraceIsNamedAsOneNotAJsonError) {
   const auto file = temp_dir() / "section4.trace";
   ASSERT_EQ(
