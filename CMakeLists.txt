@@ -62,6 +62,25 @@ find_library(SORTCHECK_XXHASH_LIBRARY xxhash REQUIRED)
 add_library(xxhash::xxhash UNKNOWN IMPORTED)
 set_target_properties(xxhash::xxhash PROPERTIES IMPORTED_LOCATION ${SORTCHECK_XXHASH_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${SORTCHECK_XXHASH_INCLUDE_DIR})
+# cpp-httplib (libcpp-httplib-dev), the server of `sortcheck explore` (cli/explore.cpp). Debian
+# ships its header and a shared library built with TLS, zlib and Brotli support, so the
+# header is read with the same definitions as the library was built with (its pkg-config
+# Cflags); no CMake package either, so the imported target is made here.
+find_path(SORTCHECK_HTTPLIB_INCLUDE_DIR httplib.h)
+find_library(SORTCHECK_HTTPLIB_LIBRARY cpp-httplib)
+if(NOT SORTCHECK_HTTPLIB_INCLUDE_DIR OR NOT SORTCHECK_HTTPLIB_LIBRARY)
+  message(FATAL_ERROR "cpp-httplib not found (httplib.h: ${SORTCHECK_HTTPLIB_INCLUDE_DIR}, "
+    "library: ${SORTCHECK_HTTPLIB_LIBRARY}): install libcpp-httplib-dev "
+    "(scripts/install-deps.sh); `sortcheck explore` serves its pages with it")
+endif()
+find_package(Threads REQUIRED)
+add_library(cpp-httplib::cpp-httplib UNKNOWN IMPORTED)
+set_target_properties(cpp-httplib::cpp-httplib PROPERTIES
+  IMPORTED_LOCATION ${SORTCHECK_HTTPLIB_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${SORTCHECK_HTTPLIB_INCLUDE_DIR}
+  INTERFACE_COMPILE_DEFINITIONS
+    "CPPHTTPLIB_OPENSSL_SUPPORT;CPPHTTPLIB_ZLIB_SUPPORT;CPPHTTPLIB_BROTLI_SUPPORT"
+  INTERFACE_LINK_LIBRARIES Threads::Threads)
 # The distributed search, sortcheck-mpi (docs/distributed.md), is built only where MPI is
 # found; nothing else needs it.
 find_package(MPI COMPONENTS CXX)

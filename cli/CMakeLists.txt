@@ -27,8 +27,13 @@ target_link_libraries(sortcheck_cli PUBLIC
 # A checkpoint's fingerprint names the build that wrote it.
 target_compile_definitions(sortcheck_cli PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
 
+# `sortcheck explore` (cli/explore.hpp): a library of its own, outside the installed package,
+# so that only the binary and its tests link the HTTP server.
+add_library(sortcheck_explore STATIC explore.cpp explore_page.cpp)
+target_link_libraries(sortcheck_explore PUBLIC sortcheck_cli PRIVATE cpp-httplib::cpp-httplib)
+
 add_executable(sortcheck main.cpp)
-target_link_libraries(sortcheck PRIVATE sortcheck_cli CLI11::CLI11)
+target_link_libraries(sortcheck PRIVATE sortcheck_cli sortcheck_explore CLI11::CLI11)
 target_compile_definitions(sortcheck PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
 set_target_properties(sortcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

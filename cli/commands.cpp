@@ -364,7 +364,7 @@ struct Loaded {
   };
   if (violated && run)  // execute() confirmed it.
     write_trace(readable_trace(m, *run, header) +
-                fmt::format("replay: ok   action path: {}\n\n", fmt::join(result.path, "/")));
+                fmt::format("replay: ok   action path: {}\n\n", action_path_text(result.path)));
   if (!req.graph_file.empty()) {
     if (graph.total_states > max_graph_states && run) {
       err << fmt::format(

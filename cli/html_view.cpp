@@ -117,10 +117,7 @@ document.getElementById("status").textContent = "rendered " + states.length + " 
 
 std::string html_view(const Model& m, const nlohmann::json& trace, const std::string& msc,
                       const std::string& title) {
-  const auto& s = m.world().scenario();
-  nlohmann::json subareas = nlohmann::json::array();
-  for (const auto& r : s.subareas) subareas.push_back({r.x0, r.y0, r.x1, r.y1});
-  const nlohmann::json world = {{"width", s.width}, {"height", s.height}, {"subareas", subareas}};
+  const nlohmann::json world = scenario_json(m);
   // The chart without its XML declaration, inline.
   const std::string svg = msc.substr(msc.find("<svg"));
   return fmt::format(page, fmt::arg("title", xml_escaped(title)), fmt::arg("msc", svg),

@@ -7,6 +7,7 @@
 #include "checker/bounds.hpp"
 #include "cli/check_command.hpp"
 #include "cli/commands.hpp"
+#include "cli/explore.hpp"
 #include "cli/simulate.hpp"
 #include "cli/sweep.hpp"
 #include "config/family.hpp"
@@ -146,6 +147,43 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate->add_option("--out", gen.out_dir, "where the scenario files go")->capture_default_str();
 
+  cli::ExploreRequest ex;
+  auto* explore = app.add_subcommand(
+      "explore",
+      "a local web explorer of a scenario's states on http://127.0.0.1:PORT/ (Ctrl-C stops it)");
+  explore->add_option("scenario", ex.scenario, "scenario file (TOML)")->required();
+  std::vector<std::string> explore_sets;
+  for (const auto& s : model::AllStrategySets::tables) explore_sets.emplace_back(s.name);
+  explore->add_option("--strategy", ex.run.strategy, "strategy set: " + model::strategy_names())
+      ->check(CLI::IsMember(explore_sets))
+      ->capture_default_str();
+  explore->add_option("--semantics", ex.run.semantics, "sync|async")
+      ->check(CLI::IsMember({"sync", "async"}))
+      ->capture_default_str();
+  explore
+      ->add_option("--latency", ex.run.latency, "sync only: messages arrive 1..D units after sending")
+      ->check(CLI::Range(1, 255))
+      ->capture_default_str();
+  explore
+      ->add_option("--variant", ex.run.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
+      ->take_all()
+      ->allow_extra_args(false);
+  explore
+      ->add_option("--property", ex.run.properties,
+                   "the properties judged at each state and by 'check from here', as check's")
+      ->capture_default_str();
+  explore->add_option("--trace", ex.trace_file,
+                      "a JSON trace (check --trace-json) to open: its steps as an action path");
+  explore->add_option("--path", ex.path, "an action path to open, e.g. 0/0/1 (as traces print it)");
+  explore->add_option("--port", ex.port, "the port on 127.0.0.1; 0 picks a free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  explore
+      ->add_option("--check-time-limit", ex.check_seconds,
+                   "seconds a 'check from here' may run before it ends incomplete")
+      ->check(CLI::Range(0.001, config::max_time_limit))
+      ->capture_default_str();
+
   auto* variants = app.add_subcommand(
       "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
 
@@ -173,6 +211,7 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return cli::run_simulate(sim, std::cout, std::cerr);
     if (generate->parsed()) return cli::run_generate(gen, std::cout, std::cerr);
     if (sweep->parsed()) return cli::run_sweep(sweep_req, std::cout, std::cerr);
+    if (explore->parsed()) return cli::run_explore(ex, std::cout, std::cerr);
     return cli::run_replay(trace_json, std::cout, std::cerr, {}, replay_under);
   }();
   // A result that did not reach its reader is no result (docs/cli.md "Exit status").

@@ -21,9 +21,7 @@ namespace {
 using nlohmann::json;
 
 /// The trace file is not a usable trace (exit 2).
-struct Malformed : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using Malformed = MalformedTrace;
 /// A bad request, not a bad file (exit 2).
 struct Unusable : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -35,40 +33,7 @@ struct Illegal : std::runtime_error {
 
 [[nodiscard]] const json& field(const json& j, const char* key, json::value_t type,
                                 const std::string& where) {
-  if (!j.is_object() || !j.contains(key))
-    throw Malformed(fmt::format("{}: missing '{}'", where, key));
-  const json& v = j.at(key);
-  const bool ok =
-      v.type() == type || (type == json::value_t::number_integer && v.is_number_unsigned());
-  if (!ok) throw Malformed(fmt::format("{}: '{}' has the wrong type", where, key));
-  return v;
-}
-
-[[nodiscard]] std::uint16_t small(const json& j, const char* key, const std::string& where) {
-  const auto v = field(j, key, json::value_t::number_integer, where).get<long long>();
-  if (v < 0 || v > 0xFFFF) throw Malformed(fmt::format("{}: '{}' out of range", where, key));
-  return static_cast<std::uint16_t>(v);
-}
-
-[[nodiscard]] model::Action parse_action(const json& j, const std::string& where) {
-  model::Action a;
-  const auto kind = field(j, "kind", json::value_t::string, where).get<std::string>();
-  bool known = false;
-  for (const auto k : {model::ActionKind::Tick, model::ActionKind::Deliver, model::ActionKind::Step,
-                       model::ActionKind::Carry, model::ActionKind::Receive})
-    if (model::kind_name(k) == kind) {
-      a.kind = k;
-      known = true;
-    }
-  if (!known) throw Malformed(fmt::format("{}: unknown action kind '{}'", where, kind));
-  a.agent = small(j, "agent", where);
-  a.peer = small(j, "peer", where);
-  for (const json& c : field(j, "choices", json::value_t::array, where)) {
-    if (!c.is_number_unsigned() || c.get<unsigned long long>() > 0xFFFF)
-      throw Malformed(where + ": choices must be small non-negative integers");
-    a.choices.push_back(c.get<std::uint16_t>());
-  }
-  return a;
+  return trace_field(j, key, type, where);
 }
 
 [[nodiscard]] std::string hex_of(const Model& m, const model::WorldState& s) {
@@ -169,7 +134,7 @@ struct Illegal : std::runtime_error {
   const json& initial = field(root, "initial", json::value_t::object, "trace");
   std::vector<model::WorldState> starts;
   m.init_states(starts);
-  const auto index = small(initial, "index", "initial");
+  const auto index = trace_small(initial, "index", "initial");
   if (index >= starts.size())
     throw Illegal(fmt::format("initial: there is no initial state {}", index));
   Path path;
@@ -183,7 +148,7 @@ struct Illegal : std::runtime_error {
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const std::string where = fmt::format("step {}", i + 1);
     const model::Action a =
-        parse_action(field(steps[i], "action", json::value_t::object, where), where);
+        trace_action(field(steps[i], "action", json::value_t::object, where), where);
     auto next = m.legal_successor(path.states.back(), a);
     if (!next && !under.empty()) {
       diverges = i + 1;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <map>
 
 #include "model/format.hpp"
@@ -56,8 +57,11 @@ void full_state(std::string& out, const Model& m, const model::WorldState& s) {
   return fmt::format("{}", fmt::join(parts, "; "));
 }
 
-void step_block(std::string& out, const model::WorldState& before, const model::WorldState& after,
-                const model::StepLog& log) {
+}  // namespace
+
+std::string step_text(const model::WorldState& before, const model::WorldState& after,
+                      const model::StepLog& log) {
+  std::string out;
   for (std::size_t a = 0; a < after.agents.size(); ++a) {
     const auto& was = before.agents[a];
     const auto& now = after.agents[a];
@@ -86,9 +90,40 @@ void step_block(std::string& out, const model::WorldState& before, const model::
     if (!l.sent.empty()) out += fmt::format("      sent: {}\n", sent_text(l.sent));
   }
   for (const auto& e : log.events) out += fmt::format("  {}\n", e);
+  return out;
 }
 
-}  // namespace
+std::vector<std::string> decision_notes(const model::StepLog& log) {
+  std::vector<std::string> notes;
+  for (std::size_t g = 0; g < log.agents.size(); ++g)
+    for (const std::string& n : log.agents[g].notes)
+      notes.push_back(fmt::format("{} {}", model::agent_name(static_cast<AgentId>(g)), n));
+  return notes;
+}
+
+std::string action_path_text(std::span<const std::uint32_t> indices) {
+  return fmt::format("{}", fmt::join(indices, "/"));
+}
+
+std::vector<std::uint32_t> parse_action_path(std::string_view text) {
+  if (text.empty()) return {0};
+  std::vector<std::uint32_t> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find('/', start), text.size());
+    const std::string_view part = text.substr(start, end - start);
+    if (part.empty() || part.size() > 9 ||
+        !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw std::invalid_argument(fmt::format(
+          "action path '{}': step {} is '{}', not an index (write 0/0/1: the initial state's "
+          "index, then one action index per step)",
+          text.size() > 60 ? std::string(text.substr(0, 57)) + "..." : std::string(text),
+          out.size(), part.size() > 20 ? std::string(part.substr(0, 17)) + "..." : part));
+    out.push_back(static_cast<std::uint32_t>(std::stoul(std::string(part))));
+    if (end == text.size()) return out;
+    start = end + 1;
+  }
+}
 
 std::string deadlock_persistence(const Model& m, const model::WorldState& s) {
   // The paper's configuration (every agent waiting, nothing in flight) need not last: under
@@ -101,10 +136,7 @@ std::string deadlock_persistence(const Model& m, const model::WorldState& s) {
   model::StepLog log;
   for (const auto& [a, t] : next) {
     (void)m.next_state_logged(s, a, log);
-    std::vector<std::string> notes;
-    for (std::size_t g = 0; g < log.agents.size(); ++g)
-      for (const std::string& n : log.agents[g].notes)
-        notes.push_back(fmt::format("{} {}", model::agent_name(static_cast<AgentId>(g)), n));
+    const std::vector<std::string> notes = decision_notes(log);
     out += fmt::format("  {}{}\n", model::action_text(m, s, a),
                        notes.empty() ? "" : fmt::format(" ({})", fmt::join(notes, "; ")));
   }
@@ -210,7 +242,7 @@ std::string readable_trace(const Model& m, const RecordedRun& run, const TraceHe
                          i + 1, path.actions.size());
     out += fmt::format("\nstep {}{}{}: {}\n", i + 1, when.empty() ? "" : "  ", when,
                        model::action_text(m, before, a));
-    step_block(out, before, after, log);
+    out += step_text(before, after, log);
   }
   out +=
       fmt::format("\nfinal state{}: {}\n", sync ? fmt::format(" (t={})", path.actions.size()) : "",
@@ -287,6 +319,68 @@ void state_fields(const Model& m, const model::WorldState& s, bool full, nlohman
 }
 
 }  // namespace
+
+nlohmann::json state_json(const Model& m, const model::WorldState& s) {
+  nlohmann::json j = nlohmann::json::object();
+  state_fields(m, s, true, j);
+  return j;
+}
+
+nlohmann::json scenario_json(const Model& m) {
+  const auto& s = m.world().scenario();
+  nlohmann::json subareas = nlohmann::json::array(), objects = nlohmann::json::array();
+  for (const auto& r : s.subareas) subareas.push_back({r.x0, r.y0, r.x1, r.y1});
+  for (std::size_t o = 0; o < s.objects.size(); ++o)
+    objects.push_back({{"id", model::object_name(static_cast<ObjectId>(o))},
+                       {"at", cell_json(s.objects[o].at)},
+                       {"to", cell_json(s.objects[o].to)},
+                       {"needs", s.objects[o].agents}});
+  return {{"name", s.name},
+          {"width", s.width},
+          {"height", s.height},
+          {"subareas", subareas},
+          {"objects", objects}};
+}
+
+const nlohmann::json& trace_field(const nlohmann::json& j, const char* key,
+                                  nlohmann::json::value_t type, const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw MalformedTrace(fmt::format("{}: missing '{}'", where, key));
+  const nlohmann::json& v = j.at(key);
+  const bool ok = v.type() == type ||
+                  (type == nlohmann::json::value_t::number_integer && v.is_number_unsigned());
+  if (!ok) throw MalformedTrace(fmt::format("{}: '{}' has the wrong type", where, key));
+  return v;
+}
+
+std::uint16_t trace_small(const nlohmann::json& j, const char* key, const std::string& where) {
+  const auto v =
+      trace_field(j, key, nlohmann::json::value_t::number_integer, where).get<long long>();
+  if (v < 0 || v > 0xFFFF) throw MalformedTrace(fmt::format("{}: '{}' out of range", where, key));
+  return static_cast<std::uint16_t>(v);
+}
+
+model::Action trace_action(const nlohmann::json& j, const std::string& where) {
+  model::Action a;
+  const auto kind =
+      trace_field(j, "kind", nlohmann::json::value_t::string, where).get<std::string>();
+  bool known = false;
+  for (const auto k : {model::ActionKind::Tick, model::ActionKind::Deliver, model::ActionKind::Step,
+                       model::ActionKind::Carry, model::ActionKind::Receive})
+    if (model::kind_name(k) == kind) {
+      a.kind = k;
+      known = true;
+    }
+  if (!known) throw MalformedTrace(fmt::format("{}: unknown action kind '{}'", where, kind));
+  a.agent = trace_small(j, "agent", where);
+  a.peer = trace_small(j, "peer", where);
+  for (const nlohmann::json& c : trace_field(j, "choices", nlohmann::json::value_t::array, where)) {
+    if (!c.is_number_unsigned() || c.get<unsigned long long>() > 0xFFFF)
+      throw MalformedTrace(where + ": choices must be small non-negative integers");
+    a.choices.push_back(c.get<std::uint16_t>());
+  }
+  return a;
+}
 
 nlohmann::json json_trace(const Model& m, const RecordedRun& run, const TraceHeader& header,
                           std::uint32_t initial_index, bool full) {

@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "checker/path.hpp"
@@ -73,6 +76,46 @@ inline constexpr int trace_version = 2;
 /// For a state in the paper's deadlock configuration: whether it is permanent (stuck) or
 /// transient, and then each action that still moves it on, with the rule behind it.
 [[nodiscard]] std::string deadlock_persistence(const Model& m, const model::WorldState& s);
+
+/// One step of the readable trace, as its block prints it: per agent that acted, its module,
+/// its state change in the paper's spelling, where it is, the messages it received and sent
+/// and the notes of the rules that decided (`select-help: r1, nearest (d=2)`).
+[[nodiscard]] std::string step_text(const model::WorldState& before,
+                                    const model::WorldState& after, const model::StepLog& log);
+
+/// The decisions of one step, each with its agent: "r2 select-help: r1, highest priority".
+[[nodiscard]] std::vector<std::string> decision_notes(const model::StepLog& log);
+
+/// A state as data, as the JSON trace has it: every agent (`id`, `phase`, `cell`, `object`),
+/// every object (`id`, `status`, `cell`, `needs`), `in_flight` and `queued`.
+[[nodiscard]] nlohmann::json state_json(const Model& m, const model::WorldState& s);
+
+/// What does not change from state to state: the area, the subareas (`[x0, y0, x1, y1]`, in
+/// agent order) and each object's `id`, `at`, `to` (its destination) and `needs` (n_i).
+[[nodiscard]] nlohmann::json scenario_json(const Model& m);
+
+/// An action path as the readable trace prints it (`action path: 0/0/1`): the initial
+/// state's index, then the index of each action among the state's enabled ones.
+[[nodiscard]] std::string action_path_text(std::span<const std::uint32_t> indices);
+/// Parses "0/0/1" (an empty text is "0", the first initial state). Throws
+/// std::invalid_argument naming what is wrong; whether the indices exist is the model's to
+/// say (checker::replay_indices).
+[[nodiscard]] std::vector<std::uint32_t> parse_action_path(std::string_view text);
+
+/// A JSON trace that cannot be read as one (replay: exit 2).
+struct MalformedTrace : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+/// `j[key]`, which must be of `type` (an unsigned number passes as an integer); `where`
+/// names the place in messages. Throws MalformedTrace.
+[[nodiscard]] const nlohmann::json& trace_field(const nlohmann::json& j, const char* key,
+                                                nlohmann::json::value_t type,
+                                                const std::string& where);
+/// `j[key]` as an integer in 0..65535. Throws MalformedTrace.
+[[nodiscard]] std::uint16_t trace_small(const nlohmann::json& j, const char* key,
+                                        const std::string& where);
+/// A step's `action` of a JSON trace. Throws MalformedTrace.
+[[nodiscard]] model::Action trace_action(const nlohmann::json& j, const std::string& where);
 
 /// The wait-for summary of a state: each waiting agent, its object, the group it has and
 /// needs, and the queued messages it cannot act on.

@@ -11,6 +11,7 @@ packages=(
   libtomlplusplus-dev
   libcli11-dev
   nlohmann-json3-dev
+  libcpp-httplib-dev   # the HTTP server of `sortcheck explore` (cli/explore.cpp)
   libxxhash-dev        # XXH3, the checkpoints' checksum (checker/checkpoint.cpp)
   libbenchmark-dev
   gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
@@ -24,6 +25,10 @@ packages=(
   openmpi-bin          # mpirun, for sortcheck-mpi and its tests (docs/distributed.md)
   libopenmpi-dev       # MPI headers and libraries; sortcheck-mpi is built only when found
 )
+# Node.js and npm: tests/cli/explore_browser_test.sh drives `sortcheck explore` in Chromium
+# by puppeteer-core from npm. A Node.js already installed with its own npm (one that
+# conflicts with Debian's npm package) will do.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do

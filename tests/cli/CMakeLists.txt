@@ -11,9 +11,11 @@ add_executable(cli_tests
   approximate_command_test.cpp
   output_file_test.cpp
   reduction_choice_test.cpp
+  explore_test.cpp
 )
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cli_tests PRIVATE sortcheck_cli GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE sortcheck_cli sortcheck_explore cpp-httplib::cpp-httplib
+  GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   SORTCHECK_EXAMPLES_DIR="${SORTCHECK_EXAMPLES_DIR}"
   SORTCHECK_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -59,3 +61,14 @@ add_test(NAME Findings.DocumentedFiguresMatchTheirCommands
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Findings.DocumentedFiguresMatchTheirCommands PROPERTIES LABELS cli)
+
+# `sortcheck explore` in headless Chromium, driven by puppeteer-core from npm (installed on
+# first use into build/npm, or $SORTCHECK_NPM_DIR): clicks to the §4 deadlock, checks the
+# state shown against check's trace, and saves screenshots. Labelled `npm`: `ctest -LE npm`
+# skips it where the npm registry is out of reach; CI runs it.
+find_program(SORTCHECK_NODE node REQUIRED)  # nodejs and npm: scripts/install-deps.sh
+add_test(NAME ExploreBrowser.ClicksToTheSection4DeadlockInChromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/explore_browser_test.sh
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(ExploreBrowser.ClicksToTheSection4DeadlockInChromium PROPERTIES
+  LABELS "cli;npm" TIMEOUT 600 COST 10)

@@ -1,0 +1,271 @@
+// The explorer's page (cli/explore.hpp): HTML, CSS and script in one, fetched from the
+// explorer itself and from nowhere else. The script asks /api/state for the state at the
+// URL's path (`#path=0/0/1`, or `?path=`), draws it, lists the enabled actions; a click
+// extends the path (history.pushState, so back and forward walk the path).
+
+#include "cli/explore.hpp"
+
+namespace sortcheck::cli {
+
+namespace {
+
+constexpr const char* page = R"HTML(<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>sortcheck explore</title>
+<style>
+body { font-family: sans-serif; margin: 12px 16px; color: #222; }
+h1 { font-size: 18px; margin: 0 0 4px; } h2 { font-size: 15px; margin: 14px 0 4px; }
+#config { color: #555; font-size: 13px; }
+#main { display: flex; gap: 24px; align-items: flex-start; margin-top: 10px; }
+#left { flex: none; } #right { flex: 1; min-width: 360px; }
+#bar { margin: 6px 0; } #bar code { background: #eef; padding: 1px 4px; }
+#error { color: #b00; font-weight: bold; white-space: pre-wrap; }
+#check-status { white-space: pre-wrap; font-size: 13px; margin-top: 4px; }
+pre { margin: 2px 0 6px; font-size: 12px; white-space: pre-wrap; }
+table { border-collapse: collapse; font-size: 13px; }
+td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: left; }
+.fails { color: #b00; font-weight: bold; } .holds { color: #070; }
+#actions { padding-left: 0; list-style: none; }
+#actions li { margin: 4px 0; border-left: 3px solid #ccd; padding-left: 6px; }
+#actions button { font-family: monospace; font-size: 13px; cursor: pointer; }
+.unchanged { color: #888; font-size: 12px; }
+svg text { font-size: 12px; font-family: sans-serif; }
+.cell { fill: #fafafa; stroke: #ddd; } .subarea { fill: none; stroke: #777; stroke-width: 2.5; }
+.subarea-label { fill: #999; font-size: 10px; }
+.agent { fill: #4a7bd0; } .agent.waiting { fill: #d04a4a; }
+.object { fill: #e0b030; stroke: #a07000; } .object.delivered { fill: #bbb; stroke: #888; }
+.dest { fill: none; stroke: #a07000; stroke-dasharray: 3 2; }
+.route { stroke: #a07000; stroke-dasharray: 5 4; opacity: 0.45; stroke-width: 1.5; }
+#legend { font-size: 12px; margin-top: 6px; } #legend svg { vertical-align: middle; }
+</style></head><body>
+<h1 id="title">sortcheck explore</h1>
+<div id="config"></div>
+<div id="bar">state <code id="path"></code> (<span id="depth"></span> steps from the initial
+state; share the address to share the state)
+<button id="initial">initial state</button> <button id="up">back one step</button>
+<button id="check">check from here</button></div>
+<div id="check-status"></div>
+<div id="error"></div>
+<div id="main">
+<div id="left"><svg id="grid" xmlns="http://www.w3.org/2000/svg"></svg>
+<div id="legend">
+<svg width="14" height="14"><rect class="object" x="1" y="1" width="12" height="12"/></svg> object (n = agents it needs)
+&nbsp; <svg width="14" height="14"><rect class="dest" x="1" y="1" width="12" height="12"/></svg> its destination
+&nbsp; <svg width="14" height="14"><circle class="agent" cx="7" cy="7" r="6"/></svg> agent, its Fig. 1 state
+&nbsp; <svg width="14" height="14"><circle class="agent waiting" cx="7" cy="7" r="6"/></svg> waiting
+<br>thick lines: the agents' subareas; dashed: an object's way to its destination
+</div>
+<h2>Messages in flight</h2><pre id="in-flight"></pre>
+<h2>Queued helps</h2><pre id="queued"></pre>
+<h2>State</h2><pre id="state-text"></pre>
+</div>
+<div id="right">
+<h2>Properties here</h2><table id="verdicts"></table>
+<div id="last"></div>
+<h2>Enabled actions</h2><ol id="actions"></ol>
+</div></div>
+<script>
+"use strict";
+let scenario = null, current = null;
+const $ = (id) => document.getElementById(id);
+window.onerror = (msg) => { $("error").textContent = "script error: " + msg; };
+async function getJSON(url, options) {
+  const r = await fetch(url, options);
+  const j = await r.json();
+  if (!r.ok) throw new Error(j.error || r.statusText);
+  return j;
+}
+function urlPath() {
+  const h = new URLSearchParams(location.hash.slice(1));
+  if (h.has("path")) return h.get("path");
+  const q = new URLSearchParams(location.search);
+  if (q.has("path")) return q.get("path");
+  return null;
+}
+async function show(path, push) {
+  try {
+    const s = await getJSON("/api/state?path=" + encodeURIComponent(path));
+    current = s;
+    $("error").textContent = "";
+    render(s);
+    const url = location.pathname + "#path=" + s.path;
+    if (push) history.pushState({path: s.path}, "", url);
+    else history.replaceState({path: s.path}, "", url);
+    document.body.dataset.path = s.path;
+  } catch (e) {
+    $("error").textContent = e.message;
+    document.body.dataset.error = e.message;
+  }
+}
+const ns = "http://www.w3.org/2000/svg";
+function add(parent, tag, attrs, text) {
+  const e = document.createElementNS(ns, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text !== undefined) e.textContent = text;
+  parent.appendChild(e);
+  return e;
+}
+function key(c) { return c[0] + "," + c[1]; }
+function draw(world) {
+  const grid = $("grid");
+  grid.textContent = "";
+  // What each cell holds, one row each: objects, destinations, agents.
+  const rows = new Map();
+  const put = (c, row) => { if (!rows.has(key(c))) rows.set(key(c), []); rows.get(key(c)).push(row); };
+  world.objects.forEach((o) => put(o.cell, {kind: "object", o: o,
+    text: o.id + " n=" + o.needs + (o.status === "unfound" ? "" : " " + o.status)}));
+  world.objects.forEach((o, i) => {
+    if (o.status !== "delivered") put(scenario.objects[i].to, {kind: "dest", text: "dest. of " + o.id});
+  });
+  world.agents.forEach((a) => put(a.cell, {kind: "agent", a: a,
+    text: a.id + " " + a.phase + (a.object ? " " + a.object : "")}));
+  let most = 3;
+  rows.forEach((r) => { most = Math.max(most, r.length); });
+  const cw = 150, rh = 18, ch = most * rh + 14, pad = 1;
+  grid.setAttribute("width", scenario.width * cw + 2);
+  grid.setAttribute("height", scenario.height * ch + 2);
+  const corner = (c) => [c[0] * cw + pad, c[1] * ch + pad];
+  for (let y = 0; y < scenario.height; ++y)
+    for (let x = 0; x < scenario.width; ++x) {
+      add(grid, "rect", {class: "cell", x: x * cw + pad, y: y * ch + pad, width: cw, height: ch});
+      add(grid, "text", {class: "subarea-label", x: x * cw + cw - 4, y: y * ch + ch - 3,
+                         "text-anchor": "end"}, "(" + x + "," + y + ")");
+    }
+  scenario.subareas.forEach((r, i) => {
+    add(grid, "rect", {class: "subarea", x: r[0] * cw + pad, y: r[1] * ch + pad,
+                       width: (r[2] - r[0] + 1) * cw, height: (r[3] - r[1] + 1) * ch});
+    add(grid, "text", {class: "subarea-label", x: r[0] * cw + 4, y: (r[3] + 1) * ch - 3},
+        "r" + (i + 1) + "'s subarea");
+  });
+  world.objects.forEach((o, i) => {
+    if (o.status === "delivered") return;
+    const to = scenario.objects[i].to;
+    if (key(to) === key(o.cell)) return;
+    add(grid, "line", {class: "route", x1: o.cell[0] * cw + cw / 2, y1: o.cell[1] * ch + ch / 2,
+                       x2: to[0] * cw + cw / 2, y2: to[1] * ch + ch / 2});
+  });
+  rows.forEach((list, k) => {
+    const [x0, y0] = corner(k.split(",").map(Number));
+    list.forEach((row, i) => {
+      const y = y0 + 8 + i * rh;
+      if (row.kind === "object")
+        add(grid, "rect", {class: "object" + (row.o.status === "delivered" ? " delivered" : ""),
+                           x: x0 + 6, y: y, width: 12, height: 12});
+      else if (row.kind === "dest")
+        add(grid, "rect", {class: "dest", x: x0 + 6, y: y, width: 12, height: 12});
+      else
+        add(grid, "circle", {class: "agent" + (row.a.phase.includes("WAITING") ? " waiting" : ""),
+                             cx: x0 + 12, cy: y + 6, r: 6});
+      add(grid, "text", {class: row.kind + "-label", x: x0 + 22, y: y + 11}, row.text);
+    });
+  });
+}
+function message(m) { return m.text + " " + m.from + "->" + m.to; }
+function render(s) {
+  $("path").textContent = s.path;
+  $("depth").textContent = s.depth;
+  draw(s.world);
+  $("in-flight").textContent = s.world.in_flight.length ? s.world.in_flight.map(message).join("\n") : "none";
+  $("queued").textContent = s.world.queued.length ?
+      s.world.queued.map((q) => q.agent + " holds help(" + q.help + ")").join("\n") : "none";
+  $("state-text").textContent = s.text + (s.finished ? "task finished\n" : "") +
+      (s.deadlock ? "the paper's deadlock configuration: every agent waiting, nothing in flight\n" : "") +
+      (s.wait_for ? "wait-for:\n" + s.wait_for : "") + (s.persistence || "");
+  const table = $("verdicts");
+  table.textContent = "";
+  const head = table.insertRow();
+  ["property", "group", "here"].forEach((h) => { const th = document.createElement("th"); th.textContent = h; head.appendChild(th); });
+  s.properties.forEach((p) => {
+    const row = table.insertRow();
+    row.insertCell().textContent = p.name;
+    row.insertCell().textContent = p.group;
+    const v = row.insertCell();
+    v.textContent = p.verdict;
+    v.className = p.verdict === "fails" ? "fails" : p.verdict === "holds" ? "holds" : "";
+    row.dataset.property = p.name;
+    row.dataset.verdict = p.verdict;
+  });
+  $("last").innerHTML = "";
+  if (s.last) {
+    const h = document.createElement("h2");
+    h.textContent = "The step that led here: " + s.last.text;
+    const pre = document.createElement("pre");
+    pre.textContent = s.last.step;
+    $("last").append(h, pre);
+  }
+  const list = $("actions");
+  list.textContent = "";
+  if (!s.actions.length) list.textContent = "none: no action is enabled";
+  s.actions.forEach((a) => {
+    const li = document.createElement("li");
+    const b = document.createElement("button");
+    b.className = "action";
+    b.dataset.index = a.index;
+    b.textContent = a.index + ": " + a.text;
+    b.onclick = () => show(s.path + "/" + a.index, true);
+    li.appendChild(b);
+    if (a.unchanged) {
+      const u = document.createElement("span");
+      u.className = "unchanged";
+      u.textContent = "  (changes nothing: time passes)";
+      li.appendChild(u);
+    }
+    const pre = document.createElement("pre");
+    pre.textContent = a.step;
+    li.appendChild(pre);
+    list.appendChild(li);
+  });
+}
+async function check() {
+  const from = current.path;
+  $("check").disabled = true;
+  $("check-status").textContent = "checking " + scenario.properties.join(",") +
+      " by breadth-first search from the initial state (at most " + scenario.check_seconds + " s)...";
+  try {
+    const r = await getJSON("/api/check?path=" + encodeURIComponent(from), {method: "POST"});
+    let text = "check (" + r.checked.join(",") + ", from " + r.from + ", time limit " + r.time_limit +
+        " s): " + r.result + ", " + r.states + " states, " + r.seconds.toFixed(2) + " s";
+    if (r.bound) text += ", stopped by " + r.bound;
+    if (r.result === "violated") {
+      text += "\ncounterexample to " + r.property + ", " + r.steps + " steps" +
+          (r.through_here ? ", through this state" : ", not through this state") + ": shown";
+      await show(r.path, true);
+    }
+    $("check-status").textContent = text;
+    document.body.dataset.check = r.result;
+  } catch (e) {
+    $("check-status").textContent = "check failed: " + e.message;
+  }
+  $("check").disabled = false;
+}
+async function start() {
+  scenario = await getJSON("/api/scenario");
+  $("title").textContent = "sortcheck explore: " + scenario.name;
+  document.title = "sortcheck explore: " + scenario.name;
+  $("config").textContent = scenario.file + ": strategy " + scenario.strategy + ", semantics " +
+      scenario.semantics + (scenario.semantics === "sync" && scenario.latency > 1 ? ", latency " + scenario.latency : "") +
+      ", readings " + scenario.readings + ", properties " + scenario.properties.join(",") +
+      "; the check from here runs from the initial state (the checker starts there), for at most " +
+      scenario.check_seconds + " s";
+  $("initial").onclick = () => show("0", true);
+  $("up").onclick = () => {
+    const parts = current.path.split("/");
+    if (parts.length > 1) show(parts.slice(0, -1).join("/"), true);
+  };
+  $("check").onclick = check;
+  const onUrl = () => {
+    const p = urlPath() || scenario.start;
+    if (!current || p !== current.path) show(p, false);
+  };
+  window.addEventListener("popstate", onUrl);
+  window.addEventListener("hashchange", onUrl);
+  await show(urlPath() || scenario.start, false);
+}
+start().catch((e) => { $("error").textContent = e.message; });
+</script></body></html>
+)HTML";
+
+}  // namespace
+
+const char* explore_page() { return page; }
+
+}  // namespace sortcheck::cli

@@ -1,0 +1,197 @@
+// `sortcheck explore` in a real browser: headless Chromium driven by puppeteer-core.
+// Starts the explorer on the §4 example, clicks from the initial state to the deadlock along
+// the action path `check` prints (each click on the action listed with the trace's text for
+// that step), checks the state shown against check's JSON trace, walks back and forward
+// through the history, runs "check from here", opens the saved trace by its URL and by
+// --trace, and saves screenshots (explorer-*.png).
+//
+// Usage: node explore_browser_test.js SORTCHECK SOURCE_DIR NPM_DIR FIGURES_DIR
+// (explore_browser_test.sh installs puppeteer-core into NPM_DIR first).
+
+"use strict";
+const { spawn, spawnSync } = require("child_process");
+const fs = require("fs");
+const os = require("os");
+const path = require("path");
+
+const [sortcheck, source, npmDir, figures] = process.argv.slice(2);
+const puppeteer = require(path.join(npmDir, "node_modules", "puppeteer-core"));
+const chromium = process.env.SORTCHECK_CHROMIUM || "/usr/bin/chromium";
+const scenario = path.join(source, "examples", "paper-section4.toml");
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "sortcheck-explore-"));
+
+function assert(cond, what) {
+  if (!cond) throw new Error("failed: " + what);
+}
+
+// check's counterexample: the JSON trace and the action path of the readable one.
+function checked() {
+  const trace = path.join(tmp, "t.json");
+  const run = spawnSync(sortcheck, ["check", scenario, "--trace-json", trace, "--quiet"],
+                        { encoding: "utf8" });
+  assert(run.status === 1, "check exits 1 on the §4 example, got " + run.status + run.stderr);
+  const m = run.stdout.match(/action path: ([0-9/]+)/);
+  assert(m, "check prints the action path");
+  return { file: trace, trace: JSON.parse(fs.readFileSync(trace, "utf8")), path: m[1] };
+}
+
+// Starts the explorer; resolves with its process and address once it prints it.
+function serve(args) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(sortcheck, ["explore", scenario, "--port", "0", ...args],
+                        { stdio: ["ignore", "pipe", "inherit"] });
+    let out = "";
+    child.stdout.on("data", (d) => {
+      out += d;
+      const m = out.match(/explorer on (http:\/\/127\.0\.0\.1:[0-9]+\/)\n/);
+      if (m) resolve({ child, url: m[1] });
+    });
+    child.on("exit", (code) => reject(new Error("explore exited " + code + ": " + out)));
+  });
+}
+
+// Stops the explorer as Ctrl-C would; it must exit 0.
+function stop(server) {
+  return new Promise((resolve, reject) => {
+    server.child.removeAllListeners("exit");
+    server.child.on("exit", (code, signal) =>
+      code === 0 ? resolve() : reject(new Error("explore ended " + (code ?? signal) + " on SIGINT")));
+    server.child.kill("SIGINT");
+  });
+}
+
+async function shownPath(page, expected) {
+  await page.waitForFunction((p) => document.body.dataset.path === p, { timeout: 30000 }, expected);
+}
+
+// The world the page shows, read from the SVG's labels and the lists.
+async function shown(page) {
+  return page.evaluate(() => ({
+    agents: [...document.querySelectorAll("text.agent-label")].map((t) => t.textContent).sort(),
+    objects: [...document.querySelectorAll("text.object-label")].map((t) => t.textContent).sort(),
+    inFlight: document.getElementById("in-flight").textContent,
+    verdicts: Object.fromEntries([...document.querySelectorAll("#verdicts tr[data-property]")]
+      .map((r) => [r.dataset.property, r.dataset.verdict])),
+  }));
+}
+
+// What the page should show for a trace's state (initial or a step).
+function expected(state) {
+  return {
+    agents: state.agents.map((a) => a.id + " " + a.phase + (a.object ? " " + a.object : "")).sort(),
+    objects: state.objects.map((o) => o.id + " n=" + o.needs +
+      (o.status === "unfound" ? "" : " " + o.status)).sort(),
+    inFlight: state.in_flight.length
+      ? state.in_flight.map((m) => m.text + " " + m.from + "->" + m.to).join("\n") : "none",
+  };
+}
+
+function same(actual, wanted, where) {
+  for (const k of ["agents", "objects", "inFlight"])
+    assert(JSON.stringify(actual[k]) === JSON.stringify(wanted[k]),
+           where + ": " + k + " shown " + JSON.stringify(actual[k]) + ", trace " +
+           JSON.stringify(wanted[k]));
+}
+
+async function main() {
+  fs.mkdirSync(figures, { recursive: true });
+  const cex = checked();
+  const browser = await puppeteer.launch({
+    executablePath: chromium,
+    headless: true,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+  });
+  const errors = [];
+  const server = await serve([]);
+  try {
+    const page = await browser.newPage();
+    page.on("pageerror", (e) => errors.push(e.message));
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    page.on("request", (r) => {
+      if (!r.url().startsWith(server.url)) errors.push("a request outside the explorer: " + r.url());
+    });
+    await page.setViewport({ width: 1280, height: 900 });
+    await page.goto(server.url);
+    await shownPath(page, "0");
+    same(await shown(page), expected(cex.trace.initial), "initial state");
+    await page.screenshot({ path: path.join(figures, "explorer-initial.png"), fullPage: true });
+
+    // Click along the trace: for each step, the action whose label is the step's text.
+    let at = "0";
+    for (const [i, step] of cex.trace.steps.entries()) {
+      const index = await page.$$eval("button.action", (buttons, text) => {
+        const b = buttons.find((x) => x.textContent.replace(/^[0-9]+: /, "") === text);
+        return b ? b.dataset.index : null;
+      }, step.text);
+      assert(index !== null, "step " + (i + 1) + ": no action labelled '" + step.text + "'");
+      await page.click(`button.action[data-index="${index}"]`);
+      at += "/" + index;
+      await shownPath(page, at);
+      same(await shown(page), expected(step), "step " + (i + 1));
+    }
+    assert(at === cex.path, "the clicked path " + at + " is check's " + cex.path);
+    const last = await shown(page);
+    assert(last.agents.every((a) => /^r[0-9]+ I?-?WAITING( |$)/.test(a)), "every agent (I-)WAITING: " + last.agents);
+    assert(last.verdicts.stuck === "fails", "stuck fails at the deadlock: " + JSON.stringify(last.verdicts));
+    assert(page.url().endsWith("#path=" + cex.path), "the URL names the state: " + page.url());
+    await page.screenshot({ path: path.join(figures, "explorer-deadlock.png"), fullPage: true });
+
+    // Back and forward walk the history of clicks.
+    const previous = cex.path.split("/").slice(0, -1).join("/");
+    await page.goBack();
+    await shownPath(page, previous);
+    await page.goForward();
+    await shownPath(page, cex.path);
+
+    // "check from here" from the initial state: it jumps to check's counterexample.
+    await page.click("#initial");
+    await shownPath(page, "0");
+    await page.click("#check");
+    await page.waitForFunction(() => document.body.dataset.check !== undefined, { timeout: 60000 });
+    const verdict = await page.evaluate(() => document.body.dataset.check);
+    assert(verdict === "violated", "check from here: " + verdict);
+    await shownPath(page, cex.path);
+    const status = await page.$eval("#check-status", (e) => e.textContent);
+    assert(/time limit 30 s/.test(status) && /counterexample to stuck/.test(status), status);
+    await page.screenshot({ path: path.join(figures, "explorer-check.png"), fullPage: true });
+
+    // A shared link: the trace's path in the URL opens its state in a fresh page.
+    const linked = await browser.newPage();
+    linked.on("pageerror", (e) => errors.push(e.message));
+    await linked.goto(server.url + "#path=" + cex.path);
+    await shownPath(linked, cex.path);
+    same(await shown(linked), expected(cex.trace.steps.at(-1)), "linked deadlock");
+    // A bad path in the URL says what is wrong, in the page.
+    await linked.goto(server.url + "?path=0/99");
+    await linked.waitForFunction(() => document.body.dataset.error !== undefined, { timeout: 30000 });
+    const error = await linked.$eval("#error", (e) => e.textContent);
+    assert(/action path '0\/99'/.test(error), "a bad path is reported: " + error);
+  } finally {
+    await stop(server);
+  }
+
+  // --trace: the saved trace opens at its last state.
+  const traced = await serve(["--trace", cex.file]);
+  try {
+    const page = await browser.newPage();
+    page.on("pageerror", (e) => errors.push(e.message));
+    await page.setViewport({ width: 1280, height: 900 });
+    await page.goto(traced.url);
+    await shownPath(page, cex.path);
+    same(await shown(page), expected(cex.trace.steps.at(-1)), "--trace");
+    await page.screenshot({ path: path.join(figures, "explorer-trace.png"), fullPage: true });
+  } finally {
+    await stop(traced);
+  }
+  await browser.close();
+  assert(errors.length === 0, "page errors: " + errors.join("; "));
+  fs.rmSync(tmp, { recursive: true, force: true });
+  console.log("ok: clicked " + cex.trace.steps.length + " steps to the §4 deadlock (" + cex.path +
+              "), back/forward, check from here, the link and --trace; screenshots in " + figures);
+  console.log("1 passed, 0 failed");
+}
+
+main().catch((e) => {
+  console.error(e.stack || String(e));
+  process.exit(1);
+});
