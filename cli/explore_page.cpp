@@ -11,6 +11,7 @@ namespace {
 
 constexpr const char* page = R"HTML(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>sortcheck explore</title>
+<link rel="icon" href="data:,">
 <style>
 body { font-family: sans-serif; margin: 12px 16px; color: #222; }
 h1 { font-size: 18px; margin: 0 0 4px; } h2 { font-size: 15px; margin: 14px 0 4px; }
@@ -114,7 +115,7 @@ function draw(world) {
   world.objects.forEach((o) => put(o.cell, {kind: "object", o: o,
     text: o.id + " n=" + o.needs + (o.status === "unfound" ? "" : " " + o.status)}));
   world.objects.forEach((o, i) => {
-    if (o.status !== "delivered") put(scenario.objects[i].to, {kind: "dest", text: "dest. of " + o.id});
+    if (o.status !== "delivered") put(scenario.objects[i].to, {kind: "dest", id: o.id, text: "dest. of " + o.id});
   });
   world.agents.forEach((a) => put(a.cell, {kind: "agent", a: a,
     text: a.id + " " + a.phase + (a.object ? " " + a.object : "")}));
@@ -136,13 +137,20 @@ function draw(world) {
     add(grid, "text", {class: "subarea-label", x: r[0] * cw + 4, y: (r[3] + 1) * ch - 3},
         "r" + (i + 1) + "'s subarea");
   });
-  world.objects.forEach((o, i) => {
-    if (o.status === "delivered") return;
-    const to = scenario.objects[i].to;
-    if (key(to) === key(o.cell)) return;
-    add(grid, "line", {class: "route", x1: o.cell[0] * cw + cw / 2, y1: o.cell[1] * ch + ch / 2,
-                       x2: to[0] * cw + cw / 2, y2: to[1] * ch + ch / 2});
+  // Each row's icon centre; an object's way runs from its icon to its destination's.
+  const icon = new Map();
+  rows.forEach((list, k) => {
+    const [x0, y0] = corner(k.split(",").map(Number));
+    list.forEach((row, i) => { icon.set(row, [x0 + 12, y0 + 14 + i * rh]); });
   });
+  rows.forEach((list) => list.forEach((row) => {
+    if (row.kind !== "dest") return;
+    rows.forEach((others) => others.forEach((o) => {
+      if (o.kind !== "object" || o.o.id !== row.id) return;
+      const [x1, y1] = icon.get(o), [x2, y2] = icon.get(row);
+      add(grid, "line", {class: "route", x1: x1, y1: y1, x2: x2, y2: y2});
+    }));
+  }));
   rows.forEach((list, k) => {
     const [x0, y0] = corner(k.split(",").map(Number));
     list.forEach((row, i) => {
