@@ -308,10 +308,12 @@ extern "C" void stop_serving(int) {
   struct sigaction action {}, old_int {}, old_term {};
   action.sa_handler = stop_serving;
   sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;  // A second signal: the default action.
   serving = &server;
   sigaction(SIGINT, &action, &old_int);
   sigaction(SIGTERM, &action, &old_term);
-  const bool served = server.listen();
+  // A signal before the loop begins finds no loop to stop: it is seen here instead.
+  const bool served = checker::interrupted() || server.listen();
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   serving = nullptr;

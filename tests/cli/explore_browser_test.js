@@ -14,10 +14,12 @@ const fs = require("fs");
 const os = require("os");
 const path = require("path");
 
-const [sortcheck, source, npmDir, figures] = process.argv.slice(2);
+const [sortcheck, source, npmDir, figures] = process.argv.slice(2).map((a) => path.resolve(a));
 const puppeteer = require(path.join(npmDir, "node_modules", "puppeteer-core"));
 const chromium = process.env.SORTCHECK_CHROMIUM || "/usr/bin/chromium";
-const scenario = path.join(source, "examples", "paper-section4.toml");
+// Run in the source directory, so that the page (and the screenshots) name the example as
+// examples/paper-section4.toml.
+const scenario = path.join("examples", "paper-section4.toml");
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "sortcheck-explore-"));
 
 function assert(cond, what) {
@@ -28,7 +30,7 @@ function assert(cond, what) {
 function checked() {
   const trace = path.join(tmp, "t.json");
   const run = spawnSync(sortcheck, ["check", scenario, "--trace-json", trace, "--quiet"],
-                        { encoding: "utf8" });
+                        { encoding: "utf8", cwd: source });
   assert(run.status === 1, "check exits 1 on the §4 example, got " + run.status + run.stderr);
   const m = run.stdout.match(/action path: ([0-9/]+)/);
   assert(m, "check prints the action path");
@@ -39,7 +41,7 @@ function checked() {
 function serve(args) {
   return new Promise((resolve, reject) => {
     const child = spawn(sortcheck, ["explore", scenario, "--port", "0", ...args],
-                        { stdio: ["ignore", "pipe", "inherit"] });
+                        { stdio: ["ignore", "pipe", "inherit"], cwd: source });
     let out = "";
     child.stdout.on("data", (d) => {
       out += d;
