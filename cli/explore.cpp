@@ -88,7 +88,7 @@ json ExploreSession::state(std::string_view at) const {
   } catch (const std::invalid_argument& e) {
     throw BadPath(e.what());
   }
-  const Path path = replay(idx);
+  const Path path = replay(idx);  // Throws BadPath.
   const model::WorldState& s = path.states.back();
   json j = {{"path", action_path_text(idx)}, {"depth", path.actions.size()}};
   j["world"] = state_json(model_, s);
