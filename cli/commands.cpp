@@ -543,9 +543,14 @@ int run_variants(std::ostream& out) {
 }
 
 int run_check(const CheckRequest& request, std::ostream& out, std::ostream& err) {
+  return guarded_command(err, [&] {
+    return request.run.strategy == "all" ? compare(request, out, err) : check(request, out, err);
+  });
+}
+
+int guarded_command(std::ostream& err, const std::function<int()>& body) {
   try {
-    if (request.run.strategy == "all") return compare(request, out, err);
-    return check(request, out, err);
+    return body();
   } catch (const config::ScenarioError& e) {
     err << "sortcheck: " << e.what() << "\n";
   } catch (const UsageError& e) {

@@ -33,6 +33,12 @@ enum ExitCode : int {
 /// Bad usage or a setting that cannot be used: reported with exit 2.
 using UsageError = config::ConfigError;
 
+/// Runs a command's `body` as every command's entry does: bad input (a scenario that does not
+/// load, a setting that cannot be used, a checkpoint that does not fit) is exit 2 with its
+/// message; memory run out outside a search, exit 3; any other exception is sortcheck's own
+/// defect, an internal error, exit 4: never bad input and never a verdict.
+[[nodiscard]] int guarded_command(std::ostream& err, const std::function<int()>& body);
+
 struct CheckRequest {
   std::string scenario;
   /// Strategy ("all": one table comparing every set), semantics, readings, properties,

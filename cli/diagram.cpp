@@ -44,7 +44,7 @@ void collect(const config::RunConfig& c, std::uint64_t max_states, std::set<Edge
   checker::CheckOptions options{.max_states = max_states + 1, .graph = &graph};
   const auto result = checker::explore(m, std::span<const properties::Property>{}, options);
   if (result.verdict == checker::Verdict::Incomplete || graph.states.empty())
-    throw std::invalid_argument(
+    throw UsageError(
         fmt::format("{}: more than {} states under {} {}; figure1 explores small spaces whole",
                     m.world().scenario().name, max_states, c.strategy.name,
                     config::semantics_name(c.model.semantics)));
@@ -95,7 +95,7 @@ std::string figure1_dot(std::span<const config::RunConfig> configs, std::uint64_
 }
 
 int run_figure1(const Figure1Request& request, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded_command(err, [&] {
     std::vector<config::RunConfig> configs;
     const std::vector<std::string> semantics =
         request.semantics == "both" ? std::vector<std::string>{"sync", "async"}
@@ -109,17 +109,11 @@ int run_figure1(const Figure1Request& request, std::ostream& out, std::ostream& 
               scenario, {.strategy = std::string(t.name), .semantics = sem, .properties = "safety"}));
       }
     }
-    if (configs.empty()) throw config::ConfigError("--strategy: unknown strategy '" + request.strategy + "'");
+    if (configs.empty())
+      throw UsageError("--strategy: unknown strategy '" + request.strategy + "'");
     out << figure1_dot(configs, request.max_states);
-    return exit_holds;
-  } catch (const config::ScenarioError& e) {
-    err << "sortcheck: " << e.what() << "\n";
-  } catch (const config::ConfigError& e) {
-    err << "sortcheck: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    err << "sortcheck: " << e.what() << "\n";
-  }
-  return exit_usage;
+    return int{exit_holds};
+  });
 }
 
 }  // namespace sortcheck::cli

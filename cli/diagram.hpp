@@ -15,7 +15,7 @@
 namespace sortcheck::cli {
 
 /// The diagram of every configuration's state space, explored whole (each at most
-/// `max_states` states; more is refused with std::invalid_argument), as Graphviz DOT.
+/// `max_states` states; more is refused with UsageError), as Graphviz DOT.
 [[nodiscard]] std::string figure1_dot(std::span<const config::RunConfig> configs,
                                       std::uint64_t max_states);
 

@@ -326,18 +326,7 @@ extern "C" void stop_serving(int) {
 }  // namespace
 
 int run_explore(const ExploreRequest& request, std::ostream& out, std::ostream& err) {
-  try {
-    return explore(request, out, err);
-  } catch (const config::ScenarioError& e) {
-    err << "sortcheck: " << e.what() << "\n";
-  } catch (const UsageError& e) {
-    err << "sortcheck: " << e.what() << "\n";
-  } catch (const std::exception& e) {  // Not the user's input: that is refused above.
-    err << "sortcheck: internal error: " << e.what()
-        << " (a defect of sortcheck, not of the input)\n";
-    return exit_internal;
-  }
-  return exit_usage;
+  return guarded_command(err, [&] { return explore(request, out, err); });
 }
 
 }  // namespace sortcheck::cli
