@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Runs every documented command marked `# expect (bench):` in README.md and docs/*.md (those
-# too long for the test suite, tests/cli/findings_test.py), the cheap ones with them, and
+# too long for the test suite), with the rest of tests/cli/findings_test.py (the cheap
+# `# expect:` lines, `scripts/findings.sh --check`, the sections without a command), and
 # writes what they gave, with the date, commit and machine, to bench/results/findings-expensive.md.
-#   bench/findings-expensive.sh [BIN]    (default build/sortcheck; minutes: the §4 priority run alone takes about 4)
+#   bench/findings-expensive.sh [BIN]    (default build/sortcheck; some 20 minutes on 2 cores: the
+#                                         unreduced §4 priority search alone takes 6 on two threads)
+# The expensive tables of docs/findings.md are rerun by `scripts/findings.sh --check --all`.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin=${1:-$root/build/sortcheck}

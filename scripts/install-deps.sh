@@ -16,7 +16,7 @@ packages=(
   libbenchmark-dev
   gnuplot-nox          # scripts/figure2.sh draws the §5 reproduction
   python3-jsonschema   # tests/cli/trace_schema_test.py validates the JSON traces
-  jq                   # scripts/update-pins.sh and findings-table.sh read the JSON summaries
+  jq                   # scripts/update-pins.sh and findings.sh read the JSON summaries
   chromium             # tests/cli/html_view_test.py renders the HTML viewer headless
   graphviz             # renders --graph output (dot -Tsvg), tested
   clang-14             # the second compiler CI builds with, and the fuzzers' (scripts/fuzz.sh)

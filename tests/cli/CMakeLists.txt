@@ -76,7 +76,14 @@ set_tests_properties(Figure1.TheCommittedDiagramIsTheModels PROPERTIES LABELS cl
 add_test(NAME Findings.DocumentedFiguresMatchTheirCommands
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
-set_tests_properties(Findings.DocumentedFiguresMatchTheirCommands PROPERTIES LABELS cli)
+set_tests_properties(Findings.DocumentedFiguresMatchTheirCommands PROPERTIES LABELS cli
+  TIMEOUT 900 COST 30)
+# The regenerated tables are about the documents, not memory safety: under the sanitizers,
+# many times slower, only the `# expect:` lines are checked.
+if(SORTCHECK_SANITIZE)
+  set_tests_properties(Findings.DocumentedFiguresMatchTheirCommands PROPERTIES
+    ENVIRONMENT FINDINGS_TABLES=0)
+endif()
 
 # `sortcheck explore` in headless Chromium, driven by puppeteer-core from npm (installed on
 # first use into build/npm, or $SORTCHECK_NPM_DIR): clicks to the §4 deadlock, checks the
