@@ -11,6 +11,7 @@ sortcheck_library(cli
   graph_file.cpp
   msc.cpp
   html_view.cpp
+  world_view.cpp
   api.cpp
   check_command.cpp
   suggest.cpp
@@ -23,6 +24,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(graph_file.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-stringop-overread")
 endif()
+# Fig. 1 (docs/figures/figure1.svg, which Figure1.TheCommittedDiagramIsTheModels keeps equal
+# to the model's transitions) inside the viewers (cli/world_view.hpp).
+set(figure1 ${PROJECT_SOURCE_DIR}/docs/figures/figure1.svg)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${figure1})
+file(READ ${figure1} SORTCHECK_FIGURE1_SVG)
+configure_file(figure1_svg.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cli/figure1_svg.hpp @ONLY)
+target_include_directories(sortcheck_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sortcheck_cli PUBLIC
   sortcheck_config sortcheck_properties sortcheck_model sortcheck_checker
   fmt::fmt nlohmann_json::nlohmann_json Boost::headers CLI11::CLI11)

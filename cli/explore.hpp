@@ -98,7 +98,7 @@ class ExploreServer {
 };
 
 /// The page: HTML, CSS and script, no network (cli/explore_page.cpp).
-[[nodiscard]] const char* explore_page();
+[[nodiscard]] const std::string& explore_page();
 
 /// `sortcheck explore`: serves until SIGINT or SIGTERM; exit 0, or 2 for bad input.
 [[nodiscard]] int run_explore(const ExploreRequest& request, std::ostream& out,

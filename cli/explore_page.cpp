@@ -4,12 +4,13 @@
 // extends the path (history.pushState, so back and forward walk the path).
 
 #include "cli/explore.hpp"
+#include "cli/world_view.hpp"
 
 namespace sortcheck::cli {
 
 namespace {
 
-constexpr const char* page = R"HTML(<!DOCTYPE html>
+constexpr const char* head = R"HTML(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>sortcheck explore</title>
 <link rel="icon" href="data:,">
 <style>
@@ -29,15 +30,12 @@ td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: left; }
 #actions li { margin: 4px 0; border-left: 3px solid #ccd; padding-left: 6px; }
 #actions button { font-family: monospace; font-size: 13px; cursor: pointer; }
 .unchanged { color: #888; font-size: 12px; }
-svg text { font-size: 12px; font-family: sans-serif; }
-.cell { fill: #fafafa; stroke: #ddd; } .subarea { fill: none; stroke: #777; stroke-width: 2.5; }
-.subarea-label { fill: #999; font-size: 10px; }
-.agent { fill: #4a7bd0; } .agent.waiting { fill: #d04a4a; }
-.object { fill: #e0b030; stroke: #a07000; } .object.delivered { fill: #bbb; stroke: #888; }
-.dest { fill: none; stroke: #a07000; stroke-dasharray: 3 2; }
-.route { stroke: #a07000; stroke-dasharray: 5 4; opacity: 0.45; stroke-width: 1.5; }
-#legend { font-size: 12px; margin-top: 6px; } #legend svg { vertical-align: middle; }
-</style></head><body>
+#legend { margin-top: 6px; }
+details svg { max-width: 100%; height: auto; }
+)HTML";
+
+// Between the two: the world picture's style sheet (cli/world_view.hpp).
+constexpr const char* body = R"HTML(</style></head><body>
 <h1 id="title">sortcheck explore</h1>
 <div id="config"></div>
 <div id="bar">state <code id="path"></code> (<span id="depth"></span> steps from the initial
@@ -48,13 +46,7 @@ state; share the address to share the state)
 <div id="error"></div>
 <div id="main">
 <div id="left"><svg id="grid" xmlns="http://www.w3.org/2000/svg"></svg>
-<div id="legend">
-<svg width="14" height="14"><rect class="object" x="1" y="1" width="12" height="12"/></svg> object (n = agents it needs)
-&nbsp; <svg width="14" height="14"><rect class="dest" x="1" y="1" width="12" height="12"/></svg> its destination
-&nbsp; <svg width="14" height="14"><circle class="agent" cx="7" cy="7" r="6"/></svg> agent, its Fig. 1 state
-&nbsp; <svg width="14" height="14"><circle class="agent waiting" cx="7" cy="7" r="6"/></svg> waiting
-<br>thick lines: the agents' subareas; dashed: an object's way to its destination
-</div>
+<div id="legend"></div>
 <h2>Messages in flight</h2><pre id="in-flight"></pre>
 <h2>Queued helps</h2><pre id="queued"></pre>
 <h2>State</h2><pre id="state-text"></pre>
@@ -64,7 +56,10 @@ state; share the address to share the state)
 <div id="last"></div>
 <h2>Enabled actions</h2><ol id="actions"></ol>
 </div></div>
-<script>
+)HTML";
+
+// Then Fig. 1 and the world picture's script (cli/world_view.hpp), and then the page's own.
+constexpr const char* script = R"HTML(
 "use strict";
 let scenario = null, current = null;
 const $ = (id) => document.getElementById(id);
@@ -97,81 +92,11 @@ async function show(path, push) {
     document.body.dataset.error = e.message;
   }
 }
-const ns = "http://www.w3.org/2000/svg";
-function add(parent, tag, attrs, text) {
-  const e = document.createElementNS(ns, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== undefined) e.textContent = text;
-  parent.appendChild(e);
-  return e;
-}
-function key(c) { return c[0] + "," + c[1]; }
-function draw(world) {
-  const grid = $("grid");
-  grid.textContent = "";
-  // What each cell holds, one row each: objects, destinations, agents.
-  const rows = new Map();
-  const put = (c, row) => { if (!rows.has(key(c))) rows.set(key(c), []); rows.get(key(c)).push(row); };
-  world.objects.forEach((o) => put(o.cell, {kind: "object", o: o,
-    text: o.id + " n=" + o.needs + (o.status === "unfound" ? "" : " " + o.status)}));
-  world.objects.forEach((o, i) => {
-    if (o.status !== "delivered") put(scenario.objects[i].to, {kind: "dest", id: o.id, text: "dest. of " + o.id});
-  });
-  world.agents.forEach((a) => put(a.cell, {kind: "agent", a: a,
-    text: a.id + " " + a.phase + (a.object ? " " + a.object : "")}));
-  let most = 3;
-  rows.forEach((r) => { most = Math.max(most, r.length); });
-  const cw = 150, rh = 18, ch = most * rh + 14, pad = 1;
-  grid.setAttribute("width", scenario.width * cw + 2);
-  grid.setAttribute("height", scenario.height * ch + 2);
-  const corner = (c) => [c[0] * cw + pad, c[1] * ch + pad];
-  for (let y = 0; y < scenario.height; ++y)
-    for (let x = 0; x < scenario.width; ++x) {
-      add(grid, "rect", {class: "cell", x: x * cw + pad, y: y * ch + pad, width: cw, height: ch});
-      add(grid, "text", {class: "subarea-label", x: x * cw + cw - 4, y: y * ch + ch - 3,
-                         "text-anchor": "end"}, "(" + x + "," + y + ")");
-    }
-  scenario.subareas.forEach((r, i) => {
-    add(grid, "rect", {class: "subarea", x: r[0] * cw + pad, y: r[1] * ch + pad,
-                       width: (r[2] - r[0] + 1) * cw, height: (r[3] - r[1] + 1) * ch});
-    add(grid, "text", {class: "subarea-label", x: r[0] * cw + 4, y: (r[3] + 1) * ch - 3},
-        "r" + (i + 1) + "'s subarea");
-  });
-  // Each row's icon centre; an object's way runs from its icon to its destination's.
-  const icon = new Map();
-  rows.forEach((list, k) => {
-    const [x0, y0] = corner(k.split(",").map(Number));
-    list.forEach((row, i) => { icon.set(row, [x0 + 12, y0 + 14 + i * rh]); });
-  });
-  rows.forEach((list) => list.forEach((row) => {
-    if (row.kind !== "dest") return;
-    rows.forEach((others) => others.forEach((o) => {
-      if (o.kind !== "object" || o.o.id !== row.id) return;
-      const [x1, y1] = icon.get(o), [x2, y2] = icon.get(row);
-      add(grid, "line", {class: "route", x1: x1, y1: y1, x2: x2, y2: y2});
-    }));
-  }));
-  rows.forEach((list, k) => {
-    const [x0, y0] = corner(k.split(",").map(Number));
-    list.forEach((row, i) => {
-      const y = y0 + 8 + i * rh;
-      if (row.kind === "object")
-        add(grid, "rect", {class: "object" + (row.o.status === "delivered" ? " delivered" : ""),
-                           x: x0 + 6, y: y, width: 12, height: 12});
-      else if (row.kind === "dest")
-        add(grid, "rect", {class: "dest", x: x0 + 6, y: y, width: 12, height: 12});
-      else
-        add(grid, "circle", {class: "agent" + (row.a.phase.includes("WAITING") ? " waiting" : ""),
-                             cx: x0 + 12, cy: y + 6, r: 6});
-      add(grid, "text", {class: row.kind + "-label", x: x0 + 22, y: y + 11}, row.text);
-    });
-  });
-}
 function message(m) { return m.text + " " + m.from + "->" + m.to; }
 function render(s) {
   $("path").textContent = s.path;
   $("depth").textContent = s.depth;
-  draw(s.world);
+  worldView.draw($("grid"), scenario, s.world);
   $("in-flight").textContent = s.world.in_flight.length ? s.world.in_flight.map(message).join("\n") : "none";
   $("queued").textContent = s.world.queued.length ?
       s.world.queued.map((q) => q.agent + " holds help(" + q.help + ")").join("\n") : "none";
@@ -268,12 +193,17 @@ async function start() {
   window.addEventListener("hashchange", onUrl);
   await show(urlPath() || scenario.start, false);
 }
+worldView.legend($("legend"));
 start().catch((e) => { $("error").textContent = e.message; });
-</script></body></html>
 )HTML";
 
 }  // namespace
 
-const char* explore_page() { return page; }
+const std::string& explore_page() {
+  static const std::string page =
+      std::string(head) + std::string(world_view_css()) + body + figure1_details() + "<script>" +
+      std::string(world_view_script()) + "</script><script>" + script + "</script></body></html>\n";
+  return page;
+}
 
 }  // namespace sortcheck::cli

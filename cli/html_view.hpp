@@ -1,7 +1,8 @@
 #pragma once
-/// A trace viewer in one self-contained HTML file: the message-sequence chart of the run,
-/// and a step slider that draws the area, the subareas, the agents, the objects and the
-/// messages in flight at each step, with what happened in it. No network, no library.
+/// A trace viewer in one self-contained HTML file: a step slider (keys, and an address per
+/// step, `#step=k`) over the world picture of cli/world_view.hpp and what happened in each
+/// step; Fig. 1; and the message-sequence chart, whose rows are linked to the slider. No
+/// network, no library.
 
 #include <string>
 

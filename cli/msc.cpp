@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -84,6 +86,13 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text x=\"10\" y=\"18\" font-size=\"13\" font-weight=\"bold\">{2}</text>\n",
       width, height, xml_escaped(title));
+  // A band per step, under everything, invisible here: the viewer (cli/html_view.hpp)
+  // highlights the current step's and goes to the step of a band clicked.
+  for (std::size_t i = 1; i <= steps; ++i)
+    svg += fmt::format(
+        "<rect class=\"step\" data-step=\"{}\" x=\"0\" y=\"{}\" width=\"{}\" height=\"{}\" "
+        "fill=\"white\" fill-opacity=\"0\"/>\n",
+        i, y_of(i) - 2 * row / 3, width, row);
   // Step numbers, and a faint rule per step.
   for (std::size_t i = 1; i <= steps; ++i)
     svg += fmt::format(
@@ -100,25 +109,69 @@ std::string msc_svg(const Model& m, const RecordedRun& run, const std::string& t
         x_of(a), top - 30, model::agent_name(static_cast<model::AgentId>(a)), top - 16,
         xml_escaped(std::string(model::paper_name(start.phase))), top - 8, bottom);
   }
-  std::vector<std::string> labelled;  // A broadcast is labelled once, at its sender.
-  for (const Arrow& arrow : arrows) {
-    const int x1 = x_of(arrow.e.from), x2 = x_of(arrow.e.to);
-    const int y1 = y_of(arrow.sent) - row / 3;
-    const int y2 = arrow.delivered != 0 ? y_of(arrow.delivered) - row / 3 : bottom;
-    const std::string label = model::message_text(arrow.e);
+  // A broadcast (one sender, one message, several receivers, delivered together: help,
+  // sub-fin and blocked under sync) is one fan, labelled once: a bus from the sender just
+  // above the step's row, and from it an arrow to each receiver. Fans sent in the same step
+  // take lanes a little apart.
+  std::map<std::tuple<model::AgentId, std::size_t, std::size_t, std::string>,
+           std::vector<const Arrow*>>
+      fans;
+  for (const Arrow& arrow : arrows)
+    fans[{arrow.e.from, arrow.sent, arrow.delivered, model::message_text(arrow.e)}].push_back(
+        &arrow);
+  std::map<std::size_t, int> lanes;  // Fans so far, per step.
+  // A broadcast delivered at several steps (async) is labelled once, at its sender.
+  std::set<std::tuple<model::AgentId, std::size_t, std::string>> labelled;
+  const auto label_at = [&](int x, int y, bool rightwards, const std::string& text) {
     svg += fmt::format(
-        "<g><title>{} -&gt; {}: {}{}</title><line class=\"message\" x1=\"{}\" y1=\"{}\" "
-        "x2=\"{}\" y2=\"{}\" stroke=\"#333\" marker-end=\"url(#head)\"{}/></g>\n",
-        model::agent_name(arrow.e.from), model::agent_name(arrow.e.to), xml_escaped(label),
-        arrow.delivered != 0 ? "" : " (still in flight)", x1, y1, x2, y2,
-        arrow.delivered != 0 ? "" : " stroke-dasharray=\"4 3\"");
-    const std::string key = fmt::format("{}/{}/{}", arrow.e.from, arrow.sent, label);
-    if (std::find(labelled.begin(), labelled.end(), key) != labelled.end()) continue;
-    labelled.push_back(key);
-    // Near the sender, on the side the message goes.
-    svg +=
-        fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"{}\" fill=\"#036\">{}</text>\n",
-                    x1 + (x2 > x1 ? 8 : -8), y1 - 3, x2 > x1 ? "start" : "end", xml_escaped(label));
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"{}\" fill=\"#036\" stroke=\"white\" "
+        "stroke-width=\"3\" paint-order=\"stroke\">{}</text>\n",
+        x + (rightwards ? 8 : -8), y - 3, rightwards ? "start" : "end", xml_escaped(text));
+  };
+  for (const auto& [key, group] : fans) {
+    const auto& [from, sent, delivered, label] = key;
+    const int x1 = x_of(from);
+    const int y1 = y_of(sent) - row / 3;
+    const int y2 = delivered != 0 ? y_of(delivered) - row / 3 : bottom;
+    const std::string dash = delivered != 0 ? "" : " stroke-dasharray=\"4 3\"";
+    const std::string in_flight = delivered != 0 ? "" : " (still in flight)";
+    if (group.size() == 1) {
+      const int x2 = x_of(group.front()->e.to);
+      svg += fmt::format(
+          "<g><title>{} -&gt; {}: {}{}</title><line class=\"message\" x1=\"{}\" y1=\"{}\" "
+          "x2=\"{}\" y2=\"{}\" stroke=\"#333\" marker-end=\"url(#head)\"{}/></g>\n",
+          model::agent_name(from), model::agent_name(group.front()->e.to), xml_escaped(label),
+          in_flight, x1, y1, x2, y2, dash);
+      // Near the sender, on the side the message goes.
+      if (labelled.insert({from, sent, label}).second) label_at(x1, y1, x2 > x1, label);
+      continue;
+    }
+    const int yb = y_of(sent) - 13 - 5 * (lanes[sent]++ % 3);
+    std::vector<std::string> to;
+    int lo = x1, hi = x1;
+    for (const Arrow* a : group) {
+      const int x = x_of(a->e.to);
+      to.push_back(model::agent_name(a->e.to));
+      lo = std::min(lo, x + (x < x1 ? 14 : -14));
+      hi = std::max(hi, x + (x < x1 ? 14 : -14));
+    }
+    const std::string receivers = static_cast<int>(group.size()) == agents - 1
+                                      ? "all"
+                                      : fmt::format("{}", fmt::join(to, ", "));
+    svg += fmt::format(
+        "<g class=\"fan\"><title>{} -&gt; {}: {}{}</title><circle cx=\"{}\" cy=\"{}\" r=\"2.5\" "
+        "fill=\"#333\"/><line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#333\"{}/>\n",
+        model::agent_name(from), receivers, xml_escaped(label), in_flight, x1, yb, lo, yb, hi, yb,
+        dash);
+    for (const Arrow* a : group) {
+      const int x = x_of(a->e.to);
+      svg += fmt::format(
+          "<line class=\"message\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#333\" "
+          "marker-end=\"url(#head)\"{}/>\n",
+          x + (x < x1 ? 14 : -14), yb, x, y2, dash);
+    }
+    svg += "</g>\n";
+    label_at(x1, yb, hi > x1, label + " to " + receivers);
   }
   for (std::size_t i = 1; i <= steps; ++i)
     for (const auto& [a, phase] : entered[i])

@@ -166,6 +166,27 @@ std::string wait_for_summary(const Model& m, const model::WorldState& s) {
   return out;
 }
 
+std::vector<WaitEdge> wait_for_edges(const Model& m, const model::WorldState& s) {
+  std::vector<WaitEdge> edges;
+  const auto waits_at = [&](AgentId a, ObjectId o) {
+    return is_waiting(s.agents[a].phase) && s.agents[a].object == o;
+  };
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const auto a = static_cast<AgentId>(i);
+    if (!is_waiting(s.agents[a].phase)) continue;
+    const ObjectId o = s.agents[a].object;
+    const AgentId finder = m.world().finder(o);
+    if (finder != a) {
+      if (waits_at(finder, o)) edges.push_back({a, finder, o, false});
+      continue;
+    }
+    for (const auto& h : s.held)
+      if (h.object == o && h.agent != a && is_waiting(s.agents[h.agent].phase))
+        edges.push_back({a, h.agent, o, true});
+  }
+  return edges;
+}
+
 RecordedRun record(const Model& m, Path path) {
   return *record(m, std::move(path), [] { return false; });
 }
@@ -318,6 +339,18 @@ void state_fields(const Model& m, const model::WorldState& s, bool full, nlohman
   }
   j["in_flight"] = envelopes_json(s.in_flight);
   j["queued"] = held;
+  if (!full) return;
+  nlohmann::json waits = nlohmann::json::array();
+  for (const WaitEdge& e : wait_for_edges(m, s)) {
+    const std::string on = model::agent_name(e.on), object = model::object_name(e.object);
+    waits.push_back(
+        {{"agent", model::agent_name(e.waiter)},
+         {"on", on},
+         {"object", object},
+         {"why", e.holds_help ? fmt::format("{} holds help({}) unanswered", on, object)
+                              : fmt::format("in {}'s group, which {} leads", object, on)}});
+  }
+  j["wait_for"] = waits;
 }
 
 }  // namespace

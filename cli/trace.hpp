@@ -91,7 +91,8 @@ inline constexpr int trace_version = 2;
 [[nodiscard]] std::vector<std::string> decision_notes(const model::StepLog& log);
 
 /// A state as data, as the JSON trace has it: every agent (`id`, `phase`, `cell`, `object`),
-/// every object (`id`, `status`, `cell`, `needs`), `in_flight` and `queued`.
+/// every object (`id`, `status`, `cell`, `needs`), `in_flight`, `queued` and `wait_for`
+/// (wait_for_edges: `agent`, `on`, `object`, `why`).
 [[nodiscard]] nlohmann::json state_json(const Model& m, const model::WorldState& s);
 
 /// What does not change from state to state: the area, the subareas (`[x0, y0, x1, y1]`, in
@@ -124,5 +125,15 @@ struct MalformedTrace : std::runtime_error {
 /// The wait-for summary of a state: each waiting agent, its object, the group it has and
 /// needs, and the queued messages it cannot act on.
 [[nodiscard]] std::string wait_for_summary(const Model& m, const model::WorldState& s);
+
+/// One edge of who waits for whom; the §4 deadlock (Lin & Hsu §4) is a cycle of them. A
+/// finder waiting at its object waits for every waiting agent that holds its help unanswered;
+/// a helper waiting in a group waits for the group's finder.
+struct WaitEdge {
+  model::AgentId waiter = 0, on = 0;
+  model::ObjectId object = 0;
+  bool holds_help = false;  ///< `on` holds help(object); otherwise `waiter` is in `on`'s group.
+};
+[[nodiscard]] std::vector<WaitEdge> wait_for_edges(const Model& m, const model::WorldState& s);
 
 }  // namespace sortcheck::cli

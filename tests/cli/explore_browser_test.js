@@ -3,7 +3,8 @@
 // the action path `check` prints (each click on the action listed with the trace's text for
 // that step), checks the state shown against check's JSON trace, walks back and forward
 // through the history, runs "check from here", opens the saved trace by its URL and by
-// --trace, and saves screenshots (explorer-*.png).
+// --trace, and saves screenshots (explorer-*.png); then steers check's --html viewer of the
+// same run by keys, by its address and by a click on its chart.
 //
 // Usage: node explore_browser_test.js SORTCHECK SOURCE_DIR NPM_DIR FIGURES_DIR
 // (explore_browser_test.sh installs puppeteer-core into NPM_DIR first).
@@ -35,6 +36,38 @@ function checked() {
   const m = run.stdout.match(/action path: ([0-9/]+)/);
   assert(m, "check prints the action path");
   return { file: trace, trace: JSON.parse(fs.readFileSync(trace, "utf8")), path: m[1] };
+}
+
+// check's --html viewer of the same counterexample: the keys, a click on the chart and the
+// address (#step=k) move through the steps together.
+async function viewer(browser, errors) {
+  const file = path.join(tmp, "run.html");
+  const run = spawnSync(sortcheck, ["check", scenario, "--html", file, "--quiet"],
+                        { encoding: "utf8", cwd: source });
+  assert(run.status === 1, "check --html exits 1 on the §4 example, got " + run.status);
+  const page = await browser.newPage();
+  page.on("pageerror", (e) => errors.push(e.message));
+  await page.setViewport({ width: 1280, height: 900 });
+  await page.goto("file://" + file + "#step=2");
+  const steps = await page.evaluate(() => states.length - 1);
+  const at = async (k, how) => {
+    const label = await page.$eval("#label", (e) => e.textContent);
+    assert(label === "step " + k + " of " + steps, how + ": shows '" + label + "'");
+    assert(page.url().endsWith("#step=" + k), how + ": the address is " + page.url());
+    const marked = await page.$$eval("#msc rect.step.current", (r) => r.map((b) => b.dataset.step));
+    assert(JSON.stringify(marked) === JSON.stringify(k > 0 ? [String(k)] : []),
+           how + ": the chart marks " + marked);
+  };
+  await at(2, "#step=2");
+  await page.keyboard.press("ArrowRight");
+  await at(3, "the right arrow key");
+  await page.keyboard.press("End");
+  await at(steps, "End");
+  await page.keyboard.press("Home");
+  await at(0, "Home");
+  await (await page.$('#msc rect.step[data-step="4"]')).click();
+  await at(4, "a click on the chart's row of step 4");
+  await page.close();
 }
 
 // Starts the explorer; resolves with its process and address once it prints it.
@@ -185,11 +218,12 @@ async function main() {
   } finally {
     await stop(traced);
   }
+  await viewer(browser, errors);
   await browser.close();
   assert(errors.length === 0, "page errors: " + errors.join("; "));
   fs.rmSync(tmp, { recursive: true, force: true });
   console.log("ok: clicked " + cex.trace.steps.length + " steps to the §4 deadlock (" + cex.path +
-              "), back/forward, check from here, the link and --trace; screenshots in " + figures);
+              "), back/forward, check from here, the link and --trace, then the --html viewer by keys, address and chart; screenshots in " + figures);
   console.log("1 passed, 0 failed");
 }
 

@@ -2,8 +2,11 @@
 // along the §4 deadlock that `check` reports, and the binary's start, errors and Ctrl-C.
 
 #include <gtest/gtest.h>
+
 #include <httplib.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <csignal>
 #include <regex>
@@ -264,11 +267,15 @@ TEST(ExploreCommand, PrintsItsAddressServesThePageAndStopsOnCtrlC) {
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
   EXPECT_NE(page->body.find("check from here"), std::string::npos);
-  // No CDN, no fetch from elsewhere: the only address in the page is SVG's namespace.
-  const std::string svg_ns = "http://www.w3.org/2000/svg";
+  // No CDN, no fetch from elsewhere: the only addresses in the page are the XML namespaces
+  // of SVG and (in Fig. 1) XLink, which name and fetch nothing.
+  const std::array<std::string, 2> namespaces = {"http://www.w3.org/2000/svg",
+                                                 "http://www.w3.org/1999/xlink"};
   for (auto at = page->body.find("http"); at != std::string::npos;
        at = page->body.find("http", at + 1))
-    EXPECT_EQ(page->body.compare(at, svg_ns.size(), svg_ns), 0) << page->body.substr(at, 40);
+    EXPECT_TRUE(std::ranges::any_of(namespaces, [&](const std::string& ns) {
+      return page->body.compare(at, ns.size(), ns) == 0;
+    })) << page->body.substr(at, 40);
   EXPECT_EQ(t::signal_after(pid, SIGINT, 0), 0);
 }
 
