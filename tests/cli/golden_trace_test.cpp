@@ -5,10 +5,12 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "checker/path.hpp"
 #include "cli/trace.hpp"
+#include "model/names.hpp"
 #include "tests/properties/example_fixture.hpp"
 
 namespace sortcheck::testing {
@@ -43,6 +45,26 @@ TEST(GoldenTrace, PaperSection4DeadlockUnderBaseSync) {
 
 /// Lin & Hsu §4 as told: r3 and r4 help from SEARCHING and all four end in WAITING.
 TEST(GoldenTrace, PaperStoryDeadlockUnderBaseSync) { expect_golden_base_sync_trace("paper-story"); }
+
+/// The wait-for edges the pictures draw (cli/world_view.hpp): none before anyone waits; at
+/// the §4 deadlock, under both semantics, the finders r1 and r2 wait for each other (each
+/// holds the other's help) and for the helper holding it, and each helper for its finder.
+TEST(WaitFor, TheSection4DeadlockIsACycleOfFindersEachHoldingTheOthersHelp) {
+  for (const auto semantics : {Semantics::Sync, Semantics::Async}) {
+    const auto m = example_model("paper-section4", semantics, *model::find_strategy("base"));
+    const auto r = check(m, "safety,stuck");
+    ASSERT_EQ(r.verdict, checker::Verdict::Violated);
+    const auto path = checker::replay_indices(m, r.path);
+    ASSERT_TRUE(path.has_value());
+    EXPECT_TRUE(cli::wait_for_edges(m, path->states.front()).empty());
+    std::set<std::pair<std::string, std::string>> edges;
+    for (const auto& e : cli::wait_for_edges(m, path->states.back()))
+      edges.insert({model::agent_name(e.waiter), model::agent_name(e.on)});
+    const std::set<std::pair<std::string, std::string>> cycle = {
+        {"r1", "r2"}, {"r2", "r1"}, {"r1", "r4"}, {"r2", "r3"}, {"r3", "r1"}, {"r4", "r2"}};
+    EXPECT_EQ(edges, cycle);
+  }
+}
 
 }  // namespace
 }  // namespace sortcheck::testing
