@@ -214,20 +214,15 @@ const worldView = (() => {
       span.append(sample(shape, cls), text);
       element.append(span, " ");
     };
-    item("circle", "agent searching", "SEARCHING");
-    item("circle", "agent reply", "S-, R-, I-REPLY");
-    item("circle", "agent helping", "HELPING");
-    item("circle", "agent waiting", "WAITING");
-    item("circle", "agent moving", "MOVING");
-    item("circle", "agent returning", "RETURNING");
-    item("circle", "agent done", "SUB-FINISH, IDLE, FINISH");
+    const states = [["searching", "SEARCHING"], ["reply", "S-, R-, I-REPLY"], ["helping", "HELPING"],
+                    ["waiting", "WAITING"], ["moving", "MOVING"], ["returning", "RETURNING"],
+                    ["done", "SUB-FINISH, IDLE, FINISH"]];
+    states.forEach(([cls, text]) => item("circle", "agent " + cls, text));
     element.append(document.createElement("br"));
-    item("rect", "object", "object (n: agents it needs)");
-    item("rect", "dest", "its destination");
-    item("line", "route", "its way there");
-    item("rect", "group waiting", "group waiting (k of n)");
-    item("rect", "group carried", "group carrying");
-    item("arrow", "", "waits for");
+    [["rect", "object", "object (n: agents it needs)"], ["rect", "dest", "its destination"],
+     ["line", "route", "its way there"], ["rect", "group waiting", "group waiting (k of n)"],
+     ["rect", "group carried", "group carrying"], ["arrow", "", "waits for"]]
+        .forEach(([shape, cls, text]) => item(shape, cls, text));
     element.append(document.createElement("br"),
         "An agent's state is named as in Fig. 1; the I- twin of a state (its subarea done) " +
         "has its colour. Thick lines: the subareas. \u201cinbox k\u201d: k messages in flight " +
