@@ -15,6 +15,7 @@ sortcheck_library(cli
   check_command.cpp
   suggest.cpp
   diagram.cpp
+  manual.cpp
 )
 # GCC 12 at -O3 raises false maybe-uninitialized and stringop-overread warnings inside
 # Boost.Graph's write_graphviz and libstdc++'s inlined comparisons here; only this file
@@ -43,6 +44,22 @@ set_target_properties(sortcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 if(MPI_CXX_FOUND)
   add_executable(sortcheck-mpi mpi_main.cpp)
   target_link_libraries(sortcheck-mpi PRIVATE sortcheck_cli sortcheck_checker_mpi CLI11::CLI11)
-  target_compile_definitions(sortcheck-mpi PRIVATE SORTCHECK_VERSION="${PROJECT_VERSION}")
   set_target_properties(sortcheck-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+
+# The man pages and the bash completion, written by the binary from its own parsers
+# (cli/manual.hpp), so that they cannot drift from --help; installed beside it.
+set(SORTCHECK_MANUAL ${CMAKE_BINARY_DIR}/sortcheck.1)
+set(SORTCHECK_COMPLETION ${CMAKE_BINARY_DIR}/sortcheck.bash-completion)
+set(manual_outputs ${SORTCHECK_MANUAL} ${SORTCHECK_COMPLETION})
+set(manual_commands
+  COMMAND sortcheck help-export man > ${SORTCHECK_MANUAL}
+  COMMAND sortcheck help-export bash-completion > ${SORTCHECK_COMPLETION})
+if(TARGET sortcheck-mpi)
+  list(APPEND manual_outputs ${CMAKE_BINARY_DIR}/sortcheck-mpi.1)
+  list(APPEND manual_commands
+    COMMAND sortcheck help-export mpi-man > ${CMAKE_BINARY_DIR}/sortcheck-mpi.1)
+endif()
+add_custom_command(OUTPUT ${manual_outputs} ${manual_commands} DEPENDS sortcheck
+  COMMENT "Writing the man pages and the bash completion from the parsers")
+add_custom_target(sortcheck_manual ALL DEPENDS ${manual_outputs})

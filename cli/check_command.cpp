@@ -138,4 +138,12 @@ CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
   return check;
 }
 
+void describe_mpi_command_line(CLI::App& app, CheckRequest& req, bool& quiet) {
+  app.description("sortcheck-mpi: sortcheck check's exact search, distributed over MPI ranks");
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sortcheck-mpi " SORTCHECK_VERSION);
+  app.footer(exit_status_text);
+  add_check_command(app, req, quiet)->footer(exit_status_text);
+}
+
 }  // namespace sortcheck::cli

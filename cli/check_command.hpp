@@ -37,4 +37,8 @@ inline constexpr const char* replay_exit_status_text =
 /// Adds `check` to `app`, its options filling `req`; `--quiet` sets `quiet`.
 CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet);
 
+/// sortcheck-mpi's command line in `app`: `check` alone, with its version and exit statuses
+/// (cli/mpi_main.cpp; sortcheck writes its man page, cli/manual.hpp).
+void describe_mpi_command_line(CLI::App& app, CheckRequest& req, bool& quiet);
+
 }  // namespace sortcheck::cli

@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "cli/diagram.hpp"
 #include "cli/explore.hpp"
+#include "cli/manual.hpp"
 #include "cli/simulate.hpp"
 #include "cli/suggest.hpp"
 #include "cli/sweep.hpp"
@@ -213,6 +214,9 @@ int main(int argc, char** argv) {
   auto* variants = app.add_subcommand(
       "variants", "list the readings of the paper's open rules: keys, values, defaults, passages");
 
+  std::string export_what;
+  auto* help_export = cli::add_help_export_command(app, export_what);
+
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
     sub->footer(exit_status);
   replay->footer(cli::replay_exit_status_text);
@@ -233,6 +237,7 @@ int main(int argc, char** argv) {
   sweep_req.progress = !sweep_quiet;
   const int status = [&] {
     if (check->parsed()) return cli::run_check(req, std::cout, std::cerr);
+    if (help_export->parsed()) return cli::run_help_export(app, export_what, std::cout);
     if (variants->parsed()) return cli::run_variants(std::cout);
     if (figure1->parsed()) return cli::run_figure1(fig, std::cout, std::cerr);
     if (simulate->parsed()) return cli::run_simulate(sim, std::cout, std::cerr);

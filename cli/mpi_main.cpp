@@ -73,14 +73,10 @@ int run(checker::mpi::Session& session, int argc, char** argv) {
   std::ostream& out = lead ? std::cout : null_stream;
   std::ostream& err = lead ? std::cerr : null_stream;
 
-  CLI::App app{"sortcheck-mpi: sortcheck check's exact search, distributed over MPI ranks"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "sortcheck-mpi " SORTCHECK_VERSION);
-  const std::string exit_status = cli::exit_status_text;
-  app.footer(exit_status);
+  CLI::App app;
   cli::CheckRequest req;
   bool quiet = false;
-  cli::add_check_command(app, req, quiet)->footer(exit_status);
+  cli::describe_mpi_command_line(app, req, quiet);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

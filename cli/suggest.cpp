@@ -42,13 +42,15 @@ std::string nearest_name(std::string_view word, std::span<const std::string> kno
 
 int report_parse_error(CLI::App& app, const CLI::ParseError& e, std::string_view program,
                        std::span<const std::string> args, std::ostream& err) {
-  std::vector<std::string> commands;
-  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+  std::vector<std::string> commands, shown;  // Only those `--help` lists are suggested.
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     commands.push_back(sub->get_name());
+    if (!sub->get_group().empty()) shown.push_back(sub->get_name());
+  }
   // A first word that is no command: CLI11 says only "A subcommand is required".
   if (!args.empty() && !args.front().starts_with("-") &&
       std::find(commands.begin(), commands.end(), args.front()) == commands.end()) {
-    const std::string near = nearest_name(args.front(), commands);
+    const std::string near = nearest_name(args.front(), shown);
     err << fmt::format("{}: unknown command '{}'{}\nrun '{} --help' for the commands\n", program,
                        args.front(), near.empty() ? "" : fmt::format("; did you mean '{}'?", near),
                        program);
