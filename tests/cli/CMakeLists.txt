@@ -35,6 +35,12 @@ add_test(NAME TraceSchema.EveryKindOfTraceValidatesAndReplays
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/trace_schema_test.py
           $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
 set_tests_properties(TraceSchema.EveryKindOfTraceValidatesAndReplays PROPERTIES LABELS cli)
+# The --json summaries of check, sweep and simulate against theirs:
+# docs/schemas/{check,sweep,simulate}-summary.schema.json.
+add_test(NAME SummarySchema.EveryKindOfSummaryValidates
+  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/summary_schema_test.py
+          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
+set_tests_properties(SummarySchema.EveryKindOfSummaryValidates PROPERTIES LABELS cli)
 
 # The HTML viewer in a real browser: headless Chromium (scripts/install-deps.sh).
 add_test(NAME HtmlView.RendersEveryStepInChromiumWithoutScriptErrors
