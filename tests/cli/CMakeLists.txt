@@ -68,6 +68,21 @@ add_test(NAME Api.TheSkeletonInTheDocsIsTheOneThatCompiles
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api_doc_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(Api.TheSkeletonInTheDocsIsTheOneThatCompiles PROPERTIES LABELS cli)
 
+# The man pages and the bash completion the build writes from the parsers (cli/manual.hpp):
+# each page renders without a groff warning and shows check's options; the completion
+# completes `sortcheck check --str` to --strategy, and more.
+set(man_pages ${CMAKE_BINARY_DIR}/sortcheck.1)
+if(TARGET sortcheck-mpi)
+  list(APPEND man_pages ${CMAKE_BINARY_DIR}/sortcheck-mpi.1)
+endif()
+add_test(NAME Man.EveryPageRendersWithCheckOptions
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/man_test.sh ${man_pages})
+set_tests_properties(Man.EveryPageRendersWithCheckOptions PROPERTIES LABELS cli)
+add_test(NAME Completion.CompletesCommandsOptionsAndValues
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh
+          ${CMAKE_BINARY_DIR}/sortcheck.bash-completion)
+set_tests_properties(Completion.CompletesCommandsOptionsAndValues PROPERTIES LABELS cli)
+
 # The README's usage block lists every option the parsers define.
 add_test(NAME Usage.TheReadmeListsEveryOptionOfEveryCommand
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/usage_test.py
