@@ -73,8 +73,9 @@ struct Takes {
   return names;
 }
 
-/// Text for roff: backslashes escaped, a leading control character made text, and the dash
-/// of an option (a '-' that begins a word, and the one after it) an ASCII minus.
+/// Text for roff: backslashes escaped, a leading control character made text, the dash of an
+/// option (a '-' that begins a word, and the one after it) an ASCII minus, and a line break
+/// allowed after the commas and bars of a list ("safety,deadlock,...", "sync|async").
 [[nodiscard]] std::string roff(std::string_view text) {
   std::string out;
   for (std::size_t k = 0; k < text.size(); ++k) {
@@ -86,6 +87,7 @@ struct Takes {
       out += "\\-";
     else
       out += c;
+    if ((c == ',' || c == '|') && k + 1 < text.size() && text[k + 1] != ' ') out += "\\:";
   }
   if (!out.empty() && (out[0] == '.' || out[0] == '\'')) out.insert(0, "\\&");
   return out;
@@ -109,7 +111,7 @@ void write_option(const CLI::Option& opt, std::ostream& out) {
   const Takes t = takes(opt);
   std::string value;
   if (t.value)
-    value = fmt::format(" \\fI{}\\fR{}", t.choices.empty() ? t.type : joined(t.choices, "|"),
+    value = fmt::format(" \\fI{}\\fR{}", t.choices.empty() ? t.type : roff(joined(t.choices, "|")),
                         t.repeated ? "\\ ..." : "");
   out << fmt::format(".TP\n{}{}\n{}", fmt::join(names, ", "), value, roff(opt.get_description()));
   if (t.value && t.choices.empty() && !t.constraint.empty())
@@ -161,8 +163,8 @@ const ManPageProse sortcheck_prose{
         "\\fBsimulate\\fR and \\fBgenerate\\fR.\n"
         ".TP\n.I TRACE.json\n"
         "A trace written by \\fBcheck \\-\\-trace\\-json\\fR or \\fBsimulate\\fR, read by "
-        "\\fBreplay\\fR and \\fBexplore\\fR; its schema is docs/schemas/trace.schema.json, "
-        "that of the \\fB\\-\\-json\\fR summaries docs/schemas/*-summary.schema.json.\n"
+        "\\fBreplay\\fR and \\fBexplore\\fR; its schema is docs/\\:schemas/\\:trace.schema.json, "
+        "that of the \\fB\\-\\-json\\fR summaries docs/\\:schemas/\\:*-summary.schema.json.\n"
         ".TP\n.I lib/cmake/sortcheck/\n"
         "Under the installation prefix (/usr for the package): the CMake package of the C++ "
         "API, find_package(sortcheck CONFIG) (docs/api.md).\n",
@@ -193,7 +195,7 @@ void write_man_page(const CLI::App& app, const ManPageProse& prose, std::ostream
   if (summary.starts_with(prose.program + ": ")) summary.erase(0, prose.program.size() + 2);
   out << fmt::format(
       ".\\\" Written by `sortcheck help-export` from the command-line parsers: do not edit.\n"
-      ".TH {} 1 \"\" \"{} {}\" \"User Commands\"\n.nh\n.SH NAME\n{} \\- {}\n.SH SYNOPSIS\n",
+      ".TH {} 1 \"\" \"{} {}\" \"User Commands\"\n.nh\n.ad l\n.SH NAME\n{} \\- {}\n.SH SYNOPSIS\n",
       roff(upper), prose.program, SORTCHECK_VERSION, roff(prose.program), roff(summary));
   for (const auto* command : commands(app))
     out << synopsis(roff(prose.program), *command) << "\n.br\n";
