@@ -130,6 +130,32 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sortcheck)
+# The man pages and the bash completion the binary writes from its parsers (cli/CMakeLists.txt).
+install(FILES ${CMAKE_BINARY_DIR}/sortcheck.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+if(TARGET sortcheck-mpi)
+  install(FILES ${CMAKE_BINARY_DIR}/sortcheck-mpi.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+install(FILES ${CMAKE_BINARY_DIR}/sortcheck.bash-completion
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME sortcheck)
+
+# `cpack -G DEB` (README "Packages"): one .deb of everything installed above, under /usr.
+# The binaries' libraries are found by dpkg-shlibdeps; the CMake package's own dependencies,
+# the -dev packages its headers include, are suggested.
+set(SORTCHECK_PACKAGE_MAINTAINER "sortcheck maintainers <maintainers@sortcheck.invalid>"
+  CACHE STRING "The .deb's Maintainer field")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME sortcheck)
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "explicit-state model checker for Lin & Hsu's object-sorting protocol")
+set(CPACK_PACKAGE_DESCRIPTION "sortcheck explores every reachable state of a small scenario of the multi-robot object-sorting protocol and either says the checked properties hold or prints the shortest counterexample as a trace to replay. The package holds the sortcheck binary (and sortcheck-mpi where built), their man pages, the bash completion, and the C++ API as a CMake package (find_package(sortcheck CONFIG)).")
+set(CPACK_PACKAGE_CONTACT ${SORTCHECK_PACKAGE_MAINTAINER})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfmt-dev, libboost-dev, libtomlplusplus-dev, \
+nlohmann-json3-dev, libcli11-dev, libxxhash-dev, graphviz")
+include(CPack)
 
 if(SORTCHECK_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   find_package(GTest REQUIRED)

@@ -19,6 +19,8 @@ packages=(
   jq                   # scripts/update-pins.sh and findings.sh read the JSON summaries
   chromium             # tests/cli/html_view_test.py renders the HTML viewer headless
   graphviz             # renders --graph output (dot -Tsvg), tested
+  man-db               # man (and groff) render the generated man pages (tests/cli/man_test.sh)
+  dpkg-dev             # dpkg-shlibdeps, for the .deb's dependencies (scripts/package-check.sh)
   clang-14             # the second compiler CI builds with, and the fuzzers' (scripts/fuzz.sh)
   libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for clang
   llvm-14              # llvm-symbolizer, for the fuzzers' stack traces

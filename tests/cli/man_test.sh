@@ -7,6 +7,6 @@ for page; do
   warnings=$(groff -man -Tutf8 -ww -z "$page" 2>&1)
   for width in 50 80 140; do warnings+=$(MANWIDTH=$width man -l "$page" 2>&1 >/dev/null); done
   [[ -z $warnings ]] || { echo "FAIL: $page: $warnings"; exit 1; }
-  man -l "$page" 2>&1 | grep -q -- '--strategy all|base' || { echo "FAIL: $page: no --strategy"; exit 1; }
+  grep -q -- '--strategy all|base' <<< "$(man -l "$page")" || { echo "FAIL: $page: no --strategy"; exit 1; }
 done
 echo "1 passed, 0 failed"
