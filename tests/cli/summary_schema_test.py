@@ -5,7 +5,6 @@ and simulate's; a summary with an unknown key or result does not.
 Usage: summary_schema_test.py SORTCHECK SOURCE_DIR  (run by ctest with Debian's python3 and
 python3-jsonschema, as trace_schema_test.py)."""
 
-import copy
 import json
 import pathlib
 import subprocess
@@ -57,18 +56,10 @@ def main():
     # The schemas can fail: a key they do not know, a result that is none of theirs.
     for name, command in (("check, violated", "check"), ("sweep", "sweep"),
                           ("simulate", "simulate")):
-        for breakage in ("key", "result"):
-            broken = copy.deepcopy(summaries[name])
-            if breakage == "key":
-                broken["unknown"] = 1
-            else:
-                broken["result"] = "maybe"
-            try:
-                jsonschema.validate(broken, schemas[command])
-            except jsonschema.ValidationError:
-                print(f"ok: {name} with an unknown {breakage} is refused")
-            else:
-                sys.exit(f"{name} with an unknown {breakage} validated")
+        for what, change in (("key", {"unknown": 1}), ("result", {"result": "maybe"})):
+            if jsonschema.Draft7Validator(schemas[command]).is_valid({**summaries[name], **change}):
+                sys.exit(f"{name} with an unknown {what} validated")
+            print(f"ok: {name} with an unknown {what} is refused")
     print("1 passed, 0 failed")
 
 
