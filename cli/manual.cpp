@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cctype>
 #include <map>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -224,7 +226,7 @@ void write_man_page(const CLI::App& app, const ManPageProse& prose, std::ostream
 void write_bash_completion(const CLI::App& app, const std::string& program, std::ostream& out) {
   // The arms of one `case "$command $prev"`: an option's value, by what the option takes.
   std::map<std::string, std::vector<std::string>> choices;  // words -> "command --option"
-  std::vector<std::string> paths, numbers;
+  std::vector<std::string> paths, nothing;                  // nothing: a number, a list
   std::string commands_arms;
   auto options_of = [](const CLI::App& a) {
     std::vector<std::string> words;
@@ -245,7 +247,7 @@ void write_bash_completion(const CLI::App& app, const std::string& program, std:
         else if (t.type == "TEXT" && !t.repeated)  // A list (KEY=VALUE..., S,T) is no path.
           paths.push_back(key);
         else
-          numbers.push_back(key);
+          nothing.push_back(key);
       }
     }
     commands_arms +=
@@ -259,7 +261,7 @@ void write_bash_completion(const CLI::App& app, const std::string& program, std:
   for (const auto& [words, keys] : choices)
     value_arms += arm(keys, fmt::format("words=\"{}\" ", words));
   if (!paths.empty()) value_arms += arm(paths, "files=1 ");
-  if (!numbers.empty()) value_arms += arm(numbers, "");
+  if (!nothing.empty()) value_arms += arm(nothing, "");
   const std::string function = "_" + program;
   out << fmt::format(
       R"(# bash completion for {program}, written by `sortcheck help-export bash-completion` from
@@ -272,7 +274,7 @@ void write_bash_completion(const CLI::App& app, const std::string& program, std:
   done
   local words= options= files=
   case "$command $prev" in
-    # An option's value: one of its choices, a path, or a number (nothing to offer).
+    # An option's value: one of its choices, a path, or nothing to offer (a number, a list).
 {value_arms}    *)
       case $command in
         "") options="{top}" words="{names}" ;;
