@@ -269,6 +269,8 @@ void write_bash_completion(const CLI::App& app, const std::string& program, std:
 # /usr/share/bash-completion/completions/{program}, or source it.
 {function}() {{
   local cur=${{COMP_WORDS[COMP_CWORD]}} prev=${{COMP_WORDS[COMP_CWORD-1]}} command= i
+  # --option=VALUE: bash splits it at the '=' (COMP_WORDBREAKS).
+  if [[ $cur == = ]]; then cur=; elif [[ $prev == = ]]; then prev=${{COMP_WORDS[COMP_CWORD-2]}}; fi
   for ((i = 1; i < COMP_CWORD; i++)); do
     if [[ ${{COMP_WORDS[i]}} != -* ]]; then command=${{COMP_WORDS[i]}}; break; fi
   done

@@ -27,6 +27,8 @@ expect sortcheck ch -- check
 expect sortcheck "" -- check replay sweep simulate generate figure1 explore variants
 expect sortcheck check scenario.toml --strategy "" -- all base detection priority feasible
 expect sortcheck check --semantics a -- async
+expect sortcheck check --store = -- exact hash-compaction bitstate
+expect sortcheck check --search = d -- dfs
 expect sortcheck sweep --reduce "" -- none por
 expect sortcheck check scen -- scenario.toml
 expect sortcheck check --trace-json sc -- scenario.toml
