@@ -142,6 +142,12 @@ int main(int argc, char** argv) {
                    "traces written: those of the first violating runs in (point, run, set) order")
       ->capture_default_str();
   simulate
+      ->add_option("--max-trace-bytes", sim.max_trace_bytes,
+                   "bytes the traces may take in --out, all together (e.g. 200MB, 1GB): the first "
+                   "that would pass it is not written, nor any later one, and the summary says so")
+      ->transform(CLI::AsSizeValue(true))
+      ->default_str("64MB");
+  simulate
       ->add_option("--time-limit", sim.time_limit,
                    "seconds for the whole command, 0 = none: runs not begun by then are not run "
                    "(incomplete)")

@@ -53,8 +53,9 @@ using RunResult = checker::RunResult<ObjectSortingModel>;
   return point << 40 | run << 4 | k;
 }
 constexpr std::uint64_t max_runs = std::uint64_t{1} << 36;
-/// A trace whose steps would list more agents and objects than this is written compact.
-constexpr std::size_t full_trace_entries = 2'000'000;
+/// A trace whose steps would list more agents and objects than this is written compact
+/// (each step's state only as its encoding): some 30 MB of JSON in full.
+constexpr std::size_t full_trace_entries = 250'000;
 
 /// A seed as `sweep` takes it, 0 to 2^63 - 1. The command line saturates a negative or too
 /// large one to 2^64 - 1, which this refuses, rather than run under another seed.
@@ -163,10 +164,25 @@ struct Plan {
   return drawn(plan.source.family, plan.req.seed, p, r);
 }
 
-/// Writes the violating run's trace (and, for a drawn scenario, the scenario) into --out.
-[[nodiscard]] std::string write_trace(const Plan& plan, const ObjectSortingModel& m,
-                                      const model::Scenario& scenario, const RunResult& run,
-                                      const RunRecord& rec) {
+/// A trace left unwritten: the first that would pass --max-trace-bytes (none is tried after
+/// it, so what is written does not depend on how large the later ones would have been).
+struct Unwritten {
+  std::uint64_t point = 0, run = 0;
+  std::size_t strategy = 0;
+  std::uint64_t steps = 0;
+  std::string property;
+};
+
+/// Writes the violating run's trace (and, for a drawn scenario, the scenario) into --out if
+/// both fit in `left` bytes, streamed as the run is executed again (one step in memory, not
+/// the run: a trace of 9,000 time units of 110 agents and objects is 120 MB of JSON). Adds
+/// the bytes to `written` as they go, for the progress line; returns the trace's file, or
+/// nothing (and no file) if it would pass `left`.
+[[nodiscard]] std::optional<std::string> write_trace(const Plan& plan, const ObjectSortingModel& m,
+                                                     const model::Scenario& scenario,
+                                                     const RunResult& run, const RunRecord& rec,
+                                                     std::uint64_t left,
+                                                     std::atomic<std::uint64_t>& written) {
   std::filesystem::create_directories(plan.req.out_dir);
   std::string name =
       plan.source.scenario ? fmt::format("{}.r{}", scenario.name, rec.run) : scenario.name;
@@ -183,18 +199,11 @@ struct Plan {
                                              "run {}",
                                              plan.req.input, plan.req.seed, rec.point, rec.run));
     scenario_file = fmt::format("{}/{}.toml", plan.req.out_dir, name);
-    write_file(scenario_file, text);
+    if (text.size() > left) return std::nullopt;
+    left -= text.size();
   }
-  Path path;
   std::vector<model::WorldState> initial;
   m.init_states(initial);
-  path.states.push_back(initial[run.initial]);
-  for (const auto& a : run.actions) {
-    auto next = m.legal_successor(path.states.back(), a);
-    if (!next) throw std::logic_error("a simulated run does not replay");
-    path.states.push_back(std::move(*next));
-    path.actions.push_back(a);
-  }
   const auto* p = properties::find(rec.property);
   const TraceHeader header{.scenario_file = scenario_file,
                            .scenario_text = text,
@@ -202,11 +211,32 @@ struct Plan {
                            .property_cite = p != nullptr ? std::string(p->cite) : std::string(),
                            .search = "simulate"};
   const std::string file = stem + ".trace.json";
-  // Every agent and object at every step, unless that would pass a few million entries.
-  const bool full = (scenario.subareas.size() + scenario.objects.size()) * path.actions.size() <=
+  // Every agent and object at every step, unless that would pass some 30 MB of them.
+  const bool full = (scenario.subareas.size() + scenario.objects.size()) * run.actions.size() <=
                     full_trace_entries;
-  const nlohmann::json trace = json_trace(m, record(m, std::move(path)), header, run.initial, full);
-  write_file(file, trace.dump(1) + "\n");
+  try {
+    checker::OutputFile out(file);  // Removed unless committed: no partial trace is left.
+    std::uint64_t bytes = 0;
+    const bool whole = stream_json_trace(m, std::move(initial[run.initial]), run.actions, header,
+                                         run.initial, full, [&](std::string_view piece) {
+                                           if (bytes + piece.size() > left) return false;
+                                           out.write(piece);
+                                           bytes += piece.size();
+                                           written += piece.size();
+                                           return true;
+                                         });
+    if (!whole) {
+      written -= bytes;
+      return std::nullopt;
+    }
+    out.commit();
+  } catch (const checker::OutputError& e) {
+    throw UsageError(e.what());
+  }
+  if (!plan.source.scenario) {
+    write_file(scenario_file, text);
+    written += text.size();
+  }
   return file;
 }
 
@@ -358,16 +388,18 @@ class ProgressBar {
       : on_(on && isatty(STDERR_FILENO) != 0),
         total_(total),
         start_(std::chrono::steady_clock::now()) {}
-  void show(std::uint64_t done) const {
+  /// `also`: what else is going on ("writing trace 2/10, 35.1 MB"), "" if nothing.
+  void show(std::uint64_t done, const std::string& also = {}) const {
     if (!on_) return;
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double eta =
         done == 0 ? 0 : seconds * static_cast<double>(total_ - done) / static_cast<double>(done);
     const auto filled = static_cast<std::size_t>(30 * done / std::max<std::uint64_t>(total_, 1));
-    std::fprintf(stderr, "\rsimulate: [%-30s] %llu/%llu runs, %.0fs, ETA %.0fs ",
+    std::fprintf(stderr, "\r\033[Ksimulate: [%-30s] %llu/%llu runs, %.0fs, ETA %.0fs%s%s",
                  std::string(filled, '=').c_str(), static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total_), seconds, eta);
+                 static_cast<unsigned long long>(total_), seconds, eta, also.empty() ? "" : "; ",
+                 also.c_str());
   }
   void finish() const {
     if (on_) std::fprintf(stderr, "\n");
@@ -379,11 +411,23 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
 };
 
+/// "35.1 MB" (10^6 bytes, as --max-trace-bytes's MB).
+[[nodiscard]] std::string megabytes(std::uint64_t bytes) {
+  return fmt::format("{:.1f} MB", static_cast<double>(bytes) / 1e6);
+}
+
+/// The traces a simulation wrote into --out.
+struct Traces {
+  std::uint64_t written = 0, bytes = 0;
+  std::optional<Unwritten> unwritten;  ///< The first that would have passed the cap.
+};
+
 /// `bound`: "interrupted" (SIGINT or SIGTERM) or "memory" (std::bad_alloc in a run) stopped
 /// the runs, "" if none did; `tallies` (one per set) count those that ran.
 void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>& tallies,
-                   const Pairing& pairing, const std::vector<std::pair<int, int>>& sizes,
-                   double seconds, unsigned threads, const std::string& bound) {
+                   const Pairing& pairing, const Traces& traces,
+                   const std::vector<std::pair<int, int>>& sizes, double seconds, unsigned threads,
+                   const std::string& bound) {
   std::uint64_t runs = 0, violated = 0, cut = 0;
   for (const Tally& t : tallies) {
     runs += t.runs;
@@ -488,6 +532,18 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
     }
   }
   if (!paired.empty()) j["paired"] = paired;
+  j["traces"] = {{"dir", plan.req.out_dir},
+                 {"written", traces.written},
+                 {"bytes", traces.bytes},
+                 {"max_traces", plan.req.max_traces},
+                 {"max_trace_bytes", plan.req.max_trace_bytes}};
+  if (const auto& u = traces.unwritten)  // The first that would pass the cap; none tried after.
+    j["traces"]["not_written"] = {{"point", u->point},
+                                  {"run", u->run},
+                                  {"strategy", plan.strategies[u->strategy].table.name},
+                                  {"property", u->property},
+                                  {"steps", u->steps},
+                                  {"why", "max_trace_bytes"}};
   if (plan.req.json) {
     out << j.dump() << "\n";
     return;
@@ -517,10 +573,15 @@ void print_summary(std::ostream& out, const Plan& plan, const std::vector<Tally>
   out << fmt::format("threads: {}\nseconds: {:.3f}\n", threads, seconds);
   if (violated > 0)
     out << fmt::format(
-        "traces: {} of {} violating runs in {} (replay each with 'sortcheck "
-        "replay'; --max-traces sets how many)\n",
-        std::min<std::uint64_t>(static_cast<std::uint64_t>(violated), plan.req.max_traces),
-        violated, plan.req.out_dir);
+        "traces: {} of {} violating runs, {}, in {} (replay each with 'sortcheck replay'; "
+        "--max-traces and --max-trace-bytes set how many)\n",
+        traces.written, violated, megabytes(traces.bytes), plan.req.out_dir);
+  if (const auto& u = traces.unwritten)
+    out << fmt::format(
+        "traces not written: run {} of point {} under {} ({}, {} steps) would pass "
+        "--max-trace-bytes {}, and no later one was tried\n",
+        u->run, u->point, plan.strategies[u->strategy].table.name, u->property, u->steps,
+        megabytes(plan.req.max_trace_bytes));
   out << "note: random runs show violations; finding none is evidence, not proof\n";
 }
 
@@ -606,6 +667,15 @@ class Results {
   [[nodiscard]] const std::string& bound() const { return bound_; }
   [[nodiscard]] const std::vector<Tally>& tallies() const { return tallies_; }
   [[nodiscard]] const Pairing& pairing() const { return pairing_; }
+  /// The traces written, their bytes, and the one that would have passed the cap.
+  [[nodiscard]] Traces traces() const { return {traces_, trace_bytes_, unwritten_}; }
+  /// While a trace is written: "writing trace 2/10, 35.1 MB"; else "".
+  [[nodiscard]] std::string writing() const {
+    const std::uint64_t k = writing_;
+    return k == 0 ? std::string()
+                  : fmt::format("writing trace {}/{}, {}", k, plan_.req.max_traces,
+                                megabytes(trace_bytes_));
+  }
   /// Writes the rows not yet written and completes the CSV file.
   void commit_csv() {
     if (!csv_) return;
@@ -619,15 +689,23 @@ class Results {
 
  private:
   void take_in(RunRecord& rec) {
-    if (rec.end == checker::RunEnd::Violated && traces_ < plan_.req.max_traces) {
+    if (rec.end == checker::RunEnd::Violated && traces_ < plan_.req.max_traces && !unwritten_) {
       const model::Scenario scenario = scenario_of(plan_, rec.point, rec.run);
       const auto m = model_of(plan_, scenario, rec.strategy);
       RunRecord again = rec;
       const RunResult run = run_of(plan_, m, again);
       if (again.steps != rec.steps || again.property != rec.property)
         throw std::logic_error("a simulated run did not repeat from its seed");
-      rec.trace = write_trace(plan_, m, scenario, run, rec);
-      ++traces_;
+      writing_ = traces_ + 1;
+      const auto file = write_trace(plan_, m, scenario, run, rec,
+                                    plan_.req.max_trace_bytes - trace_bytes_, trace_bytes_);
+      writing_ = 0;
+      if (file) {
+        rec.trace = *file;
+        ++traces_;
+      } else {
+        unwritten_ = Unwritten{rec.point, rec.run, rec.strategy, rec.steps, rec.property};
+      }
     }
     tallies_[rec.strategy].add(rec);
     if (!csv_) return;
@@ -658,7 +736,11 @@ class Results {
   std::exception_ptr error_;
   std::vector<Tally> tallies_;
   Pairing pairing_;
-  std::uint64_t traces_ = 0;
+  std::uint64_t traces_ = 0;  ///< Written.
+  /// Bytes written into --out, read by the progress line as they grow.
+  std::atomic<std::uint64_t> trace_bytes_{0};
+  std::atomic<std::uint64_t> writing_{0};  ///< The trace being written (1, 2, ...), 0 if none.
+  std::optional<Unwritten> unwritten_;
   std::optional<checker::OutputFile> csv_;
   std::string rows_;  ///< CSV rows not yet written.
 };
@@ -745,10 +827,15 @@ class Results {
   const ProgressBar bar(req.progress, runs);
   Results results(plan, threads);
   {
+    // Until the last case is taken in: traces are written as their cases are, after the
+    // last run has ended too.
     std::jthread ticker([&](const std::stop_token& stop) {
-      while (!stop.stop_requested() && done.load() < runs) {
-        bar.show(done.load());
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      std::mutex m;
+      std::condition_variable_any tick;
+      std::unique_lock lock(m);
+      while (!stop.stop_requested()) {
+        bar.show(done.load(), results.writing());
+        (void)tick.wait_for(lock, stop, std::chrono::milliseconds(200), [] { return false; });
       }
     });
     // Thrown by a job once the runs are stopped, so that for_jobs hands out no more.
@@ -790,8 +877,20 @@ class Results {
     } catch (const Halted&) {
     }
   }  // The ticker stops and joins here.
-  bar.show(done.load());
+  const Traces traces = results.traces();
+  bar.show(done.load(), traces.written == 0 ? std::string()
+                                            : fmt::format("{} traces, {}", traces.written,
+                                                          megabytes(traces.bytes)));
   bar.finish();
+  if (traces.unwritten) {  // Said whatever --quiet and --json say: never a silent cut.
+    const Unwritten& u = *traces.unwritten;
+    err << fmt::format(
+        "simulate: the trace of run {} of point {} under {} ({}, {} steps) would pass "
+        "--max-trace-bytes {} ({} left): not written, nor any later one (raise "
+        "--max-trace-bytes to have it)\n",
+        u.run, u.point, plan.strategies[u.strategy].table.name, u.property, u.steps,
+        megabytes(req.max_trace_bytes), megabytes(req.max_trace_bytes - traces.bytes));
+  }
   results.rethrow();
   if (results.internal_error()) {
     err << "sortcheck: internal error (a defect of sortcheck, not of the input): "
@@ -804,7 +903,8 @@ class Results {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - command_start).count();
   std::string bound = results.bound();
   if (bound.empty() && checker::interrupted()) bound = "interrupted";
-  print_summary(out, plan, results.tallies(), results.pairing(), sizes, seconds, threads, bound);
+  print_summary(out, plan, results.tallies(), results.pairing(), traces, sizes, seconds, threads,
+                bound);
   std::uint64_t violated = 0, cut = 0;
   for (const Tally& t : results.tallies()) {
     violated += t.violated;

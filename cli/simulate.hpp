@@ -30,6 +30,9 @@ struct SimulateRequest {
   std::string csv_file;                  ///< "" = none; else one row per run.
   std::string out_dir = "simulate-out";  ///< Traces of violating runs (and their scenarios).
   std::uint64_t max_traces = 10;         ///< Traces written: the first violating runs.
+  /// Bytes the traces (and their drawn scenarios) may take in --out, all together: the
+  /// first trace that would pass it is not written, and none after it.
+  std::uint64_t max_trace_bytes = 64'000'000;
   double time_limit =
       0;  ///< Seconds for the whole command, 0 = none: runs not begun by then are not run.
   bool json = false;

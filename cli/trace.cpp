@@ -384,50 +384,53 @@ model::Action trace_action(const nlohmann::json& j, const std::string& where) {
   return a;
 }
 
-nlohmann::json json_trace(const Model& m, const RecordedRun& run, const TraceHeader& header,
-                          std::uint32_t initial_index, bool full) {
-  const Path& path = run.path;
-  const bool sync = m.options().semantics == model::Semantics::Sync;
-  nlohmann::json steps = nlohmann::json::array();
+namespace {
+
+/// Step `time` of the JSON trace: `a` taken in `before`, entering `after`, as `log` has it.
+[[nodiscard]] nlohmann::json json_step(const Model& m, const model::WorldState& before,
+                                       const model::Action& a, const model::WorldState& after,
+                                       const model::StepLog& log, std::size_t time, bool full) {
   std::vector<std::uint8_t> bytes;
-  for (std::size_t i = 0; i < path.actions.size(); ++i) {
-    const auto& a = path.actions[i];
-    const model::StepLog& log = run.logs[i];
-    bytes.clear();
-    m.encode(path.states[i + 1], bytes);
-    nlohmann::json sent = nlohmann::json::array(), received = nlohmann::json::array(),
-                   decisions = nlohmann::json::array();
-    for (std::size_t agent = 0; agent < log.agents.size(); ++agent) {
-      for (const auto& e : log.agents[agent].sent) sent.push_back(envelope_json(e));
-      for (const auto& e : log.agents[agent].received) received.push_back(envelope_json(e));
-      for (const auto& note : log.agents[agent].notes)
-        decisions.push_back({{"agent", model::agent_name(static_cast<model::AgentId>(agent))},
-                             {"module", log.agents[agent].module},
-                             {"note", note}});
-    }
-    nlohmann::json step = {{"action",
-                            {{"kind", model::kind_name(a.kind)},
-                             {"agent", a.agent},
-                             {"peer", a.peer},
-                             {"choices", a.choices}}},
-                           {"text", model::action_text(m, path.states[i], a)},
-                           // Sync: the time unit the step ends; async: the step's number.
-                           {"time", i + 1},
-                           {"actor", a.kind == model::ActionKind::Tick ? nlohmann::json("all")
-                                     : a.kind == model::ActionKind::Carry
-                                         ? nlohmann::json(model::object_name(a.agent))
-                                         : nlohmann::json(model::agent_name(a.agent))},
-                           {"sent", sent},
-                           {"received", received},
-                           {"decisions", decisions},
-                           {"state", hex(bytes)}};
-    state_fields(m, path.states[i + 1], full, step);
-    steps.push_back(std::move(step));
+  m.encode(after, bytes);
+  nlohmann::json sent = nlohmann::json::array(), received = nlohmann::json::array(),
+                 decisions = nlohmann::json::array();
+  for (std::size_t agent = 0; agent < log.agents.size(); ++agent) {
+    for (const auto& e : log.agents[agent].sent) sent.push_back(envelope_json(e));
+    for (const auto& e : log.agents[agent].received) received.push_back(envelope_json(e));
+    for (const auto& note : log.agents[agent].notes)
+      decisions.push_back({{"agent", model::agent_name(static_cast<model::AgentId>(agent))},
+                           {"module", log.agents[agent].module},
+                           {"note", note}});
   }
-  bytes.clear();
-  m.encode(path.states.front(), bytes);
+  nlohmann::json step = {
+      {"action",
+       {{"kind", model::kind_name(a.kind)},
+        {"agent", a.agent},
+        {"peer", a.peer},
+        {"choices", a.choices}}},
+      {"text", model::action_text(m, before, a)},
+      // Sync: the time unit the step ends; async: the step's number.
+      {"time", time},
+      {"actor", a.kind == model::ActionKind::Tick    ? nlohmann::json("all")
+                : a.kind == model::ActionKind::Carry ? nlohmann::json(model::object_name(a.agent))
+                                                     : nlohmann::json(model::agent_name(a.agent))},
+      {"sent", sent},
+      {"received", received},
+      {"decisions", decisions},
+      {"state", hex(bytes)}};
+  state_fields(m, after, full, step);
+  return step;
+}
+
+/// The JSON trace without its steps.
+[[nodiscard]] nlohmann::json json_trace_head(const Model& m, const model::WorldState& first,
+                                             const TraceHeader& header, std::uint32_t initial_index,
+                                             bool full) {
+  std::vector<std::uint8_t> bytes;
+  m.encode(first, bytes);
   nlohmann::json initial = {{"index", initial_index}, {"state", hex(bytes)}};
-  state_fields(m, path.states.front(), true, initial);
+  state_fields(m, first, true, initial);
+  const bool sync = m.options().semantics == model::Semantics::Sync;
   return {{"format", "sortcheck-trace"},
           {"version", trace_version},
           {"scenario", {{"file", header.scenario_file}, {"toml", header.scenario_text}}},
@@ -441,8 +444,43 @@ nlohmann::json json_trace(const Model& m, const RecordedRun& run, const TraceHea
           {"monitors", m.options().monitors},
           {"inbox_capacity", m.world().inbox_capacity()},
           {"property", header.property},
-          {"initial", initial},
-          {"steps", steps}};
+          {"initial", initial}};
+}
+
+}  // namespace
+
+nlohmann::json json_trace(const Model& m, const RecordedRun& run, const TraceHeader& header,
+                          std::uint32_t initial_index, bool full) {
+  const Path& path = run.path;
+  nlohmann::json trace = json_trace_head(m, path.states.front(), header, initial_index, full);
+  nlohmann::json& steps = trace["steps"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < path.actions.size(); ++i)
+    steps.push_back(json_step(m, path.states[i], path.actions[i], path.states[i + 1], run.logs[i],
+                              i + 1, full));
+  return trace;
+}
+
+bool stream_json_trace(const Model& m, model::WorldState state,
+                       std::span<const model::Action> actions, const TraceHeader& header,
+                       std::uint32_t initial_index, bool full,
+                       checker::FunctionRef<bool(std::string_view)> sink) {
+  // The head's keys, then "steps" last, one step a line: the same JSON as json_trace's.
+  std::string text = json_trace_head(m, state, header, initial_index, full).dump();
+  text.back() = ',';
+  text += "\"steps\":[";
+  model::StepLog log;
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    if (!m.legal_successor(state, actions[i]))
+      throw std::logic_error(fmt::format("step {} of the run does not replay", i + 1));
+    model::WorldState next = m.next_state_logged(state, actions[i], log);
+    text += i == 0 ? "\n" : ",\n";
+    text += json_step(m, state, actions[i], next, log, i + 1, full).dump();
+    if (!sink(text)) return false;
+    text.clear();
+    state = std::move(next);
+  }
+  text += "]}\n";
+  return sink(text);
 }
 
 }  // namespace sortcheck::cli

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "checker/function_ref.hpp"
 #include "checker/path.hpp"
 #include "model/object_sorting_model.hpp"
 
@@ -67,6 +68,15 @@ inline constexpr int trace_version = 2;
 [[nodiscard]] nlohmann::json json_trace(const Model& m, const RecordedRun& run,
                                         const TraceHeader& header, std::uint32_t initial_index,
                                         bool full = true);
+
+/// json_trace of the run from `initial` by `actions`, re-executed step by step as it is
+/// written, so that only one step is held (a simulated run may take a million): its text
+/// goes to `sink` in pieces, a step at a time, until `sink` returns false (a size cap). True
+/// if all of it went. Throws std::logic_error if an action is not enabled where it is taken.
+[[nodiscard]] bool stream_json_trace(const Model& m, model::WorldState initial,
+                                     std::span<const model::Action> actions,
+                                     const TraceHeader& header, std::uint32_t initial_index,
+                                     bool full, checker::FunctionRef<bool(std::string_view)> sink);
 
 /// Messages sent along the run, by kind.
 [[nodiscard]] model::MessageTally count_messages(const RecordedRun& run);

@@ -378,6 +378,42 @@ TEST(SimulateCommand, RunningOutOfMemoryInARunEndsIncompleteWithTheSummary) {
       << out.str();
 }
 
+TEST(SimulateCommand, TracesStayUnderMaxTraceBytesAndTheOneLeftOutIsNamed) {
+  // Seed 1, two runs per point: three runs end stuck, their traces 6.3, 4.7 and 15.6 MB
+  // (with their scenarios), in that order; 12 MB holds the first two. Without a cap such a
+  // family wrote 575 MB of traces, one of 122 MB (issue 24).
+  const auto dir = temp_dir() / "capped-traces";
+  const auto r = run({"simulate", example("random/deadlocks.toml"), "--runs", "2", "--out",
+                      dir.string(), "--max-trace-bytes", "12MB", "--json", "--quiet"});
+  ASSERT_EQ(r.exit, 1) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  const auto& traces = summary["traces"];
+  EXPECT_EQ(traces["max_trace_bytes"], 12'000'000);
+  EXPECT_EQ(traces["written"], 2) << traces.dump();
+  std::uintmax_t bytes = 0;
+  int written = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir)) {
+    bytes += f.file_size();
+    written += f.path().string().ends_with(".trace.json") ? 1 : 0;
+  }
+  EXPECT_EQ(written, 2);
+  EXPECT_LE(bytes, 12'000'000u);
+  EXPECT_EQ(traces["bytes"], bytes);
+  // The one left out, in the summary and on stderr (--quiet and --json silence neither).
+  ASSERT_TRUE(traces.contains("not_written")) << traces.dump();
+  EXPECT_EQ(traces["not_written"]["property"], "stuck");
+  EXPECT_EQ(traces["not_written"]["run"], 0);
+  EXPECT_EQ(traces["not_written"]["point"], 9);
+  EXPECT_NE(r.err.find("would pass --max-trace-bytes 12.0 MB"), std::string::npos) << r.err;
+  // Each written trace replays.
+  for (const auto& f : std::filesystem::directory_iterator(dir))
+    if (f.path().string().ends_with(".trace.json")) {
+      const auto replayed = run({"replay", f.path().string()});
+      EXPECT_EQ(replayed.exit, 0) << replayed.err;
+      EXPECT_NE(replayed.out.find("replay: ok"), std::string::npos) << replayed.out;
+    }
+}
+
 TEST(GenerateCommand, WritesTheScenariosSimulateDrawsAndCheckReadsThem) {
   const std::string family =
       family_file("small.toml",
