@@ -138,16 +138,25 @@ json ExploreSession::check(std::string_view text) const {
   std::unique_lock lock(checking_, std::try_to_lock);
   if (!lock.owns_lock()) throw CheckBusy("a check is already running; try again when it ends");
   config::RunConfig c = config_;
-  c.search.order = checker::SearchOrder::Bfs;
+  c.search.order = checker::SearchOrder::Bfs;  // Its counterexample is a shortest from here.
   c.search.threads = 1;
   c.search.race_seconds = 0;
   if (c.search.time_limit_seconds <= 0 || c.search.time_limit_seconds > check_seconds_)
     c.search.time_limit_seconds = check_seconds_;
+  // The search starts at this state, its monitors included: what it judges is the states
+  // reachable from here, each as it is on a run through here; nothing off that is checked.
+  const Model from = model_.starting_at(replay(here).states.back());
   std::ostringstream notes;
-  const Execution e = execute(model_, c, {.finishing_run = false}, notes);
+  const Execution e = execute(from, c, {.finishing_run = false}, notes);
   const auto& r = e.result;
+  const std::string at = action_path_text(here);
+  const bool initial = here.size() == 1;
   json j = {{"result", checker::verdict_name(r.verdict)},
-            {"from", "the initial state"},
+            {"from", at},
+            {"scope", initial ? "every reachable state"
+                              : "every state reachable from " + at +
+                                    " (only those: states off every run through it are not "
+                                    "searched)"},
             {"time_limit", c.search.time_limit_seconds},
             {"states", r.stats.states},
             {"transitions", r.stats.transitions},
@@ -156,13 +165,18 @@ json ExploreSession::check(std::string_view text) const {
             {"reduction", checker::reduction_name(e.options.reduce)}};
   if (!notes.str().empty()) j["notes"] = notes.str();
   if (r.verdict == checker::Verdict::Incomplete) j["bound"] = checker::stop_name(r.stop);
-  if (!r.detail.empty()) j["detail"] = r.detail;
+  // A whole-graph property's detail counts its steps from where the search began.
+  if (!r.detail.empty())
+    j["detail"] = initial ? r.detail : fmt::format("{} (steps counted from {})", r.detail, at);
   if (e.violated()) {
+    // The counterexample from here (its first index is the search's one initial state),
+    // after the path that led here: a path from the initial state the page can show.
+    std::vector<std::uint32_t> path = here;
+    path.insert(path.end(), r.path.begin() + 1, r.path.end());
     j["property"] = r.property;
-    j["path"] = action_path_text(r.path);
-    j["steps"] = r.path.size() - 1;
-    // Whether the counterexample runs through the state the page shows.
-    j["through_here"] = here.size() <= r.path.size() && std::equal(here.begin(), here.end(), r.path.begin());
+    j["path"] = action_path_text(path);
+    j["steps"] = path.size() - 1;
+    j["steps_from_here"] = r.path.size() - 1;
   }
   return j;
 }

@@ -55,8 +55,10 @@ class ExploreSession {
   /// property's verdict there. Throws BadPath.
   [[nodiscard]] nlohmann::json state(std::string_view path) const;
   /// GET|POST /api/check?path=P: the command's properties checked by breadth-first search
-  /// from the initial state (the checker starts only there) within `check_seconds`: the
-  /// verdict, the states, and a counterexample's path. Throws BadPath, CheckBusy.
+  /// from the state at P within `check_seconds`: the verdict, which is about the states
+  /// reachable from P only (`from`, `scope`), the states, and a shortest counterexample from
+  /// P as a path from the initial state (P's, then its own `steps_from_here`). Throws
+  /// BadPath, CheckBusy.
   [[nodiscard]] nlohmann::json check(std::string_view path) const;
 
   /// The action path of a JSON trace's steps (check --trace-json, replay's input): each

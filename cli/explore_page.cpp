@@ -227,15 +227,17 @@ async function check() {
   const from = current.path;
   $("check").disabled = true;
   $("check-status").textContent = "checking " + scenario.properties.join(",") +
-      " by breadth-first search from the initial state (at most " + scenario.check_seconds + " s)...";
+      " by breadth-first search from this state, " + from + " (at most " + scenario.check_seconds + " s)...";
   try {
     const r = await getJSON("/api/check?path=" + encodeURIComponent(from), {method: "POST"});
-    let text = "check (" + r.checked.join(",") + ", from " + r.from + ", time limit " + r.time_limit +
+    let text = "check from " + r.from + " (" + r.checked.join(",") + ", time limit " + r.time_limit +
         " s): " + r.result + ", " + r.states + " states, " + r.seconds.toFixed(2) + " s";
-    if (r.bound) text += ", stopped by " + r.bound;
+    if (r.result === "holds") text += "\nholds on " + r.scope;
+    if (r.bound) text += ", stopped by " + r.bound + ": nothing is claimed beyond the states searched";
+    if (r.detail) text += "\n" + r.detail;
     if (r.result === "violated") {
-      text += "\ncounterexample to " + r.property + ", " + r.steps + " steps" +
-          (r.through_here ? ", through this state" : ", not through this state") + ": shown";
+      text += "\ncounterexample to " + r.property + ", " + r.steps_from_here + " steps from here (" +
+          r.steps + " from the initial state), a shortest from here: shown";
       await show(r.path, true);
     }
     $("check-status").textContent = text;
@@ -252,7 +254,7 @@ async function start() {
   $("config").textContent = scenario.file + ": strategy " + scenario.strategy + ", semantics " +
       scenario.semantics + (scenario.semantics === "sync" && scenario.latency > 1 ? ", latency " + scenario.latency : "") +
       ", readings " + scenario.readings + ", properties " + scenario.properties.join(",") +
-      "; the check from here runs from the initial state (the checker starts there), for at most " +
+      "; \"check from here\" searches the states reachable from the state shown, for at most " +
       scenario.check_seconds + " s";
   $("initial").onclick = () => show("0", true);
   $("up").onclick = () => {

@@ -124,7 +124,17 @@ ObjectSortingModel::ObjectSortingModel(World world, StrategyTable strategies, Mo
   inbox_cannot_overflow_ = inboxes_that_cannot_overflow(world_, strategies_);
 }
 
+ObjectSortingModel ObjectSortingModel::starting_at(State s) const {
+  ObjectSortingModel m = *this;
+  m.start_ = std::move(s);
+  return m;
+}
+
 void ObjectSortingModel::init_states(std::vector<State>& out) const {
+  if (start_) {
+    out.push_back(*start_);
+    return;
+  }
   State s;
   for (int a = 0; a < world_.agent_count(); ++a)
     s.agents.push_back(

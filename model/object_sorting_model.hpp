@@ -74,7 +74,13 @@ class ObjectSortingModel {
 
   ObjectSortingModel(World world, StrategyTable strategies, ModelOptions options = {});
 
+  /// The scenario's initial state, or the one starting_at() gave.
   void init_states(std::vector<State>& out) const;
+  /// This model with `s`, a state it reaches, as its one initial state: a search of it
+  /// explores what is reachable from `s` (the explorer's "check from here"). The timed
+  /// claims' history is part of the state (WorldState::monitors), so a property judged on
+  /// a state is judged as it is on the run through `s`.
+  [[nodiscard]] ObjectSortingModel starting_at(State s) const;
   void actions(const State& s, std::vector<Action>& out) const;
   [[nodiscard]] State next_state(const State& s, const Action& a) const;
   using SuccessorVisitor = checker::FunctionRef<void(const Action&, const State&)>;
@@ -156,6 +162,7 @@ class ObjectSortingModel {
   /// (model/reduction.cpp): the reduction's rules for joining a group rely on it.
   bool partners_within_slots_ = false;
   std::vector<bool> inbox_cannot_overflow_;  ///< inboxes_that_cannot_overflow, per agent.
+  std::optional<State> start_;               ///< starting_at()'s state, if it gave one.
 };
 
 static_assert(checker::TransitionSystem<ObjectSortingModel>);

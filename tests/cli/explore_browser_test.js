@@ -157,6 +157,28 @@ async function main() {
     assert(/time limit 30 s/.test(status) && /counterexample to stuck/.test(status), status);
     await page.screenshot({ path: path.join(figures, "explorer-check.png"), fullPage: true });
 
+    // From a state halfway along it, the search starts there: the path shown extends that
+    // state's, by a shortest counterexample from it (as long as the rest of check's).
+    const steps = cex.path.split('/');
+    const half = steps.slice(0, 1 + Math.floor((steps.length - 1) / 2)).join('/');
+    await page.goto(server.url + '#path=' + half);
+    await shownPath(page, half);
+    await page.evaluate(() => {
+      delete document.body.dataset.check;
+    });
+    await page.click('#check');
+    await page.waitForFunction(() => document.body.dataset.check !== undefined, {timeout: 60000});
+    const fromHere = await page.$eval('#check-status', (e) => e.textContent);
+    assert(
+        fromHere.startsWith('check from ' + half + ' ') &&
+            new RegExp((steps.length - 1 - (half.split('/').length - 1)) + ' steps from here')
+                .test(fromHere),
+        fromHere);
+    const extended = await page.evaluate(() => document.body.dataset.path);
+    assert(
+        extended.startsWith(half + '/') && extended.split('/').length === steps.length,
+        'check from ' + half + ' shows ' + extended);
+
     // A shared link: the trace's path in the URL opens its state in a fresh page.
     const linked = await browser.newPage();
     linked.on("pageerror", (e) => errors.push(e.message));

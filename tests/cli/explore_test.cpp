@@ -177,17 +177,63 @@ TEST(Explore, AnotherHostNameIsRefused) {
   EXPECT_EQ(res->status, 403);
 }
 
-TEST(Explore, CheckFromHereFindsTheCounterexampleCheckReports) {
+TEST(Explore, CheckFromTheInitialStateFindsTheCounterexampleCheckReports) {
   const Checked checked = check_section4("sync");
   Served served(configured(section4));
-  const auto [status, body] = served.get("/api/check?path=0/0");
+  const auto [status, body] = served.get("/api/check?path=0");
   ASSERT_EQ(status, 200) << body.dump();
   EXPECT_EQ(body["result"], "violated");
   EXPECT_EQ(body["property"], "stuck");
   EXPECT_EQ(body["path"], checked.path);
-  EXPECT_EQ(body["from"], "the initial state");
+  EXPECT_EQ(body["from"], "0");
+  EXPECT_EQ(body["scope"], "every reachable state");
+  EXPECT_EQ(body["steps_from_here"], body["steps"]);
   EXPECT_EQ(body["time_limit"], 30);
-  EXPECT_TRUE(body["through_here"].get<bool>());
+}
+
+/// The action path `path` cut after `steps` steps.
+[[nodiscard]] std::string prefix(const std::string& path, std::size_t steps) {
+  std::size_t end = 0;
+  for (std::size_t i = 0; i <= steps; ++i) end = path.find('/', end + 1);
+  return path.substr(0, end);
+}
+
+TEST(Explore, CheckFromHereSearchesFromTheStateShownAndExtendsItsPath) {
+  // With the timed claims too: their history is part of the state, so a search from a
+  // state halfway along a shortest counterexample finds one as short from there.
+  for (const std::string semantics : {"sync", "async"}) {
+    SCOPED_TRACE(semantics);
+    config::RunSettings settings;
+    settings.semantics = semantics;
+    if (semantics == "sync") settings.properties = "safety,stuck,fact1,lemma1,theorem1";
+    Served served(configured(section4, settings));
+    const auto [status0, whole] = served.get("/api/check?path=0");
+    ASSERT_EQ(whole["result"], "violated") << whole.dump();
+    const std::string path = whole["path"];
+    const std::size_t steps = whole["steps"], half = steps / 2;
+    const std::string here = prefix(path, half);
+    ASSERT_GT(half, 0u);
+    const auto [status, body] = served.get("/api/check?path=" + here);
+    ASSERT_EQ(status, 200) << body.dump();
+    EXPECT_EQ(body["result"], "violated");
+    EXPECT_EQ(body["property"], whole["property"]);
+    EXPECT_EQ(body["from"], here);
+    EXPECT_NE(body["scope"].get<std::string>().find("reachable from " + here + " (only those"),
+              std::string::npos)
+        << body["scope"];
+    // The shown path is the path here, then a shortest counterexample from here.
+    EXPECT_TRUE(body["path"].get<std::string>().starts_with(here + "/")) << body["path"];
+    EXPECT_EQ(body["steps_from_here"], steps - half);
+    EXPECT_EQ(body["steps"], steps);
+    // Fewer states than from the initial state: the search began here.
+    EXPECT_LT(body["states"].get<std::uint64_t>(), whole["states"].get<std::uint64_t>());
+    // The counterexample's last state fails the property, as the page shows it.
+    const auto [s, last] = served.get("/api/state?path=" + body["path"].get<std::string>());
+    bool fails = false;
+    for (const json& p : last["properties"])
+      fails = fails || (p["name"] == body["property"] && p["verdict"] == "fails");
+    EXPECT_TRUE(fails) << last["properties"].dump();
+  }
 }
 
 TEST(Explore, AHoldingCheckSaysSoWithItsStates) {
@@ -197,6 +243,7 @@ TEST(Explore, AHoldingCheckSaysSoWithItsStates) {
   const auto [status, body] = served.get("/api/check?path=0");
   ASSERT_EQ(status, 200) << body.dump();
   EXPECT_EQ(body["result"], "holds");
+  EXPECT_EQ(body["scope"], "every reachable state");
   EXPECT_GT(body["states"].get<int>(), 0);
   EXPECT_FALSE(body.contains("path"));
 }
