@@ -146,11 +146,14 @@ json ExploreSession::check(std::string_view text) const {
   // The search starts at this state, its monitors included: what it judges is the states
   // reachable from here, each as it is on a run through here; nothing off that is checked.
   const Model from = model_.starting_at(replay(here).states.back());
+  const bool initial = here.size() == 1;
+  // The partial-order reduction is audited from the initial state only (docs/reduction.md
+  // "Audit"), so a search from elsewhere is unreduced.
+  if (!initial) c.search.reduce = checker::Reduction::None;
   std::ostringstream notes;
   const Execution e = execute(from, c, {.finishing_run = false}, notes);
   const auto& r = e.result;
   const std::string at = action_path_text(here);
-  const bool initial = here.size() == 1;
   json j = {{"result", checker::verdict_name(r.verdict)},
             {"from", at},
             {"scope", initial ? "every reachable state"

@@ -228,6 +228,8 @@ TEST(Explore, CheckFromHereSearchesFromTheStateShownAndExtendsItsPath) {
     EXPECT_TRUE(body["path"].get<std::string>().starts_with(here + "/")) << body["path"];
     EXPECT_EQ(body["steps_from_here"], steps - half);
     EXPECT_EQ(body["steps"], steps);
+    // The reduction is audited from the initial state only; from here the search is whole.
+    EXPECT_EQ(body["reduction"], "none");
     // Fewer states than from the initial state: the search began here.
     EXPECT_LT(body["states"].get<std::uint64_t>(), whole["states"].get<std::uint64_t>());
     // The counterexample's last state fails the property, as the page shows it.
