@@ -131,9 +131,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/sortcheckConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sortcheck)
 # The man pages and the bash completion the binary writes from its parsers (cli/CMakeLists.txt).
-install(FILES ${CMAKE_BINARY_DIR}/sortcheck.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_BINARY_DIR}/sortcheck.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 if(TARGET sortcheck-mpi)
-  install(FILES ${CMAKE_BINARY_DIR}/sortcheck-mpi.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${CMAKE_BINARY_DIR}/sortcheck-mpi.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
 install(FILES ${CMAKE_BINARY_DIR}/sortcheck.bash-completion
   DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME sortcheck)

@@ -68,6 +68,14 @@ if(TARGET sortcheck-mpi)
   list(APPEND manual_commands
     COMMAND sortcheck help-export mpi-man > ${CMAKE_BINARY_DIR}/sortcheck-mpi.1)
 endif()
+# Installed compressed, as Debian's policy asks (`man` reads either).
+foreach(page ${manual_outputs})
+  if(page MATCHES "\\.1$")
+    list(APPEND manual_outputs_gz ${page}.gz)
+    list(APPEND manual_commands COMMAND gzip -9nkf ${page})
+  endif()
+endforeach()
+list(APPEND manual_outputs ${manual_outputs_gz})
 add_custom_command(OUTPUT ${manual_outputs} ${manual_commands} DEPENDS sortcheck
   COMMENT "Writing the man pages and the bash completion from the parsers")
 add_custom_target(sortcheck_manual ALL DEPENDS ${manual_outputs})

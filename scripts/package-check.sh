@@ -25,7 +25,7 @@ pages=()
 for bin in "$usr"/bin/*; do
   name=$(basename "$bin")
   page=$(MANPATH=$usr/share/man man -w "$name")
-  [[ $page == "$usr/share/man/man1/$name.1" ]] || { echo "man $name: found $page"; exit 1; }
+  [[ $page == "$usr/share/man/man1/$name.1.gz" ]] || { echo "man $name: found $page"; exit 1; }
   grep -q -- "--strategy" <<< "$(MANPATH=$usr/share/man man "$name")" ||
     { echo "man $name: no --strategy"; exit 1; }
   pages+=("$page")
