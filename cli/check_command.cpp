@@ -17,38 +17,40 @@ const std::map<std::string, checker::Reduction>& reduction_names() {
   return names;
 }
 
+void add_model_options(CLI::App& cmd, config::RunSettings& run, bool all_sets) {
+  std::vector<std::string> choices;
+  if (all_sets) choices.emplace_back("all");
+  for (const auto& s : model::AllStrategySets::tables) choices.emplace_back(s.name);
+  cmd.add_option("--strategy", run.strategy,
+                 "strategy set: " + model::strategy_names() +
+                     (all_sets ? ", or all (one table comparing every set)" : ""))
+      ->check(CLI::IsMember(choices))
+      ->capture_default_str();
+  cmd.add_option("--semantics", run.semantics, "sync|async")
+      ->check(CLI::IsMember({"sync", "async"}))
+      ->capture_default_str();
+  cmd.add_option("--latency", run.latency,
+                 "sync only: messages arrive 1..D time units after sending")
+      ->check(CLI::Range(1, 255))
+      ->capture_default_str();
+  cmd.add_option("--variant", run.variants,
+                 "KEY=VALUE, repeatable: a reading of an open rule of the paper, over the "
+                 "scenario's [variants] ('sortcheck variants' lists them)")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
 CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet) {
   auto* check =
       app.add_subcommand("check", "explore a scenario's reachable states and check properties");
   check->add_option("scenario", req.scenario, "scenario file (TOML)")->required();
-  std::vector<std::string> strategy_choices{"all"};
-  for (const auto& s : model::AllStrategySets::tables) strategy_choices.emplace_back(s.name);
-  check
-      ->add_option(
-          "--strategy", req.run.strategy,
-          "strategy set: " + model::strategy_names() + ", or all (one table comparing every set)")
-      ->check(CLI::IsMember(strategy_choices))
-      ->capture_default_str();
-  check->add_option("--semantics", req.run.semantics, "sync|async")
-      ->check(CLI::IsMember({"sync", "async"}))
-      ->capture_default_str();
-  check
-      ->add_option("--latency", req.run.latency,
-                   "sync only: messages arrive 1..D time units after sending")
-      ->check(CLI::Range(1, 255))
-      ->capture_default_str();
+  add_model_options(*check, req.run, true);
   check
       ->add_option("--detection", req.run.detection,
                    "--strategy detection only: timeout (2(N-1)MTT), probe (is-blocked) or "
                    "ideal (an oracle, async only; 'sortcheck variants')")
       ->check(CLI::IsMember({"timeout", "probe", "ideal"}))
       ->capture_default_str();
-  check
-      ->add_option("--variant", req.run.variants,
-                   "KEY=VALUE, repeatable: a reading of an open rule of the paper, over the "
-                   "scenario's [variants] ('sortcheck variants' lists them)")
-      ->take_all()
-      ->allow_extra_args(false);
   check
       ->add_option("--property", req.run.properties, property_help)
       ->capture_default_str();

@@ -34,6 +34,11 @@ inline constexpr const char* replay_exit_status_text =
 /// `--reduce`'s values, for CLI11's CheckedTransformer (check and sweep).
 [[nodiscard]] const std::map<std::string, checker::Reduction>& reduction_names();
 
+/// The options that choose the model, as `check` takes them, on `cmd`, filling `run`:
+/// `--strategy` (with `all` when `all_sets`), `--semantics`, `--latency` and `--variant`.
+/// `explore` takes the same, one set at a time.
+void add_model_options(CLI::App& cmd, config::RunSettings& run, bool all_sets);
+
 /// Adds `check` to `app`, its options filling `req`; `--quiet` sets `quiet`.
 CLI::App* add_check_command(CLI::App& app, CheckRequest& req, bool& quiet);
 

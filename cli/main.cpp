@@ -185,22 +185,7 @@ int main(int argc, char** argv) {
       "explore",
       "a local web explorer of a scenario's states on http://127.0.0.1:PORT/ (Ctrl-C stops it)");
   explore->add_option("scenario", ex.scenario, "scenario file (TOML)")->required();
-  std::vector<std::string> explore_sets;
-  for (const auto& s : model::AllStrategySets::tables) explore_sets.emplace_back(s.name);
-  explore->add_option("--strategy", ex.run.strategy, "strategy set: " + model::strategy_names())
-      ->check(CLI::IsMember(explore_sets))
-      ->capture_default_str();
-  explore->add_option("--semantics", ex.run.semantics, "sync|async")
-      ->check(CLI::IsMember({"sync", "async"}))
-      ->capture_default_str();
-  explore
-      ->add_option("--latency", ex.run.latency, "sync only: messages arrive 1..D units after sending")
-      ->check(CLI::Range(1, 255))
-      ->capture_default_str();
-  explore
-      ->add_option("--variant", ex.run.variants, "KEY=VALUE, repeatable: a reading (see 'variants')")
-      ->take_all()
-      ->allow_extra_args(false);
+  cli::add_model_options(*explore, ex.run, false);
   explore
       ->add_option("--property", ex.run.properties,
                    "the properties judged at each state and by 'check from here', as check's")
