@@ -31,23 +31,22 @@ gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 # The JSON traces against their schema, with Debian's python3 and python3-jsonschema
 # (scripts/install-deps.sh): docs/schemas/trace.schema.json.
 find_program(SORTCHECK_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-add_test(NAME TraceSchema.EveryKindOfTraceValidatesAndReplays
-  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/trace_schema_test.py
-          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
-set_tests_properties(TraceSchema.EveryKindOfTraceValidatesAndReplays PROPERTIES LABELS cli)
+# sortcheck_script_test(NAME SCRIPT [PROPERTY VALUE...]): the test `python3 SCRIPT SORTCHECK
+# SOURCE_DIR`, labelled cli, with the further test properties given.
+function(sortcheck_script_test name script)
+  add_test(NAME ${name}
+    COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+            $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS cli ${ARGN})
+endfunction()
+sortcheck_script_test(TraceSchema.EveryKindOfTraceValidatesAndReplays trace_schema_test.py)
 # The --json summaries of check, sweep and simulate against theirs:
 # docs/schemas/{check,sweep,simulate}-summary.schema.json.
-add_test(NAME SummarySchema.EveryKindOfSummaryValidates
-  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/summary_schema_test.py
-          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
-set_tests_properties(SummarySchema.EveryKindOfSummaryValidates PROPERTIES LABELS cli)
+sortcheck_script_test(SummarySchema.EveryKindOfSummaryValidates summary_schema_test.py)
 
 # The HTML viewer in a real browser: headless Chromium (scripts/install-deps.sh).
-add_test(NAME HtmlView.RendersEveryStepInChromiumWithoutScriptErrors
-  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_view_test.py
-          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
-set_tests_properties(HtmlView.RendersEveryStepInChromiumWithoutScriptErrors PROPERTIES
-  LABELS cli TIMEOUT 600 COST 10)
+sortcheck_script_test(HtmlView.RendersEveryStepInChromiumWithoutScriptErrors html_view_test.py
+  TIMEOUT 600 COST 10)
 
 # `--graph` output renders with Graphviz (scripts/install-deps.sh installs it): the whole
 # space of a small case, and a counterexample with its neighbours for a large one.
@@ -61,8 +60,6 @@ sortcheck_test_costs(
   SweepCommand.TheFourByTwoFamilyGivesThePinnedMatrix 20
   CheckCommand.TheTerminationEdgeListKeepsToTheMemoryLimit 10)
 
-# The documented figures against the commands beside them (`# expect:` lines in README.md
-# and docs/*.md): tests/cli/findings_test.py.
 # docs/api.md's strategy-set skeleton is the file the user project compiles.
 add_test(NAME Api.TheSkeletonInTheDocsIsTheOneThatCompiles
   COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api_doc_test.py ${PROJECT_SOURCE_DIR})
@@ -84,20 +81,16 @@ add_test(NAME Completion.CompletesCommandsOptionsAndValues
 set_tests_properties(Completion.CompletesCommandsOptionsAndValues PROPERTIES LABELS cli)
 
 # The README's usage block lists every option the parsers define.
-add_test(NAME Usage.TheReadmeListsEveryOptionOfEveryCommand
-  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/usage_test.py
-          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
-set_tests_properties(Usage.TheReadmeListsEveryOptionOfEveryCommand PROPERTIES LABELS cli)
+sortcheck_script_test(Usage.TheReadmeListsEveryOptionOfEveryCommand usage_test.py)
 
 # docs/figures/figure1.dot is what `sortcheck figure1` draws from the model today.
 add_test(NAME Figure1.TheCommittedDiagramIsTheModels
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/figure1.sh $<TARGET_FILE:sortcheck> --check)
 set_tests_properties(Figure1.TheCommittedDiagramIsTheModels PROPERTIES LABELS cli)
 
-add_test(NAME Findings.DocumentedFiguresMatchTheirCommands
-  COMMAND ${SORTCHECK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/findings_test.py
-          $<TARGET_FILE:sortcheck> ${PROJECT_SOURCE_DIR})
-set_tests_properties(Findings.DocumentedFiguresMatchTheirCommands PROPERTIES LABELS cli
+# The documented figures against the commands beside them (`# expect:` lines in README.md
+# and docs/*.md, and the tables scripts/findings.sh regenerates).
+sortcheck_script_test(Findings.DocumentedFiguresMatchTheirCommands findings_test.py
   TIMEOUT 900 COST 30)
 # The regenerated tables are about the documents, not memory safety: under the sanitizers,
 # many times slower, only the `# expect:` lines are checked.
