@@ -75,8 +75,9 @@ const worldView = (() => {
       const first = put(o.cell, {kind: "object", o: o, indent: 0,
                                  text: o.id + " n=" + o.needs + (o.status === "unfound" ? "" : " " + o.status)});
       if (o.status !== "waiting" && o.status !== "carried") return;
+      const phase = o.status === "carried" ? "moving" : "waiting";
       const members = state.agents.filter((a) => a.object === o.id && key(a.cell) === key(o.cell) &&
-          (o.status === "carried" ? phaseClass(a.phase) === "moving" : phaseClass(a.phase) === "waiting"));
+                                                 phaseClass(a.phase) === phase);
       let last = first;
       members.forEach((a) => { last = put(o.cell, agentRow(a, state, 10)); placed.add(a.id); });
       if (members.length)
